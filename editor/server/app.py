@@ -1,0 +1,316 @@
+"""The IDE's HTTP and websocket server (Starlette).
+
+Routes:
+  GET  /api/project          the project name and whether analysis is available
+  GET  /api/files            the project tree (agents file, its includes, other sources)
+  GET  /api/file?path=P      {path, text, encoding, sha256, mtime_ns}
+  PUT  /api/file?path=P      body {text, encoding?, base_sha256?}; atomic save, 409 on conflict
+  WS   /ws                   the editor protocol (see `EditorSocket`)
+  /                          the static front end (editor/static)
+
+Every path is relative to the project root and checked by `Project.resolve` (403 outside it).
+"""
+from __future__ import annotations
+
+import asyncio
+import json
+import logging
+from contextlib import asynccontextmanager
+from pathlib import Path
+from typing import Any
+
+import anyio
+from starlette.applications import Starlette
+from starlette.middleware import Middleware
+from starlette.middleware.trustedhost import TrustedHostMiddleware
+from starlette.requests import Request
+from starlette.responses import JSONResponse, Response
+from starlette.routing import Mount, Route, WebSocketRoute
+from starlette.staticfiles import StaticFiles
+from starlette.websockets import WebSocket, WebSocketDisconnect
+
+from .analysis import AnalysisSession
+from .project import Project, ProjectError, SOURCE_SUFFIXES, digest
+
+STATIC_DIR = Path(__file__).resolve().parent.parent / "static"
+LOCAL_HOSTS = ["127.0.0.1", "localhost", "::1", "[::1]"]
+log = logging.getLogger("xabsl.edit")
+
+
+class DiskEvents:
+    """Fans out external file changes (from watchfiles) to every open websocket."""
+
+    def __init__(self, project: Project):
+        self.project = project
+        self.queues: set[asyncio.Queue] = set()
+
+    def subscribe(self) -> asyncio.Queue:
+        queue: asyncio.Queue = asyncio.Queue()
+        self.queues.add(queue)
+        return queue
+
+    def unsubscribe(self, queue: asyncio.Queue) -> None:
+        self.queues.discard(queue)
+
+    def changed(self, paths: set[Path]) -> None:
+        """Report changed source files, except those whose content the IDE itself wrote."""
+        for path in sorted(paths):
+            if path.suffix not in SOURCE_SUFFIXES:
+                continue
+            rel = self.project.relative(path)
+            if rel is None:
+                continue
+            try:
+                sha = digest(path.read_bytes()) if path.is_file() else None
+            except OSError:
+                sha = None
+            if sha is not None and self.project.known.get(path) == sha:
+                continue
+            if sha is not None:
+                self.project.known[path] = sha
+            else:
+                self.project.known.pop(path, None)
+            event = {"type": "disk", "path": rel, "deleted": sha is None, "sha256": sha}
+            for queue in list(self.queues):
+                queue.put_nowait(("disk", path, event))
+
+    async def watch(self, stop: asyncio.Event) -> None:
+        try:
+            from watchfiles import awatch
+        except ImportError:  # pragma: no cover - watchfiles is a dependency
+            return
+        async for changes in awatch(self.project.root, stop_event=stop, debounce=100, step=50,
+                                    recursive=True):
+            self.changed({Path(p) for _, p in changes})
+
+
+def create_app(project: Project, *, out_dir: Path | None = None, watch: bool = True,
+               allowed_hosts: list[str] | None = None) -> Starlette:
+    events = DiskEvents(project)
+
+    @asynccontextmanager
+    async def lifespan(app):
+        stop = asyncio.Event()
+        task = asyncio.create_task(events.watch(stop)) if watch else None
+        try:
+            yield
+        finally:
+            stop.set()
+            if task is not None:
+                task.cancel()
+                try:
+                    await task
+                except (asyncio.CancelledError, Exception):
+                    pass
+
+    async def project_info(request: Request) -> Response:
+        session = AnalysisSession(project, out_dir)
+        return JSONResponse({"name": project.root.name, "agents": project.relative(project.agents_file),
+                             "analysis": session.available})
+
+    async def files(request: Request) -> Response:
+        return JSONResponse(project.tree())
+
+    async def file_get(request: Request) -> Response:
+        rel = request.query_params.get("path", "")
+        try:
+            content = project.read(rel)
+        except ProjectError as exc:
+            return JSONResponse({"error": str(exc)}, status_code=exc.status)
+        return JSONResponse({"path": rel, "text": content.text, "encoding": content.encoding,
+                             "sha256": content.sha256, "mtime_ns": content.mtime_ns})
+
+    async def file_put(request: Request) -> Response:
+        rel = request.query_params.get("path", "")
+        try:
+            project.resolve(rel, must_exist=False)  # refuse before reading the body
+            body = await request.json()
+        except ProjectError as exc:
+            return JSONResponse({"error": str(exc)}, status_code=exc.status)
+        except (json.JSONDecodeError, UnicodeDecodeError):
+            return JSONResponse({"error": "the body must be JSON"}, status_code=400)
+        if not isinstance(body, dict) or not isinstance(body.get("text"), str):
+            return JSONResponse({"error": "the body needs a 'text' string"}, status_code=400)
+        try:
+            content = project.write(rel, body["text"], encoding=body.get("encoding") or "utf-8",
+                                    base_sha=body.get("base_sha256"))
+        except ProjectError as exc:
+            return JSONResponse({"error": str(exc)}, status_code=exc.status)
+        return JSONResponse({"path": rel, "sha256": content.sha256, "mtime_ns": content.mtime_ns,
+                             "encoding": content.encoding})
+
+    async def socket(websocket: WebSocket) -> None:
+        origin = websocket.headers.get("origin")
+        host = websocket.headers.get("host", "")
+        if origin is not None and origin not in (f"http://{host}", f"https://{host}"):
+            await websocket.close(code=1008)  # a page of another origin may not drive the IDE
+            return
+        await websocket.accept()
+        await EditorSocket(websocket, project, events, out_dir).run()
+
+    routes = [
+        Route("/api/project", project_info),
+        Route("/api/files", files),
+        Route("/api/file", file_get, methods=["GET"]),
+        Route("/api/file", file_put, methods=["PUT"]),
+        WebSocketRoute("/ws", socket),
+        Mount("/", StaticFiles(directory=STATIC_DIR, html=True, check_dir=False), name="static"),
+    ]
+    hosts = allowed_hosts if allowed_hosts is not None else LOCAL_HOSTS
+    middleware = [Middleware(TrustedHostMiddleware, allowed_hosts=hosts)] if "*" not in hosts else []
+    return Starlette(routes=routes, middleware=middleware, lifespan=lifespan)
+
+
+class EditorSocket:
+    """The editor protocol over one websocket.
+
+    Browser to server (JSON objects with a `type`):
+      open/change {path, text, version}   set the unsaved buffer of a file
+      close {path}                        drop it (the disk content counts again)
+      focus {path}                        the file whose option graph is shown
+      complete|hover|definition|references|state {id, path, offset}
+      search {id, query, regex, case}; compile {id}; doc {id, option}; agents {id}
+    Server to browser:
+      analysis {versions, diagnostics, files}; graph {path, option, ok, dot, states, call_dot}
+      reply {id, result} or {id, error, status}; disk {path, deleted, sha256}
+    Messages are handled in order by one worker; edits that arrive while an analysis runs are
+    coalesced, so the next analysis sees the newest text of every buffer.
+    """
+
+    def __init__(self, websocket: WebSocket, project: Project, events: DiskEvents,
+                 out_dir: Path | None):
+        self.websocket = websocket
+        self.project = project
+        self.events = events
+        self.session = AnalysisSession(project, out_dir)
+        self.focus: Path | None = None
+        self.inbox: asyncio.Queue = events.subscribe()
+
+    async def run(self) -> None:
+        reader = asyncio.create_task(self._read())
+        try:
+            await self._work()
+        except WebSocketDisconnect:
+            pass
+        finally:
+            reader.cancel()
+            self.events.unsubscribe(self.inbox)
+
+    async def _read(self) -> None:
+        try:
+            while True:
+                raw = await self.websocket.receive_text()
+                try:
+                    message = json.loads(raw)
+                except json.JSONDecodeError:
+                    continue
+                if isinstance(message, dict):
+                    await self.inbox.put(("client", None, message))
+        except WebSocketDisconnect:
+            await self.inbox.put(("closed", None, None))
+        except Exception:
+            await self.inbox.put(("closed", None, None))
+
+    async def _send(self, message: dict) -> None:
+        await self.websocket.send_text(json.dumps(message))
+
+    async def _work(self) -> None:
+        while True:
+            kind, path, message = await self.inbox.get()
+            if kind == "closed":
+                return
+            if kind == "disk":
+                await anyio.to_thread.run_sync(self.session.invalidate, path)
+                await self._send(message)
+            else:
+                await self._handle(message)
+            if self.inbox.empty() and self.session.stale:
+                await self._publish()
+
+    async def _publish(self) -> None:
+        """Analyse and send diagnostics and the graph of the focused file."""
+        ran = await anyio.to_thread.run_sync(self._analyze)
+        if not ran:
+            return
+        await self._send(self.session.analysis_message())
+        if self.focus is not None:
+            await self._send(await anyio.to_thread.run_sync(self.session.graph_message, self.focus))
+
+    def _analyze(self) -> bool:
+        try:
+            return self.session.ensure_analyzed()
+        except Exception:
+            log.exception("analysis failed")
+            self.session.stale = False
+            return False
+
+    def _path(self, message: dict) -> Path:
+        rel = message.get("path")
+        if not isinstance(rel, str):
+            raise ProjectError("a 'path' string is required")
+        return self.project.resolve(rel, must_exist=False)
+
+    async def _handle(self, message: dict) -> None:
+        kind = message.get("type")
+        request_id = message.get("id")
+        try:
+            result = await self._dispatch(kind, message)
+        except ProjectError as exc:
+            await self._send({"type": "reply" if request_id is not None else "error", "id": request_id,
+                              "error": str(exc), "status": exc.status, "request": kind})
+            return
+        except Exception as exc:
+            log.exception("request %s failed", kind)
+            await self._send({"type": "reply" if request_id is not None else "error", "id": request_id,
+                              "error": f"{type(exc).__name__}: {exc}", "status": 500, "request": kind})
+            return
+        if request_id is not None:
+            await self._send({"type": "reply", "id": request_id, "result": result})
+
+    async def _dispatch(self, kind: Any, message: dict) -> Any:
+        session = self.session
+        if kind in ("open", "change"):
+            path = self._path(message)
+            text = message.get("text")
+            if not isinstance(text, str):
+                raise ProjectError("a 'text' string is required")
+            session.set_buffer(path, text, int(message.get("version") or 0))
+            if kind == "open" and self.focus is None:
+                self.focus = path
+            return None
+        if kind == "close":
+            session.drop_buffer(self._path(message))
+            return None
+        if kind == "focus":
+            self.focus = self._path(message)
+            await anyio.to_thread.run_sync(self._analyze)
+            await self._send(await anyio.to_thread.run_sync(session.graph_message, self.focus))
+            return None
+        if kind in ("complete", "hover", "definition", "references", "state"):
+            path = self._path(message)
+            offset = int(message.get("offset") or 0)
+            if session.stale:
+                await self._publish()
+            handler = {"complete": session.completions, "hover": session.hover,
+                       "definition": session.definition, "references": session.references,
+                       "state": session.state_at}[kind]
+            return await anyio.to_thread.run_sync(handler, path, offset)
+        if kind == "search":
+            return await anyio.to_thread.run_sync(
+                lambda: session.search(str(message.get("query") or ""), regex=bool(message.get("regex")),
+                                       case=bool(message.get("case"))))
+        if kind == "compile":
+            if session.stale:
+                await self._publish()
+            return await anyio.to_thread.run_sync(session.compile)
+        if kind == "doc":
+            if session.stale:
+                await self._publish()
+            return await anyio.to_thread.run_sync(session.doc_preview, str(message.get("option") or ""))
+        if kind == "agents":
+            if session.stale:
+                await self._publish()
+            return session.agents()
+        if kind == "ping":
+            return "pong"
+        raise ProjectError(f"unknown message type {kind!r}")

@@ -1,0 +1,89 @@
+"""`xabsl edit [DIR|AGENTS_FILE] [--port N] [--host H] [--no-browser]`: serve the behavior IDE.
+
+The CLI calls `register(subparsers)` to add the subcommand; `run(args)` returns the exit status
+(0 after a clean shutdown, 2 for a usage error such as a missing agents file, 130 on Ctrl-C).
+"""
+from __future__ import annotations
+
+import argparse
+import socket
+import sys
+import threading
+import webbrowser
+from pathlib import Path
+
+LOOPBACK = "127.0.0.1"
+
+
+def register(subparsers) -> argparse.ArgumentParser:
+    parser = subparsers.add_parser(
+        "edit", help="edit a behavior in the browser IDE",
+        description="Serve the XABSL IDE for a behavior: live diagnostics, completion, option graphs.")
+    parser.add_argument("target", nargs="?", default=".", metavar="DIR|AGENTS_FILE",
+                        help="the behavior directory (containing agents.xabsl) or its agents file")
+    parser.add_argument("--port", type=int, default=0,
+                        help="port to listen on (default: a free one)")
+    parser.add_argument("--host", default=LOOPBACK,
+                        help=f"address to bind (default {LOOPBACK}; anything else exposes your files)")
+    parser.add_argument("--no-browser", action="store_true", help="do not open a browser window")
+    parser.add_argument("--out", type=Path, default=None, metavar="DIR",
+                        help="where Compile writes the intermediate code (default: ROOT/build)")
+    parser.set_defaults(func=run)
+    return parser
+
+
+def _free_port(host: str) -> int:
+    with socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET) as probe:
+        probe.bind((host, 0))
+        return probe.getsockname()[1]
+
+
+def run(args) -> int:
+    from .project import Project, UsageError
+
+    try:
+        project = Project.open(Path(args.target))
+    except UsageError as exc:
+        print(f"xabsl edit: error: {exc}", file=sys.stderr)
+        return 2
+    host = args.host
+    loopback = host in (LOOPBACK, "localhost", "::1")
+    if not loopback:
+        print(f"xabsl edit: warning: listening on {host}: anyone who can reach it can read and "
+              "write the files of this project", file=sys.stderr)
+    try:
+        import uvicorn
+        from .app import STATIC_DIR, create_app
+    except ImportError as exc:
+        print(f"xabsl edit: error: {exc}", file=sys.stderr)
+        return 2
+    if not (STATIC_DIR / "vendor" / "codemirror.js").is_file():
+        print("xabsl edit: error: the front-end bundle is missing; build it with "
+              "`cd editor/frontend && npm ci && npm run build`", file=sys.stderr)
+        return 2
+    port = args.port or _free_port(host)
+    app = create_app(project, out_dir=args.out, allowed_hosts=None if loopback else ["*"])
+    shown_host = f"[{host}]" if ":" in host else host
+    url = f"http://{shown_host}:{port}/"
+    print(f"xabsl edit: {project.relative(project.agents_file)} in {project.root} at {url}",
+          file=sys.stderr)
+    if not args.no_browser:
+        threading.Timer(0.8, lambda: webbrowser.open(url)).start()
+    config = uvicorn.Config(app, host=host, port=port, log_level="warning", ws="websockets")
+    try:
+        uvicorn.Server(config).run()
+    except KeyboardInterrupt:
+        return 130
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Stand-alone entry point (`python -m editor.server.edit_command`)."""
+    parser = argparse.ArgumentParser(prog="xabsl")
+    register(parser.add_subparsers(dest="command", required=True))
+    args = parser.parse_args(["edit", *(sys.argv[1:] if argv is None else argv)])
+    return args.func(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,256 @@
+"""The project the IDE edits: a root directory, its agents file, and guarded file access.
+
+Every path that comes from the browser is relative to the project root and passes through
+`Project.resolve`, which refuses absolute paths, `..` components and symlinks that resolve outside
+the root (`Forbidden`, HTTP 403). Saves are atomic: the text goes to a temporary file in the same
+directory, is fsync'ed, and replaces the target with `os.replace`, so a crash leaves either the old
+or the new file, never half of one.
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+import re
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path, PurePosixPath
+
+SOURCE_SUFFIXES = (".xabsl", ".yabsl")
+AGENTS_FILE_NAME = "agents.xabsl"
+
+_INCLUDE = re.compile(r'^\s*include\s+"([^"]*)"\s*;', re.MULTILINE)
+_AGENT = re.compile(r"^\s*agent\s+[A-Za-z_][\w.]*\s*\(", re.MULTILINE)
+_SKIPPED_DIRS = {".git", "node_modules", "__pycache__", ".venv"}
+
+
+class ProjectError(Exception):
+    """A request the project refuses; `status` is the HTTP status to answer with."""
+
+    status = 400
+
+
+class Forbidden(ProjectError):
+    """The path lies outside the project root or is not a source file."""
+
+    status = 403
+
+
+class NotFound(ProjectError):
+    status = 404
+
+
+class Conflict(ProjectError):
+    """The file changed on disk since the client read it."""
+
+    status = 409
+
+
+class UsageError(Exception):
+    """The command line named no usable project."""
+
+
+@dataclass(frozen=True)
+class FileContent:
+    text: str
+    encoding: str
+    mtime_ns: int
+    sha256: str
+
+
+def decode(data: bytes) -> tuple[str, str]:
+    """Source bytes to text: UTF-8 if valid, else Latin-1 (which never fails)."""
+    try:
+        return data.decode("utf-8"), "utf-8"
+    except UnicodeDecodeError:
+        return data.decode("latin-1"), "latin-1"
+
+
+def digest(data: bytes) -> str:
+    return hashlib.sha256(data).hexdigest()
+
+
+def find_agents_file(directory: Path) -> Path:
+    """The agents file of a directory: `agents.xabsl`, else the single file declaring agents."""
+    candidate = directory / AGENTS_FILE_NAME
+    if candidate.is_file():
+        return candidate
+    found = []
+    for path in sorted(directory.rglob("*")):
+        if path.suffix not in SOURCE_SUFFIXES or not path.is_file():
+            continue
+        if any(part in _SKIPPED_DIRS for part in path.relative_to(directory).parts):
+            continue
+        text, _ = decode(path.read_bytes())
+        if _AGENT.search(text):
+            found.append(path)
+    if len(found) == 1:
+        return found[0]
+    if not found:
+        raise UsageError(f"no {AGENTS_FILE_NAME} and no file declaring agents in {directory}")
+    names = ", ".join(str(p.relative_to(directory)) for p in found)
+    raise UsageError(f"several files declare agents in {directory} ({names}); name one of them")
+
+
+class Project:
+    """A project root plus its agents file; all file access of the IDE goes through here."""
+
+    def __init__(self, root: Path, agents_file: Path):
+        self.root = root.resolve()
+        self.agents_file = agents_file.resolve()
+        # sha256 of the content last read or written through the API, per absolute path; the
+        # file watcher compares against it so the IDE's own saves are not reported as external.
+        self.known: dict[Path, str] = {}
+
+    @classmethod
+    def open(cls, target: Path) -> "Project":
+        """Open a project from a directory or an agents file."""
+        target = target.expanduser()
+        if target.is_dir():
+            return cls(target, find_agents_file(target.resolve()))
+        if target.is_file():
+            if target.suffix not in SOURCE_SUFFIXES:
+                raise UsageError(f"{target} is not a .xabsl file")
+            return cls(target.resolve().parent, target)
+        raise UsageError(f"{target} does not exist")
+
+    # -- paths -------------------------------------------------------------------------------
+
+    def resolve(self, rel: str, *, must_exist: bool = True) -> Path:
+        """The absolute, symlink-free path of a project-relative path, or `Forbidden`."""
+        if not rel or "\x00" in rel or "\\" in rel:
+            raise Forbidden("invalid path")
+        pure = PurePosixPath(rel)
+        if pure.is_absolute() or rel.startswith("~") or re.match(r"^[A-Za-z]:", rel):
+            raise Forbidden("absolute paths are not allowed")
+        if any(part == ".." for part in pure.parts):
+            raise Forbidden("'..' is not allowed in paths")
+        path = (self.root / pure).resolve()
+        if not path.is_relative_to(self.root):
+            raise Forbidden("the path resolves outside the project")
+        if path.suffix not in SOURCE_SUFFIXES:
+            raise Forbidden("only .xabsl and .yabsl files can be opened")
+        if must_exist and not path.is_file():
+            raise NotFound(f"{rel} does not exist")
+        return path
+
+    def relative(self, path: Path) -> str | None:
+        """The project-relative POSIX path of an absolute path, or None if outside the root."""
+        resolved = Path(os.path.normpath(path))
+        try:
+            return resolved.relative_to(self.root).as_posix()
+        except ValueError:
+            try:
+                return resolved.resolve().relative_to(self.root).as_posix()
+            except (ValueError, OSError):
+                return None
+
+    # -- reading and writing -----------------------------------------------------------------
+
+    def read(self, rel: str) -> FileContent:
+        path = self.resolve(rel)
+        data = path.read_bytes()
+        text, encoding = decode(data)
+        sha = digest(data)
+        self.known[path] = sha
+        return FileContent(text, encoding, path.stat().st_mtime_ns, sha)
+
+    def write(self, rel: str, text: str, *, encoding: str = "utf-8",
+              base_sha: str | None = None) -> FileContent:
+        """Save atomically. With `base_sha`, refuse (`Conflict`) if the disk content differs."""
+        path = self.resolve(rel, must_exist=False)
+        if not path.parent.is_dir():
+            raise NotFound(f"directory of {rel} does not exist")
+        if base_sha is not None and path.exists() and digest(path.read_bytes()) != base_sha:
+            raise Conflict(f"{rel} changed on disk")
+        try:
+            data = text.encode(encoding)
+        except (UnicodeEncodeError, LookupError):
+            encoding, data = "utf-8", text.encode("utf-8")
+        atomic_write(path, data)
+        sha = digest(data)
+        self.known[path] = sha
+        return FileContent(text, encoding, path.stat().st_mtime_ns, sha)
+
+    # -- the project tree --------------------------------------------------------------------
+
+    def includes_of(self, path: Path) -> list[Path]:
+        """Files named by the include directives of one file (relative to its directory)."""
+        try:
+            text, _ = decode(path.read_bytes())
+        except OSError:
+            return []
+        return [Path(os.path.normpath(path.parent / m.group(1))) for m in _INCLUDE.finditer(text)]
+
+    def tree(self, compilation: list[Path] | None = None) -> dict:
+        """The project tree: the agents file, its includes (transitively) and other sources.
+
+        `compilation` (the analysis service's file list) wins when given; otherwise the include
+        directives are followed textually.
+        """
+        included: list[Path] = []
+        if compilation:
+            included = [Path(os.path.normpath(p)) for p in compilation]
+        else:
+            seen: set[Path] = set()
+            todo = [self.agents_file]
+            while todo:
+                current = todo.pop(0)
+                if current in seen:
+                    continue
+                seen.add(current)
+                included.append(current)
+                todo.extend(self.includes_of(current))
+        files = []
+        listed: set[str] = set()
+        for path in included:
+            rel = self.relative(path)
+            if rel is None or rel in listed:
+                continue
+            listed.add(rel)
+            files.append({"path": rel, "included": True, "exists": path.is_file(),
+                          "agents": path == self.agents_file})
+        for path in sorted(self.root.rglob("*")):
+            if path.suffix not in SOURCE_SUFFIXES:
+                continue
+            rel_parts = path.relative_to(self.root).parts
+            if any(part in _SKIPPED_DIRS or part.startswith(".") for part in rel_parts):
+                continue
+            rel = path.relative_to(self.root).as_posix()
+            if rel in listed or not path.is_file():
+                continue
+            try:
+                self.resolve(rel)
+            except ProjectError:
+                continue  # e.g. a symlink pointing outside the root
+            listed.add(rel)
+            files.append({"path": rel, "included": False, "exists": True, "agents": False})
+        return {"root": self.root.name, "agents": self.relative(self.agents_file), "files": files}
+
+
+def atomic_write(path: Path, data: bytes) -> None:
+    """Replace `path` by `data` atomically (temp file in the same directory, fsync, rename)."""
+    mode = None
+    if path.exists():
+        mode = path.stat().st_mode & 0o7777
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as handle:
+            handle.write(data)
+            handle.flush()
+            os.fsync(handle.fileno())
+        if mode is not None:
+            os.chmod(tmp, mode)
+        else:
+            os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise
+    dir_fd = os.open(path.parent, os.O_RDONLY)
+    try:
+        os.fsync(dir_fd)
+    finally:
+        os.close(dir_fd)

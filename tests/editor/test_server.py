@@ -1,0 +1,353 @@
+"""The IDE server: file API, path confinement, atomic saves, the websocket protocol, `xabsl edit`."""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+from pathlib import Path
+
+import pytest
+from starlette.testclient import TestClient
+
+from editor.server import edit_command, project as project_module
+from editor.server.app import create_app
+from editor.server.positions import OffsetMap
+from editor.server.project import Project, UsageError
+
+FIXTURE = Path(__file__).resolve().parents[3] / "shared" / "fixtures" / "tiny_soccer"
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "behaviors" / "soccer"
+
+
+def _behavior_source() -> Path:
+    for candidate in (FIXTURE, EXAMPLE):
+        if (candidate / "agents.xabsl").is_file():
+            return candidate
+    pytest.skip("no example behavior available")
+
+
+@pytest.fixture
+def behavior(tmp_path) -> Path:
+    root = tmp_path / "behavior"
+    shutil.copytree(_behavior_source(), root, ignore=shutil.ignore_patterns("expected"))
+    return root
+
+
+@pytest.fixture
+def client(behavior):
+    app = create_app(Project.open(behavior), watch=False, allowed_hosts=["testserver"])
+    with TestClient(app) as test_client:
+        yield test_client
+
+
+def _workspace_available() -> bool:
+    try:
+        from xabsl.compiler.workspace import Workspace  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+needs_workspace = pytest.mark.skipif(not _workspace_available(), reason="analysis service not available")
+
+
+# -- the project --------------------------------------------------------------------------------
+
+def test_directory_opens_its_agents_file(behavior):
+    project = Project.open(behavior)
+    assert project.agents_file == (behavior / "agents.xabsl").resolve()
+    assert Project.open(behavior / "agents.xabsl").root == behavior.resolve()
+
+
+def test_directory_without_agents_xabsl_uses_the_single_agents_looking_file(tmp_path):
+    (tmp_path / "team.xabsl").write_text('agent a("A", root_option);\n')
+    (tmp_path / "Options").mkdir()
+    (tmp_path / "Options" / "root_option.xabsl").write_text("option root_option { }\n")
+    assert Project.open(tmp_path).agents_file.name == "team.xabsl"
+
+
+def test_directory_with_no_or_several_agents_files_is_a_usage_error(tmp_path):
+    with pytest.raises(UsageError, match="no agents.xabsl"):
+        Project.open(tmp_path)
+    (tmp_path / "a.xabsl").write_text('agent a("A", x);\n')
+    (tmp_path / "b.xabsl").write_text('agent b("B", x);\n')
+    with pytest.raises(UsageError, match="several files"):
+        Project.open(tmp_path)
+
+
+def test_files_lists_the_agents_file_its_includes_and_other_sources(client, behavior):
+    (behavior / "Scratch").mkdir()
+    (behavior / "Scratch" / "draft.xabsl").write_text("option draft { }\n")
+    tree = client.get("/api/files").json()
+    paths = [f["path"] for f in tree["files"]]
+    assert tree["agents"] == "agents.xabsl"
+    assert paths[0] == "agents.xabsl"
+    assert "Options/play_soccer.xabsl" in paths
+    included = {f["path"]: f["included"] for f in tree["files"]}
+    assert included["Options/play_soccer.xabsl"] is True
+    assert included["Scratch/draft.xabsl"] is False
+
+
+def test_get_file_returns_text_and_hash(client, behavior):
+    response = client.get("/api/file", params={"path": "Options/go_to_ball.xabsl"})
+    assert response.status_code == 200
+    body = response.json()
+    assert body["text"] == (behavior / "Options" / "go_to_ball.xabsl").read_text()
+    assert len(body["sha256"]) == 64
+    assert client.get("/api/file", params={"path": "Options/missing.xabsl"}).status_code == 404
+
+
+# -- confinement to the project root --------------------------------------------------------------
+
+@pytest.fixture
+def outside(tmp_path) -> Path:
+    secret = tmp_path / "secret.xabsl"
+    secret.write_text("option secret { }\n")
+    return secret
+
+
+@pytest.mark.parametrize("path", [
+    "../secret.xabsl",
+    "Options/../../secret.xabsl",
+    "Options/../agents.xabsl",  # any '..' is refused, even one that stays inside
+    "/etc/passwd",
+    "//etc/passwd",
+    "~/secret.xabsl",
+    "C:/secret.xabsl",
+    "Options\\..\\..\\secret.xabsl",
+    "agents.xabsl\x00.txt",
+    "pyproject.toml",
+])
+def test_traversal_is_refused_with_403(client, outside, path):
+    assert client.get("/api/file", params={"path": path}).status_code == 403
+    response = client.put("/api/file", params={"path": path}, json={"text": "x"})
+    assert response.status_code == 403
+    assert outside.read_text() == "option secret { }\n"
+
+
+def test_absolute_path_to_a_file_inside_the_root_is_refused(client, behavior):
+    path = str((behavior / "agents.xabsl").resolve())
+    assert client.get("/api/file", params={"path": path}).status_code == 403
+
+
+def test_encoded_traversal_in_the_raw_query_is_refused(client, outside):
+    assert client.get("/api/file?path=%2e%2e%2fsecret.xabsl").status_code == 403
+    assert client.get("/api/file?path=..%2Fsecret.xabsl").status_code == 403
+
+
+def test_symlink_out_of_the_root_is_refused(client, behavior, outside):
+    (behavior / "Options" / "link.xabsl").symlink_to(outside)
+    (behavior / "escape").symlink_to(outside.parent, target_is_directory=True)
+    for path in ("Options/link.xabsl", "escape/secret.xabsl"):
+        assert client.get("/api/file", params={"path": path}).status_code == 403
+        assert client.put("/api/file", params={"path": path}, json={"text": "pwned"}).status_code == 403
+    assert outside.read_text() == "option secret { }\n"
+    listed = [f["path"] for f in client.get("/api/files").json()["files"]]
+    assert "Options/link.xabsl" not in listed
+
+
+def test_symlink_inside_the_root_is_allowed(client, behavior):
+    (behavior / "alias.xabsl").symlink_to(behavior / "Options" / "go_to_ball.xabsl")
+    response = client.get("/api/file", params={"path": "alias.xabsl"})
+    assert response.status_code == 200
+    assert "go_to_ball" in response.json()["text"]
+
+
+def test_websocket_refuses_paths_outside_the_root(client, outside):
+    with client.websocket_connect("/ws") as ws:
+        for path in ("../secret.xabsl", "/etc/passwd"):
+            ws.send_text(json.dumps({"type": "hover", "id": 1, "path": path, "offset": 0}))
+            reply = ws.receive_json()
+            assert reply["status"] == 403, reply
+            ws.send_text(json.dumps({"type": "change", "path": path, "text": "x", "version": 1}))
+            reply = ws.receive_json()
+            assert reply["type"] == "error" and reply["status"] == 403
+        ws.send_text(json.dumps({"type": "ping", "id": 2}))
+        assert ws.receive_json() == {"type": "reply", "id": 2, "result": "pong"}
+
+
+def test_foreign_host_header_is_refused(behavior):
+    app = create_app(Project.open(behavior), watch=False)  # loopback names only
+    with TestClient(app, base_url="http://evil.example") as test_client:
+        assert test_client.get("/api/files").status_code == 400
+    with TestClient(app, base_url="http://127.0.0.1:8123") as test_client:
+        assert test_client.get("/api/files").status_code == 200
+
+
+def test_websocket_from_a_foreign_origin_is_closed(client):
+    from starlette.websockets import WebSocketDisconnect
+    with pytest.raises(WebSocketDisconnect):
+        with client.websocket_connect("/ws", headers={"origin": "http://evil.example"}) as ws:
+            ws.receive_text()
+
+
+# -- saving ------------------------------------------------------------------------------------
+
+def test_put_saves_and_get_returns_the_new_text(client, behavior):
+    target = behavior / "Options" / "go_to_ball.xabsl"
+    os.chmod(target, 0o640)
+    text = target.read_text().replace("search", "look_around")
+    response = client.put("/api/file", params={"path": "Options/go_to_ball.xabsl"}, json={"text": text})
+    assert response.status_code == 200
+    assert target.read_text() == text
+    assert target.stat().st_mode & 0o777 == 0o640  # the mode survives the replace
+    assert client.get("/api/file", params={"path": "Options/go_to_ball.xabsl"}).json()["text"] == text
+    assert not [p for p in target.parent.iterdir() if p.name.endswith(".tmp")]
+
+
+def test_save_is_atomic_temp_file_fsync_and_replace(client, behavior, monkeypatch):
+    calls = []
+    real_replace, real_fsync = os.replace, os.fsync
+    monkeypatch.setattr(project_module.os, "fsync", lambda fd: (calls.append("fsync"), real_fsync(fd))[1])
+
+    def replace(src, dst):
+        calls.append(("replace", Path(src).parent == Path(dst).parent, Path(dst).name))
+        return real_replace(src, dst)
+    monkeypatch.setattr(project_module.os, "replace", replace)
+    response = client.put("/api/file", params={"path": "agents.xabsl"}, json={"text": "// new\n"})
+    assert response.status_code == 200
+    assert calls[0] == "fsync"  # the data reaches the disk before the rename
+    assert ("replace", True, "agents.xabsl") in calls
+
+
+def test_failed_save_leaves_the_old_file_and_no_temp_file(client, behavior, monkeypatch):
+    target = behavior / "agents.xabsl"
+    before = target.read_text()
+
+    def broken_fsync(fd):
+        raise OSError("disk full")
+    monkeypatch.setattr(project_module.os, "fsync", broken_fsync)
+    with pytest.raises(OSError):
+        client.put("/api/file", params={"path": "agents.xabsl"}, json={"text": "half"})
+    assert target.read_text() == before
+    assert not [p for p in behavior.iterdir() if p.name.endswith(".tmp")]
+
+
+def test_save_through_a_symlink_inside_the_root_keeps_the_link(client, behavior):
+    real = behavior / "Options" / "go_to_ball.xabsl"
+    link = behavior / "alias.xabsl"
+    link.symlink_to(real)
+    assert client.put("/api/file", params={"path": "alias.xabsl"}, json={"text": "// via link\n"}).status_code == 200
+    assert link.is_symlink()
+    assert real.read_text() == "// via link\n"
+
+
+def test_save_with_a_stale_base_hash_is_a_conflict(client, behavior):
+    first = client.get("/api/file", params={"path": "agents.xabsl"}).json()
+    (behavior / "agents.xabsl").write_text("// changed elsewhere\n")
+    response = client.put("/api/file", params={"path": "agents.xabsl"},
+                          json={"text": "// mine\n", "base_sha256": first["sha256"]})
+    assert response.status_code == 409
+    assert (behavior / "agents.xabsl").read_text() == "// changed elsewhere\n"
+    response = client.put("/api/file", params={"path": "agents.xabsl"}, json={"text": "// mine\n"})
+    assert response.status_code == 200
+
+
+def test_save_keeps_a_latin1_file_latin1(client, behavior):
+    target = behavior / "Options" / "go_to_ball.xabsl"
+    target.write_bytes("/** Ballann\xe4herung */\noption go_to_ball { }\n".encode("latin-1"))
+    body = client.get("/api/file", params={"path": "Options/go_to_ball.xabsl"}).json()
+    assert body["encoding"] == "latin-1"
+    text = body["text"].replace("{ }", "{  }")
+    client.put("/api/file", params={"path": "Options/go_to_ball.xabsl"},
+               json={"text": text, "encoding": body["encoding"]})
+    assert target.read_bytes() == text.encode("latin-1")
+
+
+def test_bad_put_bodies_are_400(client):
+    assert client.put("/api/file", params={"path": "agents.xabsl"}, content=b"not json").status_code == 400
+    assert client.put("/api/file", params={"path": "agents.xabsl"}, json={"txt": 1}).status_code == 400
+
+
+# -- external changes --------------------------------------------------------------------------
+
+def test_external_change_is_reported_but_own_saves_are_not(behavior):
+    from editor.server.app import DiskEvents
+    project = Project.open(behavior)
+    events = DiskEvents(project)
+    queue = events.subscribe()
+    project.write("agents.xabsl", "// saved by the IDE\n")
+    events.changed({behavior.resolve() / "agents.xabsl"})
+    assert queue.empty()
+    (behavior / "Options" / "go_to_ball.xabsl").write_text("// edited in another editor\n")
+    events.changed({behavior.resolve() / "Options" / "go_to_ball.xabsl",
+                    behavior.resolve() / "notes.txt"})
+    kind, _, event = queue.get_nowait()
+    assert event["path"] == "Options/go_to_ball.xabsl" and not event["deleted"]
+    assert queue.empty()
+
+
+# -- offsets -------------------------------------------------------------------------------------
+
+def test_offsets_convert_between_code_points_and_utf16():
+    text = "a\U0001F600b\U0001F600c"
+    offsets = OffsetMap(text)
+    assert [offsets.to_utf16(i) for i in range(len(text) + 1)] == [0, 1, 3, 4, 6, 7]
+    assert [offsets.from_utf16(u) for u in (0, 1, 3, 4, 6, 7)] == [0, 1, 2, 3, 4, 5]
+    plain = OffsetMap("option x {}")
+    assert plain.to_utf16(5) == 5 and plain.from_utf16(5) == 5
+
+
+# -- the command -------------------------------------------------------------------------------
+
+def test_register_adds_the_edit_subcommand():
+    parser = argparse.ArgumentParser(prog="xabsl")
+    edit_command.register(parser.add_subparsers(dest="command"))
+    args = parser.parse_args(["edit", "somewhere", "--port", "8123", "--no-browser"])
+    assert args.command == "edit" and args.port == 8123 and args.no_browser
+    assert args.host == "127.0.0.1" and args.func is edit_command.run
+
+
+def test_run_without_agents_file_is_a_usage_error(tmp_path, capsys):
+    parser = argparse.ArgumentParser(prog="xabsl")
+    edit_command.register(parser.add_subparsers(dest="command"))
+    args = parser.parse_args(["edit", str(tmp_path), "--no-browser"])
+    assert edit_command.run(args) == 2
+    assert "no agents.xabsl" in capsys.readouterr().err
+
+
+# -- analysis over the websocket (needs the analysis service) -------------------------------------
+
+@needs_workspace
+def test_edit_produces_diagnostics_and_graph(client, behavior):
+    path = "Options/go_to_ball.xabsl"
+    text = (behavior / path).read_text()
+    with client.websocket_connect("/ws") as ws:
+        ws.send_text(json.dumps({"type": "open", "path": path, "text": text, "version": 1}))
+        ws.send_text(json.dumps({"type": "focus", "path": path}))
+        messages = _collect(ws, {"analysis", "graph"})
+        assert messages["analysis"]["versions"][path] == 1
+        assert not [d for d in messages["analysis"]["diagnostics"] if d["severity"] == "error"]
+        graph = messages["graph"]
+        assert graph["ok"] and graph["option"] == "go_to_ball"
+        assert {s["id"] for s in graph["states"]} >= {"state_search", "state_approach"}
+        assert "state_search" in graph["dot"]
+        broken = text.replace("goto approach;", "goto nowhere;", 1)
+        ws.send_text(json.dumps({"type": "change", "path": path, "text": broken, "version": 2}))
+        messages = _collect(ws, {"analysis", "graph"})
+        errors = [d for d in messages["analysis"]["diagnostics"] if d["severity"] == "error"]
+        assert errors and errors[0]["span"]["path"] == path
+        line = broken[:broken.index("goto nowhere")].count("\n") + 1
+        assert errors[0]["span"]["line"] == line
+        assert messages["graph"]["ok"] is False
+
+
+@needs_workspace
+def test_completion_after_goto_offers_states(client, behavior):
+    path = "Options/go_to_ball.xabsl"
+    text = (behavior / path).read_text()
+    offset = text.index("goto approach;") + len("goto ")
+    with client.websocket_connect("/ws") as ws:
+        ws.send_text(json.dumps({"type": "open", "path": path, "text": text, "version": 1}))
+        ws.send_text(json.dumps({"type": "complete", "id": 7, "path": path, "offset": offset}))
+        reply = _collect(ws, {"reply"})["reply"]
+        labels = {item["label"] for item in reply["result"]}
+        assert {"search", "approach", "arrived"} <= labels
+
+
+def _collect(ws, kinds: set[str]) -> dict:
+    found: dict = {}
+    while not kinds <= found.keys():
+        message = ws.receive_json()
+        found[message["type"]] = message
+    return found
