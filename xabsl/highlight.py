@@ -58,7 +58,7 @@ _OTHER = tuple(
 # The keyword rule: the keyword must be the whole run of identifier characters.
 _WORD_END = r"(?![A-Za-z0-9_.])"
 _IDENT = r"[A-Za-z_][A-Za-z0-9_.]*"
-_COMMENTS_AND_SPACE = r"(\s+)"
+_SPACE = r"(\s+)"
 
 
 def _keywords(group: tuple[str, ...]) -> object:
@@ -89,11 +89,11 @@ class XabslLexer(RegexLexer):
             (r"/\*[\s\S]*", Comment.Multiline),
             (r"\*/", Error),  # X3257: end of comment without start
             # Declarations and state names: highlight the declared name.
-            (r"(option|agent|behavior)" + _COMMENTS_AND_SPACE + "(" + _IDENT + ")",
+            (r"(option|agent|behavior)" + _SPACE + "(" + _IDENT + ")",
              bygroups(Keyword, Whitespace, Name.Function)),
-            (r"(namespace)" + _COMMENTS_AND_SPACE + "(" + _IDENT + ")",
+            (r"(namespace)" + _SPACE + "(" + _IDENT + ")",
              bygroups(Keyword.Namespace, Whitespace, Name.Namespace)),
-            (r"(state|goto)" + _COMMENTS_AND_SPACE + "(" + _IDENT + ")",
+            (r"(state|goto)" + _SPACE + "(" + _IDENT + ")",
              bygroups(Keyword, Whitespace, Name.Label)),
             (_keywords(_TYPES), Keyword.Type),
             (_keywords(_CONSTANTS), Keyword.Constant),
