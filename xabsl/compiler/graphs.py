@@ -1,0 +1,609 @@
+"""Graph builders: Graphviz DOT for option state machines, decision trees, agent option trees and
+the call graph (editor plan, section 2 "Graphs"; language spec sections 4.3-4.5).
+
+Shared by the documentation generator and the editor. Everything here reads only the `Model`.
+
+Conventions (those of the XSL documentation and CABSL):
+
+* states are drawn inside the cluster `cluster_states`; the initial state is an `Mcircle`, a
+  target state a `doublecircle`, other states a `circle`;
+* a transition edge goes from a state to every other state its decision tree can select;
+  transitions of the common decision tree are `dashed` and leave every state;
+* called options (`box`) and basic behaviors (rounded box) are linked nodes.
+
+Stability: DOT is emitted in source order only (states, then callees in order of first call), and
+every node carries a stable `id` attribute (`state_<name>`, `option_<name>`, `behavior_<name>`,
+`agent_<name>`) that Graphviz copies to the SVG `<g class="node">` element. An edit that adds
+or removes one state therefore keeps the names and the relative order of all other nodes, and
+the layout changes little.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable, Iterable, Iterator
+
+from . import model as M
+
+__all__ = [
+    "Links", "GraphvizMissing", "option_graph_dot", "decision_tree_dot", "agent_tree_dot",
+    "call_graph_dot", "render_svg", "render_svgs", "expression_text", "dot_quote", "html_escape",
+    "state_node_id", "option_node_id", "behavior_node_id", "agent_node_id",
+]
+
+
+# ---- links ---------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Links:
+    """Where graph nodes link to: `str.format` templates or callables, None for no link.
+
+    Templates receive `name` (the node's object name) and, for states, `option`. Examples:
+    `Links(option="{name}.html", state="#state-{name}")`. The editor leaves them None and maps
+    clicks through the stable node ids instead.
+    """
+    option: str | Callable[[str], str | None] | None = None
+    behavior: str | Callable[[str], str | None] | None = None
+    state: str | Callable[[str, str], str | None] | None = None
+    agent: str | Callable[[str], str | None] | None = None
+
+    def _resolve(self, template, *names: str, **fields: str) -> str | None:
+        if template is None:
+            return None
+        if callable(template):
+            return template(*names)
+        return template.format(**fields)
+
+    def option_url(self, name: str) -> str | None:
+        return self._resolve(self.option, name, name=name)
+
+    def behavior_url(self, name: str) -> str | None:
+        return self._resolve(self.behavior, name, name=name)
+
+    def state_url(self, option: str, name: str) -> str | None:
+        return self._resolve(self.state, option, name, name=name, option=option)
+
+    def agent_url(self, name: str) -> str | None:
+        return self._resolve(self.agent, name, name=name)
+
+
+NO_LINKS = Links()
+
+
+# ---- node ids ------------------------------------------------------------------------------------
+
+def state_node_id(name: str) -> str:
+    """The node id of a state in an option graph."""
+    return f"state_{name}"
+
+
+def option_node_id(name: str) -> str:
+    """The node id of an option in any graph."""
+    return f"option_{name}"
+
+
+def behavior_node_id(name: str) -> str:
+    """The node id of a basic behavior in any graph."""
+    return f"behavior_{name}"
+
+
+def agent_node_id(name: str) -> str:
+    """The node id of an agent in the agent tree and the call graph."""
+    return f"agent_{name}"
+
+
+# ---- escaping ------------------------------------------------------------------------------------
+
+def dot_quote(text: str) -> str:
+    """A DOT double-quoted string: backslashes and quotes escaped, line breaks as `\\n`."""
+    text = text.replace("\\", "\\\\").replace('"', '\\"')
+    text = text.replace("\r\n", "\n").replace("\r", "\n").replace("\n", "\\n")
+    return f'"{text}"'
+
+
+def html_escape(text: str) -> str:
+    """Escape text for a Graphviz HTML-like label (`&`, `<`, `>`, `"`); line breaks become `<BR/>`."""
+    text = text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;").replace('"', "&quot;")
+    return "<BR/>".join(text.replace("\r\n", "\n").split("\n"))
+
+
+def _attrs(**attrs: str | None) -> str:
+    """`[k="v", ...]` in the order given; None values are left out; `label_html` is an HTML label."""
+    parts = []
+    for key, value in attrs.items():
+        if value is None:
+            continue
+        if key == "label_html":
+            parts.append(f"label=<{value}>")
+        else:
+            parts.append(f"{key}={dot_quote(value)}")
+    return f" [{', '.join(parts)}]" if parts else ""
+
+
+# ---- expressions as text -------------------------------------------------------------------------
+
+# Precedence levels of language spec 5.2 (larger binds weaker); primaries are 0.
+_LEVEL_UNARY, _LEVEL_MUL, _LEVEL_ADD, _LEVEL_CMP, _LEVEL_AND, _LEVEL_OR, _LEVEL_COND = range(1, 8)
+
+
+def _level(expr: M.Expr) -> int:
+    if isinstance(expr, (M.Not, M.Negate)):
+        return _LEVEL_UNARY
+    if isinstance(expr, M.Arithmetic):
+        return _LEVEL_MUL if expr.op in ("*", "/", "%") else _LEVEL_ADD
+    if isinstance(expr, M.Comparison):
+        return _LEVEL_CMP
+    if isinstance(expr, M.Logical):
+        return _LEVEL_AND if expr.op == "&&" else _LEVEL_OR
+    if isinstance(expr, M.Conditional):
+        return _LEVEL_COND
+    return 0
+
+
+Decorate = Callable[[object, str], str]
+"""`decorate(referenced_object, text) -> markup` for names; `escape(text)` for everything else."""
+
+
+def expression_text(expr: M.Expr, decorate: Decorate | None = None,
+                    escape: Callable[[str], str] | None = None) -> str:
+    """An expression as XABSL source text, with the parentheses its precedence needs.
+
+    `decorate(obj, name)` may wrap every name that refers to a declaration (the `InputSymbol`,
+    `OutputSymbol`, `Constant`, `Parameter`, `EnumElement` or `Builtin`); `escape` is applied
+    to all other text (operators, literals). Both default to the identity, giving plain text.
+    The documentation generator uses them to turn names into links.
+    """
+    esc = escape or (lambda s: s)
+    deco = decorate or (lambda obj, text: esc(text))
+
+    def wrap(sub: M.Expr, parens: bool) -> str:
+        text = go(sub)
+        return f"{esc('(')}{text}{esc(')')}" if parens else text
+
+    def args(arguments: list[M.Argument]) -> str:
+        return esc(", ").join(f"{deco(a.param, a.param.name)}{esc(' = ')}{go(a.value)}"
+                              for a in arguments)
+
+    def go(e: M.Expr) -> str:
+        if isinstance(e, M.DecimalLiteral):
+            return esc(e.text)
+        if isinstance(e, M.BooleanLiteral):
+            return esc("true" if e.value else "false")
+        if isinstance(e, M.ConstantRef):
+            return deco(e.constant, e.constant.name)
+        if isinstance(e, M.InputRef):
+            name = deco(e.symbol, e.symbol.name)
+            return f"{name}{esc('(')}{args(e.args)}{esc(')')}" if e.args else name
+        if isinstance(e, M.OutputRef):
+            return deco(e.symbol, e.symbol.name)
+        if isinstance(e, M.ParameterRef):
+            return deco(e.param, "@" + e.param.name)
+        if isinstance(e, M.ElementRef):
+            return deco(e.element, e.element.name)
+        if isinstance(e, M.BuiltinRef):
+            return deco(e.builtin, e.builtin.value)
+        if isinstance(e, (M.Not, M.Negate)):
+            op = "!" if isinstance(e, M.Not) else "-"
+            return esc(op) + wrap(e.operand, _level(e.operand) > _LEVEL_UNARY)
+        if isinstance(e, (M.Arithmetic, M.Comparison, M.Logical)):
+            level = _level(e)
+            left_parens = _level(e.left) > level or (level == _LEVEL_CMP and _level(e.left) == level)
+            right_parens = _level(e.right) >= level
+            return f"{wrap(e.left, left_parens)}{esc(f' {e.op} ')}{wrap(e.right, right_parens)}"
+        if isinstance(e, M.Conditional):
+            return (f"{wrap(e.condition, _level(e.condition) >= _LEVEL_COND)}{esc(' ? ')}"
+                    f"{go(e.then)}{esc(' : ')}{wrap(e.orelse, _level(e.orelse) >= _LEVEL_COND)}")
+        return esc("<invalid>")
+
+    return go(expr)
+
+
+def _condition_label(node: M.IfNode) -> str:
+    return node.description or expression_text(node.condition)
+
+
+# ---- option graph --------------------------------------------------------------------------------
+
+def _require_option(model: M.Model, option_name: str) -> M.Option:
+    option = model.options.get(option_name)
+    if option is None:
+        raise KeyError(f"no option named {option_name!r}")
+    return option
+
+
+def _paths(tree: M.DecisionTree | None, conditions: tuple[M.IfNode, ...] = ()
+           ) -> Iterator[tuple[M.Transition, tuple[M.IfNode, ...]]]:
+    """Every transition of a tree with the `if` nodes whose then-branch leads to it."""
+    if tree is None:
+        return
+    if isinstance(tree, M.Transition):
+        yield tree, conditions
+        return
+    yield from _paths(tree.then, conditions + (tree,))
+    yield from _paths(tree.orelse, conditions)
+
+
+def _transition_edges(state: M.State, tree: M.DecisionTree | None) -> list[tuple[str, list[str]]]:
+    """(target name, labels) for each state the tree can select other than `state`, in order."""
+    edges: dict[str, list[str]] = {}
+    for transition, conditions in _paths(tree):
+        target = transition.target
+        if transition.stay or target is None or target is state:
+            continue
+        labels = edges.setdefault(target.name, [])
+        label = " and ".join(_condition_label(c) for c in conditions if _condition_label(c))
+        if label and label not in labels:
+            labels.append(label)
+    return list(edges.items())
+
+
+def _state_attrs(option: M.Option, state: M.State, links: Links) -> dict[str, str | None]:
+    if state.is_initial:
+        shape, peripheries = "Mcircle", ("2" if state.is_target else None)
+    elif state.is_target:
+        shape, peripheries = "doublecircle", None
+    else:
+        shape, peripheries = "circle", None
+    url = links.state_url(option.name, state.name)
+    return dict(id=state_node_id(state.name), label=state.name, shape=shape, peripheries=peripheries,
+                style="bold" if state.is_initial else None, URL=url,
+                tooltip=("initial " if state.is_initial else "") + ("target " if state.is_target else "")
+                + "state " + state.name)
+
+
+def option_graph_dot(model: M.Model, option_name: str, *, links: Links = NO_LINKS,
+                     edge_labels: bool = True, show_calls: bool = True) -> str:
+    """The state machine of an option as DOT.
+
+    States form the cluster `cluster_states` (node ids `state_<name>`); transitions come from the
+    state decision trees (solid) and the common decision tree (dashed, from every state); the
+    options and basic behaviors a state calls are linked nodes `option_<name>` and
+    `behavior_<name>` with edges from the calling states. Edge labels are the descriptions of the
+    conditions leading to the transition (or the conditions themselves) unless `edge_labels` is
+    False. Raises KeyError for an unknown option.
+    """
+    option = _require_option(model, option_name)
+    out = [f"digraph {dot_quote('option_' + option.name)} {{",
+           f"  graph{_attrs(id='option_graph_' + option.name, rankdir='TB', nodesep='0.4', ranksep='0.5', fontname='Helvetica', fontsize='10', tooltip=option.name)};",
+           f"  node{_attrs(fontname='Helvetica', fontsize='10')};",
+           f"  edge{_attrs(fontname='Helvetica', fontsize='9')};",
+           f"  subgraph cluster_states {{",
+           f"    graph{_attrs(id='cluster_states', label=option.name, style='rounded', color='#888888', URL=links.option_url(option.name))};"]
+    for state in option.states:
+        out.append(f"    {dot_quote(state_node_id(state.name))}{_attrs(**_state_attrs(option, state, links))};")
+    out.append("  }")
+    initial = option.initial_state
+    if initial is not None:
+        # rank hint: the initial state on top
+        out.append(f"  {{ rank=min; {dot_quote(state_node_id(initial.name))}; }}")
+
+    def label_of(labels: list[str]) -> str | None:
+        if not edge_labels or not labels:
+            return None
+        return "\nor ".join(labels)
+
+    common_edges = _transition_edges_common(option)
+    for state in option.states:
+        src = state_node_id(state.name)
+        for target, labels in _transition_edges(state, state.decision):
+            dst = state_node_id(target)
+            out.append(f"  {dot_quote(src)} -> {dot_quote(dst)}"
+                       f"{_attrs(id=f'transition_{state.name}__{target}', label=label_of(labels), **{'class': 'transition'})};")
+        for target, labels in common_edges:
+            if target == state.name:
+                continue
+            dst = state_node_id(target)
+            out.append(f"  {dot_quote(src)} -> {dot_quote(dst)}"
+                       f"{_attrs(id=f'common_transition_{state.name}__{target}', style='dashed', label=label_of(labels), **{'class': 'transition common'})};")
+
+    if show_calls:
+        seen: dict[str, str] = {}
+        call_edges: list[str] = []
+        for state in option.states:
+            for action in option.actions_of(state):
+                if isinstance(action, M.OptionCall):
+                    node = option_node_id(action.option.name)
+                    if node not in seen:
+                        seen[node] = (f"  {dot_quote(node)}"
+                                      f"{_attrs(id=node, label=action.option.name, shape='box', style='filled', fillcolor='#e8eef8', URL=links.option_url(action.option.name), tooltip='option ' + action.option.name)};")
+                elif isinstance(action, M.BehaviorCall):
+                    node = behavior_node_id(action.behavior.name)
+                    if node not in seen:
+                        seen[node] = (f"  {dot_quote(node)}"
+                                      f"{_attrs(id=node, label=action.behavior.name, shape='box', style='rounded,filled', fillcolor='#f4eee0', URL=links.behavior_url(action.behavior.name), tooltip='basic behavior ' + action.behavior.name)};")
+                else:
+                    continue
+                edge = (f"  {dot_quote(state_node_id(state.name))} -> {dot_quote(node)}"
+                        f"{_attrs(id=f'call_{state.name}__{node}', color='#7a8aa8', arrowhead='vee', **{'class': 'call'})};")
+                if edge not in call_edges:
+                    call_edges.append(edge)
+        out.extend(seen.values())
+        out.extend(call_edges)
+    out.append("}")
+    return "\n".join(out) + "\n"
+
+
+def _transition_edges_common(option: M.Option) -> list[tuple[str, list[str]]]:
+    edges: dict[str, list[str]] = {}
+    for transition, conditions in _paths(option.common_decision):
+        if transition.target is None:
+            continue
+        labels = edges.setdefault(transition.target.name, [])
+        label = " and ".join(_condition_label(c) for c in conditions if _condition_label(c))
+        if label and label not in labels:
+            labels.append(label)
+    return list(edges.items())
+
+
+# ---- decision tree -------------------------------------------------------------------------------
+
+def decision_tree_dot(model: M.Model, option_name: str, state_name: str, *, links: Links = NO_LINKS,
+                      include_common: bool = True, id_prefix: str | None = None) -> str:
+    """The decision tree of a state as DOT: conditions as boxes, transitions as leaves.
+
+    With `include_common` the option's common decision tree comes first (dashed nodes); the
+    state's own tree is the missing final `else` of its chain (spec 4.4). Node ids are
+    `<id_prefix><path>`, where the path spells the branches taken from the root (`c` common,
+    `s` state tree, then `t`/`e` for then/else), so they are stable under edits elsewhere.
+    The default prefix is `dt_<state>_`, which keeps ids unique when several trees share a page.
+    Raises KeyError for an unknown option or state.
+    """
+    option = _require_option(model, option_name)
+    state = option.state(state_name)
+    if state is None:
+        raise KeyError(f"option {option_name!r} has no state {state_name!r}")
+    prefix = f"dt_{state.name}_" if id_prefix is None else id_prefix
+    out = [f"digraph {dot_quote('decision_' + option.name + '_' + state.name)} {{",
+           f"  graph{_attrs(id='decision_graph_' + state.name, rankdir='TB', nodesep='0.3', ranksep='0.35', fontname='Helvetica', fontsize='10')};",
+           f"  node{_attrs(fontname='Helvetica', fontsize='10')};",
+           f"  edge{_attrs(fontname='Helvetica', fontsize='9')};"]
+    nodes: list[str] = []
+    edges: list[str] = []
+
+    def leaf(transition: M.Transition, path: str, common: bool) -> str:
+        node = prefix + path
+        target = state if transition.stay and transition.target is None else transition.target
+        if transition.stay:
+            label, name = "stay", state.name
+        else:
+            label, name = f"goto {target.name}" if target else "goto ?", target.name if target else None
+        url = links.state_url(option.name, name) if name else None
+        nodes.append(f"  {dot_quote(node)}{_attrs(id=node, label=label, shape='ellipse', style='filled' + (',dashed' if common else ''), fillcolor='#eef6ee', URL=url)};")
+        return node
+
+    def cond(node_obj: M.IfNode, path: str, common: bool) -> str:
+        node = prefix + path
+        expression = html_escape(expression_text(node_obj.condition))
+        if node_obj.description:
+            label = f"<B>{html_escape(node_obj.description)}</B><BR/>{expression}"
+        else:
+            label = expression
+        nodes.append(f"  {dot_quote(node)}{_attrs(id=node, label_html=label, shape='box', style='rounded' + (',dashed' if common else ''))};")
+        return node
+
+    def edge(src: str, dst: str, label: str, common: bool) -> None:
+        edges.append(f"  {dot_quote(src)} -> {dot_quote(dst)}{_attrs(id=f'{src}__{dst}', label=label, style='dashed' if common else None)};")
+
+    def walk(tree: M.DecisionTree, path: str, common: bool, tail: Callable[[str], str] | None) -> str:
+        if isinstance(tree, M.Transition):
+            return leaf(tree, path, common)
+        here = cond(tree, path, common)
+        edge(here, walk(tree.then, path + "t", common, None), "yes", common)
+        if tree.orelse is not None:
+            edge(here, walk(tree.orelse, path + "e", common, tail), "no", common)
+        elif tail is not None:
+            edge(here, tail(path + "e"), "no", common)
+        return here
+
+    def own_tree(path: str = "s") -> str:
+        if state.decision is None:
+            return leaf(M.Transition(state, True, state.span), path, False)
+        return walk(state.decision, path, False, None)
+
+    if include_common and option.common_decision is not None:
+        walk(option.common_decision, "c", True, lambda path: own_tree("s"))
+    else:
+        own_tree()
+    out.extend(nodes)
+    out.extend(edges)
+    out.append("}")
+    return "\n".join(out) + "\n"
+
+
+# ---- agent tree and call graph -------------------------------------------------------------------
+
+def _callees(option: M.Option) -> list[M.Option | M.BasicBehavior]:
+    """Options and basic behaviors an option calls, in order of first call."""
+    result: list = []
+    for call in option.calls():
+        target = call.option if isinstance(call, M.OptionCall) else call.behavior
+        if all(t is not target for t in result):
+            result.append(target)
+    return result
+
+
+def _reachable(root: M.Option) -> list[M.Option]:
+    """Options reachable from `root`, depth-first in call order (cycles tolerated)."""
+    seen: list[M.Option] = []
+    stack = [root]
+    while stack:
+        option = stack.pop()
+        if any(o is option for o in seen):
+            continue
+        seen.append(option)
+        stack.extend(reversed([c for c in _callees(option) if isinstance(c, M.Option)]))
+    return seen
+
+
+def _option_node(option: M.Option, links: Links, **extra: str | None) -> str:
+    node = option_node_id(option.name)
+    attrs = dict(id=node, label=option.name, shape="box", style="filled", fillcolor="#e8eef8",
+                 URL=links.option_url(option.name), tooltip=option.description or ("option " + option.name))
+    attrs.update(extra)
+    return f"  {dot_quote(node)}{_attrs(**attrs)};"
+
+
+def _behavior_node(behavior: M.BasicBehavior, links: Links) -> str:
+    node = behavior_node_id(behavior.name)
+    return (f"  {dot_quote(node)}{_attrs(id=node, label=behavior.name, shape='box', style='rounded,filled', fillcolor='#f4eee0', URL=links.behavior_url(behavior.name), tooltip=behavior.description or ('basic behavior ' + behavior.name))};")
+
+
+def _agent_node(agent: M.Agent, links: Links) -> str:
+    node = agent_node_id(agent.name)
+    return (f"  {dot_quote(node)}{_attrs(id=node, label=agent.title or agent.name, shape='house', style='filled', fillcolor='#dde8dd', URL=links.agent_url(agent.name), tooltip='agent ' + agent.name)};")
+
+
+def _call_graph(model: M.Model, graph_name: str, agents: Iterable[M.Agent], options: list[M.Option],
+                links: Links, behaviors: bool, focus: M.Option | None) -> str:
+    out = [f"digraph {dot_quote(graph_name)} {{",
+           f"  graph{_attrs(id=graph_name, rankdir='LR', nodesep='0.25', ranksep='0.6', fontname='Helvetica', fontsize='10')};",
+           f"  node{_attrs(fontname='Helvetica', fontsize='10')};",
+           f"  edge{_attrs(fontname='Helvetica', fontsize='9', color='#555555')};"]
+    callers: set[int] = set()
+    callees: set[int] = set()
+    if focus is not None:
+        for option in model.options.values():
+            if any(c is focus for c in _callees(option)):
+                callers.add(id(option))
+        callees = {id(c) for c in _callees(focus)}
+    agents = list(agents)
+    for agent in agents:
+        out.append(_agent_node(agent, links))
+    for option in options:
+        extra: dict[str, str | None] = {}
+        if focus is not None:
+            if option is focus:
+                extra = dict(fillcolor="#f5c542", penwidth="2")
+            elif id(option) in callers:
+                extra = dict(fillcolor="#9fd3a8")
+            elif id(option) in callees:
+                extra = dict(fillcolor="#a8c8f0")
+        out.append(_option_node(option, links, **extra))
+    listed = {id(o) for o in options}
+    behavior_nodes: list[M.BasicBehavior] = []
+    edges: list[str] = []
+    for agent in agents:
+        if agent.root is not None and id(agent.root) in listed:
+            edges.append(f"  {dot_quote(agent_node_id(agent.name))} -> {dot_quote(option_node_id(agent.root.name))}"
+                         f"{_attrs(id=f'root_{agent.name}', style='bold')};")
+    for option in options:
+        for callee in _callees(option):
+            if isinstance(callee, M.Option):
+                if id(callee) not in listed:
+                    continue
+                dst = option_node_id(callee.name)
+            else:
+                if not behaviors:
+                    continue
+                if all(b is not callee for b in behavior_nodes):
+                    behavior_nodes.append(callee)
+                dst = behavior_node_id(callee.name)
+            highlight = focus is not None and (option is focus or callee is focus)
+            edges.append(f"  {dot_quote(option_node_id(option.name))} -> {dot_quote(dst)}"
+                         f"{_attrs(id=f'call_{option.name}__{dst}', color='#c08000' if highlight else None, penwidth='2' if highlight else None)};")
+    out.extend(_behavior_node(b, links) for b in behavior_nodes)
+    out.extend(edges)
+    out.append("}")
+    return "\n".join(out) + "\n"
+
+
+def agent_tree_dot(model: M.Model, agent_name: str, *, links: Links = NO_LINKS,
+                   behaviors: bool = True) -> str:
+    """The option tree of an agent as DOT: the agent, its root option and everything it calls.
+
+    Options are `option_<name>` nodes, basic behaviors (unless `behaviors` is False)
+    `behavior_<name>`, the agent `agent_<name>`. Raises KeyError for an unknown agent.
+    """
+    agent = model.agent(agent_name)
+    if agent is None:
+        raise KeyError(f"no agent named {agent_name!r}")
+    options = _reachable(agent.root) if agent.root is not None else []
+    return _call_graph(model, "agent_tree_" + agent.name, [agent], options, links, behaviors, None)
+
+
+def call_graph_dot(model: M.Model, agent_name: str | None = None, focus_option: str | None = None, *,
+                   links: Links = NO_LINKS, behaviors: bool = False) -> str:
+    """The call graph of the behavior as DOT (agents -> root options -> called options).
+
+    Without `agent_name` every agent and every option (reachable or not) appears; with it, only
+    that agent and the options reachable from its root. With `focus_option`, that option is
+    coloured (gold), its direct callers (green) and callees (blue) get their own
+    colours and the edges touching it are highlighted. Basic behaviors are included when
+    `behaviors` is True. Raises KeyError for an unknown agent or focus option.
+    """
+    focus = _require_option(model, focus_option) if focus_option is not None else None
+    if agent_name is None:
+        agents = list(model.agents)
+        options = list(model.options.values())
+    else:
+        agent = model.agent(agent_name)
+        if agent is None:
+            raise KeyError(f"no agent named {agent_name!r}")
+        agents = [agent]
+        options = _reachable(agent.root) if agent.root is not None else []
+    return _call_graph(model, "call_graph", agents, options, links, behaviors, focus)
+
+
+# ---- rendering -----------------------------------------------------------------------------------
+
+class GraphvizMissing(RuntimeError):
+    """Graphviz `dot` is not installed (Debian: `apt-get install graphviz`)."""
+
+
+_MISSING = ("Graphviz 'dot' was not found on PATH; install Graphviz "
+            "(Debian/Ubuntu: apt-get install graphviz) to render graphs")
+
+
+def _pipe(dot_text: str, engine: str) -> str:
+    import graphviz
+    try:
+        return graphviz.Source(dot_text, engine=engine).pipe(format="svg", encoding="utf-8")
+    except graphviz.ExecutableNotFound as exc:
+        raise GraphvizMissing(_MISSING) from exc
+
+
+_SVG_START = "<?xml"
+
+
+def _strip_prolog(svg: str) -> str:
+    """The `<svg>` element alone, without the XML declaration, doctype and generator comments."""
+    start = svg.find("<svg")
+    return svg[start:].strip() + "\n" if start >= 0 else svg
+
+
+def render_svg(dot_text: str, *, engine: str = "dot", inline: bool = False) -> str:
+    """Render DOT to SVG with Graphviz (`dot` 2.43 on Debian).
+
+    With `inline`, only the `<svg>` element is returned (for embedding into HTML). Raises
+    `GraphvizMissing` when the `dot` executable is not installed, and
+    `graphviz.CalledProcessError` when Graphviz rejects the input.
+    """
+    svg = _pipe(dot_text, engine)
+    return _strip_prolog(svg) if inline else svg
+
+
+def _render_batch(dots: list[str], engine: str) -> list[str]:
+    """Render several graphs in one Graphviz process: `dot` lays out every graph of its input
+    and writes one SVG document per graph, in input order."""
+    if not dots:
+        return []
+    combined = _pipe("".join(dots), engine)
+    parts = [p for p in combined.split(_SVG_START) if p.strip()]
+    if len(parts) != len(dots):
+        # NOTE(docs): should not happen; fall back to one process per graph.
+        return [_pipe(d, engine) for d in dots]
+    return [_SVG_START + p for p in parts]
+
+
+def render_svgs(dots: list[str], *, engine: str = "dot", inline: bool = False, jobs: int = 2,
+                batch: int = 40) -> list[str]:
+    """Render many DOT graphs to SVG, in order, batching `batch` graphs per Graphviz process and
+    running up to `jobs` processes in parallel. Same errors as `render_svg`."""
+    chunks = [dots[i:i + batch] for i in range(0, len(dots), batch)]
+    if jobs > 1 and len(chunks) > 1:
+        from concurrent.futures import ThreadPoolExecutor
+        with ThreadPoolExecutor(max_workers=jobs) as pool:
+            results = list(pool.map(lambda c: _render_batch(c, engine), chunks))
+    else:
+        results = [_render_batch(c, engine) for c in chunks]
+    svgs = [svg for chunk in results for svg in chunk]
+    return [_strip_prolog(s) for s in svgs] if inline else svgs
