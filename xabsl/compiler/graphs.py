@@ -19,6 +19,7 @@ the layout changes little.
 """
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from typing import Callable, Iterable, Iterator
 
@@ -591,7 +592,12 @@ def _render_batch(dots: list[str], engine: str) -> list[str]:
     if len(parts) != len(dots):
         # NOTE(docs): should not happen; fall back to one process per graph.
         return [_pipe(d, engine) for d in dots]
-    return [_SVG_START + p for p in parts]
+    # dot prefixes the graph ids of every graph after the first with "page0,1_": undo it, so a
+    # graph renders to the same bytes alone and in a batch.
+    return [_PAGE_PREFIX.sub(r'id="\1', _SVG_START + p) for p in parts]
+
+
+_PAGE_PREFIX = re.compile(r'id="(a_)?page\d+,\d+_')
 
 
 def render_svgs(dots: list[str], *, engine: str = "dot", inline: bool = False, jobs: int = 2,
