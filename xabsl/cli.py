@@ -1,0 +1,65 @@
+"""The `xabsl` command line: one entry point with subcommands (`check`, `compile`, `doc`, `run`, `edit`).
+
+Exit status: 0 success, 1 the input has errors, 2 usage error or unreadable input, 130 interrupted.
+Subcommands live with the part of the project they drive; each module offers `register(subparsers)`
+and is imported only when present, so the core works without the optional parts.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from . import __version__
+
+EXIT_OK, EXIT_ERRORS, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
+
+# ORDER: the order of `xabsl --help`.
+SUBCOMMANDS = [
+    "xabsl.check_command",
+    "xabsl.compiler.compile_command",
+    "docs_gen.doc_command",
+    "xabsl.runtime.run_command",
+    "editor.server.edit_command",
+]
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # argparse exits with 2 on usage errors; keep that, with our wording
+        self.print_usage(sys.stderr)
+        print(f"xabsl: error: {message}", file=sys.stderr)
+        raise SystemExit(EXIT_USAGE)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="xabsl", description="XABSL toolchain: check, compile, document, run and edit behaviors.")
+    parser.add_argument("--version", action="version", version=f"xabsl {__version__}")
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    for module_name in SUBCOMMANDS:
+        try:
+            module = importlib.import_module(module_name)
+        except ImportError as e:
+            if e.name and (module_name == e.name or module_name.startswith(e.name + ".")):
+                continue  # that part of the project is not installed
+            raise
+        module.register(subparsers)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "handler", None):
+        parser.print_help(sys.stderr)
+        return EXIT_USAGE
+    try:
+        return args.handler(args)
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except BrokenPipeError:
+        return EXIT_OK
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,144 @@
+"""Checks over the whole Model that the reference does not make (language spec 4.5, 7.3):
+option call cycles, unreachable options and states, and decision branches that can never be taken.
+"""
+from __future__ import annotations
+
+from .. import diagnostics as D
+from ..diagnostics import Diagnostic
+from . import model as M
+
+
+def check_model(model: M.Model) -> list[Diagnostic]:
+    diags: list[Diagnostic] = []
+    _call_cycles(model, diags)
+    _unreachable_options(model, diags)
+    for option in model.options.values():
+        _unreachable_states(option, diags)
+        _dead_branches(option, diags)
+    return diags
+
+
+def _callees(option: M.Option) -> list[M.OptionCall]:
+    return [c for c in option.calls() if isinstance(c, M.OptionCall)]
+
+
+def _reachable(model: M.Model) -> set[str]:
+    seen: set[str] = set()
+    stack = [a.root for a in model.agents if a.root is not None]
+    while stack:
+        option = stack.pop()
+        if option.name in seen:
+            continue
+        seen.add(option.name)
+        stack.extend(c.option for c in _callees(option))
+    return seen
+
+
+def _call_cycles(model: M.Model, diags: list[Diagnostic]) -> None:
+    """Report each elementary cycle once, at the call that closes it (DFS over options in order)."""
+    reachable = _reachable(model)
+    color: dict[str, int] = {}   # 1: on the DFS path, 2: finished
+    path: list[str] = []
+
+    def visit(option: M.Option) -> None:
+        color[option.name] = 1
+        path.append(option.name)
+        for call in _callees(option):
+            target = call.option.name
+            if color.get(target) == 1:
+                chain = path[path.index(target):] + [target]
+                text = " -> ".join(chain)
+                if target in reachable:
+                    diags.append(D.error(D.CALL_CYCLE, f"options call each other in a cycle: {text}", call.span,
+                                         "the engine refuses to load a behavior whose option graph has a cycle"))
+                else:
+                    diags.append(D.warning(D.CALL_CYCLE, f"options call each other in a cycle: {text}", call.span,
+                                           "no agent reaches this cycle yet; the engine would refuse it"))
+            elif target not in color:
+                visit(call.option)
+        path.pop()
+        color[option.name] = 2
+
+    for option in model.options.values():
+        if option.name not in color:
+            visit(option)
+
+
+def _unreachable_options(model: M.Model, diags: list[Diagnostic]) -> None:
+    if not model.agents:
+        return
+    reachable = _reachable(model)
+    for option in model.options.values():
+        if option.name not in reachable:
+            diags.append(D.warning(D.UNREACHABLE_OPTION, f"no agent reaches option `{option.name}`", option.name_span,
+                                   "call it from a reachable option or make it an agent's root"))
+
+
+def _unreachable_states(option: M.Option, diags: list[Diagnostic]) -> None:
+    initial = option.initial_state
+    if initial is None:
+        return
+    common_targets = [t.target for t in M.transitions(option.common_decision) if t.target is not None]
+    seen = {initial.name}
+    stack = [initial]
+    while stack:
+        state = stack.pop()
+        targets = common_targets + [t.target for t in M.transitions(state.decision) if t.target is not None]
+        for target in targets:
+            if target.name not in seen:
+                seen.add(target.name)
+                stack.append(target)
+    for state in option.states:
+        if state.name not in seen:
+            diags.append(D.warning(D.UNREACHABLE_STATE, f"state `{state.name}` of option `{option.name}` can never "
+                                   "be reached", state.name_span,
+                                   f"no transition from the initial state `{initial.name}` leads here"))
+
+
+def _constant_value(expr) -> bool | None:
+    if isinstance(expr, M.BooleanLiteral):
+        return expr.value
+    if isinstance(expr, M.Not):
+        inner = _constant_value(expr.operand)
+        return None if inner is None else not inner
+    return None
+
+
+def _expression_key(expr) -> tuple:
+    """A structural key of an expression, to recognise a condition repeated in an else-if chain."""
+    parts: list = [type(expr).__name__]
+    for attr in ("op", "value", "text", "enumerated"):
+        if hasattr(expr, attr):
+            parts.append(getattr(expr, attr))
+    for attr in ("symbol", "param", "element", "constant", "builtin"):
+        if hasattr(expr, attr):
+            target = getattr(expr, attr)
+            parts.append(getattr(target, "qualified", None) or getattr(target, "name", None) or target)
+    if isinstance(expr, M.InputRef):
+        parts.extend((a.param.name, _expression_key(a.value)) for a in expr.args)
+    else:
+        parts.extend(_expression_key(sub) for sub in M.subexpressions(expr))
+    return tuple(parts)
+
+
+def _dead_branches(option: M.Option, diags: list[Diagnostic]) -> None:
+    def visit(tree, earlier: list[tuple]) -> None:
+        if not isinstance(tree, M.IfNode):
+            return
+        value = _constant_value(tree.condition)
+        key = _expression_key(tree.condition)
+        if value is True and tree.orelse is not None:
+            diags.append(D.warning(D.DEAD_BRANCH, "the `else` branch can never be taken: the condition is always true",
+                                   tree.orelse.span if hasattr(tree.orelse, "span") else tree.span))
+        elif value is False:
+            diags.append(D.warning(D.DEAD_BRANCH, "this branch can never be taken: the condition is always false",
+                                   tree.condition.span))
+        elif key in earlier:
+            diags.append(D.warning(D.DEAD_BRANCH, "this condition was already tested earlier in the same "
+                                   "else-if chain, so its branch can never be taken", tree.condition.span))
+        visit(tree.then, [])
+        visit(tree.orelse, earlier + [key])
+
+    visit(option.common_decision, [])
+    for state in option.states:
+        visit(state.decision, [])
