@@ -1,0 +1,457 @@
+// One tick: root actions, options, states, basic behaviors and the activation
+// tree (engine.md §4, §5, §6, §7), plus the public accessors of Engine.
+#include <charconv>
+#include <utility>
+
+#include "engine_impl.h"
+
+namespace xabsl {
+
+// ------------------------------------------------------------------ reporting
+
+void Engine::Impl::reportError(std::string code, std::string message) {
+  errorsOccurred = true;
+  ++runtimeErrors;
+  Diagnostic d;
+  d.code = std::move(code);
+  d.message = std::move(message);
+  if (errors) errors->onError(d);
+}
+
+void Engine::Impl::reportMessage(std::string code, std::string message) {
+  Diagnostic d;
+  d.severity = Diagnostic::Severity::Message;
+  d.code = std::move(code);
+  d.message = std::move(message);
+  if (errors) errors->onMessage(d);
+}
+
+// ------------------------------------------------------------------ a tick
+
+void Engine::Impl::execute(TimeMs t) {
+  if (!loaded) {
+    reportError("not-loaded", "execute() called without a successfully loaded behavior");
+    return;
+  }
+  now = t;
+  sp = 0;
+  graph.nodes.clear();   // keeps capacity: no allocation
+  graph.values.clear();
+  graph.now = t;
+  for (auto& o : outputs) o.activeValueWasSet = false;  // values are not reset (§7)
+  for (const RootAction& r : rootActions) runAction(r.kind, r.target, r.code, rootCode, 0, -1);
+  for (auto& o : options) {
+    o.wasActive = o.isActive;
+    o.isActive = false;
+  }
+  for (auto& b : behaviors) {
+    b.wasActive = b.isActive;
+    b.isActive = false;
+  }
+  if (observer) observer->onTick(graph);
+}
+
+void Engine::Impl::runAction(ActionKind kind, int target, std::uint32_t pc,
+                             const std::vector<Instr>& program, int depth, int parentNode) {
+  switch (kind) {
+    case ActionKind::AssignD:
+    case ActionKind::AssignB:
+    case ActionKind::AssignE: {
+      run(pc, program);
+      writeOutput(target, stack[--sp]);  // immediately; last assignment wins (§7)
+      return;
+    }
+    case ActionKind::CallOption: {
+      Option& o = options[target];
+      if (o.isActive) {
+        // Reached twice in one tick (§5.7): reported every time; the second call is skipped.
+        reportError("option-executed-twice", "option '" + o.info.name +
+                                                 "' was executed more than once in one tick; the repeated call is skipped");
+        return;
+      }
+      std::size_t base = sp;
+      run(pc, program);  // pushes every parameter in declaration order, caller's context
+      for (int i = 0; i < o.paramCount; ++i) {
+        double v = stack[base + i];
+        if (o.paramTypes[i] == SymbolType::Boolean) v = v != 0 ? 1 : 0;
+        else if (o.paramTypes[i] == SymbolType::Enumerated) v = static_cast<int>(v);
+        paramValues[o.firstParam + i] = v;
+      }
+      sp = base;
+      if (!o.wasActive) o.timeActivated = now;
+      o.timeOfExecution = now - o.timeActivated;
+      executeOption(target, depth, parentNode);
+      o.isActive = true;  // after the subtree ran (§4)
+      return;
+    }
+    case ActionKind::CallBB: {
+      BasicBehavior& b = behaviors[target];
+      std::size_t base = sp;
+      run(pc, program);
+      bool changed = false;
+      for (std::size_t i = 0; i < b.params.size(); ++i) {
+        double v = stack[base + i];
+        const BBParam& p = b.params[i];
+        switch (p.type) {
+          case SymbolType::Decimal: {
+            double* x = static_cast<double*>(p.variable);
+            if (*x != v) changed = true;
+            *x = v;
+            break;
+          }
+          case SymbolType::Boolean: {
+            bool* x = static_cast<bool*>(p.variable);
+            if (*x != (v != 0)) changed = true;
+            *x = v != 0;
+            break;
+          }
+          case SymbolType::Enumerated: {
+            int* x = static_cast<int*>(p.variable);
+            if (*x != static_cast<int>(v)) changed = true;
+            *x = static_cast<int>(v);
+            break;
+          }
+        }
+      }
+      sp = base;
+      if (changed && b.parametersChanged) b.parametersChanged();
+      if (!b.wasActive) b.timeActivated = now;
+      b.timeOfExecution = now - b.timeActivated;
+      if (recordActivation) {
+        ActivationNode n;
+        n.kind = ActivationNode::Kind::BasicBehavior;
+        n.index = target;
+        n.depth = depth;
+        n.parent = parentNode;
+        n.behaviorTime = b.timeOfExecution;
+        n.firstValue = static_cast<std::uint32_t>(graph.values.size());
+        n.valueCount = static_cast<std::uint32_t>(b.params.size());
+        for (std::size_t i = 0; i < b.params.size(); ++i) {
+          double v = stack[base + i];
+          if (b.params[i].type == SymbolType::Boolean) v = v != 0 ? 1 : 0;
+          else if (b.params[i].type == SymbolType::Enumerated) v = static_cast<int>(v);
+          graph.values.push_back(v);
+        }
+        graph.nodes.push_back(n);
+      }
+      if (b.executeFn) b.executeFn(b.executeContext);
+      else if (b.execute) b.execute();
+      b.isActive = true;
+      return;
+    }
+  }
+}
+
+void Engine::Impl::executeOption(int oi, int depth, int parentNode) {
+  Option& o = options[oi];
+  int previous;
+  if (!o.wasActive) {  // (re)activation: initial state, its decision runs in this tick too
+    o.activeState = o.initialState;
+    State& s = states[o.activeState];
+    s.timeEntered = now;
+    s.stateTime = 0;
+  }
+  previous = o.activeState;
+  State& cur = states[o.activeState];
+  if (cur.coop >= 0 && coopStates[cur.coop].capacity)
+    cur.conflict = coopStates[cur.coop].executing >= coopStates[cur.coop].number;
+  cur.stateTime = now - cur.timeEntered;
+  run(cur.decision, code);
+  int candidate = gotoState;
+  int leaf = gotoLeaf;
+  // Cooperative candidates may refuse, also on "stay" (§5.6); normal states accept.
+  int next = states[candidate].coop >= 0 && !coopCheck(candidate) ? o.activeState : candidate;
+  bool transitioned = next != o.activeState;
+  if (transitioned) {
+    o.activeState = next;
+    states[next].timeEntered = now;
+    states[next].stateTime = 0;
+  }
+  int node = -1;
+  if (recordActivation) {
+    ActivationNode n;
+    n.kind = ActivationNode::Kind::Option;
+    n.index = oi;
+    n.depth = depth;
+    n.parent = parentNode;
+    n.behaviorTime = o.timeOfExecution;
+    n.activeState = o.activeState - o.firstState;
+    n.previousState = previous - o.firstState;
+    n.stateTime = states[o.activeState].stateTime;
+    n.decisionLeaf = leaf;
+    n.decisionTarget = candidate - o.firstState;
+    n.transitioned = transitioned;
+    n.firstValue = static_cast<std::uint32_t>(graph.values.size());
+    n.valueCount = static_cast<std::uint32_t>(o.paramCount);
+    for (int i = 0; i < o.paramCount; ++i) graph.values.push_back(paramValues[o.firstParam + i]);
+    node = static_cast<int>(graph.nodes.size());
+    graph.nodes.push_back(n);
+  }
+  const State& st = states[o.activeState];
+  for (std::uint32_t a = st.firstAction; a < st.firstAction + st.actionCount; ++a) {
+    const Action& act = actions[a];
+    runAction(act.kind, act.target, act.code, code, depth + 1, node);
+  }
+}
+
+// ------------------------------------------------------------------ root actions
+
+std::uint32_t Engine::Impl::appendRootDefaults(ActionKind kind, int target) {
+  std::uint32_t start = static_cast<std::uint32_t>(rootCode.size());
+  std::size_t n = kind == ActionKind::CallOption ? options[target].info.parameters.size()
+                  : kind == ActionKind::CallBB   ? behaviors[target].params.size()
+                                                 : 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    Instr in;
+    in.op = Op::PushConst;
+    in.k = 0;
+    rootCode.push_back(in);
+  }
+  Instr end;
+  end.op = Op::End;
+  rootCode.push_back(end);
+  return start;
+}
+
+void Engine::Impl::installAgentRoot() {
+  rootActions.clear();
+  rootCode.clear();
+  if (selectedAgent < 0) return;
+  int root = agents[selectedAgent].rootOption;
+  rootActions.push_back({ActionKind::CallOption, root, appendRootDefaults(ActionKind::CallOption, root)});
+  reserveActivationCapacity();
+}
+
+// Upper bound of one tick's activation tree: each option runs at most once per
+// tick (a repeated call is skipped), each with at most its largest state's
+// basic-behavior calls. Reserving it keeps execute() free of allocation.
+void Engine::Impl::reserveActivationCapacity() {
+  std::size_t nodes = rootActions.size(), values = 0;
+  for (const auto& r : rootActions)
+    if (r.kind == ActionKind::CallBB) values += behaviors[r.target].params.size();
+  for (const Option& o : options) {
+    std::size_t bbNodes = 0, bbValues = 0;
+    for (int s = o.firstState; s < o.firstState + o.stateCount; ++s) {
+      std::size_t n = 0, v = 0;
+      const State& st = states[s];
+      for (std::uint32_t a = st.firstAction; a < st.firstAction + st.actionCount; ++a)
+        if (actions[a].kind == ActionKind::CallBB) {
+          ++n;
+          v += behaviors[actions[a].target].params.size();
+        }
+      bbNodes = std::max(bbNodes, n);
+      bbValues = std::max(bbValues, v);
+    }
+    nodes += 1 + bbNodes;
+    values += o.info.parameters.size() + bbValues;
+  }
+  graph.nodes.reserve(nodes);
+  graph.values.reserve(values);
+}
+
+// ------------------------------------------------------------------ Engine public API
+
+Engine::Engine(ErrorHandler* errors) : impl_(std::make_unique<Impl>()) { impl_->errors = errors; }
+Engine::~Engine() = default;
+Engine::Engine(Engine&&) noexcept = default;
+Engine& Engine::operator=(Engine&&) noexcept = default;
+
+LoadResult Engine::load(std::string_view ic) { return impl_->load(ic); }
+bool Engine::isLoaded() const { return impl_->loaded; }
+
+int Engine::agentCount() const { return static_cast<int>(impl_->agents.size()); }
+std::string Engine::agentName(int a) const {
+  return a >= 0 && a < agentCount() ? impl_->agents[a].name : std::string();
+}
+std::string Engine::agentRootOption(int a) const {
+  return a >= 0 && a < agentCount() ? impl_->options[impl_->agents[a].rootOption].info.name : std::string();
+}
+bool Engine::selectAgent(std::string_view name) {
+  for (int a = 0; a < agentCount(); ++a)
+    if (impl_->agents[a].name == name) {
+      if (a != impl_->selectedAgent) {
+        impl_->selectedAgent = a;
+        impl_->installAgentRoot();
+      }
+      return true;
+    }
+  return false;
+}
+std::string Engine::selectedAgent() const { return agentName(impl_->selectedAgent); }
+
+void Engine::clearRootActions() {
+  impl_->rootActions.clear();
+  impl_->rootCode.clear();
+}
+bool Engine::addRootOption(std::string_view name) {
+  int o = findOption(name);
+  if (o < 0) return false;
+  impl_->rootActions.push_back({ActionKind::CallOption, o, impl_->appendRootDefaults(ActionKind::CallOption, o)});
+  impl_->reserveActivationCapacity();
+  return true;
+}
+bool Engine::addRootBasicBehavior(std::string_view name) {
+  auto it = impl_->behaviorByName.find(std::string(name));
+  if (it == impl_->behaviorByName.end() || !impl_->loaded) return false;
+  impl_->rootActions.push_back({ActionKind::CallBB, it->second, impl_->appendRootDefaults(ActionKind::CallBB, it->second)});
+  impl_->reserveActivationCapacity();
+  return true;
+}
+namespace {
+bool addRootAssignment(Engine::Impl& e, std::string_view name, SymbolType t, double v) {
+  auto& m = e.outputByName[static_cast<int>(t)];
+  auto it = m.find(std::string(name));
+  if (it == m.end() || !e.loaded) return false;
+  ActionKind k = t == SymbolType::Decimal ? ActionKind::AssignD : t == SymbolType::Boolean ? ActionKind::AssignB : ActionKind::AssignE;
+  std::uint32_t pc = e.appendRootDefaults(k, it->second);
+  e.rootCode[pc].k = v;
+  e.rootActions.push_back({k, it->second, pc});
+  return true;
+}
+}  // namespace
+bool Engine::addRootDecimalAssignment(std::string_view s, double v) {
+  return addRootAssignment(*impl_, s, SymbolType::Decimal, v);
+}
+bool Engine::addRootBooleanAssignment(std::string_view s, bool v) {
+  return addRootAssignment(*impl_, s, SymbolType::Boolean, v ? 1 : 0);
+}
+bool Engine::addRootEnumeratedAssignment(std::string_view s, std::string_view element) {
+  int o = findOutputSymbol(s, SymbolType::Enumerated);
+  if (o < 0) return false;
+  for (const auto& el : impl_->enumerations[impl_->outputs[o].enumeration].info.elements)
+    if (el.first == element) return addRootAssignment(*impl_, s, SymbolType::Enumerated, el.second);
+  return false;
+}
+void Engine::resetRootActions() { impl_->installAgentRoot(); }
+int Engine::rootActionCount() const { return static_cast<int>(impl_->rootActions.size()); }
+
+namespace {
+bool setRootParam(Engine::Impl& e, int root, std::string_view name, SymbolType t, double v, bool isEnumName,
+                  std::string_view element) {
+  auto fail = [&] {
+    e.reportError("unknown-parameter", "root action " + std::to_string(root) + " has no " +
+                                           (t == SymbolType::Decimal ? "decimal" : t == SymbolType::Boolean ? "boolean" : "enumerated") +
+                                           " parameter '" + std::string(name) + "'" +
+                                           (isEnumName ? " with element '" + std::string(element) + "'" : ""));
+    return false;
+  };
+  if (root < 0 || root >= static_cast<int>(e.rootActions.size())) return fail();
+  const RootAction& r = e.rootActions[root];
+  const std::vector<ParameterInfo>* params = nullptr;
+  if (r.kind == ActionKind::CallOption) params = &e.options[r.target].info.parameters;
+  else if (r.kind == ActionKind::CallBB) params = &e.behaviors[r.target].info.parameters;
+  else return fail();
+  for (std::size_t i = 0; i < params->size(); ++i) {
+    const ParameterInfo& p = (*params)[i];
+    if (p.name != name || p.type != t) continue;
+    if (isEnumName) {
+      bool found = false;
+      for (const auto& el : e.enumerations[p.enumeration].info.elements)
+        if (el.first == element) {
+          v = el.second;
+          found = true;
+          break;
+        }
+      if (!found) return fail();
+    }
+    e.rootCode[r.code + i].k = v;
+    return true;
+  }
+  return fail();
+}
+}  // namespace
+bool Engine::setRootDecimalParameter(int root, std::string_view p, double v) {
+  return setRootParam(*impl_, root, p, SymbolType::Decimal, v, false, {});
+}
+bool Engine::setRootBooleanParameter(int root, std::string_view p, bool v) {
+  return setRootParam(*impl_, root, p, SymbolType::Boolean, v ? 1 : 0, false, {});
+}
+bool Engine::setRootEnumeratedParameter(int root, std::string_view p, std::string_view element) {
+  return setRootParam(*impl_, root, p, SymbolType::Enumerated, 0, true, element);
+}
+
+void Engine::execute(TimeMs now) { impl_->execute(now); }
+void Engine::reset() {
+  for (auto& o : impl_->options) o.wasActive = o.isActive = false;
+  for (auto& b : impl_->behaviors) b.wasActive = b.isActive = false;
+  impl_->errorsOccurred = false;
+}
+bool Engine::errorsOccurred() const { return impl_->errorsOccurred; }
+void Engine::clearErrors() { impl_->errorsOccurred = false; }
+std::size_t Engine::runtimeErrorCount() const { return impl_->runtimeErrors; }
+
+const ActivationGraph& Engine::activationGraph() const { return impl_->graph; }
+void Engine::setRecordActivation(bool on) {
+  impl_->recordActivation = on;
+  if (!on) {
+    impl_->graph.nodes.clear();
+    impl_->graph.values.clear();
+  }
+}
+void Engine::setTickObserver(TickObserver* o) { impl_->observer = o; }
+
+int Engine::optionCount() const { return static_cast<int>(impl_->options.size()); }
+const OptionInfo& Engine::optionInfo(int o) const { return impl_->options.at(o).info; }
+int Engine::findOption(std::string_view name) const {
+  auto it = impl_->optionByName.find(std::string(name));
+  return it == impl_->optionByName.end() || !impl_->loaded ? -1 : it->second;
+}
+double Engine::optionParameterValue(int o, int p) const {
+  const Option& op = impl_->options.at(o);
+  if (p < 0 || p >= op.paramCount) return 0;
+  return impl_->paramValues[op.firstParam + p];
+}
+int Engine::optionActiveState(int o) const {
+  const Option& op = impl_->options.at(o);
+  return op.activeState - op.firstState;
+}
+bool Engine::optionWasActive(int o) const { return impl_->options.at(o).wasActive; }
+
+int Engine::basicBehaviorCount() const { return static_cast<int>(impl_->behaviors.size()); }
+const BasicBehaviorInfo& Engine::basicBehaviorInfo(int b) const { return impl_->behaviors.at(b).info; }
+
+int Engine::enumerationCount() const { return static_cast<int>(impl_->enumerations.size()); }
+const EnumerationInfo& Engine::enumerationInfo(int e) const { return impl_->enumerations.at(e).info; }
+std::string_view Engine::enumerationElementName(int e, int value) const {
+  if (e < 0 || e >= enumerationCount()) return {};
+  for (const auto& el : impl_->enumerations[e].info.elements)
+    if (el.second == value) return el.first;
+  return {};
+}
+
+int Engine::inputSymbolCount() const { return static_cast<int>(impl_->inputs.size()); }
+const InputSymbolInfo& Engine::inputSymbolInfo(int s) const { return impl_->inputs.at(s).info; }
+
+int Engine::outputSymbolCount() const { return static_cast<int>(impl_->outputs.size()); }
+const OutputSymbolInfo& Engine::outputSymbolInfo(int s) const { return impl_->outputs.at(s).info; }
+double Engine::outputSymbolValue(int s) const {
+  if (s < 0 || s >= outputSymbolCount()) return 0;
+  return impl_->readOutput(s);
+}
+bool Engine::outputSymbolWasSet(int s) const {
+  return s >= 0 && s < outputSymbolCount() && impl_->outputs[s].activeValueWasSet;
+}
+int Engine::findOutputSymbol(std::string_view name, SymbolType t) const {
+  auto& m = impl_->outputByName[static_cast<int>(t)];
+  auto it = m.find(std::string(name));
+  return it == m.end() ? -1 : it->second;
+}
+
+// ------------------------------------------------------------------ diagnostics text
+
+std::string Diagnostic::toString() const {
+  std::string s;
+  if (line) s += std::to_string(line) + ":" + std::to_string(column) + ": ";
+  s += severity == Severity::Error ? "error[" : "message[";
+  s += code + "]: " + message;
+  if (!context.empty()) s += " (in " + context + ")";
+  return s;
+}
+
+std::string LoadResult::toString() const {
+  std::string s;
+  for (const auto& d : diagnostics) s += d.toString() + "\n";
+  return s;
+}
+
+}  // namespace xabsl

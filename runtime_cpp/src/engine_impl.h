@@ -1,0 +1,277 @@
+// Internal, index-based form of a loaded behavior and the engine's mutable
+// state. The loader turns IC names into indices once, so a tick does no string
+// lookups (style: "IC is turned into an index-based form once, at load").
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "xabsl/engine.h"
+
+#ifndef NDEBUG
+#include <cassert>
+#define XABSL_ASSERT(x) assert(x)
+#else
+#define XABSL_ASSERT(x) ((void)0)
+#endif
+
+namespace xabsl {
+
+/// Expression / decision-tree instructions, run by one switch loop (eval.cpp).
+/// Code is a flat postfix-with-jumps program on a value stack of doubles
+/// (booleans 0/1, enumerated values as integers). Jump offsets are relative to
+/// the next instruction, so code fragments can be concatenated unchanged.
+/// ORDER OP: eval.cpp's switch handles every member.
+enum class Op : std::uint8_t {
+  PushConst,    // push k
+  InputD,       // a = input symbol; pops its parameter values (declaration order), pushes value
+  InputB,
+  InputE,
+  OutputD,      // a = output symbol; push current value
+  OutputB,
+  OutputE,
+  Param,        // a = slot in Impl::paramValues
+  StateTime,    // a = state; state_time in ms
+  OptionTime,   // a = option; option_time in ms
+  ActionDone,   // a = state
+  Conflict,     // a = state
+  Add, Sub, Mul, Div, Mod,
+  Eq, Ne, Lt, Le, Gt, Ge,
+  EnumEq,
+  Not,
+  JumpIfFalseKeep,  // a = offset; if top is false jump (keeping it), else pop
+  JumpIfTrueKeep,   // a = offset; if top is true jump (keeping it), else pop
+  JumpIfFalsePop,   // a = offset; pop; jump if it was false
+  Jump,             // a = offset
+  Goto,             // decision leaf: a = state, b = leaf id; ends the program
+  End,              // ends an expression / parameter list
+};
+
+struct Instr {
+  Op op;
+  std::int32_t a = 0;
+  union {
+    double k;
+    std::int32_t b;
+  };
+  Instr() : op(Op::End), k(0) {}
+};
+
+/// How a symbol's value is reached: a host variable, a host function, or
+/// engine-owned storage (internal symbols).
+enum class BindingKind : std::uint8_t { Variable, Function, Internal };
+
+struct InputParam {
+  std::string name;
+  SymbolType type;
+  int enumeration = -1;
+  void* variable = nullptr;  // double* / bool* / int*
+};
+
+struct InputSymbol {
+  std::string name;
+  SymbolType type;
+  int enumeration = -1;
+  BindingKind kind = BindingKind::Variable;
+  const void* variable = nullptr;
+  void* getter = nullptr;  // DecimalGetter / BooleanGetter / EnumeratedGetter
+  void* context = nullptr;
+  std::vector<InputParam> params;
+  std::function<void()> parametersChanged;
+  InputSymbolInfo info;
+};
+
+struct OutputSymbol {
+  SymbolType type;
+  int enumeration = -1;
+  BindingKind kind = BindingKind::Variable;
+  void* variable = nullptr;
+  void* setter = nullptr;
+  void* getter = nullptr;
+  void* context = nullptr;
+  double internalValue = 0;
+  bool activeValueWasSet = false;
+  double lastValue = 0;
+  OutputSymbolInfo info;
+};
+
+struct BBParam {
+  SymbolType type;
+  void* variable;
+};
+
+struct BasicBehavior {
+  std::function<void()> execute;
+  Callback executeFn = nullptr;
+  void* executeContext = nullptr;
+  std::function<void()> parametersChanged;
+  std::vector<BBParam> params;
+  BasicBehaviorInfo info;
+  bool isActive = false;
+  bool wasActive = false;
+  TimeMs timeActivated = 0;
+  TimeMs timeOfExecution = 0;
+};
+
+struct Enumeration {
+  EnumerationInfo info;
+};
+
+enum class ActionKind : std::uint8_t { AssignD, AssignB, AssignE, CallOption, CallBB };
+
+struct Action {
+  ActionKind kind;
+  std::int32_t target;   // output symbol, option or basic behavior
+  std::uint32_t code;    // expression or parameter list (pushes every callee parameter)
+};
+
+struct State {
+  int option = -1;
+  std::uint32_t firstAction = 0, actionCount = 0;
+  std::uint32_t decision = 0;
+  /// Options called from this state's actions (for action_done), into Impl::stateChildren.
+  std::uint32_t firstChild = 0, childCount = 0;
+  int coop = -1;  // index into Impl::coopStates
+  bool target = false;
+  // run-time
+  TimeMs timeEntered = 0;
+  TimeMs stateTime = 0;
+  bool conflict = false;
+};
+
+struct Option {
+  int firstState = 0, stateCount = 0;
+  int initialState = 0;  // global state index
+  int firstParam = 0, paramCount = 0;
+  std::vector<SymbolType> paramTypes;
+  OptionInfo info;
+  // run-time
+  int activeState = 0;  // global state index
+  bool isActive = false;
+  bool wasActive = false;
+  TimeMs timeActivated = 0;
+  TimeMs timeOfExecution = 0;
+};
+
+struct CoopState {
+  int state = -1;
+  bool capacity = false;
+  int number = 0;
+  int executing = 0, entering = 0, inOption = 0, highestPriority = 0;
+  bool enteringFlag = false;
+  int enterCount = 0;
+};
+
+struct Agent {
+  std::string name;
+  int rootOption = -1;
+};
+
+/// A root action: like Action but with its own code (constant parameter values
+/// that the debug API may change).
+struct RootAction {
+  ActionKind kind;
+  std::int32_t target;
+  std::uint32_t code;
+};
+
+struct Engine::Impl {
+  ErrorHandler* errors = nullptr;
+
+  // ---- registries (filled by registration and the loader)
+  std::vector<Enumeration> enumerations;
+  std::unordered_map<std::string, int> enumerationByName;
+  std::vector<InputSymbol> inputs;
+  std::unordered_map<std::string, int> inputByName[3];  // per SymbolType
+  std::vector<OutputSymbol> outputs;
+  std::unordered_map<std::string, int> outputByName[3];
+  std::vector<BasicBehavior> behaviors;
+  std::unordered_map<std::string, int> behaviorByName;
+  std::vector<std::unique_ptr<std::function<double()>>> heldDecimalFns;
+  std::vector<std::unique_ptr<std::function<bool()>>> heldBooleanFns;
+  std::vector<std::unique_ptr<std::function<int()>>> heldEnumFns;
+  std::vector<std::shared_ptr<void>> held;  // host std::function pairs behind context pointers
+  std::vector<Diagnostic> registrationErrors;
+
+  // ---- the loaded behavior
+  bool loaded = false;
+  bool loadAttempted = false;
+  std::vector<Instr> code;
+  std::vector<Option> options;
+  std::unordered_map<std::string, int> optionByName;
+  std::vector<State> states;
+  std::vector<Action> actions;
+  std::vector<int> stateChildren;
+  std::vector<double> paramValues;  // all option parameter storage
+  std::vector<CoopState> coopStates;
+  std::vector<Agent> agents;
+  std::vector<std::uint8_t> modReported;  // per code index: "modulo by zero" already reported
+
+  // ---- run-time state
+  std::vector<double> stack;
+  std::size_t sp = 0;
+  int gotoState = -1, gotoLeaf = -1;  // result of the last decision program
+  TimeMs now = 0;
+  int selectedAgent = -1;
+  std::vector<RootAction> rootActions;
+  std::vector<Instr> rootCode;  // parameter constants of root actions
+  int agentPriority = 0;
+  int synchronizationTicks = 0;
+  bool errorsOccurred = false;
+  std::size_t runtimeErrors = 0;
+
+  // ---- debugging
+  bool recordActivation = true;
+  TickObserver* observer = nullptr;
+  ActivationGraph graph;
+
+  // registry.cpp
+  bool checkRegistrationOpen(const char* what, std::string_view name);
+  void registrationError(std::string code, std::string message);
+  int enumerationFor(std::string_view name, bool create);
+  bool addInput(std::string_view name, SymbolType type, std::string_view enumeration,
+                BindingKind kind, const void* variable, void* getter, void* context);
+  bool addInputParam(std::string_view symbol, std::string_view param, SymbolType type,
+                     std::string_view enumeration, void* variable);
+  bool addOutput(std::string_view name, SymbolType type, std::string_view enumeration,
+                 BindingKind kind, void* variable, void* setter, void* getter, void* context);
+  int findInputForParams(std::string_view symbol) const;
+  bool addBBParam(std::string_view behavior, std::string_view param, SymbolType type,
+                  std::string_view enumeration, void* variable);
+
+  // loader.cpp
+  LoadResult load(std::string_view ic);
+
+  // eval.cpp
+  /// Runs code from `pc` until End (values stay on the stack) or Goto (sets gotoState/gotoLeaf).
+  void run(std::uint32_t pc, const std::vector<Instr>& program);
+  double evaluate(std::uint32_t pc) {
+    run(pc, code);
+    return stack[--sp];
+  }
+  double readInput(int symbol, const double* args);
+  double readOutput(int symbol) const;
+  void writeOutput(int symbol, double value);
+  bool actionDone(int state) const;
+
+  // engine.cpp
+  void execute(TimeMs now);
+  void runAction(ActionKind kind, int target, std::uint32_t pc, const std::vector<Instr>& program,
+                 int depth, int parentNode);
+  void executeOption(int option, int depth, int parentNode);
+  void executeBasicBehavior(int behavior, int depth, int parentNode);
+  void installAgentRoot();
+  std::uint32_t appendRootDefaults(ActionKind kind, int target);
+  void reserveActivationCapacity();
+  void reportError(std::string code, std::string message);
+  void reportMessage(std::string code, std::string message);
+
+  // team.cpp
+  bool coopCheck(int state);
+};
+
+}  // namespace xabsl

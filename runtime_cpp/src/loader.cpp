@@ -1,0 +1,864 @@
+// Intermediate-code loader (spec intermediate-code.md §1-§10, engine.md §3).
+//
+// Reads the 2024 IC token by token and builds the index-based program of
+// engine_impl.h. Every check of engine.md §11.2 and IC §10 is a load error with
+// the token position and the element being built; nothing is skipped
+// silently. Inputs are untrusted: counts are bounded by the remaining input,
+// nesting is bounded, and the option graph must be loop-free and shallow, so a
+// later execute() cannot recurse without bound.
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "engine_impl.h"
+
+namespace xabsl {
+
+namespace {
+
+constexpr int kMaxNesting = 256;         // expression / decision-tree nesting
+constexpr int kMaxOptionDepth = 1000;    // longest option call chain
+
+struct Token {
+  std::string_view text;
+  std::size_t line = 0, column = 0;
+};
+
+/// Splits IC into whitespace-separated tokens. Skips `/`-to-end-of-line
+/// comments anywhere between tokens (no IC token starts with `/`) and `#` lines
+/// before the first token (IC §1.2 recommendation).
+class Lexer {
+ public:
+  explicit Lexer(std::string_view s) : src_(s) {}
+
+  bool atEnd() {
+    skip();
+    return pos_ >= src_.size();
+  }
+  bool next(Token& t) {
+    skip();
+    if (pos_ >= src_.size()) return false;
+    std::size_t start = pos_;
+    while (pos_ < src_.size() && !isSpace(src_[pos_])) ++pos_;
+    t.text = src_.substr(start, pos_ - start);
+    t.line = line_;
+    t.column = start - lineStart_ + 1;
+    sawToken_ = true;
+    return true;
+  }
+  std::size_t remaining() const { return src_.size() - pos_; }
+  std::size_t line() const { return line_; }
+  std::size_t column() const { return pos_ - lineStart_ + 1; }
+
+ private:
+  static bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
+  void skip() {
+    for (;;) {
+      while (pos_ < src_.size() && isSpace(src_[pos_])) {
+        if (src_[pos_] == '\n') {
+          ++line_;
+          lineStart_ = pos_ + 1;
+        }
+        ++pos_;
+      }
+      if (pos_ < src_.size() && (src_[pos_] == '/' || (!sawToken_ && src_[pos_] == '#'))) {
+        while (pos_ < src_.size() && src_[pos_] != '\n') ++pos_;
+        continue;
+      }
+      return;
+    }
+  }
+  std::string_view src_;
+  std::size_t pos_ = 0;
+  std::size_t line_ = 1;
+  std::size_t lineStart_ = 0;
+  bool sawToken_ = false;
+};
+
+/// A code fragment with its stack effect, so fragments can be reordered
+/// (parameter lists are written in call-site order but run in declaration order).
+struct Code {
+  std::vector<Instr> ins;
+  int depth = 0;
+  int maxDepth = 0;
+
+  std::size_t emit(Op op, int delta, std::int32_t a = 0) {
+    Instr i;
+    i.op = op;
+    i.a = a;
+    ins.push_back(i);
+    adjust(delta);
+    return ins.size() - 1;
+  }
+  void emitConst(double k) {
+    Instr i;
+    i.op = Op::PushConst;
+    i.k = k;
+    ins.push_back(i);
+    adjust(1);
+  }
+  void adjust(int delta) {
+    depth += delta;
+    maxDepth = std::max(maxDepth, depth);
+  }
+  void append(const Code& c) {
+    maxDepth = std::max(maxDepth, depth + c.maxDepth);
+    depth += c.depth;
+    ins.insert(ins.end(), c.ins.begin(), c.ins.end());
+  }
+  /// Points the jump at `pos` to the end of the code.
+  void patchToHere(std::size_t pos) { ins[pos].a = static_cast<std::int32_t>(ins.size() - (pos + 1)); }
+};
+
+struct LoadFailure {
+  Diagnostic d;
+};
+
+const char* typeWord(SymbolType t) {
+  switch (t) {
+    case SymbolType::Decimal: return "decimal";
+    case SymbolType::Boolean: return "boolean";
+    case SymbolType::Enumerated: return "enumerated";
+  }
+  return "?";
+}
+
+class Loader {
+ public:
+  Loader(Engine::Impl& e, std::string_view ic) : E(e), lex_(ic) {}
+
+  void run();
+  int maxStack = 0;
+  int modSites = 0;
+
+ private:
+  // Internal failure path: thrown here, caught in Engine::Impl::load (never leaves loader.cpp).
+  [[noreturn]] void fail(const char* code, std::string message, bool atToken = true) {
+    LoadFailure f;
+    f.d.code = code;
+    f.d.message = std::move(message);
+    if (atToken) {
+      f.d.line = last_.line;
+      f.d.column = last_.column;
+    }
+    for (std::size_t i = 0; i < ctx_.size(); ++i) {
+      if (i) f.d.context += " > ";
+      f.d.context += ctx_[i];
+    }
+    throw f;
+  }
+
+  struct Ctx {
+    Loader& l;
+    Ctx(Loader& loader, std::string what) : l(loader) { l.ctx_.push_back(std::move(what)); }
+    ~Ctx() { l.ctx_.pop_back(); }
+  };
+  struct Nest {
+    Loader& l;
+    explicit Nest(Loader& loader) : l(loader) {
+      if (++l.nesting_ > kMaxNesting) l.fail("nesting-too-deep", "expression or decision tree nested deeper than " + std::to_string(kMaxNesting) + " levels");
+    }
+    ~Nest() { --l.nesting_; }
+  };
+
+  std::string_view token(const char* what) {
+    Token t;
+    if (!lex_.next(t)) {
+      last_.line = lex_.line();
+      last_.column = lex_.column();
+      last_.text = {};
+      fail("unexpected-end", std::string("input ended, expected ") + what);
+    }
+    last_ = t;
+    return t.text;
+  }
+  std::string quoted() const { return "'" + std::string(last_.text) + "'"; }
+
+  std::string name(const char* what) {
+    std::string_view t = token(what);
+    bool ok = !t.empty() && (std::isalpha(static_cast<unsigned char>(t[0])) || t[0] == '_');
+    for (char c : t)
+      if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.')) ok = false;
+    if (!ok) fail("invalid-name", std::string("expected ") + what + ", found " + quoted());
+    return std::string(t);
+  }
+  char code(const char* what) {
+    std::string_view t = token(what);
+    if (t.size() != 1) fail("invalid-code", std::string("expected ") + what + ", found " + quoted());
+    return t[0];
+  }
+  int count(const char* what) {
+    std::string_view t = token(what);
+    unsigned long long v = 0;
+    auto r = std::from_chars(t.data(), t.data() + t.size(), v);
+    if (r.ec != std::errc() || r.ptr != t.data() + t.size())
+      fail("invalid-count", std::string("expected ") + what + " (a non-negative integer), found " + quoted());
+    // Each counted item takes at least two bytes: bounds memory for hostile input.
+    if (v > lex_.remaining() / 2 + 1)
+      fail("count-too-large", std::string(what) + " " + quoted() + " exceeds what the rest of the input can hold");
+    return static_cast<int>(v);
+  }
+  double number(const char* what) {
+    std::string_view t = token(what);
+    std::string_view n = t;
+    if (!n.empty() && n[0] == '+') n.remove_prefix(1);
+    double v = 0;
+    auto r = std::from_chars(n.data(), n.data() + n.size(), v);
+    if (n.empty() || r.ec != std::errc() || r.ptr != n.data() + n.size() || !std::isfinite(v))
+      fail("invalid-number", std::string("expected ") + what + " (a finite number), found " + quoted());
+    return v;
+  }
+
+  int enumerationNamed(const std::string& n, bool needElements) {
+    auto it = E.enumerationByName.find(n);
+    if (it == E.enumerationByName.end()) fail("unknown-enumeration", "unknown enumeration '" + n + "'");
+    if (needElements && E.enumerations[it->second].info.elements.empty())
+      fail("empty-enumeration", "enumeration '" + n + "' has no elements");
+    return it->second;
+  }
+
+  void internalEnumerations();
+  void internalSymbols();
+  void optionDeclarations();
+  void optionDefinition(int option);
+  void agents();
+  void checkOptionGraph();
+
+  void action(std::size_t number);
+  void parameterList(Code& out, const std::vector<ParameterInfo>& params, const std::string& callee);
+  void statement(Code& c);
+  void decimal(Code& c);
+  void boolean(Code& c);
+  int enumerated(Code& c, int expected);
+  void conditional(Code& c, int& enumeration, SymbolType type);
+  void appendProgram(Code& c, std::uint32_t& start);
+  int inputSymbol(SymbolType type, Code& c);
+  int optionParam(SymbolType type);
+  int outputSymbol(SymbolType type, const std::string& n);
+
+  Engine::Impl& E;
+  Lexer lex_;
+  Token last_;
+  std::vector<std::string> ctx_;
+  int nesting_ = 0;
+  int option_ = -1;  // option whose block is being read (context of p, t)
+  int state_ = -1;   // global index of the state being read (context of s, t, x)
+  int leaf_ = 0;     // next decision leaf id of this state
+  std::vector<std::unordered_map<std::string, int>> stateByName_;
+};
+
+void Loader::appendProgram(Code& c, std::uint32_t& start) {
+  c.emit(Op::End, 0);
+  start = static_cast<std::uint32_t>(E.code.size());
+  E.code.insert(E.code.end(), c.ins.begin(), c.ins.end());
+  maxStack = std::max(maxStack, c.maxDepth);
+}
+
+void Loader::run() {
+  internalEnumerations();
+  internalSymbols();
+  optionDeclarations();
+  for (int o = 0; o < static_cast<int>(E.options.size()); ++o) optionDefinition(o);
+  agents();
+  if (!lex_.atEnd()) {
+    Token t;
+    lex_.next(t);
+    last_ = t;
+    fail("trailing-input", "unexpected " + quoted() + " after the agent list");
+  }
+  checkOptionGraph();
+}
+
+void Loader::internalEnumerations() {
+  Ctx c(*this, "internal enumerations");
+  int n = count("number of internal enumerations");
+  for (int i = 0; i < n; ++i) {
+    std::string en = name("enumeration name");
+    Ctx c2(*this, "internal enumeration '" + en + "'");
+    if (E.enumerationByName.count(en))
+      fail("duplicate-enumeration", "internal enumeration '" + en +
+                                        "' is already registered (internal enumerations must not be registered by the host)");
+    int idx = E.enumerationFor(en, true);
+    E.enumerations[idx].info.internal = true;
+    int m = count("number of elements");
+    for (int j = 0; j < m; ++j) {
+      std::string el = name("element name");
+      auto& els = E.enumerations[idx].info.elements;
+      for (const auto& x : els)
+        if (x.first == el) fail("duplicate-element", "element '" + el + "' appears twice");
+      els.emplace_back(el, j);
+    }
+  }
+}
+
+void Loader::internalSymbols() {
+  Ctx c(*this, "internal symbols");
+  int n = count("number of internal symbols");
+  for (int i = 0; i < n; ++i) {
+    char t = code("internal symbol type (d, b or e)");
+    SymbolType type;
+    int en = -1;
+    std::string enName;
+    if (t == 'd') type = SymbolType::Decimal;
+    else if (t == 'b') type = SymbolType::Boolean;
+    else if (t == 'e') {
+      type = SymbolType::Enumerated;
+      enName = name("enumeration name");
+      en = enumerationNamed(enName, true);
+    } else {
+      fail("unknown-type-code", "unknown internal symbol type " + quoted() + " (expected d, b or e)");
+    }
+    std::string sym = name("internal symbol name");
+    if (!E.addOutput(sym, type, enName, BindingKind::Internal, nullptr, nullptr, nullptr, nullptr))
+      fail("duplicate-symbol", std::string(typeWord(type)) + " internal symbol '" + sym +
+                                   "' is already registered (internal symbols must not be registered by the host)");
+    if (type == SymbolType::Enumerated)
+      E.outputs.back().internalValue = E.enumerations[en].info.elements.front().second;
+  }
+}
+
+void Loader::optionDeclarations() {
+  Ctx c(*this, "option declarations");
+  int n = count("number of options");
+  E.options.reserve(n);
+  for (int i = 0; i < n; ++i) {
+    std::string on = name("option name");
+    Ctx c2(*this, "option '" + on + "'");
+    if (E.optionByName.count(on)) fail("duplicate-option", "option '" + on + "' declared twice");
+    Option o;
+    o.info.name = on;
+    o.firstParam = static_cast<int>(E.paramValues.size());
+    int p = count("number of option parameters");
+    for (int j = 0; j < p; ++j) {
+      char t = code("parameter type (d, b or e)");
+      ParameterInfo pi;
+      double initial = 0;
+      if (t == 'd') pi.type = SymbolType::Decimal;
+      else if (t == 'b') pi.type = SymbolType::Boolean;
+      else if (t == 'e') {
+        pi.type = SymbolType::Enumerated;
+        pi.enumeration = enumerationNamed(name("enumeration name"), true);
+        initial = E.enumerations[pi.enumeration].info.elements.front().second;
+      } else {
+        fail("unknown-type-code", "unknown parameter type " + quoted() + " (expected d, b or e)");
+      }
+      pi.name = name("parameter name");
+      for (const auto& q : o.info.parameters)
+        if (q.name == pi.name) fail("duplicate-parameter", "parameter '" + pi.name + "' declared twice");
+      o.paramTypes.push_back(pi.type);
+      o.info.parameters.push_back(pi);
+      E.paramValues.push_back(initial);
+    }
+    o.paramCount = p;
+    E.optionByName.emplace(on, static_cast<int>(E.options.size()));
+    E.options.push_back(std::move(o));
+  }
+  stateByName_.resize(E.options.size());
+}
+
+void Loader::optionDefinition(int oi) {
+  option_ = oi;
+  Ctx c(*this, "option '" + E.options[oi].info.name + "'");
+  int n = count("number of states");
+  if (n == 0) fail("no-states", "option has no states");
+  Option& o = E.options[oi];
+  o.firstState = static_cast<int>(E.states.size());
+  o.stateCount = n;
+  auto& byName = stateByName_[oi];
+  for (int i = 0; i < n; ++i) {
+    std::string sn = name("state name");
+    if (byName.count(sn)) fail("duplicate-state", "state '" + sn + "' declared twice");
+    byName.emplace(sn, i);
+    StateInfo si;
+    si.name = sn;
+    char k = code("state kind (n, c or s)");
+    if (k == 'c' || k == 's') {
+      double v = number("number of agents");
+      if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+        fail("invalid-number", "number of agents " + quoted() + " is out of range");
+      si.coop = k == 'c' ? StateInfo::Coop::Capacity : StateInfo::Coop::Synchronized;
+      si.coopNumber = static_cast<int>(v);
+    } else if (k != 'n') {
+      fail("unknown-state-kind", "unknown state kind " + quoted() + " of state '" + sn + "' (expected n, c or s)");
+    }
+    State s;
+    s.option = oi;
+    E.states.push_back(s);
+    E.options[oi].info.states.push_back(si);
+  }
+  std::string init = name("initial state name");
+  auto it = byName.find(init);
+  if (it == byName.end()) fail("unknown-state", "initial state '" + init + "' is not a state of the option");
+  E.options[oi].initialState = E.options[oi].firstState + it->second;
+  E.options[oi].info.initialState = it->second;
+  E.options[oi].activeState = E.options[oi].initialState;
+
+  for (int i = 0; i < n; ++i) {
+    state_ = E.options[oi].firstState + i;
+    leaf_ = 0;
+    Ctx c2(*this, "state '" + E.options[oi].info.states[i].name + "'");
+    std::string_view flag = token("target flag (0 or 1)");
+    if (flag != "0" && flag != "1") fail("invalid-target-flag", "expected target flag 0 or 1, found " + quoted());
+    E.states[state_].target = flag == "1";
+    E.options[oi].info.states[i].target = flag == "1";
+    int ac = count("number of actions");
+    E.states[state_].firstAction = static_cast<std::uint32_t>(E.actions.size());
+    E.states[state_].firstChild = static_cast<std::uint32_t>(E.stateChildren.size());
+    for (int a = 0; a < ac; ++a) action(static_cast<std::size_t>(a) + 1);
+    E.states[state_].actionCount = static_cast<std::uint32_t>(ac);
+    E.states[state_].childCount =
+        static_cast<std::uint32_t>(E.stateChildren.size()) - E.states[state_].firstChild;
+    Ctx c3(*this, "decision tree");
+    Code d;
+    statement(d);
+    appendProgram(d, E.states[state_].decision);
+  }
+}
+
+void Loader::action(std::size_t number) {
+  char k = code("action code (o, a, d, b or e)");
+  Ctx c(*this, "action " + std::to_string(number));
+  Action act{};
+  Code code;
+  switch (k) {
+    case 'o': {
+      std::string on = name("option name");
+      auto it = E.optionByName.find(on);
+      if (it == E.optionByName.end()) fail("unknown-option", "unknown option '" + on + "'");
+      act.kind = ActionKind::CallOption;
+      act.target = it->second;
+      parameterList(code, E.options[it->second].info.parameters, "option '" + on + "'");
+      auto& ch = E.stateChildren;
+      std::uint32_t first = E.states[state_].firstChild;
+      if (std::find(ch.begin() + first, ch.end(), it->second) == ch.end()) ch.push_back(it->second);
+      break;
+    }
+    case 'a': {
+      std::string bn = name("basic behavior name");
+      auto it = E.behaviorByName.find(bn);
+      if (it == E.behaviorByName.end()) fail("unknown-behavior", "basic behavior '" + bn + "' is not registered");
+      act.kind = ActionKind::CallBB;
+      act.target = it->second;
+      parameterList(code, E.behaviors[it->second].info.parameters, "basic behavior '" + bn + "'");
+      break;
+    }
+    case 'd':
+    case 'b':
+    case 'e': {
+      SymbolType t = k == 'd' ? SymbolType::Decimal : k == 'b' ? SymbolType::Boolean : SymbolType::Enumerated;
+      std::string sn = name("output symbol name");
+      int s = outputSymbol(t, sn);
+      act.kind = k == 'd' ? ActionKind::AssignD : k == 'b' ? ActionKind::AssignB : ActionKind::AssignE;
+      act.target = s;
+      Ctx c2(*this, "assignment to '" + sn + "'");
+      if (t == SymbolType::Decimal) decimal(code);
+      else if (t == SymbolType::Boolean) boolean(code);
+      else enumerated(code, E.outputs[s].enumeration);
+      break;
+    }
+    default:
+      fail("unknown-action-code", "unknown action code " + quoted() + " (expected o, a, d, b or e)");
+  }
+  appendProgram(code, act.code);
+  E.actions.push_back(act);
+}
+
+int Loader::outputSymbol(SymbolType t, const std::string& n) {
+  auto& m = E.outputByName[static_cast<int>(t)];
+  auto it = m.find(n);
+  if (it == m.end()) fail("unknown-symbol", std::string("no ") + typeWord(t) + " output symbol '" + n + "' is registered");
+  return it->second;
+}
+
+void Loader::parameterList(Code& out, const std::vector<ParameterInfo>& params, const std::string& callee) {
+  Ctx c(*this, "parameters of " + callee);
+  int n = count("number of parameters");
+  std::vector<Code> frags(params.size());
+  std::vector<bool> given(params.size(), false);
+  for (int i = 0; i < n; ++i) {
+    char t = code("parameter type (d, b or e)");
+    SymbolType type;
+    std::string enName;
+    if (t == 'd') type = SymbolType::Decimal;
+    else if (t == 'b') type = SymbolType::Boolean;
+    else if (t == 'e') {
+      type = SymbolType::Enumerated;
+      enName = name("enumeration name");
+    } else {
+      fail("unknown-type-code", "unknown parameter type " + quoted() + " (expected d, b or e)");
+    }
+    std::string pn = name("parameter name");
+    std::size_t idx = params.size();
+    for (std::size_t j = 0; j < params.size(); ++j)
+      if (params[j].name == pn) idx = j;
+    if (idx == params.size()) fail("unknown-parameter", callee + " has no parameter '" + pn + "'");
+    const ParameterInfo& p = params[idx];
+    if (p.type != type)
+      fail("parameter-type-mismatch", "parameter '" + pn + "' is " + typeWord(p.type) + ", not " + typeWord(type));
+    if (given[idx]) fail("duplicate-parameter", "parameter '" + pn + "' is given twice");
+    given[idx] = true;
+    Ctx c2(*this, "parameter '" + pn + "'");
+    if (type == SymbolType::Decimal) decimal(frags[idx]);
+    else if (type == SymbolType::Boolean) boolean(frags[idx]);
+    else {
+      int en = enumerationNamed(enName, false);
+      if (en != p.enumeration)
+        fail("enumeration-mismatch", "parameter '" + pn + "' has enumeration '" +
+                                         E.enumerations[p.enumeration].info.name + "', not '" + enName + "'");
+      enumerated(frags[idx], en);
+    }
+  }
+  // Declaration order; omitted parameters get 0 / false / raw integer 0 (engine.md §6.1).
+  for (std::size_t j = 0; j < params.size(); ++j) {
+    if (given[j]) out.append(frags[j]);
+    else out.emitConst(0);
+  }
+}
+
+void Loader::statement(Code& c) {
+  Nest guard(*this);
+  char k = code("decision code (t or i)");
+  if (k == 't') {
+    std::string sn = name("state name");
+    auto& byName = stateByName_[option_];
+    auto it = byName.find(sn);
+    if (it == byName.end()) fail("unknown-state", "transition to unknown state '" + sn + "'");
+    std::size_t pos = c.emit(Op::Goto, 0, E.options[option_].firstState + it->second);
+    c.ins[pos].b = leaf_++;
+  } else if (k == 'i') {
+    boolean(c);
+    std::size_t jump = c.emit(Op::JumpIfFalsePop, -1);
+    statement(c);
+    c.patchToHere(jump);
+    statement(c);
+  } else {
+    fail("unknown-statement-code", "unknown decision code " + quoted() + " (expected t or i)");
+  }
+}
+
+int Loader::inputSymbol(SymbolType type, Code& c) {
+  std::string sn = name("input symbol name");
+  auto& m = E.inputByName[static_cast<int>(type)];
+  auto it = m.find(sn);
+  if (it == m.end()) fail("unknown-symbol", std::string("no ") + typeWord(type) + " input symbol '" + sn + "' is registered");
+  const InputSymbol& s = E.inputs[it->second];
+  parameterList(c, s.info.parameters, "input symbol '" + sn + "'");
+  Op op = type == SymbolType::Decimal ? Op::InputD : type == SymbolType::Boolean ? Op::InputB : Op::InputE;
+  c.emit(op, 1 - static_cast<int>(s.params.size()), it->second);
+  return it->second;
+}
+
+int Loader::optionParam(SymbolType type) {
+  std::string pn = name("option parameter name");
+  const Option& o = E.options[option_];
+  for (int j = 0; j < o.paramCount; ++j)
+    if (o.info.parameters[j].name == pn) {
+      if (o.paramTypes[j] != type)
+        fail("parameter-type-mismatch", "parameter '" + pn + "' is " + typeWord(o.paramTypes[j]) + ", not " + typeWord(type));
+      return j;
+    }
+  fail("unknown-parameter", "option '" + o.info.name + "' has no parameter '" + pn + "'");
+}
+
+void Loader::conditional(Code& c, int& enumeration, SymbolType type) {
+  boolean(c);
+  std::size_t toElse = c.emit(Op::JumpIfFalsePop, -1);
+  int ea = -1;
+  if (type == SymbolType::Decimal) decimal(c);
+  else if (type == SymbolType::Boolean) boolean(c);
+  else ea = enumerated(c, enumeration);
+  std::size_t toEnd = c.emit(Op::Jump, 0);
+  c.adjust(-1);  // the else branch starts at the depth before the then branch
+  c.patchToHere(toElse);
+  if (type == SymbolType::Decimal) decimal(c);
+  else if (type == SymbolType::Boolean) boolean(c);
+  else enumeration = enumerated(c, enumeration >= 0 ? enumeration : ea);
+  c.patchToHere(toEnd);
+}
+
+void Loader::decimal(Code& c) {
+  Nest guard(*this);
+  char k = code("decimal expression code");
+  switch (k) {
+    case 'v':
+    case 'c': c.emitConst(number("decimal value")); break;
+    case 'i': inputSymbol(SymbolType::Decimal, c); break;
+    case 'o': c.emit(Op::OutputD, 1, outputSymbol(SymbolType::Decimal, name("output symbol name"))); break;
+    case 'p': c.emit(Op::Param, 1, E.options[option_].firstParam + optionParam(SymbolType::Decimal)); break;
+    case '+':
+    case '-':
+    case '*':
+    case 'd':
+    case '%': {
+      decimal(c);
+      decimal(c);
+      Op op = k == '+' ? Op::Add : k == '-' ? Op::Sub : k == '*' ? Op::Mul : k == 'd' ? Op::Div : Op::Mod;
+      std::size_t pos = c.emit(op, -1);
+      if (op == Op::Mod) c.ins[pos].b = modSites++;
+      break;
+    }
+    case 's': c.emit(Op::StateTime, 1, state_); break;
+    case 't': c.emit(Op::OptionTime, 1, option_); break;
+    case 'q': {
+      int none = -1;
+      conditional(c, none, SymbolType::Decimal);
+      break;
+    }
+    default: fail("unknown-expression-code", "unknown decimal expression code " + quoted());
+  }
+}
+
+void Loader::boolean(Code& c) {
+  Nest guard(*this);
+  char k = code("boolean expression code");
+  switch (k) {
+    case 'v': {
+      std::string_view t = token("boolean value");
+      if (t != "true" && t != "false") fail("invalid-boolean", "expected true or false, found " + quoted());
+      c.emitConst(t == "true" ? 1 : 0);
+      break;
+    }
+    case 'i': inputSymbol(SymbolType::Boolean, c); break;
+    case 'o': c.emit(Op::OutputB, 1, outputSymbol(SymbolType::Boolean, name("output symbol name"))); break;
+    case 'p': c.emit(Op::Param, 1, E.options[option_].firstParam + optionParam(SymbolType::Boolean)); break;
+    case 't': c.emit(Op::ActionDone, 1, state_); break;
+    case 'x': c.emit(Op::Conflict, 1, state_); break;
+    case 'c': {
+      int left = enumerated(c, -1);
+      enumerated(c, left);
+      c.emit(Op::EnumEq, -1);
+      break;
+    }
+    case '&':
+    case '|': {
+      int n = count("number of operands");
+      if (n == 0) {
+        c.emitConst(k == '&' ? 1 : 0);
+        break;
+      }
+      std::vector<std::size_t> jumps;
+      for (int i = 0; i < n; ++i) {
+        boolean(c);
+        if (i + 1 < n) jumps.push_back(c.emit(k == '&' ? Op::JumpIfFalseKeep : Op::JumpIfTrueKeep, -1));
+      }
+      for (std::size_t j : jumps) c.patchToHere(j);
+      break;
+    }
+    case '!': boolean(c); c.emit(Op::Not, 0); break;
+    case '=':
+    case 'n':
+    case '<':
+    case 'l':
+    case '>':
+    case 'g': {
+      decimal(c);
+      decimal(c);
+      Op op = k == '=' ? Op::Eq : k == 'n' ? Op::Ne : k == '<' ? Op::Lt : k == 'l' ? Op::Le : k == '>' ? Op::Gt : Op::Ge;
+      c.emit(op, -1);
+      break;
+    }
+    case 'q': {
+      // Not loadable by the reference engine (IC §7.2); a harmless superset here.
+      int none = -1;
+      conditional(c, none, SymbolType::Boolean);
+      break;
+    }
+    default: fail("unknown-expression-code", "unknown boolean expression code " + quoted());
+  }
+}
+
+int Loader::enumerated(Code& c, int expected) {
+  Nest guard(*this);
+  char k = code("enumerated expression code");
+  int en = -1;
+  auto check = [&](int actual, const std::string& what) {
+    if (expected >= 0 && actual != expected)
+      fail("enumeration-mismatch", what + " has enumeration '" + E.enumerations[actual].info.name +
+                                       "', expected '" + E.enumerations[expected].info.name + "'");
+  };
+  switch (k) {
+    case 'v': {
+      std::string el = name("enumeration element");
+      if (expected < 0)
+        fail("enumeration-unknown", "element '" + el +
+                                        "' cannot be resolved: its enumeration is not known here (a bare element cannot be the left operand of a comparison)");
+      const auto& els = E.enumerations[expected].info.elements;
+      auto it = std::find_if(els.begin(), els.end(), [&](const auto& x) { return x.first == el; });
+      if (it == els.end())
+        fail("unknown-element", "'" + el + "' is not an element of enumeration '" + E.enumerations[expected].info.name + "'");
+      c.emitConst(it->second);
+      en = expected;
+      break;
+    }
+    case 'i': {
+      int s = inputSymbol(SymbolType::Enumerated, c);
+      en = E.inputs[s].enumeration;
+      check(en, "input symbol '" + E.inputs[s].name + "'");
+      break;
+    }
+    case 'o': {
+      std::string sn = name("output symbol name");
+      int s = outputSymbol(SymbolType::Enumerated, sn);
+      en = E.outputs[s].enumeration;
+      check(en, "output symbol '" + sn + "'");
+      c.emit(Op::OutputE, 1, s);
+      break;
+    }
+    case 'p': {
+      int j = optionParam(SymbolType::Enumerated);
+      const Option& o = E.options[option_];
+      en = o.info.parameters[j].enumeration;
+      check(en, "parameter '" + o.info.parameters[j].name + "'");
+      c.emit(Op::Param, 1, o.firstParam + j);
+      break;
+    }
+    case 'q': {
+      en = expected;
+      conditional(c, en, SymbolType::Enumerated);
+      break;
+    }
+    default: fail("unknown-expression-code", "unknown enumerated expression code " + quoted());
+  }
+  return en;
+}
+
+void Loader::agents() {
+  Ctx c(*this, "agents");
+  int n = count("number of agents");
+  if (n == 0) fail("no-agents", "the intermediate code defines no agent");
+  for (int i = 0; i < n; ++i) {
+    Agent a;
+    a.name = name("agent name");
+    for (const auto& b : E.agents)
+      if (b.name == a.name) fail("duplicate-agent", "agent '" + a.name + "' defined twice");
+    std::string root = name("root option name");
+    auto it = E.optionByName.find(root);
+    if (it == E.optionByName.end()) fail("unknown-option", "root option '" + root + "' of agent '" + a.name + "' does not exist");
+    a.rootOption = it->second;
+    E.agents.push_back(std::move(a));
+  }
+}
+
+// Every option (reachable or not) is checked, because the debug API can make
+// any option a root action. Iterative, so hostile graphs cannot overflow the stack.
+void Loader::checkOptionGraph() {
+  ctx_.clear();
+  const int n = static_cast<int>(E.options.size());
+  std::vector<std::vector<int>> calls(n);
+  for (int o = 0; o < n; ++o) {
+    const Option& op = E.options[o];
+    for (int s = op.firstState; s < op.firstState + op.stateCount; ++s) {
+      const State& st = E.states[s];
+      for (std::uint32_t a = st.firstAction; a < st.firstAction + st.actionCount; ++a)
+        if (E.actions[a].kind == ActionKind::CallOption) calls[o].push_back(E.actions[a].target);
+    }
+  }
+  std::vector<std::uint8_t> color(n, 0);  // 0 new, 1 on path, 2 done
+  std::vector<int> height(n, 1);
+  std::vector<std::pair<int, std::size_t>> path;
+  for (int root = 0; root < n; ++root) {
+    if (color[root]) continue;
+    path.push_back({root, 0});
+    color[root] = 1;
+    while (!path.empty()) {
+      auto& [o, next] = path.back();
+      if (next < calls[o].size()) {
+        int child = calls[o][next++];
+        if (color[child] == 1) {
+          std::string cycle;
+          bool on = false;
+          for (const auto& p : path) {
+            if (p.first == child) on = true;
+            if (on) cycle += E.options[p.first].info.name + " > ";
+          }
+          cycle += E.options[child].info.name;
+          fail("option-graph-loop", "the option graph contains a loop: " + cycle, false);
+        }
+        if (color[child] == 0) {
+          color[child] = 1;
+          path.push_back({child, 0});
+        }
+      } else {
+        int h = 1;
+        for (int ch : calls[o]) h = std::max(h, height[ch] + 1);
+        height[o] = h;
+        if (h > kMaxOptionDepth)
+          fail("option-graph-too-deep", "option '" + E.options[o].info.name + "' starts a call chain of more than " +
+                                            std::to_string(kMaxOptionDepth) + " options", false);
+        color[o] = 2;
+        path.pop_back();
+      }
+    }
+  }
+}
+
+}  // namespace
+
+LoadResult Engine::Impl::load(std::string_view ic) {
+  LoadResult result;
+  auto report = [&](Diagnostic d) {
+    errorsOccurred = true;
+    if (errors) errors->onError(d);
+    result.diagnostics.push_back(std::move(d));
+  };
+  if (loadAttempted) {
+    Diagnostic d;
+    d.code = "already-loaded";
+    d.message = "load() may be called only once per engine; create a new engine to reload";
+    report(d);
+    return result;
+  }
+  loadAttempted = true;
+  if (!registrationErrors.empty()) {
+    result.diagnostics = registrationErrors;
+    Diagnostic d;
+    d.code = "registration-failed";
+    d.message = "not loading: symbol or behavior registration reported errors";
+    report(d);
+    return result;
+  }
+  Loader loader(*this, ic);
+  try {
+    loader.run();
+  } catch (const LoadFailure& f) {
+    report(f.d);
+    // Leave no half-built behavior behind.
+    code.clear();
+    options.clear();
+    optionByName.clear();
+    states.clear();
+    actions.clear();
+    agents.clear();
+    return result;
+  } catch (const std::bad_alloc&) {
+    Diagnostic d;
+    d.code = "out-of-memory";
+    d.message = "out of memory while loading";
+    report(d);
+    options.clear();
+    agents.clear();
+    return result;
+  }
+  for (std::size_t s = 0; s < states.size(); ++s) {
+    const StateInfo& si = options[states[s].option].info.states[s - options[states[s].option].firstState];
+    if (si.coop == StateInfo::Coop::Normal) continue;
+    CoopState cs;
+    cs.state = static_cast<int>(s);
+    cs.capacity = si.coop == StateInfo::Coop::Capacity;
+    cs.number = si.coopNumber;
+    states[s].coop = static_cast<int>(coopStates.size());
+    options[states[s].option].info.states[s - options[states[s].option].firstState].coopId = states[s].coop;
+    coopStates.push_back(cs);
+  }
+  stack.assign(static_cast<std::size_t>(loader.maxStack) + 8, 0.0);
+  modReported.assign(static_cast<std::size_t>(loader.modSites), 0);
+  loaded = true;
+  selectedAgent = 0;
+  installAgentRoot();
+  result.ok = true;
+  return result;
+}
+
+}  // namespace xabsl
