@@ -9,7 +9,6 @@ from one thread at a time (the websocket session serialises them).
 from __future__ import annotations
 
 import importlib
-import os
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -30,13 +29,9 @@ def _optional(module: str, name: str):
 
 
 def _graph_builders():
-    option_graph = _optional("xabsl.compiler.graphs", "option_graph_dot")
-    call_graph = _optional("xabsl.compiler.graphs", "call_graph_dot")
-    if option_graph is None or call_graph is None:
-        from . import graphs_fallback
-        option_graph = option_graph or graphs_fallback.option_graph_dot
-        call_graph = call_graph or graphs_fallback.call_graph_dot
-    return option_graph, call_graph
+    """The graph builders of the toolchain (xabsl.compiler.graphs), or Nones if absent."""
+    return (_optional("xabsl.compiler.graphs", "option_graph_dot"),
+            _optional("xabsl.compiler.graphs", "call_graph_dot"))
 
 
 @dataclass
@@ -156,7 +151,15 @@ class AnalysisSession:
             "versions": {self.project.relative(p): v for p, v in self.versions.items()},
             "diagnostics": self.diagnostics_json(),
             "files": [self.project.relative(p) for p in self.files()],
+            "options": self.options_json(),
         }
+
+    def options_json(self) -> dict:
+        """Where each option is defined (for the call graph and navigation)."""
+        model = self.analysis.model if self.analysis is not None else None
+        if model is None:
+            return {}
+        return {name: self.span_json(option.span) for name, option in model.options.items()}
 
     def _file_has_errors(self, path: Path) -> bool:
         if self.analysis is None:
@@ -184,11 +187,15 @@ class AnalysisSession:
             message["error"] = "the analysis service is not available"
             return message
         option_graph, call_graph = _graph_builders()
+        if option_graph is None or call_graph is None:
+            message["error"] = "the graph builders are not available"
+            return message
         model = self.analysis.model
         option = self.analysis.option_at(path, 0)
         message["option"] = option
+        known = model is not None and option in model.options
         try:
-            message["call_dot"] = call_graph(model, None, option)
+            message["call_dot"] = call_graph(model, None, option if known else None)
         except Exception as exc:  # a graph builder failing must not end the session
             message["call_error"] = f"{type(exc).__name__}: {exc}"
         if option is None:
@@ -334,6 +341,3 @@ def _line_of(line_starts: list[int], offset: int) -> int:
     import bisect
     return bisect.bisect_right(line_starts, offset)
 
-
-def same_file(a: Path, b: Path) -> bool:
-    return os.path.normpath(a) == os.path.normpath(b)

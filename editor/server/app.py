@@ -105,8 +105,9 @@ def create_app(project: Project, *, out_dir: Path | None = None, watch: bool = T
 
     async def project_info(request: Request) -> Response:
         session = AnalysisSession(project, out_dir)
+        key = digest(str(project.root).encode("utf-8"))[:16]  # localStorage namespace of drafts
         return JSONResponse({"name": project.root.name, "agents": project.relative(project.agents_file),
-                             "analysis": session.available})
+                             "key": key, "analysis": session.available})
 
     async def files(request: Request) -> Response:
         return JSONResponse(project.tree())
@@ -283,8 +284,10 @@ class EditorSocket:
             return None
         if kind == "focus":
             self.focus = self._path(message)
-            await anyio.to_thread.run_sync(self._analyze)
-            await self._send(await anyio.to_thread.run_sync(session.graph_message, self.focus))
+            if session.stale:
+                await self._publish()  # sends the graph of the new focus too
+            else:
+                await self._send(await anyio.to_thread.run_sync(session.graph_message, self.focus))
             return None
         if kind in ("complete", "hover", "definition", "references", "state"):
             path = self._path(message)

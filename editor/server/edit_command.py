@@ -69,7 +69,7 @@ def run(args) -> int:
           file=sys.stderr)
     if not args.no_browser:
         threading.Timer(0.8, lambda: webbrowser.open(url)).start()
-    config = uvicorn.Config(app, host=host, port=port, log_level="warning", ws="websockets")
+    config = uvicorn.Config(app, host=host, port=port, log_level="warning", ws="websockets-sansio")
     try:
         uvicorn.Server(config).run()
     except KeyboardInterrupt:

@@ -157,13 +157,13 @@ def test_websocket_refuses_paths_outside_the_root(client, outside):
     with client.websocket_connect("/ws") as ws:
         for path in ("../secret.xabsl", "/etc/passwd"):
             ws.send_text(json.dumps({"type": "hover", "id": 1, "path": path, "offset": 0}))
-            reply = ws.receive_json()
-            assert reply["status"] == 403, reply
+            reply = _answer(ws)
+            assert reply["type"] == "reply" and reply["status"] == 403, reply
             ws.send_text(json.dumps({"type": "change", "path": path, "text": "x", "version": 1}))
-            reply = ws.receive_json()
+            reply = _answer(ws)
             assert reply["type"] == "error" and reply["status"] == 403
         ws.send_text(json.dumps({"type": "ping", "id": 2}))
-        assert ws.receive_json() == {"type": "reply", "id": 2, "result": "pong"}
+        assert _answer(ws) == {"type": "reply", "id": 2, "result": "pong"}
 
 
 def test_foreign_host_header_is_refused(behavior):
@@ -315,7 +315,7 @@ def test_edit_produces_diagnostics_and_graph(client, behavior):
     with client.websocket_connect("/ws") as ws:
         ws.send_text(json.dumps({"type": "open", "path": path, "text": text, "version": 1}))
         ws.send_text(json.dumps({"type": "focus", "path": path}))
-        messages = _collect(ws, {"analysis", "graph"})
+        messages = _collect(ws, {"analysis", "graph"}, version=1)
         assert messages["analysis"]["versions"][path] == 1
         assert not [d for d in messages["analysis"]["diagnostics"] if d["severity"] == "error"]
         graph = messages["graph"]
@@ -324,7 +324,7 @@ def test_edit_produces_diagnostics_and_graph(client, behavior):
         assert "state_search" in graph["dot"]
         broken = text.replace("goto approach;", "goto nowhere;", 1)
         ws.send_text(json.dumps({"type": "change", "path": path, "text": broken, "version": 2}))
-        messages = _collect(ws, {"analysis", "graph"})
+        messages = _collect(ws, {"analysis", "graph"}, version=2)
         errors = [d for d in messages["analysis"]["diagnostics"] if d["severity"] == "error"]
         assert errors and errors[0]["span"]["path"] == path
         line = broken[:broken.index("goto nowhere")].count("\n") + 1
@@ -345,9 +345,23 @@ def test_completion_after_goto_offers_states(client, behavior):
         assert {"search", "approach", "arrived"} <= labels
 
 
-def _collect(ws, kinds: set[str]) -> dict:
+def _answer(ws) -> dict:
+    """The next reply or error, skipping pushed analysis results."""
+    while True:
+        message = ws.receive_json()
+        if message["type"] in ("reply", "error"):
+            return message
+
+
+def _collect(ws, kinds: set[str], version: int | None = None) -> dict:
+    """The first message of each kind (for analysis and graph: of that buffer version)."""
     found: dict = {}
     while not kinds <= found.keys():
         message = ws.receive_json()
-        found[message["type"]] = message
+        if version is not None:
+            if message["type"] == "graph" and message.get("version") != version:
+                continue
+            if message["type"] == "analysis" and version not in message["versions"].values():
+                continue
+        found.setdefault(message["type"], message)
     return found

@@ -1,0 +1,133 @@
+// @ts-check
+// Completion, hover, go to definition and find references: CodeMirror extensions that ask the
+// server (which asks the analysis service) about a position in the current document.
+import { autocompletion, snippetCompletion, hoverTooltip, keymap, EditorView } from "../vendor/codemirror.js";
+
+/**
+ * @typedef {{
+ *   path: () => string|null,
+ *   flush: () => void,
+ *   request: (type: string, payload: object) => Promise<any>,
+ *   goTo: (span: import("./state.js").SpanJson) => void,
+ *   showReferences: (spans: import("./state.js").SpanJson[]) => void,
+ * }} Services
+ */
+
+/** Analysis-service completion kinds to CodeMirror completion types (icons). */
+const KIND_TYPES = {
+  state: "enum", option: "class", behavior: "function", basic_behavior: "function",
+  symbol: "variable", input: "variable", output: "variable", internal: "variable",
+  constant: "constant", const: "constant", enum_element: "constant", element: "constant",
+  enum: "type", enumeration: "type", parameter: "property", keyword: "keyword", builtin: "keyword",
+  template: "text", snippet: "text",
+};
+
+/** @param {{label: string, kind: string, detail: string|null, insert_text: string|null}} item */
+function toCompletion(item) {
+  const kind = String(item.kind ?? "").toLowerCase().replace(/[\s-]/g, "_");
+  const base = { label: item.label, detail: item.detail ?? undefined, type: KIND_TYPES[kind] ?? "variable",
+    boost: kind === "state" ? 2 : 0 };
+  const insert = item.insert_text;
+  if (insert && /\$\{|#\{/.test(insert)) return snippetCompletion(insert, base);
+  if (insert && insert !== item.label) return { ...base, apply: insert };
+  return base;
+}
+
+/** @param {Services} services */
+function completionSource(services) {
+  /** @param {import("@codemirror/autocomplete").CompletionContext} context */
+  return async (context) => {
+    const path = services.path();
+    if (!path) return null;
+    const word = context.matchBefore(/@?[A-Za-z_][A-Za-z0-9_.]*|@/);
+    const afterGoto = context.matchBefore(/\bgoto\s+$/);
+    if (!word && !afterGoto && !context.explicit && !context.matchBefore(/[(,=]\s*$/)) return null;
+    services.flush();
+    let items;
+    try {
+      items = await services.request("complete", { path, offset: context.pos });
+    } catch {
+      return null;
+    }
+    if (context.aborted || !Array.isArray(items)) return null;
+    return { from: word ? word.from : context.pos, options: items.map(toCompletion), validFor: /^@?[\w.]*$/ };
+  };
+}
+
+/** @param {Services} services */
+function hover(services) {
+  return hoverTooltip(async (view, pos) => {
+    const path = services.path();
+    if (!path) return null;
+    const line = view.state.doc.lineAt(pos);
+    const text = line.text;
+    let start = pos - line.from, end = start;
+    while (start > 0 && /[@\w.]/.test(text[start - 1])) start--;
+    while (end < text.length && /[\w.]/.test(text[end])) end++;
+    if (start === end) return null;
+    services.flush();
+    let doc;
+    try {
+      doc = await services.request("hover", { path, offset: pos });
+    } catch {
+      return null;
+    }
+    if (!doc) return null;
+    return {
+      pos: line.from + start, end: line.from + end, above: true,
+      create() {
+        const dom = document.createElement("div");
+        dom.className = "xabsl-hover";
+        dom.textContent = doc;
+        return { dom };
+      },
+    };
+  }, { hoverTime: 350 });
+}
+
+/** @param {Services} services @param {EditorView} view */
+export async function goToDefinition(services, view) {
+  const path = services.path();
+  if (!path) return false;
+  services.flush();
+  const span = await services.request("definition", { path, offset: view.state.selection.main.head }).catch(() => null);
+  if (span) services.goTo(span);
+  return true;
+}
+
+/** @param {Services} services @param {EditorView} view */
+export async function findReferences(services, view) {
+  const path = services.path();
+  if (!path) return false;
+  services.flush();
+  const spans = await services.request("references", { path, offset: view.state.selection.main.head }).catch(() => []);
+  services.showReferences(spans ?? []);
+  return true;
+}
+
+/**
+ * All language features as one extension array.
+ * @param {Services} services
+ */
+export function languageFeatures(services) {
+  return [
+    autocompletion({ override: [completionSource(services)], activateOnTyping: true, icons: true,
+      activateOnTypingDelay: 50 }),
+    hover(services),
+    keymap.of([
+      { key: "F12", run: (view) => { goToDefinition(services, view); return true; } },
+      { key: "Shift-F12", run: (view) => { findReferences(services, view); return true; } },
+    ]),
+    EditorView.domEventHandlers({
+      mousedown(event, view) {
+        if (!(event.ctrlKey || event.metaKey) || event.button !== 0) return false;
+        const pos = view.posAtCoords({ x: event.clientX, y: event.clientY });
+        if (pos == null) return false;
+        view.dispatch({ selection: { anchor: pos } });
+        goToDefinition(services, view);
+        event.preventDefault();
+        return true;
+      },
+    }),
+  ];
+}

@@ -1,0 +1,412 @@
+// @ts-check
+// Wires the IDE together: the store (state.js), the server (api.js), the editor (editor-pane.js),
+// the graph pane (graph-view.js) and the views. Actions go through `store.dispatch`; views
+// re-render from the state in `render`.
+import { createStore, reduce, initialState } from "./state.js";
+import { http, Channel } from "./api.js";
+import { EditorPane } from "./editor-pane.js";
+import { GraphView } from "./graph-view.js";
+import { Drafts } from "./drafts.js";
+import { renderTree } from "./project-tree.js";
+import { renderTabs } from "./tabs.js";
+import { renderProblems, renderLocations, renderOutput } from "./problems.js";
+import { h } from "./dom.js";
+
+const EDIT_DEBOUNCE_MS = 100; // keystroke pause before the buffer goes to the analysis
+
+/** @param {string} id */
+const $ = (id) => /** @type {HTMLElement} */ (document.getElementById(id));
+
+const store = createStore(reduce, initialState);
+/** @type {Drafts} */
+let drafts;
+/** @type {Record<string, number>} document version per path */
+const versions = {};
+/** @type {Map<string, number>} pending debounced sends */
+const sendTimers = new Map();
+
+const channel = new Channel({
+  onStatus: (status) => store.dispatch({ type: "connection", status }),
+  onOpen: () => {
+    for (const tab of store.getState().tabs) {
+      const text = pane.text(tab.path);
+      if (text != null) channel.send({ type: "open", path: tab.path, text, version: versions[tab.path] ?? 1 });
+    }
+    const active = store.getState().active;
+    if (active) channel.send({ type: "focus", path: active });
+  },
+  onMessage: (message) => {
+    if (message.type === "analysis") {
+      store.dispatch({ type: "analysis", diagnostics: message.diagnostics, versions: message.versions,
+        options: message.options, available: message.available });
+      pane.setDiagnostics(message.diagnostics, message.versions, versions);
+    } else if (message.type === "graph") {
+      if (message.path === store.getState().active) store.dispatch({ ...message, type: "graph" });
+    } else if (message.type === "disk") {
+      onDiskChange(message);
+    } else if (message.type === "error") {
+      store.dispatch({ type: "notice", text: `${message.request ?? "request"}: ${message.error}` });
+    }
+  },
+});
+
+/** @type {import("./language-features.js").Services} */
+const services = {
+  path: () => pane.path,
+  flush: () => { if (pane.path) flushChange(pane.path); },
+  request: (type, payload) => channel.request(type, payload),
+  goTo: (span) => jump({ path: span.path, from: span.from, line: span.line, col: span.col }),
+  showReferences: (spans) => store.dispatch({ type: "references", references: spans }),
+};
+
+const pane = new EditorPane($("editor"), {
+  services,
+  onEdit: (path, text, dirty) => {
+    versions[path] = (versions[path] ?? 1) + 1;
+    store.dispatch({ type: "edited", path, dirty, version: versions[path] });
+    const tab = store.getState().tabs.find((t) => t.path === path);
+    if (dirty) drafts.save(path, { text, baseSha: tab?.baseSha ?? null, encoding: tab?.encoding ?? "utf-8" });
+    else drafts.clear(path);
+    clearTimeout(sendTimers.get(path));
+    sendTimers.set(path, window.setTimeout(() => flushChange(path), EDIT_DEBOUNCE_MS));
+  },
+  onCursor: (path, offset) => {
+    const graph = store.getState().graph;
+    if (graph.path !== path) return;
+    const found = graph.states.find((s) => s.span && s.span.from <= offset && offset <= s.span.to);
+    store.dispatch({ type: "cursor-state", name: found ? found.id : null });
+  },
+  onSave: (path) => { save(path); },
+});
+
+const optionGraph = new GraphView($("option-graph"), $("graph-banner"), { onNode: (id, title) => onStateNode(id, title) });
+const callGraph = new GraphView($("call-graph"), $("call-banner"), { onNode: (id, title) => onOptionNode(id, title) });
+
+/** Send the buffer of `path` now (cancelling its debounce). @param {string} path */
+function flushChange(path) {
+  clearTimeout(sendTimers.get(path));
+  sendTimers.delete(path);
+  const text = pane.text(path);
+  if (text != null) channel.send({ type: "change", path, text, version: versions[path] ?? 1 });
+}
+
+// -- files ------------------------------------------------------------------------------------
+
+/** Open `path` in a tab (restoring an unsaved draft) and show it. @param {string} path */
+async function openFile(path) {
+  if (pane.has(path)) { activate(path); return; }
+  let content;
+  try {
+    content = await http.read(path);
+  } catch (error) {
+    store.dispatch({ type: "notice", text: `cannot open ${path}: ${/** @type {Error} */ (error).message}` });
+    return;
+  }
+  if (pane.has(path)) { activate(path); return; }
+  const draft = drafts.load(path);
+  const restored = !!draft && draft.text !== content.text;
+  const text = restored ? /** @type {any} */ (draft).text : content.text;
+  if (draft && !restored) drafts.clear(path);
+  versions[path] = 1;
+  pane.open(path, text, content.text);
+  store.dispatch({ type: "tab-opened", path, dirty: restored, sha: content.sha256, encoding: content.encoding, version: 1 });
+  if (restored && draft?.baseSha && draft.baseSha !== content.sha256) {
+    store.dispatch({ type: "conflict", path, conflict: { kind: "changed", sha: content.sha256 } });
+  }
+  if (restored) store.dispatch({ type: "notice", text: `restored unsaved changes of ${path}` });
+  channel.send({ type: "open", path, text, version: 1 });
+  activate(path);
+}
+
+/** @param {string} path */
+function activate(path) {
+  pane.show(path);
+  store.dispatch({ type: "tab-activated", path });
+  channel.send({ type: "focus", path });
+  saveLayout();
+}
+
+/** @param {string} path */
+function closeTab(path) {
+  const tab = store.getState().tabs.find((t) => t.path === path);
+  if (tab?.dirty && !confirm(`${path} has unsaved changes. Close it anyway? (The draft is kept.)`)) return;
+  pane.close(path);
+  channel.send({ type: "close", path });
+  store.dispatch({ type: "tab-closed", path });
+  const active = store.getState().active;
+  if (active) activate(active);
+  saveLayout();
+}
+
+function saveLayout() {
+  const state = store.getState();
+  drafts.saveLayout({ tabs: state.tabs.map((t) => t.path), active: state.active, graphView: state.graphView });
+}
+
+/** Save one file; with `force`, overwrite a file that changed on disk. @param {string} path @param {boolean} [force] */
+async function save(path, force = false) {
+  const tab = store.getState().tabs.find((t) => t.path === path);
+  const text = pane.text(path);
+  if (!tab || text == null) return false;
+  try {
+    const result = await http.write(path, text, { encoding: tab.encoding, baseSha: force ? null : tab.baseSha });
+    pane.markSaved(path, text);
+    const stillDirty = pane.text(path) !== text;
+    store.dispatch({ type: "saved", path, sha: result.sha256, encoding: result.encoding, dirty: stillDirty });
+    if (!stillDirty) drafts.clear(path);
+    return true;
+  } catch (error) {
+    const err = /** @type {Error & {status?: number}} */ (error);
+    if (err.status === 409) store.dispatch({ type: "conflict", path, conflict: { kind: "save", sha: null } });
+    else store.dispatch({ type: "notice", text: `saving ${path} failed: ${err.message}` });
+    return false;
+  }
+}
+
+async function saveAll() {
+  for (const tab of store.getState().tabs) if (tab.dirty) await save(tab.path);
+}
+
+/** A file changed on disk: reload a clean buffer, offer reload / keep mine for a dirty one. @param {{path: string, deleted: boolean, sha256: string|null}} event */
+async function onDiskChange(event) {
+  const tab = store.getState().tabs.find((t) => t.path === event.path);
+  if (!tab) {
+    store.dispatch({ type: "files", files: (await http.files()).files });
+    return;
+  }
+  if (event.deleted) {
+    store.dispatch({ type: "conflict", path: event.path, conflict: { kind: "deleted", sha: null } });
+    return;
+  }
+  if (tab.baseSha === event.sha256) return;
+  if (!tab.dirty) {
+    await reloadFromDisk(event.path);
+    store.dispatch({ type: "notice", text: `${event.path} changed on disk and was reloaded` });
+  } else {
+    store.dispatch({ type: "conflict", path: event.path, conflict: { kind: "changed", sha: event.sha256 } });
+  }
+}
+
+/** @param {string} path */
+async function reloadFromDisk(path) {
+  const content = await http.read(path);
+  pane.replace(path, content.text);
+  drafts.clear(path);
+  store.dispatch({ type: "saved", path, sha: content.sha256, encoding: content.encoding, dirty: false });
+  store.dispatch({ type: "notice", text: `reloaded ${path}` });
+  flushChange(path);
+}
+
+// -- navigation -------------------------------------------------------------------------------
+
+/** @param {{path: string|null, from?: number|null, line?: number, col?: number}} loc */
+async function jump(loc) {
+  if (!loc.path) return;
+  if (store.getState().active !== loc.path) await openFile(loc.path);
+  pane.jump(loc.from ?? null, loc.line, loc.col);
+}
+
+/** A click on a state of the option graph. @param {string} id @param {string} title */
+function onStateNode(id, title) {
+  const { graph } = store.getState();
+  if (!graph.path) return;
+  const state = graph.states.find((s) => s.id === id) ?? graph.states.find((s) => s.name === title);
+  if (state?.span) { jump(state.span); return; }
+  const name = id.startsWith("state_") ? id.slice("state_".length) : title;
+  const text = pane.text(graph.path) ?? "";
+  const match = new RegExp(`\\bstate\\s+${name.replace(/[.]/g, "\\.")}\\b`).exec(text);
+  if (match) jump({ path: graph.path, from: match.index + match[0].length - name.length });
+}
+
+/** A click on an option of the call graph. @param {string} id @param {string} title */
+function onOptionNode(id, title) {
+  const options = store.getState().options;
+  const name = id.startsWith("option_") ? id.slice("option_".length) : title;
+  const span = options[name] ?? options[title];
+  if (span) jump(span);
+}
+
+// -- compile, documentation, search ------------------------------------------------------------
+
+async function compile() {
+  await saveAll();
+  store.dispatch({ type: "output", output: { ok: null, message: "compiling\u2026", written: [] } });
+  try {
+    const result = await channel.request("compile", {}, 60000);
+    store.dispatch({ type: "output", output: { ok: result.ok, message: result.message, written: result.written ?? [] } });
+  } catch (error) {
+    store.dispatch({ type: "output", output: { ok: false, message: String(/** @type {Error} */ (error).message), written: [] } });
+  }
+}
+
+async function refreshDoc() {
+  const { graph, doc } = store.getState();
+  const option = graph.option;
+  if (!option) { store.dispatch({ type: "doc", doc: { option: null, html: null, message: "No option in this file." } }); return; }
+  try {
+    const result = await channel.request("doc", { option });
+    store.dispatch({ type: "doc", doc: { option, html: result.available ? result.html : null,
+      message: result.available ? "" : result.message } });
+  } catch (error) {
+    store.dispatch({ type: "doc", doc: { ...doc, message: String(/** @type {Error} */ (error).message) } });
+  }
+}
+
+/** @param {string} query @param {boolean} regex @param {boolean} caseSensitive */
+async function search(query, regex, caseSensitive) {
+  for (const path of [...sendTimers.keys()]) flushChange(path);
+  store.dispatch({ type: "search", search: { query, regex, case: caseSensitive, note: "searching\u2026", matches: [] } });
+  try {
+    const result = await channel.request("search", { query, regex, case: caseSensitive });
+    const note = result.error ?? `${result.matches.length}${result.truncated ? "+" : ""} match(es)`;
+    store.dispatch({ type: "search", search: { matches: result.matches, note } });
+  } catch (error) {
+    store.dispatch({ type: "search", search: { note: String(/** @type {Error} */ (error).message) } });
+  }
+}
+
+// -- rendering --------------------------------------------------------------------------------
+
+/** @param {import("./state.js").AppState} state @param {import("./state.js").AppState} prev */
+function render(state, prev) {
+  if (state.files !== prev.files || state.diagnostics !== prev.diagnostics || state.active !== prev.active || state.tabs !== prev.tabs) {
+    renderTree($("tree"), state, { open: openFile });
+  }
+  if (state.tabs !== prev.tabs || state.active !== prev.active) {
+    renderTabs($("tabs"), state, { activate, close: closeTab });
+    renderConflict(state);
+    document.title = `${state.tabs.some((t) => t.dirty) ? "\u25cf " : ""}${state.project?.name ?? "xabsl"} \u2014 xabsl`;
+  }
+  if (state.diagnostics !== prev.diagnostics || state.analysisAvailable !== prev.analysisAvailable) {
+    renderProblems($("panel-problems"), state, { jump });
+    const errors = state.diagnostics.filter((d) => d.severity === "error").length;
+    $("problem-count").textContent = `${errors} \u2716 ${state.diagnostics.length - errors} \u26a0`;
+  }
+  if (state.references !== prev.references) renderLocations($("panel-references"), state.references, "No references.", { jump });
+  if (state.search !== prev.search) {
+    renderLocations($("panel-search"), state.search.matches, state.search.note || "Search the project (Ctrl+Shift+F).", { jump });
+    $("search-note").textContent = state.search.note;
+  }
+  if (state.output !== prev.output) renderOutput($("panel-output"), state.output);
+  if (state.bottom !== prev.bottom) {
+    for (const el of document.querySelectorAll("[data-panel]")) {
+      const panel = /** @type {HTMLElement} */ (el);
+      const name = panel.dataset.panel;
+      panel.classList.toggle("active", name === state.bottom);
+      $(`panel-${name}`).hidden = name !== state.bottom;
+    }
+  }
+  if (state.graph !== prev.graph || state.graphView !== prev.graphView) renderGraphs(state, prev);
+  if (state.cursorState !== prev.cursorState || state.graph !== prev.graph) optionGraph.highlight(state.cursorState);
+  if (state.doc !== prev.doc) renderDoc(state);
+  if (state.connection !== prev.connection || state.notice !== prev.notice || state.analysisAvailable !== prev.analysisAvailable) {
+    $("connection").textContent = state.connection === "open" ? "" : state.connection === "connecting" ? "connecting\u2026" : "disconnected";
+    $("connection").className = `connection ${state.connection}`;
+    $("notice").textContent = state.analysisAvailable ? state.notice : "the analysis service is not available: editing only";
+  }
+}
+
+/** @param {import("./state.js").AppState} state @param {import("./state.js").AppState} prev */
+function renderGraphs(state, prev) {
+  const view = state.graphView;
+  for (const el of document.querySelectorAll("[data-view]")) {
+    const button = /** @type {HTMLElement} */ (el);
+    button.classList.toggle("active", button.dataset.view === view);
+  }
+  $("option-view").hidden = view !== "option";
+  $("agents-view").hidden = view !== "agents";
+  $("doc-view").hidden = view !== "doc";
+  const g = state.graph;
+  $("graph-title").textContent = g.option ? `option ${g.option}` : "";
+  if (view === "option") {
+    const message = g.ok || !g.dot ? (g.ok ? "" : g.error ?? "") : `${g.error ?? "errors"}: showing the last good graph`;
+    optionGraph.show(g.dot, { stale: !g.ok && !!g.dot, message: g.dot || !g.error ? message : g.error });
+  } else if (view === "agents") {
+    callGraph.show(g.callDot, { message: g.callDot ? "" : "no call graph yet" });
+  } else if (view === "doc" && (prev.graphView !== "doc" || g.option !== prev.graph.option || (g.ok && g.version !== prev.graph.version))) {
+    refreshDoc();
+  }
+}
+
+/** @param {import("./state.js").AppState} state */
+function renderDoc(state) {
+  const frame = /** @type {HTMLIFrameElement} */ ($("doc-frame"));
+  if (state.doc.html) {
+    frame.hidden = false;
+    if (frame.srcdoc !== state.doc.html) frame.srcdoc = state.doc.html;
+    $("doc-message").textContent = "";
+  } else {
+    frame.hidden = true;
+    $("doc-message").textContent = state.doc.message || "Documentation preview not available.";
+  }
+}
+
+/** @param {import("./state.js").AppState} state */
+function renderConflict(state) {
+  const bar = $("conflict-bar");
+  const tab = state.tabs.find((t) => t.path === state.active);
+  const conflict = tab?.conflict;
+  if (!tab || !conflict) { bar.hidden = true; bar.replaceChildren(); return; }
+  const path = tab.path;
+  const text = conflict.kind === "deleted" ? `${path} was deleted on disk.`
+    : conflict.kind === "save" ? `${path} changed on disk since you opened it; saving would overwrite it.`
+    : `${path} changed on disk.`;
+  bar.hidden = false;
+  bar.replaceChildren(h("span", {}, text),
+    conflict.kind !== "deleted" ? h("button", { class: "reload", onclick: () => reloadFromDisk(path) }, "Reload") : null,
+    h("button", { class: "keep", onclick: () => store.dispatch({ type: "keep-mine", path }) }, "Keep mine"),
+    conflict.kind === "save" ? h("button", { class: "overwrite", onclick: () => save(path, true) }, "Overwrite") : null);
+}
+
+// -- start ------------------------------------------------------------------------------------
+
+function bindChrome() {
+  $("save").addEventListener("click", () => { const a = store.getState().active; if (a) save(a); });
+  $("compile").addEventListener("click", () => compile());
+  for (const el of document.querySelectorAll("[data-view]")) {
+    el.addEventListener("click", () => { store.dispatch({ type: "graph-view", view: /** @type {HTMLElement} */ (el).dataset.view }); saveLayout(); });
+  }
+  for (const el of document.querySelectorAll("[data-panel]")) {
+    el.addEventListener("click", () => store.dispatch({ type: "bottom", panel: /** @type {HTMLElement} */ (el).dataset.panel }));
+  }
+  const form = /** @type {HTMLFormElement} */ ($("search-form"));
+  form.addEventListener("submit", (event) => {
+    event.preventDefault();
+    const query = /** @type {HTMLInputElement} */ ($("search-query")).value;
+    search(query, /** @type {HTMLInputElement} */ ($("search-regex")).checked, /** @type {HTMLInputElement} */ ($("search-case")).checked);
+  });
+  window.addEventListener("keydown", (event) => {
+    const mod = event.ctrlKey || event.metaKey;
+    if (mod && event.key.toLowerCase() === "s") { event.preventDefault(); const a = store.getState().active; if (a) save(a); }
+    else if (mod && event.key.toLowerCase() === "b") { event.preventDefault(); compile(); }
+    else if (mod && event.shiftKey && event.key.toLowerCase() === "f") { event.preventDefault(); $("search-query").focus(); }
+  });
+  window.addEventListener("beforeunload", (event) => {
+    drafts?.flush();
+    for (const path of [...sendTimers.keys()]) flushChange(path);
+  });
+}
+
+async function start() {
+  store.subscribe(render);
+  bindChrome();
+  render(store.getState(), { ...initialState, files: [], tabs: [], diagnostics: [], bottom: "output", graph: { ...initialState.graph }, doc: { ...initialState.doc }, connection: "closed" });
+  const project = await http.project();
+  store.dispatch({ type: "project", project });
+  $("project-name").textContent = project.name;
+  drafts = new Drafts(project.key);
+  store.dispatch({ type: "files", files: (await http.files()).files });
+  const layout = drafts.loadLayout();
+  if (layout.graphView) store.dispatch({ type: "graph-view", view: layout.graphView });
+  const known = new Set(store.getState().files.map((f) => f.path));
+  const tabs = layout.tabs.filter((p) => known.has(p));
+  if (!tabs.length) tabs.push(project.agents);
+  for (const path of tabs) await openFile(path);
+  const active = layout.active && tabs.includes(layout.active) ? layout.active : tabs[tabs.length - 1];
+  if (active) activate(active);
+  document.body.dataset.ready = "true";
+}
+
+start();
+// For tests and the latency bench: read-only access to the store and the editor view.
+Object.defineProperty(window, "xabslIde", { value: Object.freeze({ store, pane, optionGraph, callGraph }) });

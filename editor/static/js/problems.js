@@ -1,0 +1,48 @@
+// @ts-check
+// The bottom panel: problems (all diagnostics of the compilation), compiler output, references
+// and project-search results. Every entry jumps to its source.
+import { h } from "./dom.js";
+
+/** @typedef {{path: string|null, from?: number|null, line?: number, col?: number}} Location */
+
+/**
+ * @param {HTMLElement} root @param {import("./state.js").AppState} state
+ * @param {{jump: (loc: Location) => void}} handlers
+ */
+export function renderProblems(root, state, handlers) {
+  const diags = [...state.diagnostics].sort((a, b) =>
+    (a.path ?? "").localeCompare(b.path ?? "") || (a.span?.line ?? 0) - (b.span?.line ?? 0) || (a.span?.col ?? 0) - (b.span?.col ?? 0));
+  if (!diags.length) {
+    root.replaceChildren(h("div", { class: "empty" }, state.analysisAvailable ? "No problems." : "Analysis is not available."));
+    return;
+  }
+  root.replaceChildren(h("ul", { class: "problems" }, ...diags.map((d) => h("li", {
+    class: `problem ${d.severity}`, dataset: { path: d.path ?? "", line: String(d.span?.line ?? "") },
+    onclick: () => d.path && handlers.jump({ path: d.path, from: d.span?.from, line: d.span?.line, col: d.span?.col }),
+  },
+  h("span", { class: "severity" }, d.severity === "error" ? "\u2716" : "\u26a0"),
+  h("span", { class: "message" }, d.message),
+  h("span", { class: "code" }, d.code),
+  h("span", { class: "where" }, d.path ? `${d.path}${d.span ? `:${d.span.line}:${d.span.col}` : ""}` : "")))));
+}
+
+/**
+ * @param {HTMLElement} root @param {import("./state.js").SpanJson[]} spans @param {string} empty
+ * @param {{jump: (loc: Location) => void}} handlers
+ */
+export function renderLocations(root, spans, empty, handlers) {
+  if (!spans.length) { root.replaceChildren(h("div", { class: "empty" }, empty)); return; }
+  root.replaceChildren(h("ul", { class: "locations" }, ...spans.map((s) => h("li", {
+    class: "location", onclick: () => handlers.jump({ path: s.path, from: s.from, line: s.line, col: s.col }),
+  }, h("span", { class: "where" }, `${s.path}:${s.line}:${s.col}`),
+  "text" in s ? h("span", { class: "text" }, String(/** @type {any} */ (s).text)) : null))));
+}
+
+/**
+ * @param {HTMLElement} root @param {import("./state.js").AppState["output"]} output
+ */
+export function renderOutput(root, output) {
+  if (output.ok === null) { root.replaceChildren(h("div", { class: "empty" }, "Compile (Ctrl+B) writes the intermediate code and the symbol table.")); return; }
+  root.replaceChildren(h("div", { class: `output ${output.ok ? "ok" : "failed"}` }, output.message),
+    ...output.written.map((w) => h("div", { class: "written" }, w)));
+}

@@ -1,0 +1,58 @@
+// @ts-check
+// The project tree: the agents file first, then its includes grouped by folder, then the other
+// sources of the project (not part of the compilation, shown dimmed). Error counts per file.
+import { h } from "./dom.js";
+
+/**
+ * @param {HTMLElement} root @param {import("./state.js").AppState} state
+ * @param {{open: (path: string) => void}} handlers
+ */
+export function renderTree(root, state, handlers) {
+  /** @type {Map<string, {errors: number, warnings: number}>} */
+  const counts = new Map();
+  for (const d of state.diagnostics) {
+    if (!d.path) continue;
+    const c = counts.get(d.path) ?? { errors: 0, warnings: 0 };
+    if (d.severity === "error") c.errors++; else c.warnings++;
+    counts.set(d.path, c);
+  }
+  const dirty = new Set(state.tabs.filter((t) => t.dirty).map((t) => t.path));
+  /** @param {typeof state.files[number]} file */
+  const item = (file) => {
+    const name = file.path.split("/").pop() ?? file.path;
+    const c = counts.get(file.path);
+    return h("li", {
+      class: ["file", file.agents ? "agents" : "", file.included ? "" : "outside", state.active === file.path ? "active" : "",
+        file.exists ? "" : "missing"].filter(Boolean).join(" "),
+      title: file.included ? file.path : `${file.path} (not included from the agents file)`,
+      dataset: { path: file.path },
+      onclick: () => file.exists && handlers.open(file.path),
+    },
+    h("span", { class: "name" }, name),
+    dirty.has(file.path) ? h("span", { class: "dirty-dot", title: "unsaved changes" }, "\u25cf") : null,
+    c && c.errors ? h("span", { class: "count errors" }, String(c.errors)) : null,
+    c && c.warnings ? h("span", { class: "count warnings" }, String(c.warnings)) : null);
+  };
+  /** @param {typeof state.files} files */
+  const grouped = (files) => {
+    /** @type {Map<string, typeof state.files>} */
+    const folders = new Map();
+    for (const f of files) {
+      const folder = f.path.includes("/") ? f.path.slice(0, f.path.lastIndexOf("/")) : "";
+      if (!folders.has(folder)) folders.set(folder, []);
+      /** @type {any} */ (folders.get(folder)).push(f);
+    }
+    const out = [];
+    for (const [folder, list] of [...folders.entries()].sort(([a], [b]) => a.localeCompare(b))) {
+      const items = list.sort((a, b) => a.path.localeCompare(b.path)).map(item);
+      out.push(folder ? h("li", { class: "folder" }, h("span", { class: "folder-name" }, `${folder}/`), h("ul", {}, ...items)) : items);
+    }
+    return out.flat();
+  };
+  const agents = state.files.filter((f) => f.agents);
+  const included = state.files.filter((f) => f.included && !f.agents);
+  const others = state.files.filter((f) => !f.included);
+  const sections = [h("ul", { class: "tree" }, ...agents.map(item), ...grouped(included))];
+  if (others.length) sections.push(h("div", { class: "tree-heading" }, "Not included"), h("ul", { class: "tree" }, ...grouped(others)));
+  root.replaceChildren(...sections);
+}

@@ -1,0 +1,165 @@
+// @ts-check
+// The IDE's application state: one immutable object, changed only by `dispatch(action)`.
+// Editor documents themselves live in CodeMirror's (also immutable) EditorState objects, one per
+// tab, owned by editor-pane.js; this store keeps everything else the views render.
+
+/**
+ * @typedef {{path: string, dirty: boolean, version: number, baseSha: string|null,
+ *            encoding: string, conflict: null|{kind: "changed"|"deleted"|"save", sha: string|null}}} Tab
+ * @typedef {{path: string|null, from: number, to: number, line: number, col: number,
+ *            end_line: number, end_col: number}} SpanJson
+ * @typedef {{code: string, severity: "error"|"warning", message: string, hints: string[],
+ *            span: SpanJson|null, path: string|null}} DiagnosticJson
+ * @typedef {{name: string, id: string, span: SpanJson|null, initial: boolean, target: boolean}} GraphState
+ * @typedef {{path: string|null, option: string|null, dot: string|null, ok: boolean,
+ *            error: string|null, states: GraphState[], callDot: string|null, version: number|null}} GraphInfo
+ * @typedef {{path: string, line: number, col: number, from: number, to: number, text: string}} Match
+ * @typedef {{
+ *   project: null|{name: string, agents: string, key: string, analysis: boolean},
+ *   files: {path: string, included: boolean, exists: boolean, agents: boolean}[],
+ *   tabs: Tab[], active: string|null,
+ *   connection: "connecting"|"open"|"closed",
+ *   analysisAvailable: boolean,
+ *   diagnostics: DiagnosticJson[], versions: Record<string, number>,
+ *   options: Record<string, SpanJson|null>,
+ *   graph: GraphInfo, cursorState: string|null,
+ *   graphView: "option"|"agents"|"doc",
+ *   bottom: "problems"|"output"|"references"|"search"|"simulation",
+ *   references: SpanJson[], search: {query: string, regex: boolean, case: boolean, matches: Match[], note: string},
+ *   output: {ok: boolean|null, message: string, written: string[]},
+ *   doc: {option: string|null, html: string|null, message: string},
+ *   notice: string
+ * }} AppState
+ * @typedef {{type: string, [key: string]: any}} Action
+ */
+
+/** @type {AppState} */
+export const initialState = Object.freeze({
+  project: null,
+  files: [],
+  tabs: [],
+  active: null,
+  connection: "connecting",
+  analysisAvailable: true,
+  diagnostics: [],
+  versions: {},
+  options: {},
+  graph: { path: null, option: null, dot: null, ok: false, error: null, states: [], callDot: null, version: null },
+  cursorState: null,
+  graphView: "option",
+  bottom: "problems",
+  references: [],
+  search: { query: "", regex: false, case: false, matches: [], note: "" },
+  output: { ok: null, message: "", written: [] },
+  doc: { option: null, html: null, message: "" },
+  notice: "",
+});
+
+/**
+ * @param {Tab[]} tabs @param {string} path @param {(t: Tab) => Tab} change
+ * @returns {Tab[]}
+ */
+function updateTab(tabs, path, change) {
+  return tabs.map((t) => (t.path === path ? change(t) : t));
+}
+
+/**
+ * The reducer: a pure function from state and action to the next state.
+ * @param {AppState} state @param {Action} action @returns {AppState}
+ */
+export function reduce(state, action) {
+  switch (action.type) {
+    case "project":
+      return { ...state, project: action.project, analysisAvailable: action.project.analysis };
+    case "files":
+      return { ...state, files: action.files };
+    case "connection":
+      return { ...state, connection: action.status };
+    case "tab-opened": {
+      if (state.tabs.some((t) => t.path === action.path)) return { ...state, active: action.path };
+      /** @type {Tab} */
+      const tab = { path: action.path, dirty: !!action.dirty, version: action.version ?? 1,
+        baseSha: action.sha ?? null, encoding: action.encoding ?? "utf-8", conflict: null };
+      return { ...state, tabs: [...state.tabs, tab], active: action.path };
+    }
+    case "tab-activated":
+      return { ...state, active: action.path, cursorState: null };
+    case "tab-closed": {
+      const index = state.tabs.findIndex((t) => t.path === action.path);
+      const tabs = state.tabs.filter((t) => t.path !== action.path);
+      let active = state.active;
+      if (active === action.path) active = tabs.length ? tabs[Math.min(index, tabs.length - 1)].path : null;
+      return { ...state, tabs, active };
+    }
+    case "edited":
+      return { ...state, tabs: updateTab(state.tabs, action.path, (t) => ({ ...t, dirty: action.dirty, version: action.version })) };
+    case "saved":
+      return {
+        ...state,
+        tabs: updateTab(state.tabs, action.path, (t) => ({ ...t, dirty: action.dirty ?? false, baseSha: action.sha,
+          encoding: action.encoding ?? t.encoding, conflict: null })),
+        notice: `saved ${action.path}`,
+      };
+    case "conflict":
+      return { ...state, tabs: updateTab(state.tabs, action.path, (t) => ({ ...t, conflict: action.conflict })) };
+    case "keep-mine":
+      return { ...state, tabs: updateTab(state.tabs, action.path, (t) => ({ ...t, baseSha: t.conflict?.sha ?? null, conflict: null })) };
+    case "analysis":
+      return { ...state, diagnostics: action.diagnostics, versions: action.versions, options: action.options ?? state.options,
+        analysisAvailable: action.available };
+    case "graph": {
+      const previous = state.graph;
+      const samePlace = previous.path === action.path && previous.option === action.option;
+      // A failed graph keeps the last good DOT of the same option (shown dimmed).
+      const dot = action.ok ? action.dot : samePlace ? previous.dot : null;
+      const states = action.ok ? action.states : samePlace ? previous.states : [];
+      return { ...state, graph: { path: action.path, option: action.option ?? null, dot, ok: !!action.ok,
+        error: action.ok ? null : action.error ?? "no graph", states, callDot: action.call_dot ?? previous.callDot,
+        version: action.version ?? null } };
+    }
+    case "cursor-state":
+      return state.cursorState === action.name ? state : { ...state, cursorState: action.name };
+    case "graph-view":
+      return { ...state, graphView: action.view };
+    case "bottom":
+      return { ...state, bottom: action.panel };
+    case "references":
+      return { ...state, references: action.references, bottom: "references" };
+    case "search":
+      return { ...state, search: { ...state.search, ...action.search }, bottom: "search" };
+    case "output":
+      return { ...state, output: action.output, bottom: action.output.ok ? "output" : "problems" };
+    case "doc":
+      return { ...state, doc: action.doc };
+    case "notice":
+      return { ...state, notice: action.text };
+    default:
+      return state;
+  }
+}
+
+/**
+ * A minimal store: `dispatch` runs the reducer and tells the subscribers.
+ * @param {(s: AppState, a: Action) => AppState} reducer @param {AppState} init
+ */
+export function createStore(reducer, init) {
+  let current = init;
+  /** @type {Set<(s: AppState, prev: AppState, a: Action) => void>} */
+  const listeners = new Set();
+  return {
+    getState: () => current,
+    /** @param {Action} action */
+    dispatch(action) {
+      const previous = current;
+      current = reducer(current, action);
+      if (current !== previous) for (const listener of listeners) listener(current, previous, action);
+    },
+    /** @param {(s: AppState, prev: AppState, a: Action) => void} listener */
+    subscribe(listener) {
+      listeners.add(listener);
+      return () => listeners.delete(listener);
+    },
+  };
+}
+
+/** @typedef {ReturnType<typeof createStore>} Store */
