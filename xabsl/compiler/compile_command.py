@@ -1,0 +1,167 @@
+"""`xabsl compile`: check a behavior and write its intermediate code and companion files.
+
+    xabsl compile AGENTS_FILE -o OUT.ic [--symbol-table F] [--model F] [--keywords F]
+                  [--format text|json]
+
+Diagnostics are printed as by `xabsl check` (text: one rendered block per diagnostic on stderr,
+then the summary line; json: the list of diagnostics on stdout). Nothing is written when there are
+errors. Every output is generated in memory first and then written atomically (`xabsl.atomic`),
+so a failed compile never leaves a half-written or changed output file.
+
+Exit status: 0 success (also with warnings), 1 errors in the behavior, 2 usage errors, an
+unreadable input file, an unwritable output, or an internal error.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+from typing import TextIO
+
+from .. import diagnostics as D
+from ..atomic import write_atomic
+
+EXIT_OK = 0
+EXIT_ERRORS = 1
+EXIT_USAGE = 2
+
+
+def register(subparsers) -> argparse.ArgumentParser:
+    """Add the `compile` subcommand to an argparse subparsers object; it dispatches to `run`."""
+    p = subparsers.add_parser(
+        "compile", help="compile a behavior to intermediate code",
+        description="Check a behavior and write its intermediate code; nothing is written "
+                    "when there are errors.")
+    p.add_argument("agents_file", metavar="AGENTS_FILE", type=Path,
+                   help="the agents file (root of the compilation)")
+    p.add_argument("-o", "--output", metavar="OUT.ic", type=Path,
+                   help="write the intermediate code to this file")
+    p.add_argument("--symbol-table", metavar="FILE", type=Path,
+                   help="write the symbol table (.syms) to this file")
+    p.add_argument("--model", metavar="FILE", type=Path,
+                   help="write the JSON model (schema xabsl-model/1) to this file")
+    p.add_argument("--keywords", metavar="FILE", type=Path,
+                   help="write the keyword list for editors, merged with the file's old lines")
+    p.add_argument("--format", choices=("text", "json"), default="text",
+                   help="how diagnostics are printed (default: text)")
+    p.set_defaults(handler=run)
+    return p
+
+
+class _Progress:
+    """Phase lines on stderr, only when stderr is a terminal (never in pipes, logs, tests)."""
+
+    def __init__(self, stream: TextIO) -> None:
+        self.stream = stream
+        self.enabled = bool(getattr(stream, "isatty", lambda: False)())
+        self.start = time.perf_counter()
+
+    def phase(self, text: str) -> None:
+        if self.enabled:
+            self.stream.write(f"[{time.perf_counter() - self.start:6.2f}s] {text}\n")
+            self.stream.flush()
+
+
+def _print_diagnostics(args, result, diagnostics: list, base: Path,
+                       stdout: TextIO, stderr: TextIO) -> None:
+    """As `xabsl check` prints them: json on stdout, or rendered blocks and the summary line."""
+    diagnostics = D.sorted_diagnostics(diagnostics)
+    if args.format == "json":
+        stdout.write(D.render_json(diagnostics) + "\n")
+        return
+    for d in diagnostics:
+        stderr.write(D.render_text(d, result.sources.get, relative_to=base) + "\n\n")
+    stderr.write(D.summary_line(diagnostics, len(result.sources)) + "\n")
+
+
+def run(args, stdout: TextIO | None = None, stderr: TextIO | None = None) -> int:
+    """Run `xabsl compile` with parsed arguments; returns the exit status."""
+    stdout = stdout or sys.stdout
+    stderr = stderr or sys.stderr
+    outputs = [args.output, args.symbol_table, args.model, args.keywords]
+    if not any(outputs):
+        stderr.write("xabsl: error: give at least one output (-o, --symbol-table, "
+                     "--model or --keywords)\n")
+        return EXIT_USAGE
+    from ..check_command import resolve_root, usable_root
+    problem = usable_root(args.agents_file)
+    if problem:
+        stderr.write(f"xabsl: error: {problem}\n")
+        return EXIT_USAGE
+    agents_file = resolve_root(args.agents_file)
+    base = agents_file.resolve().parent
+
+    progress = _Progress(stderr)
+    progress.phase(f"load and check {agents_file}")
+    from . import compile_project   # the front end; imported late so `--help` stays fast
+    result = compile_project(agents_file)
+    diagnostics = list(result.diagnostics)
+    model = result.model
+    progress.phase(f"checked {len(result.sources)} files, {len(model.options)} options, "
+                   f"{sum(len(o.states) for o in model.options.values())} states")
+    if result.has_errors:
+        _print_diagnostics(args, result, diagnostics, base, stdout, stderr)
+        return EXIT_ERRORS
+
+    try:
+        artifacts = _emit(args, model, diagnostics, progress)
+    except Exception as e:   # a bug in a back end, never a property of the behavior
+        stderr.write(f"xabsl: internal error: {type(e).__name__}: {e}\n"
+                     "please report this, with the behavior that triggers it\n")
+        return EXIT_USAGE
+
+    written: list[Path] = []
+    for path, data in artifacts:
+        try:
+            write_atomic(path, data)
+        except OSError as e:
+            _print_diagnostics(args, result, diagnostics, base, stdout, stderr)
+            stderr.write(f"xabsl: error: cannot write {path}: {e.strerror or e}\n")
+            return EXIT_USAGE
+        written.append(path)
+    progress.phase("wrote " + ", ".join(str(p) for p in written))
+    _print_diagnostics(args, result, diagnostics, base, stdout, stderr)
+    return EXIT_OK
+
+
+def _emit(args, model, diagnostics: list, progress: _Progress) -> list[tuple[Path, str]]:
+    """All requested artifacts as (path, text), generated before anything is written."""
+    artifacts: list[tuple[Path, str]] = []
+    if args.output:
+        from .backends.ic import emit_ic
+        text = emit_ic(model, diagnostics)
+        progress.phase(f"emitted intermediate code: {text.count(chr(10))} lines")
+        artifacts.append((args.output, text))
+    if args.symbol_table:
+        from .backends.symtab import emit_symtab
+        text = emit_symtab(model)
+        progress.phase(f"emitted symbol table: {text.count(chr(10))} lines")
+        artifacts.append((args.symbol_table, text))
+    if args.model:
+        from .backends.model_json import emit_model_json
+        artifacts.append((args.model, emit_model_json(model)))
+        progress.phase("emitted JSON model")
+    if args.keywords:
+        from .backends.keywords import emit_keywords
+        try:
+            existing = args.keywords.read_text(encoding="utf-8", errors="replace")
+        except OSError:
+            existing = ""
+        text = emit_keywords(model, existing)
+        progress.phase(f"emitted keyword list: {text.count(chr(10))} entries")
+        artifacts.append((args.keywords, text))
+    return artifacts
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Stand-alone entry point (`python -m xabsl.compiler.compile_command`), for tests and benches."""
+    parser = argparse.ArgumentParser(prog="xabsl")
+    sub = parser.add_subparsers(dest="command", required=True)
+    register(sub)
+    args = parser.parse_args(argv)
+    return args.handler(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
