@@ -485,7 +485,7 @@ class _Scope:
         # IfElse: a doc comment before `else` describes the `if` that follows it (spec 2.7)
         description = _doc(else_doc) if else_doc is not None and else_doc.value else _doc(t.doc)
         condition = self.expect(self.expr(t.condition, None), M.BOOLEAN, "the condition of `if`")
-        then = self.tree(t.then, False)
+        then = self.tree(t.then, common)
         orelse = None
         if t.orelse is not None:
             orelse = self.tree(t.orelse, common, t.else_doc)
@@ -778,9 +778,9 @@ class _Scope:
         left = self.expr(e.left, ctx)
         right = self.expr(e.right, ctx)
         want = M.BOOLEAN if op in ("&&", "||") else M.DECIMAL
-        if left.type is None or right.type is None:
+        bad = [x for x in (left, right) if x.type is not None and x.type.kind is not want.kind]
+        if not bad and (left.type is None or right.type is None):
             return M.InvalidExpr(e.span)
-        bad = [x for x in (left, right) if x.type.kind is not want.kind]
         if bad:
             self.a.error(D.OPERAND_TYPES, f"`{op}` needs {_TYPE_NAMES[want.kind]} operands", e.op_span,
                          "use `&&`/`||` to combine conditions" if want is M.DECIMAL and all(

@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
+from .. import diagnostics as D
 from ..diagnostics import Diagnostic, sorted_diagnostics
 from ..source import SourceFile, Span
 from . import CompileResult
@@ -26,6 +27,9 @@ class Completion:
     kind: str          # option, behavior, state, symbol, constant, element, parameter, builtin, keyword
     detail: str
     insert_text: str
+
+
+SYNTAX_CODES = {D.SYNTAX, D.UNEXPECTED_EOF, D.ILLEGAL_CHAR, D.COMMENT_END, D.COMMENT_OPEN}
 
 
 class Workspace:
@@ -84,7 +88,10 @@ class Workspace:
         for f in project.files:
             diags.extend(f.diagnostics)
         diags.extend(semantic.diagnostics)
-        diags.extend(check_model(semantic.model))
+        # Flow warnings on a partly parsed file would be guesses (a state body that did not parse
+        # calls nothing), so they wait until the syntax is right.
+        if not any(d.code in SYNTAX_CODES for d in diags):
+            diags.extend(check_model(semantic.model))
         sources = {f.path: f.source for f in project.files}
         result = CompileResult(semantic.model, sorted_diagnostics(_dedupe(diags)), sources, semantic.references)
         self._last = Analysis(result)

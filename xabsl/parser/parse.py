@@ -131,6 +131,9 @@ def _syntax_error(e: UnexpectedToken, tokens, source: SourceFile) -> Diagnostic:
                  "`if` or `else`; use `/* ... */` or `//` for other comments"]
     elif kind == "INITIAL_COMMENT":
         hints = ["a header comment `/*** ... */` is allowed only as the first thing in a file"]
+    elif _previous(tokens, tok) == "DOC_COMMENT":
+        hints = ["a doc comment must be directly followed by what it describes: an option, namespace, agent, "
+                 "declaration, parameter, `if` or `else`"]
     elif "ELSE" in expected and kind not in expected:
         hints.append("every `if` in a state decision tree needs an `else` branch, e.g. `else stay;`")
     elif kind in _COMPARISONS and _prev_is_comparison_operand(tokens, tok):
@@ -142,6 +145,12 @@ def _syntax_error(e: UnexpectedToken, tokens, source: SourceFile) -> Diagnostic:
     elif kind == "FUNCTION":
         hints = ["`function` is a reserved word; declare host functions as parameterized input symbols"]
     return D.error(D.SYNTAX, f"unexpected {_describe(tok)}", tok.span, *hints)
+
+
+def _previous(tokens, tok) -> str | None:
+    import bisect
+    i = bisect.bisect_left([t.start_pos for t in tokens], tok.start_pos)
+    return tokens[i - 1].type if i > 0 else None
 
 
 def _prev_is_comparison_operand(tokens, tok) -> bool:
