@@ -54,8 +54,6 @@ export class GraphView {
         return;
       }
       const scroll = { left: this.container.scrollLeft, top: this.container.scrollTop };
-      svg.removeAttribute("width");
-      svg.removeAttribute("height");
       svg.classList.add("graph-svg");
       this.container.replaceChildren(svg);
       this.container.scrollLeft = scroll.left;

@@ -1,0 +1,171 @@
+"""The IDE in a real browser: Debian chromium, headless, against `xabsl edit` on a free loopback
+port serving a copy of the example behavior."""
+from __future__ import annotations
+
+import re
+
+import pytest
+
+pytestmark = pytest.mark.browser
+
+OPTION_FILE = "Options/go_to_ball.xabsl"
+
+
+def _workspace_available() -> bool:
+    try:
+        from xabsl.compiler.workspace import Workspace  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+needs_analysis = pytest.mark.skipif(not _workspace_available(), reason="analysis service not available")
+
+
+def open_file(page, path: str) -> None:
+    page.click(f'li.file[data-path="{path}"]')
+    page.wait_for_selector(f'.tab.active[data-path="{path}"]')
+    page.wait_for_function("p => window.xabslIde.pane.path === p", arg=path)
+
+
+def editor_text(page) -> str:
+    return page.evaluate("() => window.xabslIde.pane.view.state.doc.toString()")
+
+
+def set_cursor(page, offset: int) -> None:
+    page.evaluate("o => { const v = window.xabslIde.pane.view; v.focus(); v.dispatch({selection: {anchor: o}}); }", offset)
+
+
+def select(page, start: int, end: int) -> None:
+    page.evaluate("([a, b]) => { const v = window.xabslIde.pane.view; v.focus(); v.dispatch({selection: {anchor: a, head: b}}); }",
+                  [start, end])
+
+
+def cursor_line(page) -> int:
+    return page.evaluate("() => { const s = window.xabslIde.pane.view.state; return s.doc.lineAt(s.selection.main.head).number; }")
+
+
+def states_of(text: str) -> list[str]:
+    return re.findall(r"\bstate\s+([A-Za-z_][\w.]*)", text)
+
+
+def wait_for_graph(page, state: str, timeout: float = 10000) -> None:
+    page.wait_for_selector(f'#option-graph g.node[id="state_{state}"]', timeout=timeout)
+
+
+@needs_analysis
+def test_adding_a_state_adds_its_node_to_the_graph(ide_page):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    text = editor_text(page)
+    first = states_of(text)[0]
+    wait_for_graph(page, first)
+    assert page.locator("#option-graph g.node[id=state_brand_new]").count() == 0
+    set_cursor(page, text.rstrip().rfind("}"))
+    page.keyboard.insert_text("\n  state brand_new {\n    action {\n    }\n  }\n")
+    wait_for_graph(page, "brand_new")
+    assert not page.locator("#option-graph").evaluate("e => e.classList.contains('stale')")
+    for state in states_of(text):
+        assert page.locator(f'#option-graph g.node[id="state_{state}"]').count() == 1
+
+
+@needs_analysis
+def test_an_error_is_shown_at_its_line_and_the_graph_dims(ide_page):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    text = editor_text(page)
+    wait_for_graph(page, states_of(text)[0])
+    match = re.search(r"goto\s+([A-Za-z_][\w.]*)\s*;", text)
+    start, end = match.span(1)
+    line = text[:start].count("\n") + 1
+    select(page, start, end)
+    page.keyboard.type("nowhere")
+    error = page.locator(f'#panel-problems li.problem.error[data-path="{OPTION_FILE}"]').first
+    error.wait_for(timeout=10000)
+    assert error.get_attribute("data-line") == str(line)
+    assert "nowhere" in error.inner_text()
+    page.wait_for_selector(".cm-lintRange-error")
+    assert page.locator(".cm-lintRange-error").first.inner_text() == "nowhere"
+    page.wait_for_selector("#option-graph.stale")
+    assert page.locator("#graph-banner").is_visible()
+    # the last good graph is still there
+    assert page.locator(f'#option-graph g.node[id="state_{states_of(text)[0]}"]').count() == 1
+    # a problem jumps to its source
+    set_cursor(page, 0)
+    error.click()
+    assert cursor_line(page) == line
+
+
+@needs_analysis
+def test_completion_after_goto_offers_the_states_of_the_option(ide_page):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    text = editor_text(page)
+    wait_for_graph(page, states_of(text)[0])
+    match = re.search(r"goto\s+([A-Za-z_][\w.]*)\s*;", text)
+    select(page, match.start(1), match.end(1))
+    page.keyboard.press("Backspace")
+    page.keyboard.press("Control+Space")
+    popup = page.locator(".cm-tooltip-autocomplete")
+    popup.wait_for(timeout=10000)
+    labels = popup.locator(".cm-completionLabel").all_inner_texts()
+    for state in states_of(text):
+        assert state in labels, labels
+
+
+@needs_analysis
+def test_clicking_a_graph_node_moves_the_cursor_to_its_state(ide_page):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    text = editor_text(page)
+    last = states_of(text)[-1]
+    wait_for_graph(page, last)
+    set_cursor(page, 0)
+    page.click(f'#option-graph g.node[id="state_{last}"]')
+    expected = text[:re.search(rf"\bstate\s+{re.escape(last)}\b", text).start()].count("\n") + 1
+    page.wait_for_function("l => { const s = window.xabslIde.pane.view.state; return s.doc.lineAt(s.selection.main.head).number === l; }",
+                           arg=expected)
+    # and the state under the cursor is highlighted in the graph
+    page.wait_for_selector(f'#option-graph g.node.current[id="state_{last}"]')
+
+
+def test_an_unsaved_edit_survives_a_page_reload(ide_page):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    set_cursor(page, 0)
+    page.keyboard.type("// not saved yet\n")
+    page.wait_for_selector(f'.tab.dirty[data-path="{OPTION_FILE}"]')
+    page.reload()
+    page.wait_for_selector("body[data-ready=true]")
+    page.wait_for_function("p => window.xabslIde.pane.path === p", arg=OPTION_FILE)
+    assert editor_text(page).startswith("// not saved yet\n")
+    assert page.locator(f'.tab.dirty[data-path="{OPTION_FILE}"]').count() == 1
+
+
+def test_save_writes_the_file_and_clears_the_draft(ide_page, behavior_copy):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    set_cursor(page, 0)
+    page.keyboard.type("// saved\n")
+    page.keyboard.press("Control+s")
+    page.wait_for_selector(f'.tab:not(.dirty)[data-path="{OPTION_FILE}"]')
+    assert (behavior_copy / OPTION_FILE).read_text().startswith("// saved\n")
+    page.reload()
+    page.wait_for_selector("body[data-ready=true]")
+    page.wait_for_function("p => window.xabslIde.pane.path === p", arg=OPTION_FILE)
+    assert page.locator(f'.tab.dirty[data-path="{OPTION_FILE}"]').count() == 0
+
+
+def test_a_file_changed_on_disk_offers_reload_or_keep_mine(ide_page, behavior_copy):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    set_cursor(page, 0)
+    page.keyboard.type("// mine\n")
+    page.wait_for_selector(f'.tab.dirty[data-path="{OPTION_FILE}"]')
+    target = behavior_copy / OPTION_FILE
+    target.write_text("// theirs\n" + target.read_text())
+    bar = page.locator("#conflict-bar")
+    bar.wait_for(state="visible", timeout=10000)
+    bar.locator("button.reload").click()
+    page.wait_for_function("() => window.xabslIde.pane.view.state.doc.toString().startsWith('// theirs')")
+    assert page.locator(f'.tab.dirty[data-path="{OPTION_FILE}"]').count() == 0
