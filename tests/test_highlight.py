@@ -33,7 +33,7 @@ def tokens(text: str) -> list[tuple[object, str]]:
     return [
         (ttype, value)
         for ttype, value in XabslLexer().get_tokens(text)
-        if ttype not in Whitespace and value.strip()
+        if ttype not in Whitespace
     ]
 
 
@@ -204,3 +204,11 @@ def test_lexer_class_directly() -> None:
     assert lexer.name == "XABSL"
     assert lexer.aliases == ["xabsl"]
     assert lexer.filenames == ["*.xabsl", "*.yabsl"]
+
+
+def test_only_ascii_is_significant_outside_comments() -> None:
+    # Non-ASCII space or digits are illegal characters outside comments and strings (1.1).
+    assert (Error, "\u00a0") in tokens("a\u00a0b")
+    assert (Error, "\u0663") in tokens("\u0663")
+    # ... but fine inside comments and strings.
+    assert tokens('/** Schüsse */ "µs"') == [(String.Doc, "/** Schüsse */"), (String.Double, '"µs"')]

@@ -58,7 +58,8 @@ _OTHER = tuple(
 # The keyword rule: the keyword must be the whole run of identifier characters.
 _WORD_END = r"(?![A-Za-z0-9_.])"
 _IDENT = r"[A-Za-z_][A-Za-z0-9_.]*"
-_SPACE = r"(\s+)"
+# Only ASCII is significant outside comments and strings (1.1): no Unicode \s or \d.
+_SPACE = r"[ \t\r\n\f\v]+"
 
 
 def _keywords(group: tuple[str, ...]) -> object:
@@ -76,7 +77,7 @@ class XabslLexer(RegexLexer):
 
     tokens = {
         "root": [
-            (r"\s+", Whitespace),
+            (_SPACE, Whitespace),
             # Line comment: up to the end of the line (or of the text).
             (r"//[^\r\n]*", Comment.Single),
             # Comments, longest opener first; the closing */ is searched after the opener.
@@ -89,11 +90,11 @@ class XabslLexer(RegexLexer):
             (r"/\*[\s\S]*", Comment.Multiline),
             (r"\*/", Error),  # X3257: end of comment without start
             # Declarations and state names: highlight the declared name.
-            (r"(option|agent|behavior)" + _SPACE + "(" + _IDENT + ")",
+            (r"(option|agent|behavior)(" + _SPACE + ")(" + _IDENT + ")",
              bygroups(Keyword, Whitespace, Name.Function)),
-            (r"(namespace)" + _SPACE + "(" + _IDENT + ")",
+            (r"(namespace)(" + _SPACE + ")(" + _IDENT + ")",
              bygroups(Keyword.Namespace, Whitespace, Name.Namespace)),
-            (r"(state|goto)" + _SPACE + "(" + _IDENT + ")",
+            (r"(state|goto)(" + _SPACE + ")(" + _IDENT + ")",
              bygroups(Keyword, Whitespace, Name.Label)),
             (_keywords(_TYPES), Keyword.Type),
             (_keywords(_CONSTANTS), Keyword.Constant),
@@ -101,10 +102,11 @@ class XabslLexer(RegexLexer):
             (_keywords(_DECLARATIONS), Keyword.Declaration),
             (_keywords(_NAMESPACE), Keyword.Namespace),
             (_keywords(_OTHER), Keyword),
-            (r"\d+(?:\.\d*)?", Number.Float),
+            (r"[0-9]+(?:\.[0-9]*)?", Number.Float),
             (r"@" + _IDENT, Name.Variable),
             # A call: name [option|behavior] ( ...
-            (_IDENT + r"(?=\s*(?:(?:option|behavior)\s*)?\()", Name.Function),
+            (_IDENT + r"(?=[ \t\r\n\f\v]*(?:(?:option|behavior)[ \t\r\n\f\v]*)?\()",
+             Name.Function),
             (_IDENT, Name),
             (r'"[^"]*"', String.Double),
             (r'"[\s\S]*', String.Double),  # unterminated string
