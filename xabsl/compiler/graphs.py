@@ -272,10 +272,6 @@ def option_graph_dot(model: M.Model, option_name: str, *, links: Links = NO_LINK
     for state in option.states:
         out.append(f"    {dot_quote(state_node_id(state.name))}{_attrs(**_state_attrs(option, state, links))};")
     out.append("  }")
-    initial = option.initial_state
-    if initial is not None:
-        # rank hint: the initial state on top
-        out.append(f"  {{ rank=min; {dot_quote(state_node_id(initial.name))}; }}")
 
     def label_of(labels: list[str]) -> str | None:
         if not edge_labels or not labels:

@@ -1,0 +1,136 @@
+"""Pseudo code of decision trees and action lists as HTML, with every name linked to its
+definition (editor plan 3: "decision-tree graph and pseudo code").
+
+The text follows XABSL source syntax: the common decision tree comes first and the state's own
+tree is its final `else` (spec 4.4); common action entries precede the state's own (spec 4.5).
+A `Linker` decides what a name links to, so the same code serves the site and the editor preview.
+"""
+from __future__ import annotations
+
+from typing import Callable
+
+from markupsafe import Markup, escape
+
+from xabsl.compiler import model as M
+from xabsl.compiler.graphs import expression_text
+
+Linker = Callable[[object, str], str]
+"""`link(declaration, text) -> HTML` for a name; must escape `text`."""
+
+
+def kind_of(obj: object) -> str:
+    """A short kind word for a declaration (used in CSS classes and `data-ref`)."""
+    if isinstance(obj, M.OutputSymbol):
+        return "internal" if obj.internal else "output"
+    return {
+        M.InputSymbol: "input", M.Constant: "constant", M.Parameter: "parameter",
+        M.EnumElement: "element", M.Enumeration: "enum", M.Option: "option", M.State: "state",
+        M.BasicBehavior: "behavior", M.Builtin: "builtin", M.Agent: "agent",
+    }.get(type(obj), "name")
+
+
+def expression_html(expr: M.Expr, link: Linker) -> Markup:
+    """An expression as HTML with linked names."""
+    return Markup(expression_text(expr, decorate=link, escape=lambda s: str(escape(s))))
+
+
+def _doc(text: str) -> str:
+    return f'<span class="doc-comment">/** {escape(text)} */</span>'
+
+
+def _kw(word: str) -> str:
+    return f'<span class="kw">{word}</span>'
+
+
+class _Lines:
+    def __init__(self) -> None:
+        self.lines: list[tuple[int, str, bool]] = []
+
+    def add(self, indent: int, html: str, common: bool) -> None:
+        self.lines.append((indent, html, common))
+
+    def html(self) -> Markup:
+        out = []
+        for indent, html, common in self.lines:
+            cls = "pc-line common" if common else "pc-line"
+            out.append(f'<span class="{cls}">{"  " * indent}{html}</span>')
+        return Markup('<pre class="pseudocode">' + "\n".join(out) + "</pre>")
+
+
+def transition_html(transition: M.Transition, link: Linker) -> str:
+    if transition.stay:
+        return f"{_kw('stay')};"
+    target = transition.target
+    name = link(target, target.name) if target is not None else "?"
+    return f"{_kw('goto')} {name};"
+
+
+def decision_html(option: M.Option, state: M.State, link: Linker) -> Markup:
+    """The decision of a state (common tree first) as linked pseudo code."""
+    lines = _Lines()
+
+    def branch(tree: M.DecisionTree, indent: int, common: bool) -> None:
+        if isinstance(tree, M.Transition):
+            lines.add(indent, transition_html(tree, link), common)
+        else:
+            emit_if(tree, indent, "", common, None)
+
+    def emit_if(node: M.IfNode, indent: int, prefix: str, common: bool, tail) -> None:
+        if node.description:
+            lines.add(indent, _doc(node.description), common)
+        lines.add(indent, f"{prefix}{_kw('if')} ({expression_html(node.condition, link)})", common)
+        branch(node.then, indent + 1, common)
+        rest = node.orelse
+        if rest is None:
+            if tail is not None:
+                tail(indent)
+        elif isinstance(rest, M.IfNode):
+            emit_if(rest, indent, _kw("else") + " ", common, tail)
+        else:
+            lines.add(indent, _kw("else"), common)
+            branch(rest, indent + 1, common)
+
+    def own(indent: int, after_common: bool) -> None:
+        tree = state.decision
+        if tree is None:
+            if after_common:
+                lines.add(indent, _kw("else"), False)
+                indent += 1
+            lines.add(indent, f"{_kw('stay')}; <span class=\"comment\">// no decision block</span>", False)
+        elif isinstance(tree, M.IfNode) and after_common:
+            emit_if(tree, indent, _kw("else") + " ", False, None)
+        elif after_common:
+            lines.add(indent, _kw("else"), False)
+            branch(tree, indent + 1, False)
+        else:
+            branch(tree, indent, False)
+
+    if isinstance(option.common_decision, M.IfNode):
+        emit_if(option.common_decision, 0, "", True, lambda indent: own(indent, True))
+    else:
+        own(0, False)
+    return lines.html()
+
+
+def call_html(action: M.OptionCall | M.BehaviorCall, link: Linker) -> str:
+    callee = action.option if isinstance(action, M.OptionCall) else action.behavior
+    args = ", ".join(f"{link(a.param, a.param.name)} = {expression_html(a.value, link)}" for a in action.args)
+    return f"{link(callee, callee.name)}({args});"
+
+
+def action_html(action: M.Action, link: Linker) -> str:
+    if isinstance(action, M.Assign):
+        return f"{link(action.symbol, action.symbol.name)} = {expression_html(action.value, link)};"
+    return call_html(action, link)
+
+
+def actions_html(option: M.Option, state: M.State, link: Linker) -> Markup:
+    """The action list a state executes (common action first) as linked pseudo code."""
+    lines = _Lines()
+    for action in option.common_action:
+        lines.add(0, action_html(action, link), True)
+    for action in state.actions:
+        lines.add(0, action_html(action, link), False)
+    if not lines.lines:
+        lines.add(0, '<span class="comment">// no actions</span>', False)
+    return lines.html()
