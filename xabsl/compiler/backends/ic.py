@@ -10,7 +10,8 @@ The lowering builds typed nodes (`ic_nodes`); `ic_nodes.print_ic` writes them.
 
 Boolean conditionals (`b = c ? x : y`): the reference compiler emits `q` in boolean context,
 which the reference engine cannot load. Our engine accepts `q` there (a superset of the format),
-so we emit `q` as the reference does and report warning XB208 at each such expression.
+so we emit `q` as the reference does and report warning XB208 at each such expression (unless
+the front end has reported it there already).
 """
 from __future__ import annotations
 
@@ -73,8 +74,10 @@ class _Lowering:
             m.Comparison: self._comparison, m.Logical: self._logical,
             m.Conditional: self._conditional, m.InvalidExpr: self._invalid,
         }
-        # A boolean conditional inside the common decision is lowered once per state; warn once.
+        # A boolean conditional inside the common decision is lowered once per state: warn once.
+        # The front end may have reported XB208 at the same place already: then say nothing more.
         self._warned: set[int] = set()
+        self._reported = {d.span for d in diagnostics or () if d.code == diag.BOOLEAN_CONDITIONAL}
 
     # -- expressions (spec 7)
     def expr(self, e: m.Expr) -> n.Expr:
@@ -130,7 +133,7 @@ class _Lowering:
     def _conditional(self, e: m.Conditional) -> n.Expr:
         if e.type is not None and e.type.kind is m.TypeKind.BOOLEAN and id(e) not in self._warned:
             self._warned.add(id(e))
-            if self.diagnostics is not None:
+            if self.diagnostics is not None and e.span not in self._reported:
                 self.diagnostics.append(diag.warning(
                     diag.BOOLEAN_CONDITIONAL,
                     "boolean `?:` written as `q` in boolean context: our engine loads it, "
