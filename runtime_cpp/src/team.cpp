@@ -65,6 +65,11 @@ void Engine::generateOutgoingMessage(TeamMessage& m) const {
   m.coopStatesExecuted.clear();
   m.coopStatesEntering.clear();
   m.coopStatesOptionExecuted.clear();
+  // Capacity for every id once, so a host reusing `m` stops allocating after the first tick.
+  std::size_t n = impl_->coopStates.size();
+  m.coopStatesExecuted.reserve(n);
+  m.coopStatesEntering.reserve(n);
+  m.coopStatesOptionExecuted.reserve(n);
   for (int i = 0; i < static_cast<int>(impl_->coopStates.size()); ++i) {
     const CoopState& c = impl_->coopStates[i];
     const Option& o = impl_->options[impl_->states[c.state].option];

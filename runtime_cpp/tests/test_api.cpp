@@ -1,0 +1,135 @@
+// Host API: registration variants, root actions, debug data, observers.
+#include "test_support.h"
+
+namespace xabsl::test {
+namespace {
+
+struct CountingObserver : TickObserver {
+  int ticks = 0;
+  std::size_t lastNodes = 0;
+  void onTick(const ActivationGraph& g) override {
+    ++ticks;
+    lastNodes = g.nodes.size();
+  }
+};
+
+TEST(Api, GetterWithContextAndSetterGetterOutputs) {
+  Recorder rec;
+  Engine e(&rec);
+  struct Host {
+    double in = 7;
+    double out = 0;
+    int sets = 0;
+  } host;
+  ASSERT_TRUE(e.registerDecimalInputSymbol("in", [](void* c) { return static_cast<Host*>(c)->in; }, &host));
+  ASSERT_TRUE(e.registerDecimalOutputSymbol(
+      "out", [](void* c, double v) { static_cast<Host*>(c)->out = v; ++static_cast<Host*>(c)->sets; },
+      [](void* c) { return static_cast<Host*>(c)->out; }, &host));
+  ASSERT_TRUE(e.load("0 0 1 root 0 1 s n s 0 1 d out * i in 0 v 2 t s 1 ag root").ok);
+  e.execute(0);
+  EXPECT_EQ(host.out, 14);
+  EXPECT_EQ(host.sets, 1);
+  EXPECT_EQ(e.outputSymbolValue(e.findOutputSymbol("out", SymbolType::Decimal)), 14);
+}
+
+TEST(Api, RegistrationMisuseIsReported) {
+  Rig r;
+  EXPECT_FALSE(r.engine.registerInputSymbolDecimalParameter("nope", "nope.x", &r.dv("x")));
+  EXPECT_TRUE(r.rec.hasError("unknown-symbol"));
+  EXPECT_TRUE(r.engine.registerEnumElement("E", "E.a", 1));
+  EXPECT_FALSE(r.engine.registerEnumElement("E", "E.a", 2));
+  EXPECT_TRUE(r.rec.hasError("duplicate-element"));
+  EXPECT_FALSE(r.engine.registerBasicBehaviorEnumeratedParameter("nobb", "nobb.p", "E", &r.ev("p")));
+  r.behavior("bb");
+  EXPECT_FALSE(r.engine.registerBasicBehaviorEnumeratedParameter("bb", "bb.p", "Empty", &r.ev("p")));
+  EXPECT_TRUE(r.rec.hasError("unknown-enumeration"));
+  EXPECT_FALSE(r.engine.registerDecimalInputSymbol("null", static_cast<const double*>(nullptr)));
+  EXPECT_TRUE(r.rec.hasError("null-binding"));
+  r.behavior("bb");
+  EXPECT_TRUE(r.rec.hasError("duplicate-behavior"));
+}
+
+TEST(Api, BasicBehaviorEnumeratedParameterStartsAtFirstElement) {
+  Rig r;
+  r.engine.registerEnumElement("E", "E.a", 9);
+  r.behavior("bb");
+  int p = -5;
+  ASSERT_TRUE(r.engine.registerBasicBehaviorEnumeratedParameter("bb", "bb.p", "E", &p));
+  EXPECT_EQ(p, 9);
+}
+
+TEST(Api, AgentsAndRootActions) {
+  Rig r;
+  r.decimalOutput("x");
+  r.behavior("bb");
+  double bbp = 0;
+  r.engine.registerBasicBehaviorDecimalParameter("bb", "bb.p", &bbp);
+  r.load("0 0 2 one 0 two 1 d two.p "
+         "1 s n s 0 1 d x v 1 t s "
+         "1 s n s 0 1 d x p two.p t s "
+         "2 first one second two");
+  EXPECT_EQ(r.engine.agentCount(), 2);
+  EXPECT_EQ(r.engine.agentName(1), "second");
+  EXPECT_EQ(r.engine.agentRootOption(1), "two");
+  r.engine.execute(0);
+  EXPECT_EQ(r.dv("x"), 1);
+  EXPECT_FALSE(r.engine.selectAgent("nobody"));
+  ASSERT_TRUE(r.engine.selectAgent("second"));
+  EXPECT_EQ(r.engine.selectedAgent(), "second");
+  ASSERT_TRUE(r.engine.setRootDecimalParameter(0, "two.p", 5));
+  r.engine.execute(10);
+  EXPECT_EQ(r.dv("x"), 5);
+  EXPECT_TRUE(r.engine.selectAgent("second"));  // same agent: root parameters stay
+  r.engine.execute(20);
+  EXPECT_EQ(r.dv("x"), 5);
+
+  r.engine.clearRootActions();
+  ASSERT_TRUE(r.engine.addRootBasicBehavior("bb"));
+  ASSERT_TRUE(r.engine.setRootDecimalParameter(0, "bb.p", 2.5));
+  ASSERT_TRUE(r.engine.addRootDecimalAssignment("x", 77));
+  ASSERT_TRUE(r.engine.addRootOption("one"));
+  EXPECT_FALSE(r.engine.addRootOption("three"));
+  EXPECT_EQ(r.engine.rootActionCount(), 3);
+  r.engine.execute(30);
+  EXPECT_EQ(bbp, 2.5);
+  EXPECT_EQ(r.dv("x"), 1);  // option 'one' runs after the assignment
+  EXPECT_EQ(r.tree(), "@bb one:s");
+  EXPECT_FALSE(r.engine.setRootDecimalParameter(1, "x", 1));  // assignments have no parameters
+  r.engine.resetRootActions();
+  EXPECT_EQ(r.engine.rootActionCount(), 1);
+}
+
+TEST(Api, ObserverAndRecordingSwitch) {
+  Rig r;
+  r.load("0 0 1 root 0 1 s n s 0 0 t s 1 ag root");
+  CountingObserver obs;
+  r.engine.setTickObserver(&obs);
+  r.engine.execute(0);
+  EXPECT_EQ(obs.ticks, 1);
+  EXPECT_EQ(obs.lastNodes, 1u);
+  r.engine.setRecordActivation(false);
+  r.engine.execute(1);
+  EXPECT_EQ(obs.lastNodes, 0u);
+  r.engine.setTickObserver(nullptr);
+  r.engine.execute(2);
+  EXPECT_EQ(obs.ticks, 2);
+}
+
+TEST(Api, DescriptionsOfTheLoadedBehavior) {
+  Rig r;
+  r.engine.registerEnumElement("E", "E.a", 0);
+  r.load("0 0 1 root 2 d root.x e E root.m 2 a n b c 3 b 0 0 t a 1 0 t b 1 ag root");
+  const OptionInfo& o = r.engine.optionInfo(0);
+  EXPECT_EQ(o.parameters.size(), 2u);
+  EXPECT_EQ(o.parameters[1].type, SymbolType::Enumerated);
+  EXPECT_EQ(o.initialState, 1);
+  EXPECT_EQ(o.states[1].coop, StateInfo::Coop::Capacity);
+  EXPECT_EQ(o.states[1].coopNumber, 3);
+  EXPECT_EQ(o.states[1].coopId, 0);
+  EXPECT_TRUE(o.states[1].target);
+  EXPECT_EQ(r.engine.cooperativeStateCount(), 1);
+  EXPECT_EQ(r.engine.enumerationInfo(0).name, "E");
+}
+
+}  // namespace
+}  // namespace xabsl::test

@@ -1,0 +1,426 @@
+// One scenario per rule of engine.md §4-§8 and per item of its traps
+// checklist (§15). Intermediate code is written inline; the loader ignores line
+// layout, so each IC string lists its tokens separated by spaces.
+#include "test_support.h"
+
+namespace xabsl::test {
+namespace {
+
+// Trap 1: omitted enumerated parameters get raw 0; storage starts at the first element.
+TEST(Semantics, OmittedEnumeratedParameterIsRawZero) {
+  Rig r;
+  r.engine.registerEnumElement("E", "E.a", 5);
+  r.engine.registerEnumElement("E", "E.b", 7);
+  r.load("0 0 2 child 1 e E child.m root 0 "
+         "1 s n s 0 0 t s "
+         "1 s n s 0 1 o child 0 t s "
+         "1 ag root");
+  int child = r.engine.findOption("child");
+  EXPECT_EQ(r.engine.optionParameterValue(child, 0), 5);  // storage starts at the first element
+  r.engine.execute(0);
+  EXPECT_EQ(r.engine.optionParameterValue(child, 0), 0);  // raw 0, not E.a
+}
+
+// Trap 2: all parameters are rewritten on every call; omitted ones become 0.
+TEST(Semantics, OmittedParametersAreZeroedOnEveryCall) {
+  Rig r;
+  r.booleanInput("flag");
+  r.load("0 0 2 child 2 d child.p b child.q root 0 "
+         "1 s n s 0 0 t s "
+         "2 a n b n a "
+         "0 1 o child 2 d child.p v 3 b child.q v true i i flag 0 t b t a "
+         "0 1 o child 0 i i flag 0 t b t a "
+         "1 ag root");
+  int child = r.engine.findOption("child");
+  r.engine.execute(0);
+  EXPECT_EQ(r.engine.optionParameterValue(child, 0), 3);
+  EXPECT_EQ(r.engine.optionParameterValue(child, 1), 1);
+  r.bv("flag") = true;
+  r.engine.execute(100);
+  EXPECT_EQ(r.tree(), "root:b child:s");
+  EXPECT_EQ(r.engine.optionParameterValue(child, 0), 0);
+  EXPECT_EQ(r.engine.optionParameterValue(child, 1), 0);
+}
+
+// Trap 3: inactive options keep their state and parameters; reactivation
+// restarts at the initial state; staying active keeps the state across parents.
+const char* kThreeLevel =
+    "0 0 2 child 1 d child.p root 0 "
+    // child: s0 -> s1 immediately, s1 stays
+    "2 s0 n s1 n s0 0 0 t s1 0 0 t s1 "
+    // root: a calls child(p=1), b calls child(p=2), c calls nothing; moves by input `go` (0,1,2)
+    "3 a n b n c n a "
+    "0 1 o child 1 d child.p v 1 i = i go 0 v 1 t b i = i go 0 v 2 t c t a "
+    "0 1 o child 1 d child.p v 2 i = i go 0 v 0 t a i = i go 0 v 2 t c t b "
+    "0 0 i = i go 0 v 0 t a i = i go 0 v 1 t b t c "
+    "1 ag root";
+
+TEST(Semantics, StateSurvivesParentChangeAndRestartsAfterInactivity) {
+  Rig r;
+  r.decimalInput("go");
+  r.load(kThreeLevel);
+  int child = r.engine.findOption("child");
+  r.engine.execute(0);
+  EXPECT_EQ(r.tree(), "root:a child:s1");
+  r.dv("go") = 1;
+  r.engine.execute(100);  // parent changes state, child stays active: keeps s1 and its timer
+  EXPECT_EQ(r.tree(), "root:b child:s1");
+  EXPECT_EQ(r.node("child")->behaviorTime, 100u);
+  r.dv("go") = 2;
+  r.engine.execute(200);
+  EXPECT_EQ(r.tree(), "root:c");
+  EXPECT_EQ(r.engine.optionActiveState(child), 1);      // stale state kept
+  EXPECT_EQ(r.engine.optionParameterValue(child, 0), 2);  // stale parameters kept
+  EXPECT_FALSE(r.engine.optionWasActive(child));
+  r.dv("go") = 0;
+  r.engine.execute(300);
+  EXPECT_EQ(r.tree(), "root:a child:s1");
+  EXPECT_EQ(r.node("child")->previousState, 0);  // restarted in s0, then one transition
+  EXPECT_EQ(r.node("child")->behaviorTime, 0u);
+}
+
+// Trap 4: decision before actions, the initial state's decision runs in the
+// activation tick, at most one transition per tick.
+TEST(Semantics, OneTransitionPerTickAndInitialDecisionRuns) {
+  Rig r;
+  r.decimalOutput("out");
+  r.load("0 0 1 root 0 "
+         "3 a n b n c n a "
+         "0 1 d out v 1 t b "
+         "0 1 d out v 2 t c "
+         "0 1 d out v 3 t c "
+         "1 ag root");
+  r.engine.execute(0);
+  EXPECT_EQ(r.tree(), "root:b");
+  EXPECT_EQ(r.dv("out"), 2);  // a's actions never ran
+  r.engine.execute(10);
+  EXPECT_EQ(r.tree(), "root:c");
+  EXPECT_EQ(r.dv("out"), 3);
+}
+
+// Trap 5: stay and goto-self never reset state_time.
+TEST(Semantics, StayAndSelfGotoKeepStateTime) {
+  Rig r;
+  r.decimalOutput("st");
+  r.booleanInput("self");
+  r.load("0 0 1 root 0 "
+         "1 a n a "
+         "0 1 d st s i i self 0 t a t a "
+         "1 ag root");
+  r.engine.execute(1000);
+  EXPECT_EQ(r.dv("st"), 0);
+  r.engine.execute(1250);
+  EXPECT_EQ(r.dv("st"), 250);
+  r.bv("self") = true;
+  r.engine.execute(1500);
+  EXPECT_EQ(r.dv("st"), 500);
+}
+
+// state_time is 0 in the actions after a transition; option_time counts from activation.
+TEST(Semantics, TimersAfterTransition) {
+  Rig r;
+  r.decimalOutput("st");
+  r.decimalOutput("ot");
+  r.load("0 0 1 root 0 "
+         "2 a n b n a "
+         "0 0 i > s v 100 t b t a "
+         "0 2 d st s d ot t t b "
+         "1 ag root");
+  r.engine.execute(50);
+  r.engine.execute(200);  // a's state_time 150 > 100 -> b
+  EXPECT_EQ(r.dv("st"), 0);
+  EXPECT_EQ(r.dv("ot"), 150);
+  r.engine.execute(260);
+  EXPECT_EQ(r.dv("st"), 60);
+  EXPECT_EQ(r.dv("ot"), 210);
+}
+
+// Trap 6: action_done sees the child's state of the previous tick; basic behaviors never count.
+TEST(Semantics, ActionDoneLagsOneTickAndIgnoresBasicBehaviors) {
+  Rig r;
+  r.behavior("bb");
+  r.load("0 0 2 child 0 root 0 "
+         "2 w n done n w 0 0 t done 1 0 t done "
+         "2 run n fin n run "
+         "0 2 a bb 0 o child 0 i t t fin t run "
+         "1 0 t fin "
+         "1 ag root");
+  r.engine.execute(0);  // child enters done in tick 0
+  EXPECT_EQ(r.tree(), "root:run @bb child:done");
+  r.engine.execute(10);  // parent sees it now
+  EXPECT_EQ(r.tree(), "root:fin");
+}
+
+TEST(Semantics, ActionDoneFalseWithOnlyBasicBehaviors) {
+  Rig r;
+  r.behavior("bb");
+  r.load("0 0 1 root 0 "
+         "2 run n fin n run "
+         "0 1 a bb 0 i t t fin t run "
+         "1 0 t fin "
+         "1 ag root");
+  for (TimeMs t = 0; t < 50; t += 10) r.engine.execute(t);
+  EXPECT_EQ(r.tree(), "root:run @bb");
+}
+
+// Trap 7: assignments write through immediately, the last one wins, `o` reads
+// the current host value, unassigned symbols keep theirs.
+TEST(Semantics, OutputsImmediateLastWinsAndReadBack) {
+  Rig r;
+  r.decimalOutput("x");
+  r.decimalOutput("y");
+  r.decimalOutput("untouched");
+  r.load("0 0 2 child 0 root 0 "
+         "1 s n s 0 1 d x v 5 t s "
+         "1 s n s 0 4 d x v 1 o child 0 d y o x d x + o x v 10 t s "
+         "1 ag root");
+  r.dv("untouched") = 42;
+  r.engine.execute(0);
+  EXPECT_EQ(r.dv("y"), 5);   // read the child's assignment
+  EXPECT_EQ(r.dv("x"), 15);  // parent's later assignment wins
+  EXPECT_EQ(r.dv("untouched"), 42);
+  EXPECT_FALSE(r.engine.outputSymbolWasSet(r.engine.findOutputSymbol("untouched", SymbolType::Decimal)));
+}
+
+TEST(Semantics, SetterCalledForEveryAssignment) {
+  Rig r;
+  std::vector<double> sets;
+  double stored = 0;
+  r.engine.registerDecimalOutputSymbol("x", std::function<void(double)>([&](double v) {
+                                          sets.push_back(v);
+                                          stored = v;
+                                        }),
+                                        std::function<double()>([&] { return stored; }));
+  r.load("0 0 1 root 0 1 s n s 0 3 d x v 1 d x v 2 d x + o x v 1 t s 1 ag root");
+  r.engine.execute(0);
+  EXPECT_EQ(sets, (std::vector<double>{1, 2, 3}));
+}
+
+// Trap 8: inputs are re-read (parameters re-written) on every evaluation;
+// short-circuit and untaken branches skip them.
+TEST(Semantics, InputsReadOnEveryUseAndSkippedWhenNotEvaluated) {
+  Rig r;
+  int calls = 0;
+  double arg = -1;
+  int changed = 0;
+  r.engine.registerDecimalInputSymbol("f", [&] {
+    ++calls;
+    return arg * 2;
+  });
+  r.engine.registerInputSymbolDecimalParameter("f", "f.a", &arg);
+  r.engine.registerInputSymbolParametersChanged("f", [&] { ++changed; });
+  r.booleanInput("no");
+  r.decimalOutput("out");
+  r.decimalOutput("out2");
+  r.booleanOutput("out3");
+  r.load("0 0 1 root 0 1 s n s 0 3 "
+         "d out + i f 1 d f.a v 3 i f 1 d f.a v 4 "  // two reads
+         "d out2 q i no 0 i f 1 d f.a v 7 v 1 "      // untaken branch: no read
+         "b out3 & 2 i no 0 = i f 0 v 0 "            // short circuit: no read
+         "t s 1 ag root");
+  r.engine.execute(0);
+  EXPECT_EQ(calls, 2);
+  EXPECT_EQ(r.dv("out"), 14);
+  EXPECT_EQ(r.dv("out2"), 1);
+  EXPECT_EQ(changed, 2);  // -1 -> 3 -> 4
+  r.engine.execute(10);
+  EXPECT_EQ(calls, 4);
+  EXPECT_EQ(changed, 4);  // 4 -> 3 -> 4
+}
+
+TEST(Semantics, OrShortCircuitsOnTrueAndEmptyOperandLists) {
+  Rig r;
+  int calls = 0;
+  r.engine.registerBooleanInputSymbol("t", [&] { ++calls; return true; });
+  r.booleanOutput("a");
+  r.booleanOutput("b");
+  r.booleanOutput("c");
+  r.load("0 0 1 root 0 1 s n s 0 3 b a | 3 i t 0 i t 0 i t 0 b b & 0 b c | 0 t s 1 ag root");
+  r.bv("c") = true;
+  r.engine.execute(0);
+  EXPECT_EQ(calls, 1);
+  EXPECT_TRUE(r.bv("a"));
+  EXPECT_TRUE(r.bv("b"));   // & 0 = true
+  EXPECT_FALSE(r.bv("c"));  // | 0 = false
+}
+
+// Trap 9: division by zero yields a / 1e-7; modulo truncates; modulo by zero is 0 plus a message.
+TEST(Semantics, DivisionAndModulo) {
+  Rig r;
+  r.decimalInput("zero");
+  for (const char* n : {"div", "mod", "modneg", "modzero", "modbig"}) r.decimalOutput(n);
+  r.load("0 0 1 root 0 1 s n s 0 5 "
+         "d div d v 3 i zero 0 "
+         "d mod % v 7.9 v 2.5 "
+         "d modneg % v -7 v 3 "
+         "d modzero % v 5 v 0.5 "
+         "d modbig % v 1e300 v 3 "
+         "t s 1 ag root");
+  r.engine.execute(0);
+  EXPECT_EQ(r.dv("div"), 3 / 1e-7);
+  EXPECT_EQ(r.dv("mod"), 1);      // 7 % 2
+  EXPECT_EQ(r.dv("modneg"), -1);  // sign follows the dividend
+  EXPECT_EQ(r.dv("modzero"), 0);
+  EXPECT_EQ(r.dv("modbig"), 0);
+  EXPECT_EQ(r.rec.messages.size(), 2u);
+  r.engine.execute(10);
+  EXPECT_EQ(r.rec.messages.size(), 2u);  // once per expression site
+  EXPECT_FALSE(r.engine.errorsOccurred());  // a message, execution continues
+}
+
+// Trap 10: boolean `q` is accepted (the reference cannot load it); a bare
+// element cannot be the left operand of an enumerated comparison.
+TEST(Semantics, BooleanConditionalIsAccepted) {
+  Rig r;
+  r.booleanInput("c");
+  r.booleanOutput("out");
+  r.load("0 0 1 root 0 1 s n s 0 1 b out q i c 0 v false v true t s 1 ag root");
+  r.engine.execute(0);
+  EXPECT_TRUE(r.bv("out"));
+  r.bv("c") = true;
+  r.engine.execute(1);
+  EXPECT_FALSE(r.bv("out"));
+}
+
+TEST(Semantics, EnumeratedComparisonAndConditional) {
+  Rig r;
+  r.engine.registerEnumElement("E", "E.a", 3);
+  r.engine.registerEnumElement("E", "E.b", 4);
+  int in = 4, out = 0;
+  r.engine.registerEnumeratedInputSymbol("in", "E", &in);
+  r.engine.registerEnumeratedOutputSymbol("out", "E", &out);
+  r.booleanOutput("eq");
+  r.load("0 0 1 root 0 1 s n s 0 2 "
+         "b eq c i in 0 v E.b "
+         "e out q c i in 0 v E.a v E.b v E.a "
+         "t s 1 ag root");
+  r.engine.execute(0);
+  EXPECT_TRUE(r.bv("eq"));
+  EXPECT_EQ(out, 3);
+  Rig bad;
+  bad.engine.registerEnumElement("E", "E.a", 3);
+  bad.engine.registerEnumeratedInputSymbol("in", "E", &in);
+  bad.booleanOutput("eq");
+  LoadResult lr = bad.engine.load("0 0 1 root 0 1 s n s 0 1 b eq c v E.a i in 0 t s 1 ag root");
+  ASSERT_FALSE(lr.ok);
+  EXPECT_EQ(lr.diagnostics.back().code, "enumeration-unknown");
+}
+
+// Trap 12: the same option twice in one tick is an error; the repeated call is skipped.
+TEST(Semantics, OptionExecutedTwiceIsReportedAndSkipped) {
+  Rig r;
+  r.decimalOutput("count");
+  r.load("0 0 2 child 1 d child.p root 0 "
+         "1 s n s 0 1 d count + o count v 1 t s "
+         "1 s n s 0 2 o child 1 d child.p v 1 o child 1 d child.p v 2 t s "
+         "1 ag root");
+  r.engine.execute(0);
+  EXPECT_TRUE(r.rec.hasError("option-executed-twice"));
+  EXPECT_TRUE(r.engine.errorsOccurred());
+  EXPECT_EQ(r.dv("count"), 1);
+  EXPECT_EQ(r.engine.optionParameterValue(r.engine.findOption("child"), 0), 1);
+  r.engine.execute(10);  // execution continues, reported every tick
+  EXPECT_EQ(r.dv("count"), 2);
+  EXPECT_EQ(r.engine.runtimeErrorCount(), 2u);
+}
+
+TEST(Semantics, BasicBehaviorTwiceRunsTwiceWithItsParameters) {
+  Rig r;
+  double p = 0;
+  std::vector<double> seen;
+  int changes = 0;
+  r.engine.registerBasicBehavior("bb", [&] { seen.push_back(p); }, [&] { ++changes; });
+  r.engine.registerBasicBehaviorDecimalParameter("bb", "bb.p", &p);
+  r.load("0 0 1 root 0 1 s n s 0 3 a bb 1 d bb.p v 1 a bb 1 d bb.p v 2 a bb 1 d bb.p v 2 t s 1 ag root");
+  r.engine.execute(0);
+  EXPECT_EQ(seen, (std::vector<double>{1, 2, 2}));
+  EXPECT_EQ(changes, 2);
+  EXPECT_FALSE(r.engine.errorsOccurred());
+}
+
+// Trap 13: internal symbols and enumerations are created by the loader and
+// must not be registered by the host.
+TEST(Semantics, InternalSymbolsAreEngineOwned) {
+  Rig r;
+  r.load("1 I 2 I.x I.y 2 e I mode d val 1 root 0 1 s n s 0 2 e mode v I.y d val + o val v 1 t s 1 ag root");
+  int mode = r.engine.findOutputSymbol("mode", SymbolType::Enumerated);
+  int val = r.engine.findOutputSymbol("val", SymbolType::Decimal);
+  ASSERT_GE(mode, 0);
+  EXPECT_TRUE(r.engine.outputSymbolInfo(mode).internal);
+  EXPECT_EQ(r.engine.outputSymbolValue(mode), 0);  // first element I.x = 0
+  r.engine.execute(0);
+  r.engine.execute(1);
+  EXPECT_EQ(r.engine.outputSymbolValue(mode), 1);
+  EXPECT_EQ(r.engine.outputSymbolValue(val), 2);  // persists across ticks
+  EXPECT_EQ(r.engine.enumerationElementName(r.engine.outputSymbolInfo(mode).enumeration, 1), "I.y");
+
+  Rig clash;
+  clash.decimalOutput("val");
+  LoadResult lr = clash.engine.load("0 1 d val 1 root 0 1 s n s 0 0 t s 1 ag root");
+  ASSERT_FALSE(lr.ok);
+  EXPECT_EQ(lr.diagnostics.back().code, "duplicate-symbol");
+  Rig clashEnum;
+  clashEnum.engine.registerEnumElement("I", "I.x", 0);
+  EXPECT_FALSE(clashEnum.engine.load("1 I 1 I.x 0 1 root 0 1 s n s 0 0 t s 1 ag root").ok);
+}
+
+// Trap 14: errorsOccurred is sticky until reset()/clearErrors().
+TEST(Semantics, ErrorFlagIsStickyAndResetRestartsOptions) {
+  Rig r;
+  r.decimalOutput("st");
+  r.load("0 0 1 root 0 2 a n b n a 0 0 t b 0 1 d st t t b 1 ag root");
+  r.engine.setRootDecimalParameter(0, "nope", 1);
+  EXPECT_TRUE(r.engine.errorsOccurred());
+  r.engine.execute(100);
+  r.engine.execute(300);
+  EXPECT_EQ(r.dv("st"), 200);
+  EXPECT_TRUE(r.engine.errorsOccurred());
+  r.engine.reset();
+  EXPECT_FALSE(r.engine.errorsOccurred());
+  r.engine.execute(400);  // restarted: option time from 0 again
+  EXPECT_EQ(r.dv("st"), 0);
+  EXPECT_EQ(r.tree(), "root:b");
+}
+
+// Trap 16: time is whatever the host passes (ms), sampled once per tick;
+// timers wrap like unsigned arithmetic.
+TEST(Semantics, TimersUseUnsignedWraparound) {
+  Rig r;
+  r.decimalOutput("ot");
+  r.load("0 0 1 root 0 1 s n s 0 1 d ot t t s 1 ag root");
+  r.engine.execute(0xFFFFFF00u);
+  r.engine.execute(0x00000100u);
+  EXPECT_EQ(r.dv("ot"), 512);
+}
+
+TEST(Semantics, ParametersOfTheOwningOptionAndCallerContext) {
+  Rig r;
+  r.decimalOutput("seen");
+  // root passes its own parameter (+1) to child; child copies its parameter to `seen`
+  r.load("0 0 2 child 1 d child.p root 1 d root.q "
+         "1 s n s 0 1 d seen p child.p t s "
+         "1 s n s 0 1 o child 1 d child.p + p root.q v 1 t s "
+         "1 ag root");
+  ASSERT_TRUE(r.engine.setRootDecimalParameter(0, "root.q", 41));
+  r.engine.execute(0);
+  EXPECT_EQ(r.dv("seen"), 42);
+  const ActivationNode* child = r.node("child");
+  ASSERT_NE(child, nullptr);
+  EXPECT_EQ(r.engine.activationGraph().values[child->firstValue], 42);
+}
+
+TEST(Semantics, CommonDecisionUsesTheCurrentStatesTimer) {
+  Rig r;
+  r.booleanInput("stop");
+  // Compiled common decision "if (state_time > 100) goto b" copied into both states.
+  r.load("0 0 1 root 0 2 a n b n a "
+         "0 0 i > s v 100 t b t a "
+         "0 0 i > s v 100 t b t b "
+         "1 ag root");
+  r.engine.execute(0);
+  r.engine.execute(150);
+  EXPECT_EQ(r.tree(), "root:b");
+}
+
+}  // namespace
+}  // namespace xabsl::test
