@@ -211,4 +211,5 @@ def test_only_ascii_is_significant_outside_comments() -> None:
     assert (Error, "\u00a0") in tokens("a\u00a0b")
     assert (Error, "\u0663") in tokens("\u0663")
     # ... but fine inside comments and strings.
-    assert tokens('/** Schüsse */ "µs"') == [(String.Doc, "/** Schüsse */"), (String.Double, '"µs"')]
+    assert tokens('/** Schüsse */ "µs"') == [
+        (String.Doc, "/** Schüsse */"), (String.Double, '"µs"')]
