@@ -14,14 +14,14 @@ from . import __version__
 
 EXIT_OK, EXIT_ERRORS, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
 
-# ORDER: the order of `xabsl --help`.
-SUBCOMMANDS = [
-    "xabsl.check_command",
-    "xabsl.compiler.compile_command",
-    "docs_gen.doc_command",
-    "xabsl.runtime.run_command",
-    "editor.server.edit_command",
-]
+# ORDER: the order of `xabsl --help`. Only the module of the command being run is imported.
+SUBCOMMANDS = {
+    "check": "xabsl.check_command",
+    "compile": "xabsl.compiler.compile_command",
+    "doc": "docs_gen.doc_command",
+    "run": "xabsl.runtime.run_command",
+    "edit": "editor.server.edit_command",
+}
 
 
 class _Parser(argparse.ArgumentParser):
@@ -31,11 +31,13 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(EXIT_USAGE)
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The argument parser; with `command`, only that subcommand's module is imported."""
     parser = _Parser(prog="xabsl", description="XABSL toolchain: check, compile, document, run and edit behaviors.")
     parser.add_argument("--version", action="version", version=f"xabsl {__version__}")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    for module_name in SUBCOMMANDS:
+    wanted = [SUBCOMMANDS[command]] if command in SUBCOMMANDS else list(SUBCOMMANDS.values())
+    for module_name in wanted:
         try:
             module = importlib.import_module(module_name)
         except ImportError as e:
@@ -47,7 +49,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else argv
+    parser = build_parser(argv[0] if argv else None)
     args = parser.parse_args(argv)
     if not getattr(args, "handler", None):
         parser.print_help(sys.stderr)

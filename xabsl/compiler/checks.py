@@ -78,6 +78,11 @@ def _unreachable_states(option: M.Option, diags: list[Diagnostic]) -> None:
     initial = option.initial_state
     if initial is None:
         return
+    every = list(M.transitions(option.common_decision))
+    for state in option.states:
+        every.extend(M.transitions(state.decision))
+    if any(t.target is None and not t.stay for t in every):
+        return  # a `goto` to an unknown state was reported; where it should lead is unknown
     common_targets = [t.target for t in M.transitions(option.common_decision) if t.target is not None]
     seen = {initial.name}
     stack = [initial]
