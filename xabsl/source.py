@@ -9,11 +9,13 @@ from __future__ import annotations
 import bisect
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import NamedTuple
 
 
-@dataclass(frozen=True, slots=True)
-class Span:
-    """A range of source text in one file (character offsets, end exclusive; 1-based line/col)."""
+class Span(NamedTuple):
+    """A range of source text in one file (character offsets, end exclusive; 1-based line/col).
+
+    A named tuple rather than a dataclass because the lexer makes one per token: it must be cheap."""
 
     file: Path
     start: int

@@ -5,6 +5,9 @@ the hyphen-including word (1.4), comment openers are tried longest first and sea
 after the opener (1.3), and `[` starts a range literal whenever a `]` follows anywhere later (1.8).
 Lexical errors are reported as diagnostics and the offending text is skipped, so the parser always
 gets a token stream.
+
+One regular expression with a group per token class, tried in the order of spec 1.2, finds each
+token; line numbers are tracked incrementally. This is the hot loop of a check: keep it lean.
 """
 from __future__ import annotations
 
@@ -21,6 +24,7 @@ KEYWORDS = frozenset(
     false float function goto if include initial input internal namespace option option_time
     output state state_time stay synchronized target true""".split()
 )
+_KEYWORD_TYPES = {k: k.upper() for k in KEYWORDS}
 
 PUNCTUATION = {
     "<=": "LE", ">=": "GE", "==": "EQ", "!=": "NEQ", "&&": "AND", "||": "OR",
@@ -30,145 +34,145 @@ PUNCTUATION = {
     "?": "QMARK", ":": "COLON",
 }
 
-# One alternation tried at each position, in the order of spec section 1.2. Whitespace and line
-# comments are skipped first; a line comment also ends at the end of the file (ours, 1.3).
+
 class SpanToken(Token):
     """A Lark token that knows its source span (with the file)."""
     __slots__ = ("span",)
 
 
-_SKIP = re.compile(r"(?:[ \t\r\n\f\v]+|//[^\r\n]*(?:\r\n|\r|\n)?)+")
-_WORD = re.compile(r"[A-Za-z_][A-Za-z0-9_.\-]*")
-_NUMBER = re.compile(r"[0-9]+(?:\.[0-9]*)?")
-_IDENT = re.compile(r"@?[A-Za-z_][A-Za-z0-9_.]*")
-_STRING = re.compile(r'"[^"]*"')
+# ORDER: spec 1.2 — whitespace and line comments, word (keyword or identifier), number,
+# `@`-identifier, string, comment openers, range, stray `*/`, two- then one-character operators.
+# A line comment also ends at the end of the file (ours, 1.3).
+_TOKEN = re.compile(r"""
+    (?P<skip>(?:[ \t\r\n\f\v]+|//[^\r\n]*(?:\r\n|\r|\n)?)+)
+  | (?P<word>[A-Za-z_][A-Za-z0-9_.\-]*)
+  | (?P<number>[0-9]+(?:\.[0-9]*)?)
+  | (?P<param>@[A-Za-z_][A-Za-z0-9_.]*)
+  | (?P<string>"[^"]*")
+  | (?P<comment>/\*\*\*|/\*\*|/\*)
+  | (?P<range>\[)
+  | (?P<comment_end>\*/)
+  | (?P<op><=|>=|==|!=|&&|\|\||[%!<>\[\]{}();|+\-*/=,?:])
+""", re.X)
+_IDENT_PREFIX = re.compile(r"[A-Za-z_][A-Za-z0-9_.]*")
+_COMMENT_KIND = {"/***": "INITIAL_COMMENT", "/**": "DOC_COMMENT", "/*": None}
 
 
 def tokenize(source: SourceFile, diags: list[Diagnostic]) -> list[SpanToken]:
     """Split a file into Lark tokens (terminal names as in the spec's Appendix B)."""
     text = source.text
+    path = source.path
     n = len(text)
-    tokens: list[Token] = []
+    tokens: list[SpanToken] = []
     append = tokens.append
+    match = _TOKEN.match
+    new = str.__new__
     pos = 0
+    line, line_start = 1, 0          # the line of `pos` and the offset where it starts
     last_bracket = text.rfind("]")
 
-    location = source.location
-    path = source.path
+    def emit(kind: str, value: str, start: int, end: int) -> None:
+        # Tokens are built without Token.__new__ (which handles deprecated arguments) for speed.
+        nonlocal line, line_start
+        tok = new(SpanToken, value)
+        col = start - line_start + 1
+        newlines = text.count("\n", start, end)
+        if newlines:
+            end_line = line + newlines
+            end_line_start = text.rfind("\n", start, end) + 1
+            line_here = line
+            line, line_start = end_line, end_line_start
+        else:
+            end_line, end_line_start, line_here = line, line_start, line
+        end_col = end - end_line_start + 1
+        tok.type, tok.value, tok.start_pos, tok.end_pos = kind, value, start, end
+        tok.line, tok.column, tok.end_line, tok.end_column = line_here, col, end_line, end_col
+        tok.span = Span(path, start, end, line_here, col, end_line, end_col)
+        append(tok)
 
-    def make(kind: str, value: str, start: int, end: int) -> SpanToken:
-        line, col = location(start)
-        end_line, end_col = location(end)
-        tok = SpanToken(kind, value, start, line, col, end_line, end_col, end)
-        tok.span = Span(path, start, end, line, col, end_line, end_col)
-        return tok
+    def report(code: str, message: str, start: int, end: int, *hints: str) -> None:
+        diags.append(D.error(code, message, source.span(start, end), *hints))
 
-    while True:
-        m = _SKIP.match(text, pos)
-        if m:
-            pos = m.end()
-        if pos >= n:
-            break
-        ch = text[pos]
-        if ch.isalpha() and ch.isascii() or ch == "_":
-            word = _WORD.match(text, pos).group()
-            if word in KEYWORDS:
-                end = pos + len(word)
-                append(make(word.upper(), word, pos, end))
-                pos = end
-                continue
-            ident = _IDENT.match(text, pos).group()
-            end = pos + len(ident)
-            append(make("IDENTIFIER", ident, pos, end))
+    while pos < n:
+        m = match(text, pos)
+        if m is None:
+            end = pos + 1
+            while end < n and match(text, end) is None:
+                end += 1
+            _illegal(text, pos, end, report)
+            count = text.count("\n", pos, end)
+            if count:
+                line += count
+                line_start = text.rfind("\n", pos, end) + 1
             pos = end
             continue
-        if "0" <= ch <= "9":
-            number = _NUMBER.match(text, pos).group()
-            end = pos + len(number)
-            append(make("NUMBER", number, pos, end))
-            pos = end
-            continue
-        if ch == "@":
-            m = _IDENT.match(text, pos)
-            if m:
-                end = m.end()
-                append(make("IDENTIFIER", m.group(), pos, end))
-                pos = end
-                continue
-        if ch == '"':
-            m = _STRING.match(text, pos)
-            if m:
-                end = m.end()
-                append(make("STRING", m.group()[1:-1], pos, end))
-                pos = end
-                continue
-        if text.startswith("/*", pos):
-            if text.startswith("/***", pos):
-                kind, skip = "INITIAL_COMMENT", 4
-            elif text.startswith("/**", pos):
-                kind, skip = "DOC_COMMENT", 3
+        kind = m.lastgroup
+        end = m.end()
+        if kind == "skip":
+            count = text.count("\n", pos, end)
+            if count:
+                line += count
+                line_start = text.rfind("\n", pos, end) + 1
+        elif kind == "word":
+            word = m.group()
+            keyword = _KEYWORD_TYPES.get(word)
+            if keyword is not None:
+                emit(keyword, word, pos, end)
             else:
-                kind, skip = None, 2
-            close = text.find("*/", pos + skip)
+                end = _IDENT_PREFIX.match(text, pos).end()
+                emit("IDENTIFIER", text[pos:end], pos, end)
+        elif kind == "op":
+            op = m.group()
+            emit(PUNCTUATION[op], op, pos, end)
+        elif kind == "number":
+            emit("NUMBER", m.group(), pos, end)
+        elif kind == "param":
+            emit("IDENTIFIER", m.group(), pos, end)
+        elif kind == "string":
+            emit("STRING", text[pos + 1:end - 1], pos, end)
+        elif kind == "comment":
+            opener = m.group()
+            close = text.find("*/", end)
             if close < 0:
-                diags.append(D.error(D.COMMENT_OPEN, "comment is never closed", source.span(pos, pos + skip),
-                                     "close it with `*/`"))
+                report(D.COMMENT_OPEN, "comment is never closed", pos, end, "close it with `*/`")
                 break
+            comment_kind = _COMMENT_KIND[opener]
             end = close + 2
-            if kind is not None:
-                append(make(kind, text[pos + skip:close].strip(), pos, end))
-            pos = end
-            continue
-        if ch == "[" and last_bracket > pos:
-            close = text.find("]", pos + 1)
-            end = close + 1
-            append(make("RANGE", text[pos + 1:close], pos, end))
-            pos = end
-            continue
-        if text.startswith("*/", pos):
-            diags.append(D.error(D.COMMENT_END, "`*/` without a comment opened before it", source.span(pos, pos + 2)))
-            pos += 2
-            continue
-        two = text[pos:pos + 2]
-        if two in PUNCTUATION:
-            append(make(PUNCTUATION[two], two, pos, pos + 2))
-            pos += 2
-            continue
-        if ch in PUNCTUATION:
-            append(make(PUNCTUATION[ch], ch, pos, pos + 1))
-            pos += 1
-            continue
-        # Illegal character: report the whole run of them once.
-        end = pos + 1
-        while end < n and not _can_start_token(text, end):
-            end += 1
-        shown = text[pos:end]
-        hint = ""
-        if ch == "&":
-            hint = "the logical and is written `&&`"
-        elif ch == "." and end < n and text[end].isdigit():
-            hint = "write numbers with a leading digit, e.g. `0.5`"
-        elif ch == '"':
-            hint = "this string is never closed with `\"`"
-        elif ch == "@":
-            hint = "`@` must be directly followed by a parameter name"
-        diags.append(D.error(D.ILLEGAL_CHAR, f"illegal character{'s' if len(shown) > 1 else ''} `{_printable(shown)}`",
-                             source.span(pos, end), hint))
+            if comment_kind is not None:
+                emit(comment_kind, text[pos + len(opener):close].strip(), pos, end)
+            else:
+                count = text.count("\n", pos, end)
+                if count:
+                    line += count
+                    line_start = text.rfind("\n", pos, end) + 1
+        elif kind == "range":
+            if last_bracket > pos:
+                end = text.find("]", pos + 1) + 1
+                emit("RANGE", text[pos + 1:end - 1], pos, end)
+            else:
+                emit("LBRACK", "[", pos, end)
+        else:  # comment_end
+            report(D.COMMENT_END, "`*/` without a comment opened before it", pos, end)
         pos = end
     return tokens
 
 
-def _can_start_token(text: str, i: int) -> bool:
-    ch = text[i]
-    return ch.isspace() or ch.isascii() and (ch.isalnum() or ch in '_"/[]@') or ch in PUNCTUATION
+def _illegal(text: str, start: int, end: int, report) -> None:
+    """Report a run of characters that start no token (once for the whole run)."""
+    shown = text[start:end]
+    ch = shown[0]
+    hint = ""
+    if ch == "&":
+        hint = "the logical and is written `&&`"
+    elif ch == "." and end < len(text) and text[end].isdigit():
+        hint = "write numbers with a leading digit, e.g. `0.5`"
+    elif ch == '"':
+        hint = "this string is never closed with `\"`"
+    elif ch == "@":
+        hint = "`@` must be directly followed by a parameter name"
+    report(D.ILLEGAL_CHAR, f"illegal character{'s' if len(shown) > 1 else ''} `{_printable(shown)}`", start, end, hint)
 
 
 def _printable(s: str) -> str:
     s = s if len(s) <= 30 else s[:30] + "..."
     return "".join(c if c.isprintable() else f"\\x{ord(c):02x}" for c in s)
-
-
-def keyword_hyphen_positions(tokens: list[Token], text: str) -> list[Token]:
-    """Identifier tokens that spell a keyword and were only read as names because a `-` follows."""
-    return [t for t in tokens if t.type == "IDENTIFIER" and t.value in KEYWORDS
-            and text.startswith("-", t.end_pos)]
