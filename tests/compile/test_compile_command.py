@@ -156,3 +156,19 @@ def test_write_atomic_new_file(tmp_path):
     target = tmp_path / "new.txt"
     write_atomic(target, "x")
     assert target.read_text() == "x"
+
+
+def test_progress_only_on_a_terminal():
+    import io
+
+    from xabsl.compiler.compile_command import _Progress
+
+    class Tty(io.StringIO):
+        def isatty(self):
+            return True
+
+    quiet, loud = io.StringIO(), Tty()
+    _Progress(quiet).phase("load")
+    _Progress(loud).phase("load")
+    assert quiet.getvalue() == ""
+    assert loud.getvalue().rstrip().endswith("load")

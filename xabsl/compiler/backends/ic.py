@@ -201,9 +201,12 @@ class _Lowering:
 
     # -- the file (spec 3)
     def program(self, model: m.Model) -> n.Program:
-        enums = sorted(model.internal_enumerations, key=lambda e: e.name.lower())
-        symbols = sorted(model.internal_symbols, key=lambda s: s.name.lower())
-        options = sorted(model.options.values(), key=lambda o: o.name.lower())
+        # Case-insensitive order (spec 3.2-3.4). Names equal but for case have no defined
+        # reference order (Ruby's sort is unstable); byte order decides, so the output does not
+        # depend on declaration order.
+        enums = sorted(model.internal_enumerations, key=_sort_key)
+        symbols = sorted(model.internal_symbols, key=_sort_key)
+        options = sorted(model.options.values(), key=_sort_key)
         return n.Program(
             title=model.title,
             enumerations=tuple(n.EnumerationDecl(e.name, tuple(el.qualified for el in e.elements))
@@ -214,6 +217,10 @@ class _Lowering:
             definitions=tuple(self.option(o) for o in options),
             agents=tuple((a.name, a.root.name if a.root else "") for a in model.agents),
         )
+
+
+def _sort_key(declaration) -> tuple[str, str]:
+    return declaration.name.lower(), declaration.name
 
 
 def _flatten(e: m.Expr, op: str, out: list[m.Expr]) -> None:
