@@ -1,17 +1,72 @@
 // @ts-check
-// The graph pane: DOT from the server rendered to SVG in the browser by @viz-js/viz (Graphviz
-// compiled to WASM, vendored by the front-end build). It keeps the last good graph, dimmed with a
-// banner, while the option has errors; skips re-rendering an unchanged DOT so the layout stays
-// put; highlights the node of the state under the cursor; and reports clicks on nodes.
+// The graph pane: DOT from the server laid out by @viz-js/viz (Graphviz compiled to WASM, vendored
+// by the front-end build) in a worker (graph-worker.js), so typing never waits for a layout. It
+// keeps the last good graph, dimmed with a banner, while the option has errors; skips an unchanged
+// DOT and keeps the scroll position, so the picture stays put; highlights the node of the state
+// under the cursor; and reports clicks on nodes.
 
-/** @type {Promise<any>|null} */
-let vizPromise = null;
+/** Above this many states, edge labels become `xlabel`s (placed after layout) and the network
+ * simplex passes are capped: a 100-state option then lays out in ~40 ms instead of ~1.5 s. */
+export const LARGE_GRAPH_STATES = 30;
+const LARGE_GRAPH_ATTRIBUTES = { nslimit: 1, nslimit1: 1, forcelabels: true };
 
-/** The shared Viz instance (loaded on first use). */
-export function viz() {
-  if (!vizPromise) vizPromise = import("../vendor/viz.js").then((m) => m.instance());
-  return vizPromise;
+/**
+ * The DOT to lay out: edge labels dropped (`labels` false) or turned into xlabels (`large`).
+ * Edge statements of the graph builder have the form `"a" -> "b" [id="...", label="..." ...];`.
+ * @param {string} dot @param {{labels: boolean, large: boolean}} opts
+ */
+export function prepareDot(dot, opts) {
+  if (opts.labels && !opts.large) return dot;
+  return dot.split("\n").map((line) => {
+    if (!line.includes(" -> ")) return line;
+    if (!opts.labels) return line.replace(/(\[|, )label="(?:[^"\\]|\\.)*"(, )?/, (m, before, after) => (before === "[" ? "[" : after ? ", " : ""));
+    return line.replace(/(\[|, )label=/, "$1xlabel=");
+  }).join("\n");
 }
+
+/** The worker, fed one graph at a time: while it lays one out, only the newest request waits
+ * (older waiting ones are dropped, resolving to null), so a burst of edits costs one extra layout. */
+class Layout {
+  constructor() {
+    this._seq = 0;
+    /** @type {{seq: number, resolve: (svg: string|null) => void, reject: (e: Error) => void}|null} */
+    this._running = null;
+    /** @type {{dot: string, attrs: object, resolve: (svg: string|null) => void, reject: (e: Error) => void}|null} */
+    this._waiting = null;
+    this.lastMs = 0;
+    this._worker = new Worker(new URL("./graph-worker.js", import.meta.url), { type: "module" });
+    this._worker.onmessage = (event) => {
+      const { seq, svg, error, ms } = event.data;
+      const running = this._running;
+      if (!running || running.seq !== seq) return;
+      this._running = null;
+      this.lastMs = ms ?? 0;
+      if (error) running.reject(new Error(error)); else running.resolve(svg);
+      this._next();
+    };
+  }
+
+  _next() {
+    const job = this._waiting;
+    if (!job || this._running) return;
+    this._waiting = null;
+    const seq = ++this._seq;
+    this._running = { seq, resolve: job.resolve, reject: job.reject };
+    this._worker.postMessage({ seq, dot: job.dot, graphAttributes: job.attrs });
+  }
+
+  /** @param {string} dot @param {object} attrs @returns {Promise<string|null>} null: superseded */
+  render(dot, attrs) {
+    return new Promise((resolve, reject) => {
+      this._waiting?.resolve(null);
+      this._waiting = { dot, attrs, resolve, reject };
+      this._next();
+    });
+  }
+}
+
+/** @type {Layout|null} */
+let sharedLayout = null;
 
 export class GraphView {
   /**
@@ -22,13 +77,14 @@ export class GraphView {
   constructor(container, banner, handlers) {
     this.container = container;
     this.banner = banner;
-    /** @type {string|null} */
+    /** @type {string|null} the DOT shown (as prepared) */
     this._dot = null;
+    /** @type {string|null} the newest DOT asked for */
+    this._wanted = null;
     /** @type {string|null} */
     this._highlight = null;
-    /** @type {Set<string>} */
-    this._marked = new Set();
     this.renders = 0;
+    this.lastRenderMs = 0;
     container.addEventListener("click", (event) => {
       const target = /** @type {Element} */ (event.target);
       const node = target.closest?.("g.node");
@@ -40,36 +96,50 @@ export class GraphView {
 
   /**
    * Show `dot` (null: keep what is shown). `stale` dims it and shows `message` in the banner.
-   * @param {string|null} dot @param {{stale?: boolean, message?: string}} [opts]
+   * @param {string|null} dot
+   * @param {{stale?: boolean, message?: string, states?: number, labels?: boolean}} [opts]
    */
   async show(dot, opts = {}) {
-    if (dot && dot !== this._dot) {
-      const instance = await viz();
-      let svg;
-      try {
-        svg = instance.renderSVGElement(dot, { engine: "dot" });
-      } catch (error) {
-        this._setBanner(`graph cannot be drawn: ${error}`);
-        this.container.classList.add("stale");
-        return;
-      }
-      const scroll = { left: this.container.scrollLeft, top: this.container.scrollTop };
-      svg.classList.add("graph-svg");
-      this.container.replaceChildren(svg);
-      this.container.scrollLeft = scroll.left;
-      this.container.scrollTop = scroll.top;
-      this._dot = dot;
-      this.renders++;
-      this.container.dataset.renders = String(this.renders);
-      const highlight = this._highlight;
-      this._highlight = null;
-      this.highlight(highlight);
-      this.mark(this._marked);
-    } else if (!dot && !this._dot) {
-      this.container.replaceChildren();
-    }
     this.container.classList.toggle("stale", !!opts.stale);
     this._setBanner(opts.message ?? "");
+    if (!dot) {
+      if (!this._dot) this.container.replaceChildren();
+      return;
+    }
+    const large = (opts.states ?? 0) > LARGE_GRAPH_STATES;
+    const prepared = prepareDot(dot, { labels: opts.labels ?? true, large });
+    if (prepared === this._dot || prepared === this._wanted) return;
+    this._wanted = prepared;
+    sharedLayout ??= new Layout();
+    let svgText;
+    try {
+      performance.mark("xabsl:layout-start");
+      svgText = await sharedLayout.render(prepared, large ? LARGE_GRAPH_ATTRIBUTES : {});
+      performance.mark("xabsl:layout-end");
+    } catch (error) {
+      if (this._wanted === prepared) {
+        this._setBanner(`graph cannot be drawn: ${/** @type {Error} */ (error).message}`);
+        this._wanted = null;
+      }
+      return;
+    }
+    if (svgText == null || this._wanted !== prepared) return; // a newer graph is on its way
+    this._wanted = null;
+    this.lastRenderMs = sharedLayout.lastMs;
+    const scroll = { left: this.container.scrollLeft, top: this.container.scrollTop };
+    // The HTML parser takes inline SVG directly (faster than DOMParser + importNode); the XML
+    // prolog and doctype in front of <svg> are dropped first.
+    this.container.innerHTML = svgText.slice(Math.max(0, svgText.indexOf("<svg")));
+    this.container.querySelector("svg")?.classList.add("graph-svg");
+    performance.mark("xabsl:graph-shown");
+    this.container.scrollLeft = scroll.left;
+    this.container.scrollTop = scroll.top;
+    this._dot = prepared;
+    this.renders++;
+    this.container.dataset.renders = String(this.renders);
+    const highlight = this._highlight;
+    this._highlight = null;
+    this.highlight(highlight);
   }
 
   /** @param {string} text */
@@ -86,18 +156,6 @@ export class GraphView {
     if (!id) return;
     const node = this.container.querySelector(`g.node[id="${CSS.escape(id)}"]`);
     node?.classList.add("current");
-  }
-
-  /** Colour nodes by role: a map from node title to a class name. @param {Set<string>|Map<string, string>} marks */
-  mark(marks) {
-    this._marked = /** @type {any} */ (marks);
-    if (!(marks instanceof Map)) return;
-    this.container.querySelectorAll("g.node").forEach((node) => {
-      node.classList.remove("focus", "caller", "callee");
-      const title = node.querySelector("title")?.textContent ?? "";
-      const role = marks.get(title) ?? marks.get(node.id);
-      if (role) node.classList.add(role);
-    });
   }
 
   get dot() { return this._dot; }

@@ -12,7 +12,10 @@ import { renderTabs } from "./tabs.js";
 import { renderProblems, renderLocations, renderOutput } from "./problems.js";
 import { h } from "./dom.js";
 
-const EDIT_DEBOUNCE_MS = 100; // keystroke pause before the buffer goes to the analysis
+// Keystroke pause before the buffer goes to the analysis. Short on purpose: the server analyses
+// only the newest text when edits arrive faster than it works, and the graph worker lays out only
+// the newest graph, so bursts of typing coalesce by themselves without a long fixed wait.
+const EDIT_DEBOUNCE_MS = 40;
 
 /** @param {string} id */
 const $ = (id) => /** @type {HTMLElement} */ (document.getElementById(id));
@@ -36,6 +39,7 @@ const channel = new Channel({
     if (active) channel.send({ type: "focus", path: active });
   },
   onMessage: (message) => {
+    performance.mark(`xabsl:${message.type}-received`);
     if (message.type === "analysis") {
       store.dispatch({ type: "analysis", diagnostics: message.diagnostics, versions: message.versions,
         options: message.options, available: message.available });
@@ -88,6 +92,7 @@ function flushChange(path) {
   sendTimers.delete(path);
   const text = pane.text(path);
   if (text != null) channel.send({ type: "change", path, text, version: versions[path] ?? 1 });
+  performance.mark("xabsl:change-sent");
 }
 
 // -- files ------------------------------------------------------------------------------------
@@ -296,7 +301,7 @@ function render(state, prev) {
       $(`panel-${name}`).hidden = name !== state.bottom;
     }
   }
-  if (state.graph !== prev.graph || state.graphView !== prev.graphView) renderGraphs(state, prev);
+  if (state.graph !== prev.graph || state.graphView !== prev.graphView || state.graphLabels !== prev.graphLabels) renderGraphs(state, prev);
   if (state.cursorState !== prev.cursorState || state.graph !== prev.graph) optionGraph.highlight(state.cursorState);
   if (state.doc !== prev.doc) renderDoc(state);
   if (state.connection !== prev.connection || state.notice !== prev.notice || state.analysisAvailable !== prev.analysisAvailable) {
@@ -320,7 +325,9 @@ function renderGraphs(state, prev) {
   $("graph-title").textContent = g.option ? `option ${g.option}` : "";
   if (view === "option") {
     const message = g.ok || !g.dot ? (g.ok ? "" : g.error ?? "") : `${g.error ?? "errors"}: showing the last good graph`;
-    optionGraph.show(g.dot, { stale: !g.ok && !!g.dot, message: g.dot || !g.error ? message : g.error });
+    optionGraph.show(g.dot, { stale: !g.ok && !!g.dot, message: g.dot || !g.error ? message : g.error,
+      states: g.states.length, labels: state.graphLabels });
+    $("labels").classList.toggle("active", state.graphLabels);
   } else if (view === "agents") {
     callGraph.show(g.callDot, { message: g.callDot ? "" : "no call graph yet" });
   } else if (view === "doc" && (prev.graphView !== "doc" || g.option !== prev.graph.option || (g.ok && g.version !== prev.graph.version))) {
@@ -363,6 +370,7 @@ function renderConflict(state) {
 function bindChrome() {
   $("save").addEventListener("click", () => { const a = store.getState().active; if (a) save(a); });
   $("compile").addEventListener("click", () => compile());
+  $("labels").addEventListener("click", () => store.dispatch({ type: "graph-labels", on: !store.getState().graphLabels }));
   for (const el of document.querySelectorAll("[data-view]")) {
     el.addEventListener("click", () => { store.dispatch({ type: "graph-view", view: /** @type {HTMLElement} */ (el).dataset.view }); saveLayout(); });
   }

@@ -23,7 +23,7 @@
  *   diagnostics: DiagnosticJson[], versions: Record<string, number>,
  *   options: Record<string, SpanJson|null>,
  *   graph: GraphInfo, cursorState: string|null,
- *   graphView: "option"|"agents"|"doc",
+ *   graphView: "option"|"agents"|"doc", graphLabels: boolean,
  *   bottom: "problems"|"output"|"references"|"search"|"simulation",
  *   references: SpanJson[], search: {query: string, regex: boolean, case: boolean, matches: Match[], note: string},
  *   output: {ok: boolean|null, message: string, written: string[]},
@@ -47,6 +47,7 @@ export const initialState = Object.freeze({
   graph: { path: null, option: null, dot: null, ok: false, error: null, states: [], callDot: null, version: null },
   cursorState: null,
   graphView: "option",
+  graphLabels: true,
   bottom: "problems",
   references: [],
   search: { query: "", regex: false, case: false, matches: [], note: "" },
@@ -121,6 +122,8 @@ export function reduce(state, action) {
       return state.cursorState === action.name ? state : { ...state, cursorState: action.name };
     case "graph-view":
       return { ...state, graphView: action.view };
+    case "graph-labels":
+      return { ...state, graphLabels: action.on };
     case "bottom":
       return { ...state, bottom: action.panel };
     case "references":

@@ -1,0 +1,205 @@
+"""Keystroke-to-updated-graph latency of the IDE for an option with 100 states.
+
+Generates a behavior whose option `big` has 100 states (each with a described transition),
+serves it with `xabsl edit` on a free 127.0.0.1 port, opens it in headless Debian chromium and
+types one character at a time into a transition's description (which changes the edge label, so
+every keystroke yields a new graph). For each keystroke it measures, in the page, the time from
+the keydown event to the moment the new SVG is in the DOM. It also times the server's share
+(analysis + DOT) in-process. Prints figures; asserts nothing (budget: median <= 150 ms).
+
+    python bench/editor_latency.py [--states 100] [--keys 30]
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import socket
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.request
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+CHROMIUM_ARGS = ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+                 "--disable-component-update", "--no-first-run", "--disable-sync"]
+
+SYMBOLS = """/** Symbols of the latency benchmark. */
+namespace bench_symbols("Benchmark Symbols") {
+  /** A number that selects the next state. */
+  float input bench.selector [0..100];
+  /** What the current state asks for. */
+  float output bench.request [0..100];
+}
+"""
+
+
+def big_option(states: int) -> str:
+    lines = ["/** An option with many states, for the latency benchmark. */", "option big {"]
+    for i in range(states):
+        nxt, skip = (i + 1) % states, (i + 7) % states
+        prefix = "initial " if i == 0 else ("target " if i == states - 1 else "")
+        lines += [
+            f"  {prefix}state s{i} {{",
+            "    decision {",
+            f"      /** selector says {nxt} */",
+            f"      if (bench.selector == {nxt})",
+            f"        goto s{nxt};",
+            f"      /** selector says {skip} */",
+            f"      else if (bench.selector == {skip} && state_time > 100)",
+            f"        goto s{skip};",
+            "      else",
+            "        stay;",
+            "    }",
+            "    action {",
+            f"      bench.request = {i};",
+            "    }",
+            "  }",
+        ]
+    lines.append("}")
+    return "\n".join(lines) + "\n"
+
+
+def write_behavior(root: Path, states: int) -> Path:
+    (root / "Symbols").mkdir(parents=True)
+    (root / "Options").mkdir()
+    (root / "Symbols" / "bench_symbols.xabsl").write_text(SYMBOLS)
+    (root / "Options" / "big.xabsl").write_text(big_option(states))
+    (root / "agents.xabsl").write_text(
+        'include "Symbols/bench_symbols.xabsl";\ninclude "Options/big.xabsl";\n\n'
+        '/** The benchmark agent. */\nagent bench("Benchmark", big);\n')
+    return root
+
+
+def debounce_ms() -> int:
+    """The IDE's edit debounce, read from the front end so the figures stay honest."""
+    import re
+    main_js = (REPO / "editor" / "static" / "js" / "main.js").read_text()
+    return int(re.search(r"EDIT_DEBOUNCE_MS = (\d+)", main_js).group(1))
+
+
+def server_share(root: Path, runs: int = 15) -> list[float]:
+    """Milliseconds for one analysis of an edited buffer plus the option's DOT, in-process."""
+    from xabsl.compiler.graphs import option_graph_dot
+    from xabsl.compiler.workspace import Workspace
+
+    path = (root / "Options" / "big.xabsl").resolve()
+    text = path.read_text()
+    workspace = Workspace(root / "agents.xabsl")
+    workspace.analyze()
+    times = []
+    for i in range(runs):
+        edited = text.replace("selector says 1 */", f"selector says 1 {'x' * (i + 1)} */", 1)
+        start = time.perf_counter()
+        workspace.set_buffer(path, edited)
+        analysis = workspace.analyze()
+        option_graph_dot(analysis.model, "big")
+        times.append((time.perf_counter() - start) * 1000)
+    return times
+
+
+def free_port() -> int:
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
+def browser_latency(root: Path, keys: int) -> dict:
+    from playwright.sync_api import sync_playwright
+
+    port = free_port()
+    url = f"http://127.0.0.1:{port}/"
+    log = open(root.parent / "server.log", "w")
+    server = subprocess.Popen([sys.executable, "-m", "editor.server.edit_command", str(root), "--port",
+                               str(port), "--no-browser"], cwd=REPO, stdout=log, stderr=subprocess.STDOUT,
+                              env={**os.environ, "PYTHONPATH": str(REPO)})
+    try:
+        deadline = time.monotonic() + 20
+        while True:
+            try:
+                urllib.request.urlopen(url + "api/project", timeout=1).read()
+                break
+            except OSError:
+                if server.poll() is not None or time.monotonic() > deadline:
+                    raise RuntimeError("xabsl edit did not start")
+                time.sleep(0.1)
+        with sync_playwright() as playwright:
+            browser = playwright.chromium.launch(executable_path="/usr/bin/chromium", args=CHROMIUM_ARGS)
+            page = browser.new_page(viewport={"width": 1400, "height": 900})
+            page.goto(url)
+            page.wait_for_selector("body[data-ready=true]")
+            page.click('li.file[data-path="Options/big.xabsl"]')
+            page.wait_for_selector('#option-graph g.node[id="state_s99"]', timeout=60000)
+            page.evaluate("""() => {
+                window.__bench = {keydown: 0, results: []};
+                document.addEventListener('keydown', () => { window.__bench.keydown = performance.now(); }, true);
+                const graph = document.getElementById('option-graph');
+                new MutationObserver(() => {
+                    const b = window.__bench;
+                    if (!b.keydown) return;
+                    const marks = {};
+                    for (const m of performance.getEntriesByType('mark')) if (m.startTime >= b.keydown) marks[m.name] ??= m.startTime - b.keydown;
+                    b.results.push([performance.now() - b.keydown, window.xabslIde.optionGraph.lastRenderMs, marks]);
+                    b.keydown = 0;
+                }).observe(graph, {childList: true});
+            }""")
+            text = page.evaluate("() => window.xabslIde.pane.view.state.doc.toString()")
+            offset = text.index("selector says 1 */") + len("selector says 1")
+            page.evaluate("o => { const v = window.xabslIde.pane.view; v.focus(); v.dispatch({selection: {anchor: o}}); }", offset)
+            time.sleep(0.5)
+            for i in range(keys + 2):
+                before = page.evaluate("() => window.__bench.results.length")
+                page.keyboard.type("x")
+                page.wait_for_function("n => window.__bench.results.length > n", arg=before, timeout=10000)
+                time.sleep(0.25)
+            results = page.evaluate("() => window.__bench.results")[2:]  # the first two warm up
+            nodes = page.locator("#option-graph g.node").count()
+            browser.close()
+    finally:
+        server.terminate()
+        server.wait(timeout=10)
+        log.close()
+    stages: dict[str, list[float]] = {}
+    for r in results:
+        for name, at in r[2].items():
+            stages.setdefault(name, []).append(at)
+    return {"total": [r[0] for r in results], "render": [r[1] for r in results], "nodes": nodes,
+            "stages": stages}
+
+
+def describe(values: list[float]) -> str:
+    ordered = sorted(values)
+    p90 = ordered[min(len(ordered) - 1, int(round(0.9 * (len(ordered) - 1))))]
+    return (f"median {statistics.median(values):6.1f} ms   p90 {p90:6.1f} ms   "
+            f"min {ordered[0]:6.1f} ms   max {ordered[-1]:6.1f} ms   (n={len(values)})")
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--states", type=int, default=100)
+    parser.add_argument("--keys", type=int, default=30)
+    args = parser.parse_args()
+    with tempfile.TemporaryDirectory() as tmp:
+        root = write_behavior(Path(tmp) / "bench_behavior", args.states)
+        server = server_share(root)
+        browser = browser_latency(root, args.keys)
+    EDIT_DEBOUNCE_MS = debounce_ms()
+    print(f"option with {args.states} states ({browser['nodes']} graph nodes), {args.keys} keystrokes")
+    print(f"keystroke -> updated graph (browser, includes the {EDIT_DEBOUNCE_MS} ms debounce): {describe(browser['total'])}")
+    print(f"  of which Graphviz (viz.js) layout + SVG:           {describe(browser['render'])}")
+    print(f"server share (analysis of the edited buffer + DOT):   {describe(server)}")
+    print("stages, time after the keydown (median):")
+    for name, values in sorted(browser["stages"].items(), key=lambda kv: statistics.median(kv[1])):
+        print(f"  {name:28s} {statistics.median(values):6.1f} ms")
+    net = [t - EDIT_DEBOUNCE_MS for t in browser["total"]]
+    print(f"keystroke -> graph without the debounce:             {describe(net)}")
+    print(f"target: median <= 150 ms -> {'met' if statistics.median(browser['total']) <= 150 else 'NOT met'} "
+          f"(with debounce), {'met' if statistics.median(net) <= 150 else 'NOT met'} (without)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
