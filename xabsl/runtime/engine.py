@@ -1,0 +1,277 @@
+"""The documented Python facade over the ``_engine`` binding module."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Callable, Iterable, Mapping, Sequence
+
+from xabsl.runtime import _engine
+
+SymbolType = _engine.SymbolType
+"""Value type of a symbol or parameter: ``DECIMAL``, ``BOOLEAN`` or ``ENUMERATED``."""
+
+format_number = _engine.format_number
+"""Shortest round-trip text of a float, exactly as the C++ trace driver prints it."""
+
+
+@dataclass(frozen=True)
+class Diagnostic:
+    """A problem reported by the engine (load, registration or run time)."""
+
+    severity: str  # "error" or "message"
+    code: str  # stable kebab-case id, e.g. "unknown-symbol"
+    message: str
+    line: int  # 1-based IC position, 0 when not from the IC
+    column: int
+    context: str  # element being built, outermost first
+    text: str  # the rendered one-line form
+
+    @staticmethod
+    def _from(d: Mapping[str, Any]) -> "Diagnostic":
+        return Diagnostic(d["severity"], d["code"], d["message"], d["line"], d["column"], d["context"], d["text"])
+
+
+@dataclass(frozen=True)
+class LoadResult:
+    """Outcome of :meth:`Engine.load`; true iff the behavior loaded."""
+
+    ok: bool
+    diagnostics: tuple[Diagnostic, ...]
+
+    def __bool__(self) -> bool:
+        return self.ok
+
+    def text(self) -> str:
+        """All diagnostics, one per line."""
+        return "\n".join(d.text for d in self.diagnostics)
+
+
+@dataclass(frozen=True)
+class Param:
+    """A parameter declaration of an input function or a basic behavior (fully qualified name)."""
+
+    name: str
+    type: Any
+    enumeration: str = ""
+
+    @staticmethod
+    def decimal(name: str) -> "Param":
+        return Param(name, SymbolType.DECIMAL)
+
+    @staticmethod
+    def boolean(name: str) -> "Param":
+        return Param(name, SymbolType.BOOLEAN)
+
+    @staticmethod
+    def enumerated(name: str, enumeration: str) -> "Param":
+        return Param(name, SymbolType.ENUMERATED, enumeration)
+
+
+@dataclass
+class ActivationNode:
+    """One executed option or basic behavior of the last tick.
+
+    ``time`` is option_time / the basic behavior's execution time (ms);
+    options also carry the active ``state``, ``state_time`` (ms), the state
+    before the decision, the decision-tree leaf that fired (leaves numbered in
+    IC order, the common decision's copy first) and whether a transition
+    happened. ``parameters`` maps parameter names to the values passed.
+    """
+
+    kind: str  # "option" or "basic_behavior"
+    name: str
+    depth: int
+    time: int
+    parameters: dict[str, Any]
+    state: str | None = None
+    state_time: int | None = None
+    previous_state: str | None = None
+    decision_leaf: int | None = None
+    decision_target: str | None = None
+    transitioned: bool = False
+    children: list["ActivationNode"] = field(default_factory=list)
+
+
+class Symbol:
+    """Handle of an input or output symbol bound to engine-owned storage.
+
+    Setting ``value`` of an input writes the storage the behavior reads at its
+    next evaluation; ``value`` of an output reads what the behavior last assigned.
+    """
+
+    __slots__ = ("_engine", "_name", "_type", "_output", "_core")
+
+    def __init__(self, engine: "Engine", name: str, type_: Any, output: bool) -> None:
+        self._engine = engine
+        self._core = engine._core
+        self._name = name
+        self._type = type_
+        self._output = output
+
+    @property
+    def name(self) -> str:
+        return self._name
+
+    @property
+    def value(self) -> Any:
+        if self._output:
+            return self._engine.output(self._name)
+        return self._core.get_input(self._name, self._type)
+
+    @value.setter
+    def value(self, v: Any) -> None:
+        if self._output:
+            raise AttributeError(f"output symbol '{self._name}' is written by the behavior")
+        self._core.set_input(self._name, self._type, v)
+
+
+class Engine:
+    """An XABSL engine: register symbols and basic behaviors, :meth:`load` IC, then :meth:`execute` ticks.
+
+    Registration must precede loading; a registration error makes the load fail
+    (see :meth:`diagnostics`). One engine loads once; build a new one to reload.
+    """
+
+    def __init__(self) -> None:
+        self._core = _engine.Engine()
+        self._enum_names: dict[str, int] = {}
+
+    # ---------------------------------------------------------------- registration
+    def enumeration(self, name: str, elements: Sequence[str] | Mapping[str, int]) -> None:
+        """Registers an enumeration; a sequence gets values 0..n-1. Element names are fully qualified."""
+        items = list(elements.items()) if isinstance(elements, Mapping) else [(e, i) for i, e in enumerate(elements)]
+        self._core.enumeration(name, items)
+
+    def decimal_input(self, name: str) -> Symbol:
+        return self._input(name, SymbolType.DECIMAL, "")
+
+    def boolean_input(self, name: str) -> Symbol:
+        return self._input(name, SymbolType.BOOLEAN, "")
+
+    def enumerated_input(self, name: str, enumeration: str) -> Symbol:
+        return self._input(name, SymbolType.ENUMERATED, enumeration)
+
+    def decimal_output(self, name: str) -> Symbol:
+        return self._output(name, SymbolType.DECIMAL, "")
+
+    def boolean_output(self, name: str) -> Symbol:
+        return self._output(name, SymbolType.BOOLEAN, "")
+
+    def enumerated_output(self, name: str, enumeration: str) -> Symbol:
+        return self._output(name, SymbolType.ENUMERATED, enumeration)
+
+    def input_function(self, name: str, type_: Any, fn: Callable[..., Any], params: Iterable[Param] = (),
+                       enumeration: str = "") -> bool:
+        """An input symbol with parameters: ``fn(*param_values)`` is called on every evaluation."""
+        ps = list(params)
+        return self._core.add_input_function(name, type_, enumeration, fn, [(p.name, p.type) for p in ps],
+                                             [p.enumeration for p in ps])
+
+    def basic_behavior(self, name: str, fn: Callable[..., Any] | None = None, params: Iterable[Param] = ()) -> bool:
+        """A basic behavior: ``fn(*param_values)`` runs each time its action is reached (``None``: do nothing)."""
+        ps = list(params)
+        return self._core.add_basic_behavior(name, fn, [(p.name, p.type) for p in ps], [p.enumeration for p in ps])
+
+    def use_random_host(self, syms: str, seed: int, hold: int) -> None:
+        """Binds every symbol of a ``.syms`` text to the seeded pseudo-random input model of the trace spec."""
+        self._core.use_random_host(syms, seed, hold)
+
+    def begin_tick(self, tick: int) -> None:
+        """Advances the random input model (no-op without :meth:`use_random_host`)."""
+        self._core.begin_tick(tick)
+
+    def _input(self, name: str, type_: Any, enumeration: str) -> Symbol:
+        self._core.add_input(name, type_, enumeration)
+        return Symbol(self, name, type_, False)
+
+    def _output(self, name: str, type_: Any, enumeration: str) -> Symbol:
+        self._core.add_output(name, type_, enumeration)
+        return Symbol(self, name, type_, True)
+
+    # ---------------------------------------------------------------- loading and running
+    def load(self, ic: str) -> LoadResult:
+        """Loads intermediate code; never raises for bad input (see :class:`LoadResult`)."""
+        ok, diags = self._core.load(ic)
+        self._core.take_diagnostics()  # the same diagnostics are in the result
+        return LoadResult(ok, tuple(Diagnostic._from(d) for d in diags))
+
+    @property
+    def loaded(self) -> bool:
+        return self._core.is_loaded()
+
+    def agents(self) -> list[str]:
+        return self._core.agents()
+
+    def select_agent(self, name: str) -> bool:
+        return self._core.select_agent(name)
+
+    @property
+    def selected_agent(self) -> str:
+        return self._core.selected_agent()
+
+    def execute(self, now_ms: int) -> None:
+        """Runs one tick at time ``now_ms``; re-raises an exception raised by a Python callback."""
+        self._core.execute(now_ms)
+
+    def reset(self) -> None:
+        """Restarts all options and timers at the next tick and clears the error flag."""
+        self._core.reset()
+
+    def diagnostics(self) -> list[Diagnostic]:
+        """Errors and messages reported since the last call (registration and run time)."""
+        return [Diagnostic._from(d) for d in self._core.take_diagnostics()]
+
+    @property
+    def errors_occurred(self) -> bool:
+        return self._core.errors_occurred()
+
+    @property
+    def runtime_error_count(self) -> int:
+        return self._core.runtime_error_count()
+
+    def prepare_incoming_messages(self) -> None:
+        """Team protocol step 1 (call once per tick before execute when using cooperative states)."""
+        self._core.prepare_incoming_messages()
+
+    def set_root_parameter(self, name: str, value: Any, root: int = 0) -> bool:
+        """Sets a parameter of the root option (bool, number, or an element name for enumerations)."""
+        if isinstance(value, bool):
+            return self._core.set_root_boolean_parameter(root, name, value)
+        if isinstance(value, str):
+            return self._core.set_root_enumerated_parameter(root, name, value)
+        return self._core.set_root_decimal_parameter(root, name, float(value))
+
+    # ---------------------------------------------------------------- debugging
+    def output(self, name: str) -> Any:
+        """Current value of an output or internal symbol (enumerated: the element name, or ``#N``)."""
+        for n, t, enum, value, _internal in self._core.outputs():
+            if n == name:
+                return self._display(t, enum, value)
+        raise KeyError(name)
+
+    def outputs(self) -> dict[str, Any]:
+        """All output symbols (host and internal) with their current values, sorted by name."""
+        return {n: self._display(t, e, v) for n, t, e, v, _ in sorted(self._core.outputs(), key=lambda o: o[0].encode())}
+
+    def activation_tree(self) -> list[ActivationNode]:
+        """The last tick's activation tree: the root actions with their children."""
+        flat = self._core.activation_tree()
+        nodes: list[ActivationNode] = []
+        roots: list[ActivationNode] = []
+        for d in flat:
+            info = (self._core.option_info(d["index"]) if d["kind"] == "option"
+                    else self._core.basic_behavior_info(d["index"]))
+            params = {p[0]: self._display(p[1], p[2], v) for p, v in zip(info["parameters"], d["values"])}
+            n = ActivationNode(d["kind"], d["name"], d["depth"], d["time"], params)
+            if d["kind"] == "option":
+                n.state, n.state_time = d["state"], d["state_time"]
+                n.previous_state, n.decision_leaf = d["previous_state"], d["decision_leaf"]
+                n.decision_target, n.transitioned = d["decision_target"], d["transitioned"]
+            nodes.append(n)
+            (roots if d["parent"] < 0 else nodes[d["parent"]].children).append(n)
+        return roots
+
+    def _display(self, type_: Any, enumeration: int, value: Any) -> Any:
+        if type_ == SymbolType.ENUMERATED:
+            name = self._core.element_name(enumeration, value)
+            return name if name is not None else f"#{value}"
+        return value
