@@ -4,6 +4,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import shutil
 from pathlib import Path
 
@@ -365,3 +366,75 @@ def _collect(ws, kinds: set[str], version: int | None = None) -> dict:
                 continue
         found.setdefault(message["type"], message)
     return found
+
+
+def _open(ws, path: str, text: str, version: int = 1) -> None:
+    ws.send_text(json.dumps({"type": "open", "path": path, "text": text, "version": version}))
+
+
+def _request(ws, kind: str, **payload):
+    ws.send_text(json.dumps({"type": kind, "id": 99, **payload}))
+    reply = _answer(ws)
+    assert reply["id"] == 99 and "error" not in reply, reply
+    return reply["result"]
+
+
+@needs_workspace
+def test_hover_definition_and_references(client, behavior):
+    path = "Options/go_to_ball.xabsl"
+    text = (behavior / path).read_text()
+    goto = text.index("goto ") + len("goto ")
+    target = re.match(r"[A-Za-z_][\w.]*", text[goto:]).group(0)
+    with client.websocket_connect("/ws") as ws:
+        _open(ws, path, text)
+        definition = _request(ws, "definition", path=path, offset=goto + 1)
+        assert definition["path"] == path
+        assert text[definition["from"]:definition["to"]] == target
+        assert re.search(rf"state\s+{target}\s*$", text[:definition["to"]])
+        references = _request(ws, "references", path=path, offset=goto + 1)
+        assert {r["from"] for r in references} >= {goto, definition["from"]}
+        hover = _request(ws, "hover", path=path, offset=goto + 1)
+        assert f"state {target}" in hover
+        assert _request(ws, "state", path=path, offset=goto) is not None
+
+
+@needs_workspace
+def test_project_search_finds_text_in_all_files_and_open_buffers(client, behavior):
+    path = "Options/go_to_ball.xabsl"
+    text = "// a unique_marker_word here\n" + (behavior / path).read_text()
+    with client.websocket_connect("/ws") as ws:
+        _open(ws, path, text)
+        result = _request(ws, "search", query="unique_marker_word")
+        assert [(m["path"], m["line"], m["col"]) for m in result["matches"]] == [(path, 1, 6)]
+        result = _request(ws, "search", query=r"unique_\w+_word", regex=True)
+        assert len(result["matches"]) == 1
+        assert "error" in _request(ws, "search", query="(", regex=True)
+        assert len(_request(ws, "search", query="option ")["matches"]) >= 4
+
+
+@needs_workspace
+def test_compile_writes_intermediate_code_and_symbol_table(behavior, tmp_path):
+    out = tmp_path / "out"
+    app = create_app(Project.open(behavior), out_dir=out, watch=False, allowed_hosts=["testserver"])
+    with TestClient(app) as test_client, test_client.websocket_connect("/ws") as ws:
+        result = _request(ws, "compile")
+        assert result["ok"], result
+        assert {p.suffix for p in out.iterdir()} == {".ic", ".syms"}
+        if FIXTURE.is_dir() and behavior.name == "behavior" and (FIXTURE / "expected").is_dir() \
+                and _behavior_source() == FIXTURE:
+            expected = (FIXTURE / "expected" / "tiny_soccer.ic").read_bytes()
+            assert (out / "behavior.ic").read_bytes() == expected
+        path = "Options/go_to_ball.xabsl"
+        _open(ws, path, (behavior / path).read_text().replace("goto ", "goto nowhere_", 1))
+        result = _request(ws, "compile")
+        assert not result["ok"] and "error" in result["message"]
+
+
+@needs_workspace
+def test_documentation_preview_or_a_clear_not_available(client):
+    with client.websocket_connect("/ws") as ws:
+        result = _request(ws, "doc", option="go_to_ball")
+        if result["available"]:
+            assert "go_to_ball" in result["html"]
+        else:
+            assert result["message"]
