@@ -1,0 +1,132 @@
+"""The Python API of the engine: registration, loading, ticks, the activation tree."""
+import pytest
+
+from xabsl.runtime import Engine, Param, SymbolType, format_number
+
+
+def _worked_example(ic_text):
+    e = Engine()
+    e.enumeration("example.mode", {"example.mode.idle": 10, "example.mode.approach": 20, "example.mode.done": 30})
+    mode = e.enumerated_output("example.mode", "example.mode")
+    speed = e.decimal_output("example.speed")
+    seen = e.boolean_input("example.ball_seen")
+    calls = []
+    state = {"d": 3000.0}
+
+    def distance_to(x, y):
+        calls.append((x, y))
+        return state["d"]
+
+    e.input_function("example.distance_to", SymbolType.DECIMAL, distance_to,
+                     [Param.decimal("example.distance_to.x"), Param.decimal("example.distance_to.y")])
+    stands = []
+    e.basic_behavior("example_stand", lambda: stands.append(1))
+    result = e.load(ic_text)
+    assert result.ok, result.text()
+    return e, mode, speed, seen, calls, state, stands
+
+
+def test_worked_example_through_python(worked_example_ic):
+    e, mode, speed, seen, calls, state, stands = _worked_example(worked_example_ic)
+    seen.value = True
+    e.execute(0)
+    (root,) = e.activation_tree()
+    assert (root.name, root.state, root.state_time) == ("ex_root", "idle", 0)
+    assert [c.name for c in root.children] == ["example_stand"]
+    assert speed.value == 0 and mode.value == "example.mode.idle"
+    e.execute(1200)
+    (root,) = e.activation_tree()
+    assert root.state == "approaching" and root.transitioned and root.previous_state == "idle"
+    child = root.children[0]
+    assert (child.name, child.state, child.parameters) == ("ex_approach", "walk", {"ex_approach.speed": 200.0})
+    assert len(calls) == 2 and calls[0] == (0.0, 0.0)
+    assert speed.value == 200
+    state["d"] = 400
+    e.execute(1300)
+    e.execute(1400)
+    assert e.activation_tree()[0].state == "finished"
+    assert e.output("example.was_close") is True
+    assert e.outputs()["example.mode"] == "example.mode.done"
+    seen.value = False
+    e.execute(1500)
+    assert e.activation_tree()[0].state == "idle"
+    assert not e.errors_occurred
+
+
+def test_load_errors_are_values():
+    e = Engine()
+    r = e.load("0 0 1 root 0 1 s n s 0 0 t nowhere 1 ag root")
+    assert not r and not e.loaded
+    (d,) = r.diagnostics
+    assert d.code == "unknown-state" and d.line == 1 and "option 'root'" in d.context
+    assert "error[unknown-state]" in r.text()
+
+
+def test_basic_behavior_parameters_and_root_parameters():
+    e = Engine()
+    e.enumeration("foot", ["foot.left", "foot.right"])
+    seen = []
+    e.basic_behavior("kick", lambda f, strong, power: seen.append((f, strong, power)),
+                     [Param.enumerated("kick.foot", "foot"), Param.boolean("kick.strong"), Param.decimal("kick.power")])
+    r = e.load("0 0 1 root 1 d root.p 1 s n s 0 1 a kick 2 e foot kick.foot v foot.right b kick.strong v true "
+               "t s 1 ag root")
+    assert r.ok, r.text()
+    assert e.set_root_parameter("root.p", 3)
+    e.execute(0)
+    assert seen == [(1, True, 0.0)]
+    (root,) = e.activation_tree()
+    assert root.parameters == {"root.p": 3.0}
+    assert root.children[0].parameters == {"kick.foot": "foot.right", "kick.strong": True, "kick.power": 0.0}
+
+
+def test_callback_exception_is_reraised_after_the_tick():
+    e = Engine()
+    out = e.decimal_output("out")
+
+    raised = []
+
+    def boom():
+        if not raised:
+            raised.append(1)
+            raise RuntimeError("boom")
+
+    e.basic_behavior("bb", boom)
+    assert e.load("0 0 1 root 0 1 s n s 0 2 a bb 0 d out v 7 t s 1 ag root").ok
+    with pytest.raises(RuntimeError, match="boom"):
+        e.execute(0)
+    assert out.value == 7  # the tick completed
+    e.execute(1)  # the engine stays usable
+    assert out.value == 7
+
+
+def test_runtime_errors_are_reported():
+    e = Engine()
+    assert e.load("0 0 2 c 0 root 0 1 s n s 0 0 t s 1 s n s 0 2 o c 0 o c 0 t s 1 ag root").ok
+    e.execute(0)
+    assert e.errors_occurred and e.runtime_error_count == 1
+    assert [d.code for d in e.diagnostics()] == ["option-executed-twice"]
+    e.reset()
+    assert not e.errors_occurred
+
+
+def test_inputs_are_engine_storage():
+    e = Engine()
+    x = e.decimal_input("x")
+    out = e.decimal_output("y")
+    assert e.load("0 0 1 root 0 1 s n s 0 1 d y * i x 0 v 2 t s 1 ag root").ok
+    for i in range(5):
+        x.value = i
+        e.execute(i)
+        assert out.value == 2 * i
+    with pytest.raises(AttributeError):
+        out.value = 1
+
+
+def test_agents_and_format_number():
+    e = Engine()
+    assert e.load("0 0 2 a 0 b 0 1 s n s 0 0 t s 1 s n s 0 0 t s 2 one a two b").ok
+    assert e.agents() == ["one", "two"] and e.selected_agent == "one"
+    assert e.select_agent("two") and not e.select_agent("three")
+    e.execute(0)
+    assert e.activation_tree()[0].name == "b"
+    assert [format_number(v) for v in (4000.0, 0.5, -1e-07, 1e21)] == ["4000", "0.5", "-1e-07", "1e+21"]
