@@ -41,10 +41,13 @@ def errors(value, schema: dict, root: dict | None = None, path: str = "$") -> li
     if "enum" in schema and value not in schema["enum"]:
         out.append(f"{path}: {value!r} not in {schema['enum']}")
     if "oneOf" in schema:
-        matching = [s for s in schema["oneOf"] if not errors(value, s, root, path)]
+        # Cheap discrimination first (type, and const/enum members such as "kind"): a full
+        # validation of every alternative would be exponential in the nesting depth.
+        candidates = [s for s in schema["oneOf"] if _may_match(value, s, root)]
+        matching = [s for s in candidates if not errors(value, s, root, path)]
         if len(matching) != 1:
-            detail = "" if matching else "; ".join(
-                min((errors(value, s, root, path) for s in schema["oneOf"]), key=len))
+            detail = "" if matching or not candidates else "; ".join(
+                min((errors(value, s, root, path) for s in candidates), key=len))
             out.append(f"{path}: matches {len(matching)} of the oneOf alternatives {detail}")
     if isinstance(value, dict):
         props = schema.get("properties", {})
@@ -67,3 +70,21 @@ def errors(value, schema: dict, root: dict | None = None, path: str = "$") -> li
             for i, item in enumerate(value):
                 out.extend(errors(item, schema["items"], root, f"{path}[{i}]"))
     return out
+
+
+def _may_match(value, schema: dict, root: dict) -> bool:
+    """False when `value` obviously fails `schema`: wrong type or a wrong const/enum member."""
+    while "$ref" in schema:
+        schema = root["$defs"][schema["$ref"][len("#/$defs/"):]]
+    if "type" in schema:
+        types = schema["type"] if isinstance(schema["type"], list) else [schema["type"]]
+        if not any(_TYPES[t](value) for t in types):
+            return False
+    if isinstance(value, dict):
+        for key, sub in schema.get("properties", {}).items():
+            if key in value:
+                if "const" in sub and value[key] != sub["const"]:
+                    return False
+                if "enum" in sub and value[key] not in sub["enum"]:
+                    return False
+    return True

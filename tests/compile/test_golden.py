@@ -88,3 +88,29 @@ def test_tiny_soccer_via_reader_without_boolean_q():
     agents, _, _ = case_paths("tiny_soccer")
     model = compile_ok(agents).model
     read_ic(emit_ic(model), emit_symtab(model), boolean_q=False)
+
+
+def test_synthetic_behavior(tmp_path):
+    """A generated behavior (the benchmark's, smaller) compiles, reads back and loads."""
+    import sys
+
+    from conftest import REPO
+    bench = REPO / "bench"
+    if not (bench / "synthetic.py").is_file():
+        pytest.skip("bench/synthetic.py is not there")
+    sys.path.insert(0, str(bench))
+    try:
+        from synthetic import generate
+    finally:
+        sys.path.remove(str(bench))
+    agents = generate(tmp_path / "behavior", options=20)
+    model = compile_ok(agents).model
+    ic, syms = emit_ic(model), emit_symtab(model)
+    program = read_ic(ic, syms, boolean_q=False)
+    assert len(program.options) == 20
+    if engine_available():
+        (tmp_path / "b.ic").write_bytes(ic.encode("ascii"))
+        (tmp_path / "b.syms").write_text(syms)
+        run = subprocess.run([str(ENGINE), "--ic", str(tmp_path / "b.ic"), "--ticks", "100", "--summary"],
+                             capture_output=True, text=True, timeout=60)
+        assert run.returncode == 0, run.stderr
