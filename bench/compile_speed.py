@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -24,18 +25,23 @@ sys.path.insert(0, str(REPO))
 sys.path.insert(0, str(REPO / "bench"))
 
 
-def _cold_runs(agents: Path, out: Path, runs: int) -> list[float]:
+def _cold_runs(agents: Path, out: Path, runs: int) -> tuple[list[float], list[float]]:
+    """(wall seconds, CPU seconds) per run. CPU time (user + system of the child) is the figure
+    to compare on a busy machine; wall time is what a user waits."""
     env = dict(os.environ, PYTHONPATH=str(REPO))
     command = [sys.executable, "-m", "xabsl", "compile", str(agents), "-o", str(out / "b.ic"),
                "--symbol-table", str(out / "b.syms")]
-    times = []
+    wall, cpu = [], []
     for _ in range(runs):
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
         start = time.perf_counter()
         done = subprocess.run(command, env=env, capture_output=True, text=True)
-        times.append(time.perf_counter() - start)
+        wall.append(time.perf_counter() - start)
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
         if done.returncode != 0:
             sys.exit(f"compile failed ({done.returncode}):\n{done.stderr}")
-    return times
+    return wall, cpu
 
 
 def _phases(agents: Path) -> dict[str, float]:
@@ -84,12 +90,14 @@ def main() -> None:
         out = tmp / "out"
         out.mkdir()
         _cold_runs(agents, out, 1)   # warm the file cache and the bytecode cache
-        times = _cold_runs(agents, out, args.runs)
+        times, cpu = _cold_runs(agents, out, args.runs)
         ic_lines = (out / "b.ic").read_bytes().count(b"\r\n")
         print(f"synthetic behavior: {args.options} options, {lines} source lines -> {ic_lines} IC lines")
         print("cold `python -m xabsl compile -o --symbol-table` runs: "
               + " ".join(f"{t:.3f}" for t in times) + " s")
-        print(f"median: {statistics.median(times):.3f} s  (target <= 0.300 s)")
+        print(f"median: {statistics.median(times):.3f} s wall, {statistics.median(cpu):.3f} s CPU"
+              f"  (target <= 0.300 s)")
+        print(f"load average: {' '.join(f'{x:.2f}' for x in os.getloadavg())} on {os.cpu_count()} CPUs")
         print(f"interpreter start + `import xabsl.cli`: {_startup():.3f} s")
         for name, seconds in _phases(agents).items():
             print(f"  in-process {name}: {seconds:.3f} s")

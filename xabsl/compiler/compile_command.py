@@ -14,6 +14,7 @@ unreadable input file, an unwritable output, or an internal error.
 from __future__ import annotations
 
 import argparse
+import gc
 import sys
 import time
 from pathlib import Path
@@ -77,6 +78,19 @@ def _print_diagnostics(args, result, diagnostics: list, base: Path,
 
 def run(args, stdout: TextIO | None = None, stderr: TextIO | None = None) -> int:
     """Run `xabsl compile` with parsed arguments; returns the exit status."""
+    # The front end allocates many small objects and no garbage cycles worth collecting; the
+    # cyclic collector's passes cost about a fifth of a large compile. Pause it for this one
+    # short-lived run (and restore it, for callers that run in-process).
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        return _run(args, stdout, stderr)
+    finally:
+        if was_enabled:
+            gc.enable()
+
+
+def _run(args, stdout: TextIO | None, stderr: TextIO | None) -> int:
     stdout = stdout or sys.stdout
     stderr = stderr or sys.stderr
     outputs = [args.output, args.symbol_table, args.model, args.keywords]
