@@ -9,12 +9,26 @@ from . import model as M
 
 
 def check_model(model: M.Model) -> list[Diagnostic]:
+    """All checks: `check_graph` plus `check_option` for every option."""
+    diags = check_graph(model)
+    for option in model.options.values():
+        diags.extend(check_option(option))
+    return diags
+
+
+def check_graph(model: M.Model) -> list[Diagnostic]:
+    """Checks of the option graph as a whole: call cycles and options no agent reaches."""
     diags: list[Diagnostic] = []
     _call_cycles(model, diags)
     _unreachable_options(model, diags)
-    for option in model.options.values():
-        _unreachable_states(option, diags)
-        _dead_branches(option, diags)
+    return diags
+
+
+def check_option(option: M.Option) -> list[Diagnostic]:
+    """Checks inside one option: unreachable states and dead decision branches."""
+    diags: list[Diagnostic] = []
+    _unreachable_states(option, diags)
+    _dead_branches(option, diags)
     return diags
 
 

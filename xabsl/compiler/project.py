@@ -32,6 +32,7 @@ class ParseCache:
     """Parsed files keyed by path, re-parsed only when their text changes."""
     _entries: dict[Path, ParsedFile] = field(default_factory=dict)
     parse_count: int = 0   # how many parses were actually run (observable by tests)
+    resolved: dict[tuple[Path, str], Path] = field(default_factory=dict)   # include -> normalised path
 
     def get(self, path: Path, text: str, encoding: str = "utf-8") -> ParsedFile:
         entry = self._entries.get(path)
@@ -98,7 +99,10 @@ def load_project(root: Path, cache: ParseCache,
                                      inc.path.span))
                 continue
             # Relative to the including file; a leading "/" is joined too, as the reference does.
-            target = normalise(path.parent / raw.lstrip("/"))
+            key = (path.parent, raw)
+            target = cache.resolved.get(key)
+            if target is None:
+                target = cache.resolved[key] = normalise(path.parent / raw.lstrip("/"))
             if target in visiting:
                 chain = " -> ".join(p.name for p in visiting[visiting.index(target):]) + f" -> {target.name}"
                 diags.append(D.warning(D.INCLUDE_CYCLE, f"include cycle: {chain}", inc.span,

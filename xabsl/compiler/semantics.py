@@ -59,6 +59,15 @@ class SemanticResult:
     model: M.Model
     diagnostics: list[Diagnostic]
     references: list[Reference] = field(default_factory=list)
+    changed_options: set[str] | None = None   # options re-resolved by an incremental run (None: all)
+
+
+@dataclass
+class _OptionPart:
+    """What resolving one option's body produced, so it can be replaced on its own."""
+    tree: A.Option
+    diags: list[Diagnostic] = field(default_factory=list)
+    refs: list[Reference] = field(default_factory=list)
 
 
 _HEADER_KEYS = {"title": "title", "platform": "platform", "software-environment": "software_environment"}
@@ -80,8 +89,10 @@ class Analyzer:
 
     def __init__(self, files: list[ParsedFile], root: Path):
         self.files = files
-        self.diags: list[Diagnostic] = []
+        self.diags: list[Diagnostic] = []   # where diagnostics go now (global, or one option's part)
         self.refs: list[Reference] = []
+        self._global_diags, self._global_refs = self.diags, self.refs
+        self.parts: dict[str, _OptionPart] = {}
         self.model = M.Model(root_file=root, files=[f.path for f in files])
         self.inputs: dict[str, list[M.InputSymbol]] = {}
         self.outputs: dict[str, list[M.OutputSymbol]] = {}
@@ -123,15 +134,59 @@ class Analyzer:
             if tree.option is None and tree.namespace is None and not tree.agents and not tree.includes \
                     and not f.diagnostics:
                 self.warn(D.EMPTY_FILE, "this file declares nothing", f.source.span(0, 0))
-        for option, tree in self._option_asts:
-            self.declare_states(option, tree)
         self.declare_agents(agent_files)
-        # pass 3: references
-        for option, tree in self._option_asts:
-            self.resolve_option(option, tree)
         for agent, tree in self._agent_asts:
             self.resolve_agent(agent, tree)
-        return SemanticResult(self.model, self.diags, self.refs)
+        # states and everything inside them, option by option (pass 3 for them)
+        for option, tree in self._option_asts:
+            self.option_body(option, tree)
+        return self.result(None)
+
+    def option_body(self, option: M.Option, tree: A.Option) -> None:
+        """Declare the states of an option and resolve its body, into the option's own part."""
+        part = self.parts[option.name] = _OptionPart(tree)
+        option.states, option.common_decision, option.common_action = [], None, []
+        option.span, option.description = tree.span, _doc(tree.doc)
+        self.diags, self.refs = part.diags, part.refs
+        try:
+            self.declare_states(option, tree)
+            self.resolve_option(option, tree)
+        finally:
+            self.diags, self.refs = self._global_diags, self._global_refs
+
+    def result(self, changed: set[str] | None) -> SemanticResult:
+        diags = list(self._global_diags)
+        refs = list(self._global_refs)
+        for part in self.parts.values():
+            diags.extend(part.diags)
+            refs.extend(part.refs)
+        return SemanticResult(self.model, diags, refs, changed)
+
+    def update(self, files: list[ParsedFile]) -> SemanticResult | None:
+        """Re-resolve only the option bodies that changed, when no declaration did; else None.
+
+        Declarations are unchanged when every non-option file is the same parsed file as last time
+        (the parse cache hands out the same object for the same text) and every option file declares
+        the same option with the same parameters at the same places."""
+        if [f.path for f in files] != self.model.files:
+            return None
+        changed: list[tuple[M.Option, A.Option]] = []
+        for old, new in zip(self.files, files):
+            if old.ast is new.ast:
+                continue
+            o_old, o_new = old.ast.option, new.ast.option
+            if (o_old is None or o_new is None or new.ast.namespace is not None or new.ast.agents
+                    or old.ast.includes != new.ast.includes or o_old.name != o_new.name
+                    or o_old.params != o_new.params):
+                return None
+            option = self.model.options.get(o_new.name.text)
+            if option is None or self.parts.get(option.name) is None or self.parts[option.name].tree is not o_old:
+                return None
+            changed.append((option, o_new))
+        self.files = files
+        for option, tree in changed:
+            self.option_body(option, tree)
+        return self.result({option.name for option, _ in changed})
 
     def declare_enumerations(self, ns: A.Namespace) -> None:
         seen: dict[str, M.Enumeration] = self.model.enumerations
@@ -827,3 +882,22 @@ def _describe_decl(d) -> str:
 def analyze(files: list[ParsedFile], root: Path) -> SemanticResult:
     """Build the Model of a compilation from its parsed files (include order, root first)."""
     return Analyzer(files, root).run()
+
+
+class IncrementalAnalysis:
+    """Keeps the last analysis so that an edit inside one option re-resolves only that option.
+
+    The Model objects of unchanged declarations are kept (so references into them stay valid);
+    an edited option keeps its `Option` object and gets new states. Any change to a declaration
+    (a symbol file, the agents file, an option's name or parameters) rebuilds everything."""
+
+    def __init__(self) -> None:
+        self._analyzer: Analyzer | None = None
+
+    def analyze(self, files: list[ParsedFile], root: Path) -> SemanticResult:
+        if self._analyzer is not None and self._analyzer.model.root_file == root:
+            result = self._analyzer.update(files)
+            if result is not None:
+                return result
+        self._analyzer = Analyzer(files, root)
+        return self._analyzer.run()

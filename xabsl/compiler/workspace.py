@@ -15,9 +15,9 @@ from ..diagnostics import Diagnostic, sorted_diagnostics
 from ..source import SourceFile, Span
 from . import CompileResult
 from . import model as M
-from .checks import check_model
+from .checks import check_graph, check_option
 from .project import ParseCache, load_project, normalise, read_disk
-from .semantics import Reference, analyze
+from .semantics import IncrementalAnalysis, Reference
 
 
 @dataclass(frozen=True)
@@ -42,6 +42,20 @@ class Workspace:
         self._last: Analysis | None = None
         self._last_texts: dict[Path, str] | None = None
         self._disk: dict[Path, tuple[float, int, tuple[str, str] | None]] = {}
+        self._semantics = IncrementalAnalysis()
+        self._option_checks: dict[str, list[Diagnostic]] = {}
+
+    def _flow_diagnostics(self, semantic) -> list[Diagnostic]:
+        """Graph checks every time; per-option checks only for options that were re-resolved."""
+        model = semantic.model
+        if semantic.changed_options is None:
+            self._option_checks = {}
+        diags = check_graph(model)
+        for name, option in model.options.items():
+            if name not in self._option_checks or name in (semantic.changed_options or ()):
+                self._option_checks[name] = check_option(option)
+            diags.extend(self._option_checks[name])
+        return diags
 
     def set_buffer(self, path: Path, text: str) -> None:
         """An unsaved buffer: analysis uses `text` instead of the file on disk."""
@@ -83,7 +97,7 @@ class Workspace:
         project = load_project(self.root, self.cache, read)
         if self._last is not None and texts == self._last_texts:
             return self._last
-        semantic = analyze(project.files, self.root)
+        semantic = self._semantics.analyze(project.files, self.root)
         diags: list[Diagnostic] = list(project.diagnostics)
         for f in project.files:
             diags.extend(f.diagnostics)
@@ -91,7 +105,7 @@ class Workspace:
         # Flow warnings on a partly parsed file would be guesses (a state body that did not parse
         # calls nothing), so they wait until the syntax is right.
         if not any(d.code in SYNTAX_CODES for d in diags):
-            diags.extend(check_model(semantic.model))
+            diags.extend(self._flow_diagnostics(semantic))
         sources = {f.path: f.source for f in project.files}
         result = CompileResult(semantic.model, sorted_diagnostics(_dedupe(diags)), sources, semantic.references)
         self._last = Analysis(result)
@@ -119,13 +133,19 @@ class Analysis:
         self.diagnostics = result.diagnostics
         self.files = list(result.model.files)
         self.sources = result.sources
-        self._refs_by_file: dict[Path, list[Reference]] = {}
-        for r in result.references:
-            self._refs_by_file.setdefault(r.span.file, []).append(r)
-        self._decls_by_file: dict[Path, list[tuple[Span, object]]] = {}
-        for decl in _declarations(result.model):
-            span = decl.name_span
-            self._decls_by_file.setdefault(span.file, []).append((span, decl))
+        self._index: tuple[dict, dict] | None = None
+
+    def _indexes(self) -> tuple[dict[Path, list[Reference]], dict[Path, list[tuple[Span, object]]]]:
+        """References and declarations by file, built on the first query (most analyses get none)."""
+        if self._index is None:
+            refs: dict[Path, list[Reference]] = {}
+            for r in self.result.references:
+                refs.setdefault(r.span.file, []).append(r)
+            decls: dict[Path, list[tuple[Span, object]]] = {}
+            for decl in _declarations(self.model):
+                decls.setdefault(decl.name_span.file, []).append((decl.name_span, decl))
+            self._index = (refs, decls)
+        return self._index
 
     @property
     def has_errors(self) -> bool:
@@ -134,10 +154,11 @@ class Analysis:
     def target_at(self, path: Path, offset: int):
         """The declaration named at this position (by a reference or by the declaration itself)."""
         path = normalise(path)
-        for r in self._refs_by_file.get(path, ()):
+        refs, decls = self._indexes()
+        for r in refs.get(path, ()):
             if r.span.start <= offset <= r.span.end:
                 return r.target
-        for span, decl in self._decls_by_file.get(path, ()):
+        for span, decl in decls.get(path, ()):
             if span.start <= offset <= span.end:
                 return decl
         return None
@@ -152,7 +173,7 @@ class Analysis:
         if target is None:
             return []
         spans = [target.name_span]
-        for refs in self._refs_by_file.values():
+        for refs in self._indexes()[0].values():
             spans.extend(r.span for r in refs if r.target is target)
         return spans
 
