@@ -61,8 +61,10 @@ class AnalysisSession:
     # -- buffers ------------------------------------------------------------------------------
 
     def set_buffer(self, path: Path, text: str, version: int) -> None:
-        self.buffers[path] = text
         self.versions[path] = version
+        if self.buffers.get(path) == text:
+            return  # nothing to analyse again
+        self.buffers[path] = text
         self._texts.pop(path, None)
         if self.workspace is not None:
             self.workspace.set_buffer(path, text)

@@ -169,3 +169,24 @@ def test_a_file_changed_on_disk_offers_reload_or_keep_mine(ide_page, behavior_co
     bar.locator("button.reload").click()
     page.wait_for_function("() => window.xabslIde.pane.view.state.doc.toString().startsWith('// theirs')")
     assert page.locator(f'.tab.dirty[data-path="{OPTION_FILE}"]').count() == 0
+
+
+@needs_analysis
+def test_hover_shows_the_doc_comment_and_f12_goes_to_the_definition(ide_page):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    text = editor_text(page)
+    wait_for_graph(page, states_of(text)[0])
+    match = re.search(r"goto\s+([A-Za-z_][\w.]*)\s*;", text)
+    x, y = page.evaluate("o => { const r = window.xabslIde.pane.view.coordsAtPos(o); return [r.left, (r.top + r.bottom) / 2]; }",
+                         match.start(1) + 2)
+    page.mouse.move(x - 30, y)
+    page.mouse.move(x, y, steps=4)
+    tooltip = page.locator(".cm-tooltip-hover .xabsl-hover")
+    tooltip.wait_for(timeout=10000)
+    assert f"state {match.group(1)}" in tooltip.inner_text()
+    set_cursor(page, match.start(1) + 1)
+    page.keyboard.press("F12")
+    expected = text[:re.search(rf"\bstate\s+{re.escape(match.group(1))}\b", text).start()].count("\n") + 1
+    page.wait_for_function("l => { const s = window.xabslIde.pane.view.state; return s.doc.lineAt(s.selection.main.head).number === l; }",
+                           arg=expected)

@@ -22,6 +22,8 @@ export class EditorPane {
     this._handlers = handlers;
     /** @type {Map<string, EditorState>} */
     this._states = new Map();
+    /** @type {Map<string, string>} the diagnostics shown per path (JSON), to skip repeats */
+    this._shown = new Map();
     /** @type {Map<string, string>} last saved (disk) text per path */
     this._saved = new Map();
     /** @type {string|null} */
@@ -84,6 +86,7 @@ export class EditorPane {
     }
     this._states.delete(path);
     this._saved.delete(path);
+    this._shown.delete(path);
   }
 
   /** @param {string} path @returns {EditorState|undefined} */
@@ -120,6 +123,9 @@ export class EditorPane {
       if (versions[path] !== undefined && versions[path] !== current[path]) continue;
       const state = this._state(path);
       if (!state) continue;
+      const own = JSON.stringify(diagnostics.filter((d) => d.path === path));
+      if (this._shown.get(path) === own) continue; // unchanged: no transaction (keeps tooltips open)
+      this._shown.set(path, own);
       const spec = diagnosticsFor(state, path, diagnostics);
       if (path === this.path) this.view.dispatch(spec);
       else this._states.set(path, state.update(spec).state);

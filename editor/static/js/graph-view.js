@@ -85,6 +85,13 @@ export class GraphView {
     this._highlight = null;
     this.renders = 0;
     this.lastRenderMs = 0;
+    /** @type {number|null} scale against the natural size; null fits the pane */
+    this._zoom = null;
+    container.addEventListener("wheel", (event) => {
+      if (!event.ctrlKey) return;
+      event.preventDefault();
+      this.zoom(event.deltaY < 0 ? 1.15 : 1 / 1.15);
+    }, { passive: false });
     container.addEventListener("click", (event) => {
       const target = /** @type {Element} */ (event.target);
       const node = target.closest?.("g.node");
@@ -131,6 +138,7 @@ export class GraphView {
     // prolog and doctype in front of <svg> are dropped first.
     this.container.innerHTML = svgText.slice(Math.max(0, svgText.indexOf("<svg")));
     this.container.querySelector("svg")?.classList.add("graph-svg");
+    this._applyZoom();
     performance.mark("xabsl:graph-shown");
     this.container.scrollLeft = scroll.left;
     this.container.scrollTop = scroll.top;
@@ -140,6 +148,39 @@ export class GraphView {
     const highlight = this._highlight;
     this._highlight = null;
     this.highlight(highlight);
+  }
+
+  /** Zoom by `factor` (from the fitted size on the first zoom). @param {number} factor */
+  zoom(factor) {
+    const svg = this.container.querySelector("svg");
+    if (!svg) return;
+    if (this._zoom === null) this._zoom = svg.getBoundingClientRect().width / this._naturalWidth(svg);
+    this._zoom = Math.min(8, Math.max(0.1, this._zoom * factor));
+    this._applyZoom();
+  }
+
+  /** Fit the graph into the pane again. */
+  fit() {
+    this._zoom = null;
+    this._applyZoom();
+  }
+
+  /** The width Graphviz asked for, in CSS pixels (its viewBox is in points). @param {SVGSVGElement} svg */
+  _naturalWidth(svg) {
+    const points = svg.viewBox?.baseVal?.width;
+    return points ? points * (4 / 3) : svg.getBoundingClientRect().width || 1;
+  }
+
+  _applyZoom() {
+    const svg = /** @type {SVGSVGElement|null} */ (this.container.querySelector("svg"));
+    if (!svg) return;
+    if (this._zoom === null) {
+      svg.style.width = "";
+      svg.style.maxWidth = "";
+      return;
+    }
+    svg.style.maxWidth = "none";
+    svg.style.width = `${this._naturalWidth(svg) * this._zoom}px`;
   }
 
   /** @param {string} text */

@@ -57,7 +57,7 @@ const channel = new Channel({
 /** @type {import("./language-features.js").Services} */
 const services = {
   path: () => pane.path,
-  flush: () => { if (pane.path) flushChange(pane.path); },
+  flush: () => { if (pane.path && sendTimers.has(pane.path)) flushChange(pane.path); },
   request: (type, payload) => channel.request(type, payload),
   goTo: (span) => jump({ path: span.path, from: span.from, line: span.line, col: span.col }),
   showReferences: (spans) => store.dispatch({ type: "references", references: spans }),
@@ -370,6 +370,10 @@ function renderConflict(state) {
 function bindChrome() {
   $("save").addEventListener("click", () => { const a = store.getState().active; if (a) save(a); });
   $("compile").addEventListener("click", () => compile());
+  const shownGraph = () => (store.getState().graphView === "agents" ? callGraph : optionGraph);
+  $("zoom-in").addEventListener("click", () => shownGraph().zoom(1.25));
+  $("zoom-out").addEventListener("click", () => shownGraph().zoom(1 / 1.25));
+  $("zoom-fit").addEventListener("click", () => shownGraph().fit());
   $("labels").addEventListener("click", () => store.dispatch({ type: "graph-labels", on: !store.getState().graphLabels }));
   for (const el of document.querySelectorAll("[data-view]")) {
     el.addEventListener("click", () => { store.dispatch({ type: "graph-view", view: /** @type {HTMLElement} */ (el).dataset.view }); saveLayout(); });
