@@ -9,7 +9,7 @@ import sys
 
 import pytest
 
-from conftest import REPO, case_paths, copy_case
+from golden_cases import REPO, case_paths, copy_case
 from xabsl import cli
 from xabsl.atomic import write_atomic
 

@@ -11,7 +11,7 @@ import subprocess
 
 import pytest
 
-from conftest import (OWN_CASES, case_paths, check_golden, compile_ok, engine_available, ENGINE)
+from golden_cases import (OWN_CASES, case_paths, check_golden, compile_ok, engine_available, ENGINE)
 from ic_reader import read_ic
 from xabsl.compiler.backends.ic import emit_ic
 from xabsl.compiler.backends.symtab import emit_symtab
@@ -94,7 +94,7 @@ def test_synthetic_behavior(tmp_path):
     """A generated behavior (the benchmark's, smaller) compiles, reads back and loads."""
     import sys
 
-    from conftest import REPO
+    from golden_cases import REPO
     bench = REPO / "bench"
     if not (bench / "synthetic.py").is_file():
         pytest.skip("bench/synthetic.py is not there")

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from conftest import case_paths, compile_ok
+from golden_cases import case_paths, compile_ok
 from xabsl.compiler.backends.ic import emit_ic, format_decimal
 
 

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import REPO, case_paths, compile_ok
+from golden_cases import REPO, case_paths, compile_ok
 from schema_check import errors
 from xabsl.compiler.backends.model_json import emit_model_json
 
