@@ -111,3 +111,49 @@ def test_completion_contexts(project):
     calls = {c.label: c.insert_text for c in analysis.completions_at(option, start)}
     assert calls["kick_ball"] == "kick_ball(foot = ${foot});"
     assert calls["motion.speed"] == "motion.speed = "
+
+
+def _summary(analysis):
+    return [(d.code, d.span.file.name if d.span else None, d.span.start if d.span else None, d.message)
+            for d in analysis.diagnostics]
+
+
+@pytest.mark.parametrize("old,new", [
+    ("goto arrived;", "goto arived;"),                       # unknown state
+    ("motion.speed = 0;", "motion.speed = true;"),           # type error
+    ("stand_still();", "kick_ball(foot = left);"),           # a new call
+    ("walk(x = 0,", "walk(x = 0, x = 1,"),                   # duplicate argument
+    ("if (ball.seen)", "if (ball.seen && ball.seen)"),      # no diagnostic at all
+    ("goto approach;\n      else\n        stay;", "goto approach;\n      else\n        goto approach;"),
+])
+def test_incremental_result_equals_a_fresh_analysis(project, old, new):
+    ws = Workspace(project / "agents.xabsl")
+    ws.analyze()
+    option = project / "Options" / "go_to_ball.xabsl"
+    text = option.read_text()
+    assert old in text
+    edited = text.replace(old, new, 1)
+    ws.set_buffer(option, edited)
+    parses = ws.cache.parse_count
+    incremental = ws.analyze()
+    assert ws.cache.parse_count == parses + 1
+    assert incremental.reanalysed_options == {"go_to_ball"}
+    fresh = Workspace(project / "agents.xabsl")
+    fresh.set_buffer(option, edited)
+    assert _summary(incremental) == _summary(fresh.analyze())
+    ws.set_buffer(option, text)  # and back
+    assert ws.analyze().diagnostics == []
+    # the callers still see the same option object, now with the edited states
+    play = ws.analyze().model.options["play_soccer"]
+    calls = [a for s in play.states for a in s.actions if getattr(a, "option", None) is not None]
+    assert calls[-1].option is ws.analyze().model.options["go_to_ball"]
+
+
+def test_declaration_change_rebuilds(project):
+    ws = Workspace(project / "agents.xabsl")
+    ws.analyze()
+    symbols = project / "Symbols" / "soccer_symbols.xabsl"
+    ws.set_buffer(symbols, symbols.read_text().replace("bool input ball.seen;", "bool input ball.visible;"))
+    analysis = ws.analyze()
+    assert {d.code for d in analysis.diagnostics} == {"X5552"}
+    assert analysis.reanalysed_options is None

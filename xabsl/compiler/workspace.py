@@ -108,7 +108,7 @@ class Workspace:
             diags.extend(self._flow_diagnostics(semantic))
         sources = {f.path: f.source for f in project.files}
         result = CompileResult(semantic.model, sorted_diagnostics(_dedupe(diags)), sources, semantic.references)
-        self._last = Analysis(result)
+        self._last = Analysis(result, semantic.changed_options)
         self._last_texts = texts
         return self._last
 
@@ -127,8 +127,9 @@ def _dedupe(diags: list[Diagnostic]) -> list[Diagnostic]:
 class Analysis:
     """The result of one analysis, with the queries an editor needs (offsets are character offsets)."""
 
-    def __init__(self, result: CompileResult):
+    def __init__(self, result: CompileResult, reanalysed_options: set[str] | None = None):
         self.result = result
+        self.reanalysed_options = reanalysed_options   # None: everything was analysed afresh
         self.model = result.model
         self.diagnostics = result.diagnostics
         self.files = list(result.model.files)
