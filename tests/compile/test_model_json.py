@@ -89,3 +89,12 @@ def test_common_action_and_paths_are_relative():
     assert [a["kind"] for a in root["common_action"]] == ["assign", "behavior"]
     text = json.dumps(doc)
     assert str(REPO) not in text and "\\\\" not in text
+
+
+def test_worked_example_golden():
+    """Pins the format: any change to the JSON model shows up as a reviewed diff."""
+    from golden_cases import GOLDEN, check_golden
+
+    text = emit_model_json(compile_ok(case_paths("worked_example")[0]).model, indent=2)
+    check_golden(GOLDEN / "worked_example" / "expected.json", text.encode("utf-8"), writable=True)
+    assert json.loads(text) == json.loads(emit_model_json(compile_ok(case_paths("worked_example")[0]).model))
