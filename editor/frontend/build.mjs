@@ -3,7 +3,7 @@
 //   viz.js         the @viz-js/viz ES module (Graphviz compiled to WASM, inlined)
 // Run from this directory: `npm ci && npm run build`. The output is git-ignored.
 import { build } from "esbuild";
-import { copyFileSync, mkdirSync } from "node:fs";
+import { copyFileSync, mkdirSync, writeFileSync } from "node:fs";
 import { dirname, join } from "node:path";
 import { fileURLToPath } from "node:url";
 
@@ -23,4 +23,9 @@ await build({
 });
 
 copyFileSync(join(here, "node_modules", "@viz-js", "viz", "dist", "viz.js"), join(out, "viz.js"));
+
+// Type declarations beside the bundles, for `npm run check` (tsc over the // @ts-check modules):
+// the bundle's API is exactly the re-exports of src/codemirror.js.
+copyFileSync(join(here, "src", "codemirror.js"), join(out, "codemirror.d.ts"));
+writeFileSync(join(out, "viz.d.ts"), 'export * from "@viz-js/viz";\n');
 console.log(`built ${join("static", "vendor")}: codemirror.js, viz.js`);

@@ -11,7 +11,6 @@ import { languageFeatures } from "./language-features.js";
  * @typedef {{
  *   onEdit: (path: string, text: string, dirty: boolean) => void,
  *   onCursor: (path: string, offset: number) => void,
- *   onSave: (path: string) => void,
  *   services: import("./language-features.js").Services,
  * }} PaneHandlers
  */
@@ -28,7 +27,7 @@ export class EditorPane {
     this._saved = new Map();
     /** @type {string|null} */
     this.path = null;
-    const pane = this;
+    const pane = this; // Mod-s (save) is bound on the window by main.js, not here
     this._extensions = [
       basicSetup,
       xabsl(),
@@ -37,7 +36,6 @@ export class EditorPane {
       ...lintExtensions(),
       languageFeatures(handlers.services),
       keymap.of([
-        { key: "Mod-s", preventDefault: true, run: () => { if (pane.path) handlers.onSave(pane.path); return true; } },
         { key: "Mod-/", run: toggleComment },
         indentWithTab,
       ]),

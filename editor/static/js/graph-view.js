@@ -110,7 +110,9 @@ export class GraphView {
     this.container.classList.toggle("stale", !!opts.stale);
     this._setBanner(opts.message ?? "");
     if (!dot) {
-      if (!this._dot) this.container.replaceChildren();
+      this.container.replaceChildren();
+      this._dot = null;
+      this._wanted = null;
       return;
     }
     const large = (opts.states ?? 0) > LARGE_GRAPH_STATES;

@@ -13,7 +13,7 @@ import { autocompletion, snippetCompletion, hoverTooltip, keymap, EditorView } f
  * }} Services
  */
 
-/** Analysis-service completion kinds to CodeMirror completion types (icons). */
+/** Analysis-service completion kinds to CodeMirror completion types (icons). @type {Record<string, string>} */
 const KIND_TYPES = {
   state: "enum", option: "class", behavior: "function", basic_behavior: "function",
   symbol: "variable", input: "variable", output: "variable", internal: "variable",

@@ -80,7 +80,6 @@ const pane = new EditorPane($("editor"), {
     const found = graph.states.find((s) => s.span && s.span.from <= offset && offset <= s.span.to);
     store.dispatch({ type: "cursor-state", name: found ? found.id : null });
   },
-  onSave: (path) => { save(path); },
 });
 
 const optionGraph = new GraphView($("option-graph"), $("graph-banner"), { onNode: (id, title) => onStateNode(id, title) });
@@ -359,10 +358,12 @@ function renderConflict(state) {
     : conflict.kind === "save" ? `${path} changed on disk since you opened it; saving would overwrite it.`
     : `${path} changed on disk.`;
   bar.hidden = false;
-  bar.replaceChildren(h("span", {}, text),
+  bar.replaceChildren(...[h("span", {}, text),
     conflict.kind !== "deleted" ? h("button", { class: "reload", onclick: () => reloadFromDisk(path) }, "Reload") : null,
     h("button", { class: "keep", onclick: () => store.dispatch({ type: "keep-mine", path }) }, "Keep mine"),
-    conflict.kind === "save" ? h("button", { class: "overwrite", onclick: () => save(path, true) }, "Overwrite") : null);
+    conflict.kind === "deleted" ? h("button", { class: "close", onclick: () => { drafts.clear(path); store.dispatch({ type: "edited", path, dirty: false, version: versions[path] }); closeTab(path); } }, "Close") : null,
+    conflict.kind === "save" ? h("button", { class: "overwrite", onclick: () => save(path, true) }, "Overwrite") : null,
+  ].filter((el) => el !== null));
 }
 
 // -- start ------------------------------------------------------------------------------------

@@ -27,7 +27,8 @@ export function renderProblems(root, state, handlers) {
 }
 
 /**
- * @param {HTMLElement} root @param {import("./state.js").SpanJson[]} spans @param {string} empty
+ * @param {HTMLElement} root @param {{path: string|null, from: number, line: number, col: number, text?: string}[]} spans
+ * @param {string} empty
  * @param {{jump: (loc: Location) => void}} handlers
  */
 export function renderLocations(root, spans, empty, handlers) {
@@ -35,7 +36,7 @@ export function renderLocations(root, spans, empty, handlers) {
   root.replaceChildren(h("ul", { class: "locations" }, ...spans.map((s) => h("li", {
     class: "location", onclick: () => handlers.jump({ path: s.path, from: s.from, line: s.line, col: s.col }),
   }, h("span", { class: "where" }, `${s.path}:${s.line}:${s.col}`),
-  "text" in s ? h("span", { class: "text" }, String(/** @type {any} */ (s).text)) : null))));
+  s.text != null ? h("span", { class: "text" }, s.text) : null))));
 }
 
 /**
