@@ -259,3 +259,20 @@ def test_lexical(tmp_path, name, snippet, code, marker):
 
 def test_unterminated_comment(tmp_path):
     _assert_reports(tmp_path, {"o.xabsl": option_with(action="/* never closed")}, "X3275", "o.xabsl", "/*")
+
+
+def test_long_name_warns(tmp_path):
+    long = "x" * 100
+    _assert_reports(tmp_path, {"syms.xabsl": _symbols(f"  float input {long};\n")}, "XB212", "syms.xabsl", long,
+                    severity="warning")
+
+
+def test_precise_literal_warns(tmp_path):
+    _assert_reports(tmp_path, {"o.xabsl": option_with(action="fo = 0.1234567890123456;")}, "XB213", "o.xabsl",
+                    "0.1234567890123456", severity="warning")
+
+
+def test_options_differing_only_in_case(tmp_path):
+    agents = AGENTS.replace('include "o2.xabsl";', 'include "o2.xabsl";\ninclude "O2x.xabsl";')
+    other = "option O2 {\n  initial state a {\n    action { }\n  }\n}\n"
+    _assert_reports(tmp_path, {"agents.xabsl": agents, "O2x.xabsl": other}, "XB214", "O2x.xabsl", "O2")

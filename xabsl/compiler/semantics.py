@@ -135,12 +135,42 @@ class Analyzer:
                     and not f.diagnostics:
                 self.warn(D.EMPTY_FILE, "this file declares nothing", f.source.span(0, 0))
         self.declare_agents(agent_files)
+        self.check_ic_names()
         for agent, tree in self._agent_asts:
             self.resolve_agent(agent, tree)
         # states and everything inside them, option by option (pass 3 for them)
         for option, tree in self._option_asts:
             self.option_body(option, tree)
         return self.result(None)
+
+    def check_ic_names(self) -> None:
+        """Names as the intermediate code writes them: at most 99 characters (reference engines
+        read names into fixed buffers) and, in the lists it sorts case-insensitively, unique
+        regardless of case (their order would be undefined)."""
+        m = self.model
+        named = [(o.name, o.name_span) for o in m.options.values()]
+        named += [(s.name, s.name_span) for s in m.input_symbols + m.output_symbols]
+        named += [(b.name, b.name_span) for b in m.basic_behaviors.values()]
+        named += [(a.name, a.name_span) for a in m.agents]
+        named += [(e.qualified, e.span) for en in m.enumerations.values() for e in en.elements]
+        for owner in list(m.options.values()) + m.input_symbols + list(m.basic_behaviors.values()):
+            named += [(p.qualified, p.name_span) for p in getattr(owner, "params", [])]
+        for name, span in named:
+            if len(name) > 99:
+                self.warn(D.LONG_NAME, f"`{name[:40]}...` has {len(name)} characters; reference engines read at most 99",
+                          span, "use a shorter name")
+        groups = [("option", [(o.name, o.name_span) for o in m.options.values()]),
+                  ("internal enumeration", [(e.name, e.name_span) for e in m.internal_enumerations]),
+                  ("internal symbol", [(s.name, s.name_span) for s in m.internal_symbols])]
+        for what, names in groups:
+            seen: dict[str, tuple[str, Span]] = {}
+            for name, span in names:
+                other = seen.get(name.lower())
+                if other is not None and other[0] != name:
+                    self.error(D.CASE_COLLISION, f"{what} `{name}` differs from `{other[0]}` only in case", span,
+                               f"`{other[0]}` is declared at {_where(other[1])}; the intermediate code sorts "
+                               "these names ignoring case")
+                seen.setdefault(name.lower(), (name, span))
 
     def option_body(self, option: M.Option, tree: A.Option) -> None:
         """Declare the states of an option and resolve its body, into the option's own part."""
@@ -681,6 +711,9 @@ class _Scope:
 
     def expr(self, e, ctx: M.Enumeration | None):
         if isinstance(e, A.Number):
+            if len(e.text.replace(".", "").lstrip("0").rstrip("0") if "." in e.text else e.text.lstrip("0")) > 15:
+                self.a.warn(D.LONG_LITERAL, f"`{e.text}` has more than 15 significant digits; the intermediate "
+                            "code keeps 15", e.span)
             return M.DecimalLiteral(e.text, float(e.text), e.span)
         if isinstance(e, A.Boolean):
             return M.BooleanLiteral(e.value, e.span)
