@@ -251,6 +251,7 @@ class _Site:
         self.sitemap.source_pages = {path: url for path, url in self.sitemap.source_pages.items()
                                      if path in self.sources}
         self.files: dict[str, bytes] = {}
+        self._menus: dict[str, Markup] = {}
         symbol_keys = set(self.sitemap.symbol_pages)
         behavior_keys = set(self.sitemap.behavior_pages)
         self.symbol_namespaces = [(k, ns) for k, ns in _namespaces(model, M.NamespaceKind.SYMBOLS)
@@ -268,9 +269,23 @@ class _Site:
         links = PageLinks(self.sitemap, page)
         html = self.env.get_template(template).render(
             page=page, title=title, link=links.markup, href=links.href, rel=links.rel,
-            src=links.source, model=self.model, menu=self._menu(), usage=self.usage,
-            site_title=self.model.title or "XABSL behavior", pseudo=P, **context)
+            src=links.source, model=self.model, menu=self._menu(), menu_html=self._menu_html(page),
+            usage=self.usage, site_title=self._site_title(), pseudo=P, **context)
         self.files[page] = html.encode("utf-8")
+
+    def _site_title(self) -> str:
+        return self.model.title or "XABSL behavior"
+
+    def _menu_html(self, page: str) -> Markup:
+        """The menu, rendered once per directory (its links only depend on the directory)."""
+        directory = page.rpartition("/")[0]
+        cached = self._menus.get(directory)
+        if cached is None:
+            links = PageLinks(self.sitemap, page)
+            cached = self._menus[directory] = Markup(self.env.get_template("menu.html").render(
+                directory=directory, link=links.markup, rel=links.rel, menu=self._menu(),
+                site_title=self._site_title()))
+        return cached
 
     def _menu(self) -> dict:
         return dict(agents=self.model.agents, options=list(self.model.options.values()),

@@ -7,7 +7,6 @@ symbols of different types may share a name, spec 3.11) the later one gets a num
 """
 from __future__ import annotations
 
-import posixpath
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -29,11 +28,19 @@ class Location:
 
 
 def relative(target: str, from_page: str) -> str:
-    """The relative URL of root-relative `target` (may carry `#anchor`) seen from `from_page`."""
+    """The relative URL of root-relative `target` (may carry `#anchor`) seen from `from_page`.
+
+    Same directory: the bare file name; otherwise up to the root and down again (always valid,
+    not always the shortest)."""
     path, sep, anchor = target.partition("#")
     if path == from_page and sep:
         return "#" + anchor
-    rel = posixpath.relpath(path, posixpath.dirname(from_page) or ".")
+    from_dir = from_page.rpartition("/")[0]
+    target_dir, _, name = path.rpartition("/")
+    if target_dir == from_dir:
+        rel = name
+    else:
+        rel = "../" * (from_dir.count("/") + 1 if from_dir else 0) + path
     return rel + (sep + anchor if sep else "")
 
 

@@ -84,3 +84,13 @@
     fill(page, search(q, 200));
   }
 })();
+
+// Mark the menu entry of the current page.
+(function () {
+  "use strict";
+  var here = window.location.href.split("#")[0];
+  var links = document.querySelectorAll(".menu a");
+  for (var i = 0; i < links.length; i++) {
+    if (links[i].href === here) links[i].parentNode.classList.add("current");
+  }
+})();

@@ -26,7 +26,7 @@ from typing import Callable, Iterable, Iterator
 from . import model as M
 
 __all__ = [
-    "Links", "GraphvizMissing", "option_graph_dot", "decision_tree_dot", "agent_tree_dot",
+    "Links", "GraphvizMissing", "GraphvizError", "option_graph_dot", "decision_tree_dot", "agent_tree_dot",
     "call_graph_dot", "render_svg", "render_svgs", "expression_text", "dot_quote", "html_escape",
     "state_node_id", "option_node_id", "behavior_node_id", "agent_node_id",
 ]
@@ -546,16 +546,31 @@ class GraphvizMissing(RuntimeError):
     """Graphviz `dot` is not installed (Debian: `apt-get install graphviz`)."""
 
 
+class GraphvizError(RuntimeError):
+    """Graphviz rejected its input (the message is its error output)."""
+
+
 _MISSING = ("Graphviz 'dot' was not found on PATH; install Graphviz "
             "(Debian/Ubuntu: apt-get install graphviz) to render graphs")
 
 
 def _pipe(dot_text: str, engine: str) -> str:
-    import graphviz
-    try:
-        return graphviz.Source(dot_text, engine=engine).pipe(format="svg", encoding="utf-8")
-    except graphviz.ExecutableNotFound as exc:
-        raise GraphvizMissing(_MISSING) from exc
+    """Run Graphviz on DOT text and return its SVG output.
+
+    Runs `dot` directly with `communicate` (the `graphviz` package writes all input before
+    reading any output, which deadlocks once a batch of graphs outputs more than a pipe holds).
+    """
+    import shutil
+    import subprocess
+    executable = shutil.which("dot")
+    if executable is None:
+        raise GraphvizMissing(_MISSING)
+    proc = subprocess.run([executable, f"-K{engine}", "-Tsvg"], input=dot_text.encode("utf-8"),
+                          capture_output=True, check=False)
+    if proc.returncode != 0:
+        raise GraphvizError(proc.stderr.decode("utf-8", "replace").strip()
+                            or f"dot exited with status {proc.returncode}")
+    return proc.stdout.decode("utf-8")
 
 
 _SVG_START = "<?xml"
@@ -571,8 +586,8 @@ def render_svg(dot_text: str, *, engine: str = "dot", inline: bool = False) -> s
     """Render DOT to SVG with Graphviz (`dot` 2.43 on Debian).
 
     With `inline`, only the `<svg>` element is returned (for embedding into HTML). Raises
-    `GraphvizMissing` when the `dot` executable is not installed, and
-    `graphviz.CalledProcessError` when Graphviz rejects the input.
+    `GraphvizMissing` when the `dot` executable is not installed, and `GraphvizError` when
+    Graphviz rejects the input.
     """
     svg = _pipe(dot_text, engine)
     return _strip_prolog(svg) if inline else svg
