@@ -75,7 +75,8 @@ def write_behavior(root: Path, states: int) -> Path:
 
 
 def debounce_ms() -> int:
-    """The IDE's edit debounce, read from the front end so the figures stay honest."""
+    """The IDE's edit debounce, read from the front end so the figures stay honest. (An isolated
+    keystroke, as typed here, is sent at once; the debounce applies within bursts of typing.)"""
     import re
     main_js = (REPO / "editor" / "static" / "js" / "main.js").read_text()
     return int(re.search(r"EDIT_DEBOUNCE_MS = (\d+)", main_js).group(1))
@@ -188,16 +189,17 @@ def main() -> int:
         browser = browser_latency(root, args.keys)
     EDIT_DEBOUNCE_MS = debounce_ms()
     print(f"option with {args.states} states ({browser['nodes']} graph nodes), {args.keys} keystrokes")
-    print(f"keystroke -> updated graph (browser, includes the {EDIT_DEBOUNCE_MS} ms debounce): {describe(browser['total'])}")
+    print(f"keystroke -> updated graph (browser, isolated keystrokes): {describe(browser['total'])}")
     print(f"  of which Graphviz (viz.js) layout + SVG:           {describe(browser['render'])}")
     print(f"server share (analysis of the edited buffer + DOT):   {describe(server)}")
     print("stages, time after the keydown (median):")
     for name, values in sorted(browser["stages"].items(), key=lambda kv: statistics.median(kv[1])):
         print(f"  {name:28s} {statistics.median(values):6.1f} ms")
-    net = [t - EDIT_DEBOUNCE_MS for t in browser["total"]]
-    print(f"keystroke -> graph without the debounce:             {describe(net)}")
+    burst = [t + EDIT_DEBOUNCE_MS for t in browser["total"]]
+    print(f"last keystroke of a burst -> graph (adds the {EDIT_DEBOUNCE_MS} ms debounce): {describe(burst)}")
     print(f"target: median <= 150 ms -> {'met' if statistics.median(browser['total']) <= 150 else 'NOT met'} "
-          f"(with debounce), {'met' if statistics.median(net) <= 150 else 'NOT met'} (without)")
+          f"(isolated keystroke), {'met' if statistics.median(burst) <= 150 else 'NOT met'} (end of a burst)")
+    print(f"machine load average while measuring: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
     return 0
 
 

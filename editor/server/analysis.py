@@ -52,6 +52,7 @@ class AnalysisSession:
         self.versions: dict[Path, int] = {}
         self.analysis = None
         self.stale = True
+        self.call_graph = True  # build the agent call graph with every graph message
         self._texts: dict[Path, _Text] = {}
 
     @property
@@ -90,21 +91,25 @@ class AnalysisSession:
             return False
         self.analysis = self.workspace.analyze()
         self.stale = False
-        self._texts = {p: t for p, t in self._texts.items() if p in self.buffers}
         return True
 
     # -- positions ----------------------------------------------------------------------------
 
     def _text(self, path: Path) -> _Text:
+        """The text spans of `path` refer to: the buffer, else what the analysis read, else disk."""
+        text = self.buffers.get(path)
+        if text is None and self.analysis is not None:
+            source = getattr(self.analysis, "sources", {}).get(path)
+            text = source.text if source is not None else None
         cached = self._texts.get(path)
-        if cached is None:
-            text = self.buffers.get(path)
-            if text is None:
-                try:
-                    text, _ = decode(path.read_bytes())
-                except OSError:
-                    text = ""
-            cached = self._texts[path] = _Text(text, OffsetMap(text))
+        if cached is not None and (text is None or cached.text is text or cached.text == text):
+            return cached
+        if text is None:
+            try:
+                text, _ = decode(path.read_bytes())
+            except OSError:
+                text = ""
+        cached = self._texts[path] = _Text(text, OffsetMap(text))
         return cached
 
     def offset_in(self, path: Path, utf16_offset: int) -> int:
@@ -197,7 +202,8 @@ class AnalysisSession:
         message["option"] = option
         known = model is not None and option in model.options
         try:
-            message["call_dot"] = call_graph(model, None, option if known else None)
+            if self.call_graph:
+                message["call_dot"] = call_graph(model, None, option if known else None)
         except Exception as exc:  # a graph builder failing must not end the session
             message["call_error"] = f"{type(exc).__name__}: {exc}"
         if option is None:

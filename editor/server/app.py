@@ -168,7 +168,8 @@ class EditorSocket:
     Browser to server (JSON objects with a `type`):
       open/change {path, text, version}   set the unsaved buffer of a file
       close {path}                        drop it (the disk content counts again)
-      focus {path}                        the file whose option graph is shown
+      focus {path, view}                  the file whose option graph is shown; the call graph
+                                          is built only while view == "agents"
       complete|hover|definition|references|state {id, path, offset}
       search {id, query, regex, case}; compile {id}; doc {id, option}; agents {id}
     Server to browser:
@@ -284,6 +285,7 @@ class EditorSocket:
             return None
         if kind == "focus":
             self.focus = self._path(message)
+            self.session.call_graph = message.get("view") == "agents"
             if session.stale:
                 await self._publish()  # sends the graph of the new focus too
             else:

@@ -5,10 +5,11 @@
 // DOT and keeps the scroll position, so the picture stays put; highlights the node of the state
 // under the cursor; and reports clicks on nodes.
 
-/** Above this many states, edge labels become `xlabel`s (placed after layout) and the network
- * simplex passes are capped: a 100-state option then lays out in ~40 ms instead of ~1.5 s. */
+/** Above this many states, edge labels become `xlabel`s (placed after layout, so they no longer
+ * become rank nodes) and the network-simplex and crossing-minimisation passes are capped: a
+ * 100-state option then lays out in ~40 ms instead of ~1.5 s. */
 export const LARGE_GRAPH_STATES = 30;
-const LARGE_GRAPH_ATTRIBUTES = { nslimit: 1, nslimit1: 1, forcelabels: true };
+const LARGE_GRAPH_ATTRIBUTES = { nslimit: 1, nslimit1: 1, mclimit: 0.3, forcelabels: true };
 
 /**
  * The DOT to lay out: edge labels dropped (`labels` false) or turned into xlabels (`large`).

@@ -12,10 +12,14 @@ import { renderTabs } from "./tabs.js";
 import { renderProblems, renderLocations, renderOutput } from "./problems.js";
 import { h } from "./dom.js";
 
-// Keystroke pause before the buffer goes to the analysis. Short on purpose: the server analyses
+// When buffers go to the analysis: the first keystroke after a pause of IDLE_MS at once, later
+// ones of a burst after EDIT_DEBOUNCE_MS without typing. Short on purpose: the server analyses
 // only the newest text when edits arrive faster than it works, and the graph worker lays out only
 // the newest graph, so bursts of typing coalesce by themselves without a long fixed wait.
 const EDIT_DEBOUNCE_MS = 40;
+const IDLE_MS = 250;
+/** @type {Map<string, number>} when the buffer of a path was last sent (performance.now) */
+const lastSent = new Map();
 
 /** @param {string} id */
 const $ = (id) => /** @type {HTMLElement} */ (document.getElementById(id));
@@ -36,7 +40,7 @@ const channel = new Channel({
       if (text != null) channel.send({ type: "open", path: tab.path, text, version: versions[tab.path] ?? 1 });
     }
     const active = store.getState().active;
-    if (active) channel.send({ type: "focus", path: active });
+    if (active) channel.send({ type: "focus", path: active, view: store.getState().graphView });
   },
   onMessage: (message) => {
     performance.mark(`xabsl:${message.type}-received`);
@@ -72,7 +76,8 @@ const pane = new EditorPane($("editor"), {
     if (dirty) drafts.save(path, { text, baseSha: tab?.baseSha ?? null, encoding: tab?.encoding ?? "utf-8" });
     else drafts.clear(path);
     clearTimeout(sendTimers.get(path));
-    sendTimers.set(path, window.setTimeout(() => flushChange(path), EDIT_DEBOUNCE_MS));
+    if (!sendTimers.has(path) && performance.now() - (lastSent.get(path) ?? -Infinity) > IDLE_MS) flushChange(path);
+    else sendTimers.set(path, window.setTimeout(() => flushChange(path), EDIT_DEBOUNCE_MS));
   },
   onCursor: (path, offset) => {
     const graph = store.getState().graph;
@@ -91,6 +96,7 @@ function flushChange(path) {
   sendTimers.delete(path);
   const text = pane.text(path);
   if (text != null) channel.send({ type: "change", path, text, version: versions[path] ?? 1 });
+  lastSent.set(path, performance.now());
   performance.mark("xabsl:change-sent");
 }
 
@@ -126,7 +132,7 @@ async function openFile(path) {
 function activate(path) {
   pane.show(path);
   store.dispatch({ type: "tab-activated", path });
-  channel.send({ type: "focus", path });
+  channel.send({ type: "focus", path, view: store.getState().graphView });
   saveLayout();
 }
 
@@ -377,7 +383,13 @@ function bindChrome() {
   $("zoom-fit").addEventListener("click", () => shownGraph().fit());
   $("labels").addEventListener("click", () => store.dispatch({ type: "graph-labels", on: !store.getState().graphLabels }));
   for (const el of document.querySelectorAll("[data-view]")) {
-    el.addEventListener("click", () => { store.dispatch({ type: "graph-view", view: /** @type {HTMLElement} */ (el).dataset.view }); saveLayout(); });
+    el.addEventListener("click", () => {
+      const view = /** @type {HTMLElement} */ (el).dataset.view;
+      store.dispatch({ type: "graph-view", view });
+      const active = store.getState().active;
+      if (active) channel.send({ type: "focus", path: active, view });
+      saveLayout();
+    });
   }
   for (const el of document.querySelectorAll("[data-panel]")) {
     el.addEventListener("click", () => store.dispatch({ type: "bottom", panel: /** @type {HTMLElement} */ (el).dataset.panel }));
