@@ -7,6 +7,7 @@ generator all go through it.
 """
 from __future__ import annotations
 
+import gc
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -86,6 +87,18 @@ class Workspace:
         return content
 
     def analyze(self) -> "Analysis":
+        # Analysis allocates hundreds of thousands of small objects and frees few of them; the
+        # cyclic collector would repeatedly traverse them all for nothing (about a fifth of the
+        # time), so it waits until the analysis is done.
+        was_enabled = gc.isenabled()
+        gc.disable()
+        try:
+            return self._analyze()
+        finally:
+            if was_enabled:
+                gc.enable()
+
+    def _analyze(self) -> "Analysis":
         texts: dict[Path, str] = {}
 
         def read(path: Path):

@@ -1,10 +1,10 @@
 """Turns grammar rules into `ast` nodes: one method per rule or alias of `xabsl.lark`, no semantics.
 
-Runs inline during the LALR parse. Tokens arrive as `SpanToken`s that carry their `Span`.
+Runs inline during the LALR parse. Tokens arrive as `SpanToken`s (strings with a `type` and a `span`).
 """
 from __future__ import annotations
 
-from lark import Token, Transformer
+from lark import Transformer
 
 from ..source import Span, cover
 from . import ast as A
@@ -40,7 +40,7 @@ def _name(tok: SpanToken) -> A.Name:
 
 
 def _tok(x, kind: str) -> bool:
-    return isinstance(x, Token) and x.type == kind
+    return isinstance(x, SpanToken) and x.type == kind
 
 
 class AstBuilder(Transformer):
@@ -95,7 +95,7 @@ class AstBuilder(Transformer):
                 kind = x
             elif isinstance(x, ParamList):
                 params = tuple(x)
-            elif isinstance(x, Token):
+            elif isinstance(x, SpanToken):
                 t = x.type
                 if t == "DOC_COMMENT":
                     doc = _text(x)
@@ -162,7 +162,7 @@ class AstBuilder(Transformer):
                 coop = x
             elif isinstance(x, A.Decision):
                 decision = x
-            elif isinstance(x, Token):
+            elif isinstance(x, SpanToken):
                 if x.type == "INITIAL":
                     initial = x.span
                 elif x.type == "TARGET":

@@ -13,8 +13,6 @@ from __future__ import annotations
 
 import re
 
-from lark import Token
-
 from .. import diagnostics as D
 from ..diagnostics import Diagnostic
 from ..source import SourceFile, Span
@@ -35,9 +33,16 @@ PUNCTUATION = {
 }
 
 
-class SpanToken(Token):
-    """A Lark token that knows its source span (with the file)."""
-    __slots__ = ("span",)
+class SpanToken(str):
+    """A token: its text (the string itself), its terminal name `type` and its `span`.
+
+    Not a `lark.Token`: the parser driver needs only `type`, and two attributes are much cheaper
+    to set than a Lark token's eight (the lexer makes one per token)."""
+    __slots__ = ("type", "span")
+
+    @property
+    def value(self) -> str:
+        return str(self)
 
 
 # ORDER: spec 1.2 — whitespace and line comments, word (keyword or identifier), number,
@@ -54,6 +59,7 @@ _TOKEN = re.compile(r"""
   | (?P<comment_end>\*/)
   | (?P<op><=|>=|==|!=|&&|\|\||[%!<>\[\]{}();|+\-*/=,?:])
 """, re.X)
+_ONE_LINE = {"word": None, "op": None, "number": "NUMBER", "param": "IDENTIFIER"}
 _IDENT_PREFIX = re.compile(r"[A-Za-z_][A-Za-z0-9_.]*")
 _COMMENT_KIND = {"/***": "INITIAL_COMMENT", "/**": "DOC_COMMENT", "/*": None}
 
@@ -71,8 +77,8 @@ def tokenize(source: SourceFile, diags: list[Diagnostic]) -> list[SpanToken]:
     line, line_start = 1, 0          # the line of `pos` and the offset where it starts
     last_bracket = text.rfind("]")
 
-    def emit(kind: str, value: str, start: int, end: int) -> None:
-        # Tokens are built without Token.__new__ (which handles deprecated arguments) for speed.
+    def emit_lines(kind: str, value: str, start: int, end: int) -> None:
+        """A token that may span lines (comments, strings, ranges)."""
         nonlocal line, line_start
         tok = new(SpanToken, value)
         col = start - line_start + 1
@@ -84,10 +90,8 @@ def tokenize(source: SourceFile, diags: list[Diagnostic]) -> list[SpanToken]:
             line, line_start = end_line, end_line_start
         else:
             end_line, end_line_start, line_here = line, line_start, line
-        end_col = end - end_line_start + 1
-        tok.type, tok.value, tok.start_pos, tok.end_pos = kind, value, start, end
-        tok.line, tok.column, tok.end_line, tok.end_column = line_here, col, end_line, end_col
-        tok.span = Span(path, start, end, line_here, col, end_line, end_col)
+        tok.type = kind
+        tok.span = Span(path, start, end, line_here, col, end_line, end - end_line_start + 1)
         append(tok)
 
     def report(code: str, message: str, start: int, end: int, *hints: str) -> None:
@@ -113,23 +117,26 @@ def tokenize(source: SourceFile, diags: list[Diagnostic]) -> list[SpanToken]:
             if count:
                 line += count
                 line_start = text.rfind("\n", pos, end) + 1
-        elif kind == "word":
-            word = m.group()
-            keyword = _KEYWORD_TYPES.get(word)
-            if keyword is not None:
-                emit(keyword, word, pos, end)
+        elif kind in _ONE_LINE:
+            # words, numbers, operators: never more than one line, so the span is computed here
+            value = m.group()
+            if kind == "word":
+                ttype = _KEYWORD_TYPES.get(value)
+                if ttype is None:
+                    ttype = "IDENTIFIER"
+                    end = _IDENT_PREFIX.match(text, pos).end()
+                    value = text[pos:end]
+            elif kind == "op":
+                ttype = PUNCTUATION[value]
             else:
-                end = _IDENT_PREFIX.match(text, pos).end()
-                emit("IDENTIFIER", text[pos:end], pos, end)
-        elif kind == "op":
-            op = m.group()
-            emit(PUNCTUATION[op], op, pos, end)
-        elif kind == "number":
-            emit("NUMBER", m.group(), pos, end)
-        elif kind == "param":
-            emit("IDENTIFIER", m.group(), pos, end)
+                ttype = _ONE_LINE[kind]
+            tok = new(SpanToken, value)
+            tok.type = ttype
+            col = pos - line_start + 1
+            tok.span = Span(path, pos, end, line, col, line, col + end - pos)
+            append(tok)
         elif kind == "string":
-            emit("STRING", text[pos + 1:end - 1], pos, end)
+            emit_lines("STRING", text[pos + 1:end - 1], pos, end)
         elif kind == "comment":
             opener = m.group()
             close = text.find("*/", end)
@@ -139,7 +146,7 @@ def tokenize(source: SourceFile, diags: list[Diagnostic]) -> list[SpanToken]:
             comment_kind = _COMMENT_KIND[opener]
             end = close + 2
             if comment_kind is not None:
-                emit(comment_kind, text[pos + len(opener):close].strip(), pos, end)
+                emit_lines(comment_kind, text[pos + len(opener):close].strip(), pos, end)
             else:
                 count = text.count("\n", pos, end)
                 if count:
@@ -148,9 +155,9 @@ def tokenize(source: SourceFile, diags: list[Diagnostic]) -> list[SpanToken]:
         elif kind == "range":
             if last_bracket > pos:
                 end = text.find("]", pos + 1) + 1
-                emit("RANGE", text[pos + 1:end - 1], pos, end)
+                emit_lines("RANGE", text[pos + 1:end - 1], pos, end)
             else:
-                emit("LBRACK", "[", pos, end)
+                emit_lines("LBRACK", "[", pos, end)
         else:  # comment_end
             report(D.COMMENT_END, "`*/` without a comment opened before it", pos, end)
         pos = end

@@ -14,13 +14,13 @@ from importlib import resources
 
 import lark
 from lark import Lark
-from lark.exceptions import UnexpectedInput, UnexpectedToken
 
 from .. import diagnostics as D
 from ..diagnostics import Diagnostic
 from ..source import SourceFile, Span, cover
 from . import ast as A
 from .build import AstBuilder
+from .lalr import ParseError, Tables
 from .lexer import SpanToken, tokenize
 
 _STARTS = ["start", "include", "agent", "member", "param_decl", "common", "state"]
@@ -63,18 +63,17 @@ def parse(source: SourceFile) -> tuple[A.File, list[Diagnostic]]:
     return _recover(source, tokens, diags), diags
 
 
+@lru_cache(maxsize=1)
+def _tables() -> Tables:
+    return Tables(_lark())
+
+
 def _run(tokens, start: str, source: SourceFile):
-    """Feed tokens to the LALR parser; returns (result, None) or (None, diagnostic)."""
-    ip = _lark().parse_interactive(start=start)
-    feed = ip.feed_token
+    """Run the LALR parser from rule `start`; returns (result, None) or (None, diagnostic)."""
     try:
-        for tok in tokens:
-            feed(tok)
-        return ip.feed_eof(tokens[-1] if tokens else None), None
-    except UnexpectedToken as e:
+        return _tables().parse(tokens, start, None), None
+    except ParseError as e:
         return None, _syntax_error(e, tokens, source)
-    except UnexpectedInput as e:  # pragma: no cover - the custom lexer never produces these
-        return None, D.error(D.SYNTAX, f"syntax error: {e}", source.span(0, 0))
 
 
 def _file(source: SourceFile, parts) -> A.File:
@@ -130,7 +129,7 @@ def _describe(tok) -> str:
     return f"`{tok}`"
 
 
-def _syntax_error(e: UnexpectedToken, tokens, source: SourceFile) -> Diagnostic:
+def _syntax_error(e: ParseError, tokens, source: SourceFile) -> Diagnostic:
     tok = e.token
     expected = {x for x in e.expected if not x.startswith("__")}
     hints: list[str] = []
@@ -144,7 +143,7 @@ def _syntax_error(e: UnexpectedToken, tokens, source: SourceFile) -> Diagnostic:
         span = tokens[-1].span if tokens else source.span(end, end)
         opener = _unclosed_opener(tokens)
         if opener is not None:
-            hints.insert(0, f"`{opener}` opened at line {opener.line}, column {opener.column} is never closed")
+            hints.insert(0, f"`{opener}` opened at line {opener.span.line}, column {opener.span.col} is never closed")
         return D.error(D.UNEXPECTED_EOF, "the file ends inside an unfinished construct", span, *hints)
     kind = tok.type
     if kind == "DOC_COMMENT":
@@ -170,12 +169,12 @@ def _syntax_error(e: UnexpectedToken, tokens, source: SourceFile) -> Diagnostic:
 
 def _previous(tokens, tok) -> str | None:
     import bisect
-    i = bisect.bisect_left([t.start_pos for t in tokens], tok.start_pos)
+    i = bisect.bisect_left([t.span.start for t in tokens], tok.span.start)
     return tokens[i - 1].type if i > 0 else None
 
 
 def _prev_is_comparison_operand(tokens, tok) -> bool:
-    return any(t.type in _COMPARISONS for t in tokens if t.end_pos <= tok.start_pos and t.line == tok.line)
+    return any(t.type in _COMPARISONS for t in tokens if t.span.end <= tok.span.start and t.span.line == tok.span.line)
 
 
 def _unclosed_opener(tokens):
@@ -325,7 +324,7 @@ def _state_shell(seg) -> A.State | None:
     """A state whose body did not parse: keep its name and modifiers, with an empty body."""
     names = [t for t in seg if t.type == "IDENTIFIER"]
     stay_kw = next((t for t in seg if t.type == "STATE"), None)
-    if not names or stay_kw is None or names[0].start_pos < stay_kw.start_pos:
+    if not names or stay_kw is None or names[0].span.start < stay_kw.span.start:
         return None
     name = names[0]
     initial = next((t.span for t in seg if t.type == "INITIAL"), None)
