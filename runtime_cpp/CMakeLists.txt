@@ -40,6 +40,10 @@ target_include_directories(xabsl_engine PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_compile_options(xabsl_engine PRIVATE ${XABSL_WARNINGS})
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # Keep one dispatch jump per instruction body in the expression loop (eval.cpp).
+  set_source_files_properties(src/eval.cpp PROPERTIES COMPILE_OPTIONS "-fno-gcse;-fno-crossjumping")
+endif()
 
 # Symbol table, input model and trace format shared by xabsl-run and the binding.
 add_library(xabsl_trace src/trace/trace.cpp)

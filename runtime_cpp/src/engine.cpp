@@ -38,16 +38,24 @@ void Engine::Impl::execute(TimeMs t) {
   graph.nodes.clear();   // keeps capacity: no allocation
   graph.values.clear();
   graph.now = t;
-  for (auto& o : outputs) o.activeValueWasSet = false;  // values are not reset (§7)
+  for (int o : setOutputs) outputs[o].activeValueWasSet = false;  // values are not reset (§7)
+  setOutputs.clear();
   for (const RootAction& r : rootActions) runAction(r.kind, r.target, r.code, rootCode, 0, -1);
-  for (auto& o : options) {
-    o.wasActive = o.isActive;
-    o.isActive = false;
+  // wasActive = isActive; isActive = false -- for everything that ran now or last tick.
+  for (int o : prevOptions) options[o].wasActive = false;
+  for (int o : ranOptions) {
+    options[o].wasActive = true;
+    options[o].isActive = false;
   }
-  for (auto& b : behaviors) {
-    b.wasActive = b.isActive;
-    b.isActive = false;
+  prevOptions.swap(ranOptions);
+  ranOptions.clear();
+  for (int b : prevBehaviors) behaviors[b].wasActive = false;
+  for (int b : ranBehaviors) {
+    behaviors[b].wasActive = true;
+    behaviors[b].isActive = false;
   }
+  prevBehaviors.swap(ranBehaviors);
+  ranBehaviors.clear();
   if (observer) observer->onTick(graph);
 }
 
@@ -82,6 +90,7 @@ void Engine::Impl::runAction(ActionKind kind, int target, std::uint32_t pc,
       o.timeOfExecution = now - o.timeActivated;
       executeOption(target, depth, parentNode);
       o.isActive = true;  // after the subtree ran (§4)
+      ranOptions.push_back(target);  // at most once per option and tick: no reallocation
       return;
     }
     case ActionKind::CallBB: {
@@ -136,6 +145,7 @@ void Engine::Impl::runAction(ActionKind kind, int target, std::uint32_t pc,
       }
       if (b.executeFn) b.executeFn(b.executeContext);
       else if (b.execute) b.execute();
+      if (!b.isActive) ranBehaviors.push_back(target);
       b.isActive = true;
       return;
     }
@@ -247,6 +257,9 @@ void Engine::Impl::reserveActivationCapacity() {
   }
   graph.nodes.reserve(nodes);
   graph.values.reserve(values);
+  for (auto* v : {&ranOptions, &prevOptions}) v->reserve(options.size());
+  for (auto* v : {&ranBehaviors, &prevBehaviors}) v->reserve(behaviors.size());
+  setOutputs.reserve(outputs.size());
 }
 
 // ------------------------------------------------------------------ Engine public API
@@ -371,9 +384,17 @@ bool Engine::setRootEnumeratedParameter(int root, std::string_view p, std::strin
 }
 
 void Engine::execute(TimeMs now) { impl_->execute(now); }
+void Engine::Impl::clearActivity() {
+  for (auto& o : options) o.wasActive = o.isActive = false;
+  for (auto& b : behaviors) b.wasActive = b.isActive = false;
+  ranOptions.clear();
+  prevOptions.clear();
+  ranBehaviors.clear();
+  prevBehaviors.clear();
+}
+
 void Engine::reset() {
-  for (auto& o : impl_->options) o.wasActive = o.isActive = false;
-  for (auto& b : impl_->behaviors) b.wasActive = b.isActive = false;
+  impl_->clearActivity();
   impl_->errorsOccurred = false;
 }
 bool Engine::errorsOccurred() const { return impl_->errorsOccurred; }

@@ -31,6 +31,9 @@ enum class Op : std::uint8_t {
   InputD,       // a = input symbol; pops its parameter values (declaration order), pushes value
   InputB,
   InputE,
+  InputVarD,    // a = input symbol without parameters bound to a variable: push *variable
+  InputVarB,
+  InputVarE,
   OutputD,      // a = output symbol; push current value
   OutputB,
   OutputE,
@@ -41,12 +44,18 @@ enum class Op : std::uint8_t {
   Conflict,     // a = state
   Add, Sub, Mul, Div, Mod,
   Eq, Ne, Lt, Le, Gt, Ge,
+  // The same with a constant right operand k (loader peephole for `op x v k`).
+  AddK, SubK, MulK, DivK, EqK, NeK, LtK, LeK, GtK, GeK,
   EnumEq,
   Not,
   JumpIfFalseKeep,  // a = offset; if top is false jump (keeping it), else pop
   JumpIfTrueKeep,   // a = offset; if top is true jump (keeping it), else pop
   JumpIfFalsePop,   // a = offset; pop; jump if it was false
   Jump,             // a = offset
+  // Fused condition + JumpIfFalsePop (loader peephole); a = offset.
+  JumpUnlessEqK, JumpUnlessNeK, JumpUnlessLtK, JumpUnlessLeK, JumpUnlessGtK, JumpUnlessGeK,  // pop x; jump unless x op k
+  JumpIfTruePop,    // `! c` as a condition: pop; jump if it was true
+  JumpUnlessVarB,   // a boolean input variable (ptr) as a condition: jump if false
   Goto,             // decision leaf: a = state, b = leaf id; ends the program
   End,              // ends an expression / parameter list
 };
@@ -55,8 +64,9 @@ struct Instr {
   Op op;
   std::int32_t a = 0;
   union {
-    double k;
-    std::int32_t b;
+    double k;             // PushConst
+    std::int32_t b;       // Goto: leaf id; Mod: site id
+    const void* ptr;      // InputVar*: the host variable
   };
   Instr() : op(Op::End), k(0) {}
 };
@@ -143,18 +153,19 @@ struct State {
   bool conflict = false;
 };
 
+// Hot fields first: a tick touches only the first cache line of an option.
 struct Option {
   int firstState = 0, stateCount = 0;
   int initialState = 0;  // global state index
   int firstParam = 0, paramCount = 0;
-  std::vector<SymbolType> paramTypes;
-  OptionInfo info;
   // run-time
   int activeState = 0;  // global state index
   bool isActive = false;
   bool wasActive = false;
   TimeMs timeActivated = 0;
   TimeMs timeOfExecution = 0;
+  std::vector<SymbolType> paramTypes;
+  OptionInfo info;
 };
 
 struct CoopState {
@@ -223,6 +234,9 @@ struct Engine::Impl {
   int synchronizationTicks = 0;
   bool errorsOccurred = false;
   std::size_t runtimeErrors = 0;
+  // What ran / was set in this and the previous tick, so the end-of-tick
+  // bookkeeping visits only those (capacity reserved at load).
+  std::vector<int> ranOptions, prevOptions, ranBehaviors, prevBehaviors, setOutputs;
 
   // ---- debugging
   bool recordActivation = true;
@@ -267,6 +281,7 @@ struct Engine::Impl {
   void installAgentRoot();
   std::uint32_t appendRootDefaults(ActionKind kind, int target);
   void reserveActivationCapacity();
+  void clearActivity();
   void reportError(std::string code, std::string message);
   void reportMessage(std::string code, std::string message);
 

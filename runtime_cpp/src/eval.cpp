@@ -5,6 +5,24 @@
 
 #include "engine_impl.h"
 
+// Dispatch in the style of Lua's lvm.c: one body that compiles as a switch or,
+// with GCC/Clang, as a computed-goto table (one indirect jump per instruction
+// site, which predicts much better than the single jump of a switch).
+#if defined(__GNUC__) && !defined(XABSL_NO_COMPUTED_GOTO)
+#define XABSL_COMPUTED_GOTO 1
+#define vmdispatch(o) goto* dispatch[static_cast<int>(o)];
+#define vmcase(l) L_##l:
+#define vmbreak            \
+  cur = ip++;              \
+  goto* dispatch[static_cast<int>(cur->op)]
+#pragma GCC diagnostic ignored "-Wpedantic"  // computed goto is a GNU extension
+#else
+#define XABSL_COMPUTED_GOTO 0
+#define vmdispatch(o) switch (o)
+#define vmcase(l) case Op::l:
+#define vmbreak break
+#endif
+
 namespace xabsl {
 
 double Engine::Impl::readInput(int symbol, const double* args) {
@@ -79,7 +97,10 @@ void Engine::Impl::writeOutput(int symbol, double value) {
   // Normalise to the symbol's type so internal storage matches what a host variable would hold.
   if (s.type == SymbolType::Boolean) value = value != 0 ? 1 : 0;
   else if (s.type == SymbolType::Enumerated) value = static_cast<int>(value);
-  s.activeValueWasSet = true;
+  if (!s.activeValueWasSet) {
+    s.activeValueWasSet = true;
+    setOutputs.push_back(symbol);  // once per symbol and tick: no reallocation
+  }
   s.lastValue = value;
   switch (s.kind) {
     case BindingKind::Internal: s.internalValue = value; return;
@@ -124,33 +145,51 @@ void Engine::Impl::run(std::uint32_t pc, const std::vector<Instr>& program) {
   double* base = stack.data();
   double* s = base + sp;
   const Instr* ip = program.data() + pc;
+  const Instr* cur;
+#if XABSL_COMPUTED_GOTO
+  // ORDER OP: one label per Op member, in declaration order.
+  static const void* const dispatch[] = {
+      &&L_PushConst, &&L_InputD, &&L_InputB, &&L_InputE, &&L_InputVarD, &&L_InputVarB, &&L_InputVarE,
+      &&L_OutputD, &&L_OutputB, &&L_OutputE, &&L_Param, &&L_StateTime, &&L_OptionTime, &&L_ActionDone,
+      &&L_Conflict, &&L_Add, &&L_Sub, &&L_Mul, &&L_Div, &&L_Mod, &&L_Eq, &&L_Ne, &&L_Lt, &&L_Le, &&L_Gt,
+      &&L_Ge, &&L_AddK, &&L_SubK, &&L_MulK, &&L_DivK, &&L_EqK, &&L_NeK, &&L_LtK,
+      &&L_LeK, &&L_GtK, &&L_GeK, &&L_EnumEq, &&L_Not, &&L_JumpIfFalseKeep, &&L_JumpIfTrueKeep, &&L_JumpIfFalsePop, &&L_Jump,
+      &&L_JumpUnlessEqK, &&L_JumpUnlessNeK, &&L_JumpUnlessLtK, &&L_JumpUnlessLeK, &&L_JumpUnlessGtK,
+      &&L_JumpUnlessGeK, &&L_JumpIfTruePop, &&L_JumpUnlessVarB,
+      &&L_Goto, &&L_End};
+  static_assert(sizeof dispatch / sizeof dispatch[0] == static_cast<std::size_t>(Op::End) + 1,
+                "dispatch table out of ORDER OP");
+#endif
   for (;;) {
-    const Instr& in = *ip++;
-    switch (in.op) {
-      case Op::PushConst: *s++ = in.k; break;
-      case Op::InputD:
-      case Op::InputB:
-      case Op::InputE: {
-        std::size_t n = inputs[in.a].params.size();
+    cur = ip++;
+    vmdispatch(cur->op) {
+      vmcase(PushConst) *s++ = cur->k; vmbreak;
+      vmcase(InputD)
+      vmcase(InputB)
+      vmcase(InputE) {
+        std::size_t n = inputs[cur->a].params.size();
         s -= n;
         // Host getters may not re-enter the engine, so the stack is stable here.
-        double v = readInput(in.a, s);
+        double v = readInput(cur->a, s);
         *s++ = v;
-        break;
+        vmbreak;
       }
-      case Op::OutputD:
-      case Op::OutputB:
-      case Op::OutputE: *s++ = readOutput(in.a); break;
-      case Op::Param: *s++ = paramValues[in.a]; break;
-      case Op::StateTime: *s++ = static_cast<double>(states[in.a].stateTime); break;
-      case Op::OptionTime: *s++ = static_cast<double>(options[in.a].timeOfExecution); break;
-      case Op::ActionDone: *s++ = actionDone(in.a) ? 1 : 0; break;
-      case Op::Conflict: *s++ = states[in.a].conflict ? 1 : 0; break;
-      case Op::Add: s[-2] = s[-2] + s[-1]; --s; break;
-      case Op::Sub: s[-2] = s[-2] - s[-1]; --s; break;
-      case Op::Mul: s[-2] = s[-2] * s[-1]; --s; break;
-      case Op::Div: s[-2] = s[-1] == 0 ? s[-2] / 1e-7 : s[-2] / s[-1]; --s; break;  // §8: no error
-      case Op::Mod: {
+      vmcase(InputVarD) *s++ = *static_cast<const double*>(cur->ptr); vmbreak;
+      vmcase(InputVarB) *s++ = *static_cast<const bool*>(cur->ptr) ? 1 : 0; vmbreak;
+      vmcase(InputVarE) *s++ = *static_cast<const int*>(cur->ptr); vmbreak;
+      vmcase(OutputD)
+      vmcase(OutputB)
+      vmcase(OutputE) *s++ = readOutput(cur->a); vmbreak;
+      vmcase(Param) *s++ = paramValues[cur->a]; vmbreak;
+      vmcase(StateTime) *s++ = static_cast<double>(states[cur->a].stateTime); vmbreak;
+      vmcase(OptionTime) *s++ = static_cast<double>(options[cur->a].timeOfExecution); vmbreak;
+      vmcase(ActionDone) *s++ = actionDone(cur->a) ? 1 : 0; vmbreak;
+      vmcase(Conflict) *s++ = states[cur->a].conflict ? 1 : 0; vmbreak;
+      vmcase(Add) s[-2] = s[-2] + s[-1]; --s; vmbreak;
+      vmcase(Sub) s[-2] = s[-2] - s[-1]; --s; vmbreak;
+      vmcase(Mul) s[-2] = s[-2] * s[-1]; --s; vmbreak;
+      vmcase(Div) s[-2] = s[-1] == 0 ? s[-2] / 1e-7 : s[-2] / s[-1]; --s; vmbreak;  // §8: no error
+      vmcase(Mod) {
         double a = s[-2], b = s[-1];
         --s;
         if (fitsInt(a) && fitsInt(b) && static_cast<int>(b) != 0) {
@@ -158,41 +197,59 @@ void Engine::Impl::run(std::uint32_t pc, const std::vector<Instr>& program) {
           s[-1] = ib == -1 ? 0.0 : static_cast<double>(ia % ib);  // INT_MIN % -1 overflows
         } else {
           s[-1] = 0;
-          if (!modReported[in.b]) {
-            modReported[in.b] = 1;
+          if (!modReported[cur->b]) {
+            modReported[cur->b] = 1;
             sp = static_cast<std::size_t>(s - base);
             reportMessage("modulo-by-zero",
                           "modulo with a divisor that truncates to 0 (or an operand outside the int range); the result is 0");
           }
         }
-        break;
+        vmbreak;
       }
-      case Op::Eq: s[-2] = s[-2] == s[-1] ? 1 : 0; --s; break;
-      case Op::Ne: s[-2] = s[-2] != s[-1] ? 1 : 0; --s; break;
-      case Op::Lt: s[-2] = s[-2] < s[-1] ? 1 : 0; --s; break;
-      case Op::Le: s[-2] = s[-2] <= s[-1] ? 1 : 0; --s; break;
-      case Op::Gt: s[-2] = s[-2] > s[-1] ? 1 : 0; --s; break;
-      case Op::Ge: s[-2] = s[-2] >= s[-1] ? 1 : 0; --s; break;
-      case Op::EnumEq: s[-2] = static_cast<int>(s[-2]) == static_cast<int>(s[-1]) ? 1 : 0; --s; break;
-      case Op::Not: s[-1] = s[-1] != 0 ? 0 : 1; break;
-      case Op::JumpIfFalseKeep:
-        if (s[-1] == 0) ip += in.a;
+      vmcase(Eq) s[-2] = s[-2] == s[-1] ? 1 : 0; --s; vmbreak;
+      vmcase(Ne) s[-2] = s[-2] != s[-1] ? 1 : 0; --s; vmbreak;
+      vmcase(Lt) s[-2] = s[-2] < s[-1] ? 1 : 0; --s; vmbreak;
+      vmcase(Le) s[-2] = s[-2] <= s[-1] ? 1 : 0; --s; vmbreak;
+      vmcase(Gt) s[-2] = s[-2] > s[-1] ? 1 : 0; --s; vmbreak;
+      vmcase(Ge) s[-2] = s[-2] >= s[-1] ? 1 : 0; --s; vmbreak;
+      vmcase(AddK) s[-1] = s[-1] + cur->k; vmbreak;
+      vmcase(SubK) s[-1] = s[-1] - cur->k; vmbreak;
+      vmcase(MulK) s[-1] = s[-1] * cur->k; vmbreak;
+      vmcase(DivK) s[-1] = cur->k == 0 ? s[-1] / 1e-7 : s[-1] / cur->k; vmbreak;
+      vmcase(EqK) s[-1] = s[-1] == cur->k ? 1 : 0; vmbreak;
+      vmcase(NeK) s[-1] = s[-1] != cur->k ? 1 : 0; vmbreak;
+      vmcase(LtK) s[-1] = s[-1] < cur->k ? 1 : 0; vmbreak;
+      vmcase(LeK) s[-1] = s[-1] <= cur->k ? 1 : 0; vmbreak;
+      vmcase(GtK) s[-1] = s[-1] > cur->k ? 1 : 0; vmbreak;
+      vmcase(GeK) s[-1] = s[-1] >= cur->k ? 1 : 0; vmbreak;
+      vmcase(EnumEq) s[-2] = static_cast<int>(s[-2]) == static_cast<int>(s[-1]) ? 1 : 0; --s; vmbreak;
+      vmcase(Not) s[-1] = s[-1] != 0 ? 0 : 1; vmbreak;
+      vmcase(JumpIfFalseKeep)
+        if (s[-1] == 0) ip += cur->a;
         else --s;
-        break;
-      case Op::JumpIfTrueKeep:
-        if (s[-1] != 0) ip += in.a;
+        vmbreak;
+      vmcase(JumpIfTrueKeep)
+        if (s[-1] != 0) ip += cur->a;
         else --s;
-        break;
-      case Op::JumpIfFalsePop:
-        if (*--s == 0) ip += in.a;
-        break;
-      case Op::Jump: ip += in.a; break;
-      case Op::Goto:
-        gotoState = in.a;
-        gotoLeaf = in.b;
+        vmbreak;
+      vmcase(JumpIfFalsePop)
+        if (*--s == 0) ip += cur->a;
+        vmbreak;
+      vmcase(Jump) ip += cur->a; vmbreak;
+      vmcase(JumpUnlessEqK) if (!(*--s == cur->k)) ip += cur->a; vmbreak;
+      vmcase(JumpUnlessNeK) if (!(*--s != cur->k)) ip += cur->a; vmbreak;
+      vmcase(JumpUnlessLtK) if (!(*--s < cur->k)) ip += cur->a; vmbreak;
+      vmcase(JumpUnlessLeK) if (!(*--s <= cur->k)) ip += cur->a; vmbreak;
+      vmcase(JumpUnlessGtK) if (!(*--s > cur->k)) ip += cur->a; vmbreak;
+      vmcase(JumpUnlessGeK) if (!(*--s >= cur->k)) ip += cur->a; vmbreak;
+      vmcase(JumpIfTruePop) if (*--s != 0) ip += cur->a; vmbreak;
+      vmcase(JumpUnlessVarB) if (!*static_cast<const bool*>(cur->ptr)) ip += cur->a; vmbreak;
+      vmcase(Goto)
+        gotoState = cur->a;
+        gotoLeaf = cur->b;
         sp = static_cast<std::size_t>(s - base);
         return;
-      case Op::End: sp = static_cast<std::size_t>(s - base); return;
+      vmcase(End) sp = static_cast<std::size_t>(s - base); return;
     }
   }
 }

@@ -83,6 +83,8 @@ struct Code {
   std::vector<Instr> ins;
   int depth = 0;
   int maxDepth = 0;
+  /// Position that the last patched jump points to (a label); no fusion across it.
+  std::size_t label = static_cast<std::size_t>(-1);
 
   std::size_t emit(Op op, int delta, std::int32_t a = 0) {
     Instr i;
@@ -107,9 +109,47 @@ struct Code {
     maxDepth = std::max(maxDepth, depth + c.maxDepth);
     depth += c.depth;
     ins.insert(ins.end(), c.ins.begin(), c.ins.end());
+    if (c.label == c.ins.size()) label = ins.size();
   }
   /// Points the jump at `pos` to the end of the code.
-  void patchToHere(std::size_t pos) { ins[pos].a = static_cast<std::int32_t>(ins.size() - (pos + 1)); }
+  void patchToHere(std::size_t pos) {
+    ins[pos].a = static_cast<std::int32_t>(ins.size() - (pos + 1));
+    label = ins.size();
+  }
+  /// Emits binary `op`; `PushConst k; op` becomes `opK k` unless a jump lands between them.
+  /// Emits JumpIfFalsePop, fused with the condition just emitted where possible. Returns its position.
+  std::size_t emitBranch() {
+    if (!ins.empty() && label != ins.size()) {
+      Instr& last = ins.back();
+      Op fused = Op::End;
+      switch (last.op) {
+        case Op::EqK: fused = Op::JumpUnlessEqK; break;
+        case Op::NeK: fused = Op::JumpUnlessNeK; break;
+        case Op::LtK: fused = Op::JumpUnlessLtK; break;
+        case Op::LeK: fused = Op::JumpUnlessLeK; break;
+        case Op::GtK: fused = Op::JumpUnlessGtK; break;
+        case Op::GeK: fused = Op::JumpUnlessGeK; break;
+        case Op::Not: fused = Op::JumpIfTruePop; break;
+        case Op::InputVarB: fused = Op::JumpUnlessVarB; break;
+        default: break;
+      }
+      if (fused != Op::End) {
+        last.op = fused;
+        last.a = 0;  // patched later
+        adjust(-1);  // the condition's value is consumed by the jump
+        return ins.size() - 1;
+      }
+    }
+    return emit(Op::JumpIfFalsePop, -1);
+  }
+  void emitBinary(Op op, Op fused) {
+    if (!ins.empty() && ins.back().op == Op::PushConst && label != ins.size()) {
+      ins.back().op = fused;  // keeps k
+      adjust(-1);
+      return;
+    }
+    emit(op, -1);
+  }
 };
 
 struct LoadFailure {
@@ -529,7 +569,7 @@ void Loader::statement(Code& c) {
     c.ins[pos].b = leaf_++;
   } else if (k == 'i') {
     boolean(c);
-    std::size_t jump = c.emit(Op::JumpIfFalsePop, -1);
+    std::size_t jump = c.emitBranch();
     statement(c);
     c.patchToHere(jump);
     statement(c);
@@ -546,7 +586,10 @@ int Loader::inputSymbol(SymbolType type, Code& c) {
   const InputSymbol& s = E.inputs[it->second];
   parameterList(c, s.info.parameters, "input symbol '" + sn + "'");
   Op op = type == SymbolType::Decimal ? Op::InputD : type == SymbolType::Boolean ? Op::InputB : Op::InputE;
-  c.emit(op, 1 - static_cast<int>(s.params.size()), it->second);
+  if (s.params.empty() && s.kind == BindingKind::Variable)  // the common case: one load, no call
+    op = type == SymbolType::Decimal ? Op::InputVarD : type == SymbolType::Boolean ? Op::InputVarB : Op::InputVarE;
+  std::size_t pos = c.emit(op, 1 - static_cast<int>(s.params.size()), it->second);
+  if (op == Op::InputVarD || op == Op::InputVarB || op == Op::InputVarE) c.ins[pos].ptr = s.variable;
   return it->second;
 }
 
@@ -564,7 +607,7 @@ int Loader::optionParam(SymbolType type) {
 
 void Loader::conditional(Code& c, int& enumeration, SymbolType type) {
   boolean(c);
-  std::size_t toElse = c.emit(Op::JumpIfFalsePop, -1);
+  std::size_t toElse = c.emitBranch();
   int ea = -1;
   if (type == SymbolType::Decimal) decimal(c);
   else if (type == SymbolType::Boolean) boolean(c);
@@ -594,9 +637,13 @@ void Loader::decimal(Code& c) {
     case '%': {
       decimal(c);
       decimal(c);
-      Op op = k == '+' ? Op::Add : k == '-' ? Op::Sub : k == '*' ? Op::Mul : k == 'd' ? Op::Div : Op::Mod;
-      std::size_t pos = c.emit(op, -1);
-      if (op == Op::Mod) c.ins[pos].b = modSites++;
+      if (k == '%') {
+        std::size_t pos = c.emit(Op::Mod, -1);
+        c.ins[pos].b = modSites++;
+      } else if (k == '+') c.emitBinary(Op::Add, Op::AddK);
+      else if (k == '-') c.emitBinary(Op::Sub, Op::SubK);
+      else if (k == '*') c.emitBinary(Op::Mul, Op::MulK);
+      else c.emitBinary(Op::Div, Op::DivK);
       break;
     }
     case 's': c.emit(Op::StateTime, 1, state_); break;
@@ -655,8 +702,12 @@ void Loader::boolean(Code& c) {
     case 'g': {
       decimal(c);
       decimal(c);
-      Op op = k == '=' ? Op::Eq : k == 'n' ? Op::Ne : k == '<' ? Op::Lt : k == 'l' ? Op::Le : k == '>' ? Op::Gt : Op::Ge;
-      c.emit(op, -1);
+      if (k == '=') c.emitBinary(Op::Eq, Op::EqK);
+      else if (k == 'n') c.emitBinary(Op::Ne, Op::NeK);
+      else if (k == '<') c.emitBinary(Op::Lt, Op::LtK);
+      else if (k == 'l') c.emitBinary(Op::Le, Op::LeK);
+      else if (k == '>') c.emitBinary(Op::Gt, Op::GtK);
+      else c.emitBinary(Op::Ge, Op::GeK);
       break;
     }
     case 'q': {

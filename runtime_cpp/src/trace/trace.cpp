@@ -126,6 +126,14 @@ struct InputState {
   std::uint64_t r = 0;
   std::vector<SymbolType> paramTypes;
   std::vector<Value> params;
+  Value current;  // value of a symbol without parameters, updated at each draw
+
+  void draw() {
+    if (!params.empty()) return;
+    current.d = decimal(this);
+    current.b = boolean(this);
+    current.i = enumerated(this);
+  }
 
   std::uint64_t hash() const {
     std::uint64_t h = r;
@@ -197,9 +205,17 @@ bool RandomHost::registerWith(Engine& e) {
         s->state = fnv1a64(d.name) ^ (impl_->seed * 0x9E3779B97F4A7C15ULL);
         s->params.resize(d.parameters.size());
         InputState* p = s.get();
-        if (d.kind == K::DecimalInput) ok &= e.registerDecimalInputSymbol(d.name, &InputState::decimal, p);
-        else if (d.kind == K::BooleanInput) ok &= e.registerBooleanInputSymbol(d.name, &InputState::boolean, p);
-        else ok &= e.registerEnumeratedInputSymbol(d.name, d.enumeration, &InputState::enumerated, p);
+        // Without parameters the value depends only on the draw: a plain variable.
+        bool plain = d.parameters.empty();
+        if (d.kind == K::DecimalInput)
+          ok &= plain ? e.registerDecimalInputSymbol(d.name, &p->current.d)
+                      : e.registerDecimalInputSymbol(d.name, &InputState::decimal, p);
+        else if (d.kind == K::BooleanInput)
+          ok &= plain ? e.registerBooleanInputSymbol(d.name, &p->current.b)
+                      : e.registerBooleanInputSymbol(d.name, &InputState::boolean, p);
+        else
+          ok &= plain ? e.registerEnumeratedInputSymbol(d.name, d.enumeration, &p->current.i)
+                      : e.registerEnumeratedInputSymbol(d.name, d.enumeration, &InputState::enumerated, p);
         for (std::size_t i = 0; i < d.parameters.size(); ++i) {
           const auto& pi = d.parameters[i];
           p->paramTypes.push_back(pi.type);
@@ -234,6 +250,7 @@ void RandomHost::beginTick(std::int64_t t) {
   for (auto& s : impl_->inputs) {
     s->state += 0x9E3779B97F4A7C15ULL;
     s->r = mix(s->state);
+    s->draw();
   }
 }
 
