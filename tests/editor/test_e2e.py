@@ -80,12 +80,10 @@ def test_an_error_is_shown_at_its_line_and_the_graph_dims(ide_page):
     line = text[:start].count("\n") + 1
     select(page, start, end)
     page.keyboard.type("nowhere")
-    error = page.locator(f'#panel-problems li.problem.error[data-path="{OPTION_FILE}"]').first
+    error = page.locator(f'#panel-problems li.problem.error[data-path="{OPTION_FILE}"]', has_text="nowhere").first
     error.wait_for(timeout=10000)
     assert error.get_attribute("data-line") == str(line)
-    assert "nowhere" in error.inner_text()
-    page.wait_for_selector(".cm-lintRange-error")
-    assert page.locator(".cm-lintRange-error").first.inner_text() == "nowhere"
+    page.wait_for_function("() => [...document.querySelectorAll('.cm-lintRange-error')].some(e => e.textContent === 'nowhere')")
     page.wait_for_selector("#option-graph.stale")
     assert page.locator("#graph-banner").is_visible()
     # the last good graph is still there
