@@ -363,11 +363,7 @@ class Analyzer:
             if enum is not None and enum.internal:
                 self.warn(D.INTERNAL_ENUM_USE, f"internal enumeration `{enum.name}` used by input symbol `{name}`",
                           s.type.span, "the host cannot provide values of an internal enumeration")
-            existing = self.inputs.get(name, [])
-            if any(x.type.kind is type_.kind for x in existing):
-                first = next(x for x in existing if x.type.kind is type_.kind)
-                self.error(D.DUPLICATE, f"{_TYPE_NAMES[type_.kind]} input symbol `{name}` is declared twice",
-                           s.name.span, f"first declared at {_where(first.name_span)}")
+            if self.is_duplicate_symbol(self.inputs, s.name, type_, "input"):
                 return
             self.warn_twin(name, s.name.span, "input symbol")
             params = self.make_params(name, s.params or (), "input symbol", internal_enum_ok=False)
@@ -383,11 +379,7 @@ class Analyzer:
             if enum is not None and enum.internal and not internal:
                 self.warn(D.INTERNAL_ENUM_USE, f"internal enumeration `{enum.name}` used by output symbol `{name}`",
                           s.type.span, "declare the symbol `internal`, or the enumeration without `internal`")
-            existing = self.outputs.get(name, [])
-            if any(x.type.kind is type_.kind for x in existing):
-                first = next(x for x in existing if x.type.kind is type_.kind)
-                self.error(D.DUPLICATE, f"{_TYPE_NAMES[type_.kind]} output symbol `{name}` is declared twice",
-                           s.name.span, f"first declared at {_where(first.name_span)}")
+            if self.is_duplicate_symbol(self.outputs, s.name, type_, "output"):
                 return
             self.warn_twin(name, s.name.span, "output symbol")
             sym = M.OutputSymbol(name, type_, internal, _text(s.range), _text(s.measure), _doc(s.doc), s.span,
@@ -395,6 +387,15 @@ class Analyzer:
             self.outputs.setdefault(name, []).append(sym)
             self.model.output_symbols.append(sym)
         ns.members.append(sym)
+
+    def is_duplicate_symbol(self, table: dict, name: A.Name, type_: M.ValueType, kind: str) -> bool:
+        """Symbols are unique per kind and type (spec 3.11): report a second one of both."""
+        first = next((x for x in table.get(name.text.lstrip("@"), []) if x.type.kind is type_.kind), None)
+        if first is None:
+            return False
+        self.error(D.DUPLICATE, f"{_TYPE_NAMES[type_.kind]} {kind} symbol `{first.name}` is declared twice",
+                   name.span, f"first declared at {_where(first.name_span)}")
+        return True
 
     def declare_behavior(self, ns: M.Namespace, b: A.BehaviorDecl) -> None:
         name = self.check_no_at(b.name, "basic behavior")

@@ -9,6 +9,7 @@ sets on errors.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from itertools import chain
 
 from lark import Lark
 from lark.parsers.lalr_analysis import Shift
@@ -50,17 +51,20 @@ class Tables:
         assert not any(isinstance(k, str) for k in callbacks)
 
     def parse(self, tokens, start: str, end_token):
-        """Parse `tokens` from rule `start`; returns the callback result of the start rule."""
+        """Parse `tokens` from rule `start`; returns the callback result of the start rule.
+
+        The end of the input is fed as one more token (`end_token`, reported on errors there)."""
         actions, rules = self.actions, self.rules
+        end_state = self.end_states[start]
         states = [self.start_states[start]]
         values: list = []
         push_state, push_value = states.append, values.append
-        for tok in tokens:
+        for tok in chain(tokens, (_END,)):
             kind = tok.type
             while True:
                 a = actions[states[-1]].get(kind)
-                if a is None:
-                    raise ParseError(tok, _expected(actions[states[-1]]))
+                if a is None or a >= 0 and tok is _END:
+                    raise ParseError(end_token if tok is _END else tok, _expected(actions[states[-1]]))
                 if a >= 0:
                     push_state(a)
                     push_value(tok)
@@ -74,22 +78,15 @@ class Tables:
                     children = []
                 push_value(callback(children))
                 push_state(actions[states[-1]][origin])
-        end_state = self.end_states[start]
-        while True:
-            a = actions[states[-1]].get("$END")
-            if a is None or a >= 0:
-                raise ParseError(end_token, _expected(actions[states[-1]]))
-            size, callback, origin = rules[~a]
-            if size:
-                children = values[-size:]
-                del states[-size:]
-                del values[-size:]
-            else:
-                children = []
-            push_value(callback(children))
-            push_state(actions[states[-1]][origin])
-            if states[-1] == end_state:
-                return values[-1]
+                if tok is _END and states[-1] == end_state:
+                    return values[-1]
+
+
+class _EndOfInput:
+    type = "$END"
+
+
+_END = _EndOfInput()
 
 
 def _expected(row: dict[str, int]) -> frozenset[str]:
