@@ -42,3 +42,9 @@ if(TARGET xabsl-run)
       -DWORK=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/exit_codes.cmake)
   add_test(NAME minimal_host COMMAND minimal_host)
 endif()
+
+# install() + find_package(xabsl_engine) from a separate project.
+add_test(NAME find_package_consumer
+  COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer
+    -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DCXX=${CMAKE_CXX_COMPILER}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)
