@@ -903,7 +903,11 @@ LoadResult Engine::Impl::load(std::string_view ic) {
     options[states[s].option].info.states[s - options[states[s].option].firstState].coopId = states[s].coop;
     coopStates.push_back(cs);
   }
-  stack.assign(static_cast<std::size_t>(loader.maxStack) + 8, 0.0);
+  // Root actions push all parameters of their callee (any option or basic behavior).
+  std::size_t depth = static_cast<std::size_t>(loader.maxStack);
+  for (const Option& o : options) depth = std::max(depth, o.info.parameters.size());
+  for (const BasicBehavior& b : behaviors) depth = std::max(depth, b.params.size());
+  stack.assign(depth + 8, 0.0);
   modReported.assign(static_cast<std::size_t>(loader.modSites), 0);
   loaded = true;
   selectedAgent = 0;

@@ -409,6 +409,18 @@ TEST(Semantics, ParametersOfTheOwningOptionAndCallerContext) {
   EXPECT_EQ(r.engine.activationGraph().values[child->firstValue], 42);
 }
 
+TEST(Semantics, RootOptionWithManyParametersFitsTheStack) {
+  Rig r;
+  std::string ic = "0 0 1 root 40";
+  for (int i = 0; i < 40; ++i) ic += " d root.p" + std::to_string(i);
+  ic += " 1 s n s 0 0 t s 1 ag root";
+  r.load(ic);
+  ASSERT_TRUE(r.engine.setRootDecimalParameter(0, "root.p39", 7));
+  r.engine.execute(0);
+  EXPECT_EQ(r.engine.optionParameterValue(0, 39), 7);
+  EXPECT_EQ(r.engine.activationGraph().values.size(), 40u);
+}
+
 TEST(Semantics, CommonDecisionUsesTheCurrentStatesTimer) {
   Rig r;
   r.booleanInput("stop");
