@@ -188,3 +188,64 @@ def test_hover_shows_the_doc_comment_and_f12_goes_to_the_definition(ide_page):
     expected = text[:re.search(rf"\bstate\s+{re.escape(match.group(1))}\b", text).start()].count("\n") + 1
     page.wait_for_function("l => { const s = window.xabslIde.pane.view.state; return s.doc.lineAt(s.selection.main.head).number === l; }",
                            arg=expected)
+
+
+@needs_analysis
+def test_an_edit_that_keeps_the_graph_does_not_redraw_it(ide_page):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    text = editor_text(page)
+    wait_for_graph(page, states_of(text)[0])
+    page.wait_for_function("() => document.querySelectorAll('.cm-lintRange').length >= 0")
+    renders = page.locator("#option-graph").get_attribute("data-renders")
+    before = page.locator(f'#option-graph g.node[id="state_{states_of(text)[0]}"]').bounding_box()
+    action = text.index("action {") + len("action {")
+    set_cursor(page, action)
+    page.keyboard.type(" ")
+    page.wait_for_function("v => window.xabslIde.store.getState().graph.version === v",
+                           arg=page.evaluate("() => window.xabslIde.store.getState().tabs.find(t => t.path === window.xabslIde.pane.path).version"))
+    assert page.locator("#option-graph").get_attribute("data-renders") == renders
+    after = page.locator(f'#option-graph g.node[id="state_{states_of(text)[0]}"]').bounding_box()
+    assert before == after
+
+
+@needs_analysis
+def test_agents_view_colours_the_current_option_and_its_nodes_open_options(ide_page):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    wait_for_graph(page, states_of(editor_text(page))[0])
+    page.click("button[data-view=agents]")
+    node = page.locator('#call-graph g.node[id="option_go_to_ball"]')
+    node.wait_for(timeout=10000)
+    fill = node.locator("polygon").first.get_attribute("fill")
+    plain = page.locator('#call-graph g.node[id^="option_"]:not([id="option_go_to_ball"]) polygon').first.get_attribute("fill")
+    assert fill != plain
+    callers = page.evaluate("() => [...document.querySelectorAll('#call-graph g.edge title')].map(t => t.textContent)")
+    caller = next(t.split("->")[0] for t in callers if t.endswith("->option_go_to_ball"))
+    page.click(f'#call-graph g.node[id="{caller}"]')
+    option = caller[len("option_"):]
+    page.wait_for_function("o => window.xabslIde.store.getState().graph.option === o", arg=option)
+    assert re.search(rf"^option\s+{option}\b", editor_text(page), re.MULTILINE)
+
+
+@needs_analysis
+def test_find_references_and_project_search_list_locations_that_jump(ide_page):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    text = editor_text(page)
+    wait_for_graph(page, states_of(text)[0])
+    first = states_of(text)[0]
+    set_cursor(page, re.search(rf"\bstate\s+{first}\b", text).end() - 1)
+    page.keyboard.press("Shift+F12")
+    locations = page.locator("#panel-references li.location")
+    locations.first.wait_for(timeout=10000)
+    assert locations.count() >= 2  # the declaration and at least one goto
+    page.fill("#search-query", "option_time")
+    page.press("#search-query", "Enter")
+    matches = page.locator("#panel-search li.location")
+    matches.first.wait_for(timeout=10000)
+    where = matches.first.locator(".where").inner_text()
+    path, line, _ = where.rsplit(":", 2)
+    matches.first.click()
+    page.wait_for_function("p => window.xabslIde.pane.path === p", arg=path)
+    assert cursor_line(page) == int(line)

@@ -374,7 +374,24 @@ function renderConflict(state) {
 
 // -- start ------------------------------------------------------------------------------------
 
+/** Links of the documentation preview: `data-ref="option:NAME"` opens that option's source. */
+function bindDocLinks() {
+  const frame = /** @type {HTMLIFrameElement} */ ($("doc-frame"));
+  frame.addEventListener("load", () => {
+    frame.contentDocument?.addEventListener("click", (event) => {
+      const link = /** @type {Element} */ (event.target).closest?.("a[data-ref]");
+      if (!link) return;
+      event.preventDefault();
+      const [kind, name] = (link.getAttribute("data-ref") ?? "").split(":");
+      const span = kind === "option" ? store.getState().options[name] : null;
+      if (span) jump(span);
+      else store.dispatch({ type: "notice", text: `${kind} ${name}` });
+    });
+  });
+}
+
 function bindChrome() {
+  bindDocLinks();
   $("save").addEventListener("click", () => { const a = store.getState().active; if (a) save(a); });
   $("compile").addEventListener("click", () => compile());
   const shownGraph = () => (store.getState().graphView === "agents" ? callGraph : optionGraph);
