@@ -249,3 +249,18 @@ def test_find_references_and_project_search_list_locations_that_jump(ide_page):
     matches.first.click()
     page.wait_for_function("p => window.xabslIde.pane.path === p", arg=path)
     assert cursor_line(page) == int(line)
+
+
+def test_a_crlf_file_opens_clean_and_keeps_its_line_ends(ide_page, behavior_copy):
+    page = ide_page
+    target = behavior_copy / OPTION_FILE
+    target.write_bytes(target.read_bytes().replace(b"\r\n", b"\n").replace(b"\n", b"\r\n"))
+    open_file(page, OPTION_FILE)
+    assert page.locator(f'.tab.dirty[data-path="{OPTION_FILE}"]').count() == 0
+    set_cursor(page, 0)
+    page.keyboard.type("// crlf\n")
+    page.keyboard.press("Control+s")
+    page.wait_for_selector(f'.tab:not(.dirty)[data-path="{OPTION_FILE}"]')
+    data = target.read_bytes()
+    assert data.startswith(b"// crlf\r\n")
+    assert data.count(b"\n") == data.count(b"\r\n")

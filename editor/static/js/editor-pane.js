@@ -130,11 +130,15 @@ export class EditorPane {
     }
   }
 
-  /** Put the cursor at `offset` (or line/col) of the shown document and scroll there. @param {number|null} offset @param {number} [line] @param {number} [col] */
+  /**
+   * Put the cursor at line/col (1-based; preferred, since they survive CR LF normalisation) or at
+   * `offset` of the shown document, and scroll there.
+   * @param {number|null} offset @param {number} [line] @param {number} [col]
+   */
   jump(offset, line, col) {
     const doc = this.view.state.doc;
     let pos = offset;
-    if ((pos == null || pos > doc.length) && line) {
+    if (line) {
       const l = doc.line(Math.min(line, doc.lines));
       pos = Math.min(l.from + Math.max(0, (col ?? 1) - 1), l.to);
     }

@@ -102,6 +102,20 @@ function flushChange(path) {
 
 // -- files ------------------------------------------------------------------------------------
 
+/**
+ * The editor works with LF line ends (CodeMirror normalises them); a CR LF file keeps its line
+ * ends on disk because saving converts back (`toDisk`).
+ * @param {string} text @returns {{text: string, eol: "\n"|"\r\n"}}
+ */
+function fromDisk(text) {
+  return text.includes("\r\n") ? { text: text.replace(/\r\n/g, "\n"), eol: "\r\n" } : { text, eol: "\n" };
+}
+
+/** @param {string} text @param {string} eol */
+function toDisk(text, eol) {
+  return eol === "\r\n" ? text.replace(/\r?\n/g, "\r\n") : text;
+}
+
 /** Open `path` in a tab (restoring an unsaved draft) and show it. @param {string} path */
 async function openFile(path) {
   if (pane.has(path)) { activate(path); return; }
@@ -113,13 +127,15 @@ async function openFile(path) {
     return;
   }
   if (pane.has(path)) { activate(path); return; }
+  const disk = fromDisk(content.text);
   const draft = drafts.load(path);
-  const restored = !!draft && draft.text !== content.text;
-  const text = restored ? /** @type {any} */ (draft).text : content.text;
+  const restored = !!draft && draft.text !== disk.text;
+  const text = restored ? /** @type {any} */ (draft).text : disk.text;
   if (draft && !restored) drafts.clear(path);
   versions[path] = 1;
-  pane.open(path, text, content.text);
-  store.dispatch({ type: "tab-opened", path, dirty: restored, sha: content.sha256, encoding: content.encoding, version: 1 });
+  pane.open(path, text, disk.text);
+  store.dispatch({ type: "tab-opened", path, dirty: restored, sha: content.sha256, encoding: content.encoding,
+    eol: disk.eol, version: 1 });
   if (restored && draft?.baseSha && draft.baseSha !== content.sha256) {
     store.dispatch({ type: "conflict", path, conflict: { kind: "changed", sha: content.sha256 } });
   }
@@ -159,7 +175,7 @@ async function save(path, force = false) {
   const text = pane.text(path);
   if (!tab || text == null) return false;
   try {
-    const result = await http.write(path, text, { encoding: tab.encoding, baseSha: force ? null : tab.baseSha });
+    const result = await http.write(path, toDisk(text, tab.eol), { encoding: tab.encoding, baseSha: force ? null : tab.baseSha });
     pane.markSaved(path, text);
     const stillDirty = pane.text(path) !== text;
     store.dispatch({ type: "saved", path, sha: result.sha256, encoding: result.encoding, dirty: stillDirty });
@@ -200,9 +216,10 @@ async function onDiskChange(event) {
 /** @param {string} path */
 async function reloadFromDisk(path) {
   const content = await http.read(path);
-  pane.replace(path, content.text);
+  const disk = fromDisk(content.text);
+  pane.replace(path, disk.text);
   drafts.clear(path);
-  store.dispatch({ type: "saved", path, sha: content.sha256, encoding: content.encoding, dirty: false });
+  store.dispatch({ type: "saved", path, sha: content.sha256, encoding: content.encoding, eol: disk.eol, dirty: false });
   store.dispatch({ type: "notice", text: `reloaded ${path}` });
   flushChange(path);
 }

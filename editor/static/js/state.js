@@ -5,7 +5,7 @@
 
 /**
  * @typedef {{path: string, dirty: boolean, version: number, baseSha: string|null,
- *            encoding: string, conflict: null|{kind: "changed"|"deleted"|"save", sha: string|null}}} Tab
+ *            encoding: string, eol: "\n"|"\r\n", conflict: null|{kind: "changed"|"deleted"|"save", sha: string|null}}} Tab
  * @typedef {{path: string|null, from: number, to: number, line: number, col: number,
  *            end_line: number, end_col: number}} SpanJson
  * @typedef {{code: string, severity: "error"|"warning", message: string, hints: string[],
@@ -80,7 +80,7 @@ export function reduce(state, action) {
       if (state.tabs.some((t) => t.path === action.path)) return { ...state, active: action.path };
       /** @type {Tab} */
       const tab = { path: action.path, dirty: !!action.dirty, version: action.version ?? 1,
-        baseSha: action.sha ?? null, encoding: action.encoding ?? "utf-8", conflict: null };
+        baseSha: action.sha ?? null, encoding: action.encoding ?? "utf-8", eol: action.eol ?? "\n", conflict: null };
       return { ...state, tabs: [...state.tabs, tab], active: action.path };
     }
     case "tab-activated":
@@ -98,7 +98,7 @@ export function reduce(state, action) {
       return {
         ...state,
         tabs: updateTab(state.tabs, action.path, (t) => ({ ...t, dirty: action.dirty ?? false, baseSha: action.sha,
-          encoding: action.encoding ?? t.encoding, conflict: null })),
+          encoding: action.encoding ?? t.encoding, eol: action.eol ?? t.eol, conflict: null })),
         notice: `saved ${action.path}`,
       };
     case "conflict":
