@@ -64,7 +64,8 @@ def test_warnings_are_printed_and_do_not_fail(tmp_path, capsys):
     assert _compile(agents, "-o", tmp_path / "c.ic") == 0
     err = capsys.readouterr().err
     assert "warning[XB208]" in err
-    assert err.strip().splitlines()[-1].endswith("0 errors, 1 warning")
+    assert err.count("warning[XB213]") == 3   # the deliberately over-precise literals
+    assert err.strip().splitlines()[-1].endswith("0 errors, 4 warnings")
 
 
 def test_json_format(tmp_path, capsys):

@@ -713,8 +713,8 @@ class _Scope:
     def expr(self, e, ctx: M.Enumeration | None):
         if isinstance(e, A.Number):
             if len(e.text.replace(".", "").lstrip("0").rstrip("0") if "." in e.text else e.text.lstrip("0")) > 15:
-                self.a.warn(D.LONG_LITERAL, f"`{e.text}` has more than 15 significant digits; the intermediate "
-                            "code keeps 15", e.span)
+                self.a.warn(D.LONG_LITERAL, f"`{e.text}` has more than 15 significant digits, more than the "
+                            "intermediate code keeps", e.span, "the reference compiler rounds it to 15 digits")
             return M.DecimalLiteral(e.text, float(e.text), e.span)
         if isinstance(e, A.Boolean):
             return M.BooleanLiteral(e.value, e.span)
