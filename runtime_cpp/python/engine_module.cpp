@@ -354,6 +354,25 @@ NB_MODULE(_engine, m) {
       .def("set_root_enumerated_parameter", [](PyEngine& e, int r, const std::string& p, const std::string& v) {
         return e.engine().setRootEnumeratedParameter(r, p, v); })
       .def("prepare_incoming_messages", [](PyEngine& e) { e.engine().prepareIncomingMessages(); })
+      .def("set_agent_priority", [](PyEngine& e, int p) { e.engine().setAgentPriority(p); })
+      .def("set_synchronization_ticks", [](PyEngine& e, int t) { e.engine().setSynchronizationTicks(t); })
+      .def("process_incoming_message",
+           [](PyEngine& e, const std::vector<int>& executed, const std::vector<int>& entering,
+              const std::vector<int>& optionExecuted, int priority) {
+             xabsl::TeamMessage m;
+             m.coopStatesExecuted = executed;
+             m.coopStatesEntering = entering;
+             m.coopStatesOptionExecuted = optionExecuted;
+             m.agentPriority = priority;
+             e.engine().processIncomingMessage(m);
+           })
+      .def("generate_outgoing_message",
+           [](PyEngine& e) {
+             xabsl::TeamMessage m;
+             e.engine().generateOutgoingMessage(m);
+             return nb::make_tuple(m.coopStatesExecuted, m.coopStatesEntering, m.coopStatesOptionExecuted,
+                                   m.agentPriority);
+           })
       .def("set_record_activation", [](PyEngine& e, bool on) { e.engine().setRecordActivation(on); })
       .def("activation_tree", &PyEngine::activationTree)
       .def("outputs", &PyEngine::outputs)

@@ -130,3 +130,27 @@ def test_agents_and_format_number():
     e.execute(0)
     assert e.activation_tree()[0].name == "b"
     assert [format_number(v) for v in (4000.0, 0.5, -1e-07, 1e21)] == ["4000", "0.5", "-1e-07", "1e+21"]
+
+
+def test_team_messages_arbitrate_a_capacity_state():
+    from xabsl.runtime import TeamMessage
+
+    ic = ("0 0 1 root 0 3 wait n cap c 1 sync s 2 wait "
+          "0 0 i g s v 100 t cap t wait 0 0 i x t wait i g s v 300 t sync t cap 0 0 t sync 1 ag root")
+    a, b = Engine(), Engine()
+    for e, prio in ((a, 1), (b, 2)):
+        assert e.load(ic).ok
+        e.set_agent_priority(prio)
+        e.set_synchronization_ticks(2)
+    ma = mb = TeamMessage()
+    states = []
+    for t in range(0, 600, 100):
+        for e, other in ((a, mb), (b, ma)):
+            e.prepare_incoming_messages()
+            e.process_incoming_message(other)
+            e.execute(t)
+        ma, mb = a.generate_outgoing_message(), b.generate_outgoing_message()
+        states.append((a.activation_tree()[0].state, b.activation_tree()[0].state))
+    assert states[3] == ("wait", "cap")  # t = 300: the higher priority enters
+    assert states[-1] == ("wait", "cap")
+    assert mb.executed == (0,) and mb.priority == 2

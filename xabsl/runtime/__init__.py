@@ -31,6 +31,7 @@ __all__ = [
     "Param",
     "Symbol",
     "SymbolType",
+    "TeamMessage",
     "format_number",
 ]
 

@@ -66,6 +66,16 @@ class Param:
         return Param(name, SymbolType.ENUMERATED, enumeration)
 
 
+@dataclass(frozen=True)
+class TeamMessage:
+    """What an agent tells its teammates about cooperative states (ids as in the engine's list)."""
+
+    executed: tuple[int, ...] = ()
+    entering: tuple[int, ...] = ()
+    option_executed: tuple[int, ...] = ()
+    priority: int = 0
+
+
 @dataclass
 class ActivationNode:
     """One executed option or basic behavior of the last tick.
@@ -231,6 +241,22 @@ class Engine:
     def prepare_incoming_messages(self) -> None:
         """Team protocol step 1 (call once per tick before execute when using cooperative states)."""
         self._core.prepare_incoming_messages()
+
+    def set_agent_priority(self, priority: int) -> None:
+        self._core.set_agent_priority(priority)
+
+    def set_synchronization_ticks(self, ticks: int) -> None:
+        self._core.set_synchronization_ticks(ticks)
+
+    def process_incoming_message(self, message: TeamMessage) -> None:
+        """Team protocol step 2: once per teammate message, after :meth:`prepare_incoming_messages`."""
+        self._core.process_incoming_message(list(message.executed), list(message.entering),
+                                            list(message.option_executed), message.priority)
+
+    def generate_outgoing_message(self) -> TeamMessage:
+        """Team protocol step 4, after :meth:`execute`: the message to send to the teammates."""
+        executed, entering, option_executed, priority = self._core.generate_outgoing_message()
+        return TeamMessage(tuple(executed), tuple(entering), tuple(option_executed), priority)
 
     def set_root_parameter(self, name: str, value: Any, root: int = 0) -> bool:
         """Sets a parameter of the root option (bool, number, or an element name for enumerations)."""
