@@ -714,7 +714,9 @@ class _Scope:
         if isinstance(e, A.Number):
             if len(e.text.replace(".", "").lstrip("0").rstrip("0") if "." in e.text else e.text.lstrip("0")) > 15:
                 self.a.warn(D.LONG_LITERAL, f"`{e.text}` has more than 15 significant digits, more than the "
-                            "intermediate code keeps", e.span, "the reference compiler rounds it to 15 digits")
+                            "intermediate code keeps", e.span,
+                            "it is written rounded to 15 significant digits" if "." in e.text
+                            else "it is written as the nearest double, which differs from it")
             return M.DecimalLiteral(e.text, float(e.text), e.span)
         if isinstance(e, A.Boolean):
             return M.BooleanLiteral(e.value, e.span)
