@@ -69,16 +69,24 @@ def digest(data: bytes) -> str:
     return hashlib.sha256(data).hexdigest()
 
 
+def source_files(root: Path) -> list[Path]:
+    """Every .xabsl/.yabsl file under `root`, sorted, skipping hidden and tool directories."""
+    found = []
+    for current, dirs, files in os.walk(root):
+        dirs[:] = sorted(d for d in dirs if d not in _SKIPPED_DIRS and not d.startswith("."))
+        found.extend(Path(current) / name for name in files
+                     if name.endswith(SOURCE_SUFFIXES) and not name.startswith("."))
+    return sorted(found)
+
+
 def find_agents_file(directory: Path) -> Path:
     """The agents file of a directory: `agents.xabsl`, else the single file declaring agents."""
     candidate = directory / AGENTS_FILE_NAME
     if candidate.is_file():
         return candidate
     found = []
-    for path in sorted(directory.rglob("*")):
-        if path.suffix not in SOURCE_SUFFIXES or not path.is_file():
-            continue
-        if any(part in _SKIPPED_DIRS for part in path.relative_to(directory).parts):
+    for path in source_files(directory):
+        if not path.is_file():
             continue
         text, _ = decode(path.read_bytes())
         if _AGENT.search(text):
@@ -209,12 +217,7 @@ class Project:
             listed.add(rel)
             files.append({"path": rel, "included": True, "exists": path.is_file(),
                           "agents": path == self.agents_file})
-        for path in sorted(self.root.rglob("*")):
-            if path.suffix not in SOURCE_SUFFIXES:
-                continue
-            rel_parts = path.relative_to(self.root).parts
-            if any(part in _SKIPPED_DIRS or part.startswith(".") for part in rel_parts):
-                continue
+        for path in source_files(self.root):
             rel = path.relative_to(self.root).as_posix()
             if rel in listed or not path.is_file():
                 continue

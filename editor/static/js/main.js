@@ -296,10 +296,12 @@ async function search(query, regex, caseSensitive) {
 
 /** @param {import("./state.js").AppState} state @param {import("./state.js").AppState} prev */
 function render(state, prev) {
-  if (state.files !== prev.files || state.diagnostics !== prev.diagnostics || state.active !== prev.active || state.tabs !== prev.tabs) {
+  // Tabs change with every keystroke (their version); the views only care about these fields.
+  const tabsChanged = tabsKey(state.tabs) !== tabsKey(prev.tabs);
+  if (state.files !== prev.files || state.diagnostics !== prev.diagnostics || state.active !== prev.active || tabsChanged) {
     renderTree($("tree"), state, { open: openFile });
   }
-  if (state.tabs !== prev.tabs || state.active !== prev.active) {
+  if (tabsChanged || state.active !== prev.active) {
     renderTabs($("tabs"), state, { activate, close: closeTab });
     renderConflict(state);
     document.title = `${state.tabs.some((t) => t.dirty) ? "\u25cf " : ""}${state.project?.name ?? "xabsl"} \u2014 xabsl`;
@@ -331,6 +333,11 @@ function render(state, prev) {
     $("connection").className = `connection ${state.connection}`;
     $("notice").textContent = state.analysisAvailable ? state.notice : "the analysis service is not available: editing only";
   }
+}
+
+/** @param {import("./state.js").Tab[]} tabs */
+function tabsKey(tabs) {
+  return tabs.map((t) => `${t.path}\u0000${t.dirty}\u0000${t.conflict?.kind ?? ""}`).join("\u0001");
 }
 
 /** @param {import("./state.js").AppState} state @param {import("./state.js").AppState} prev */
