@@ -20,6 +20,9 @@ namespace {
 
 constexpr int kMaxNesting = 256;         // expression / decision-tree nesting
 constexpr int kMaxOptionDepth = 1000;    // longest option call chain
+// Every call site expands to one value per callee parameter, so a small hostile
+// file could otherwise describe gigabytes of code (real behaviors: ~10^4-10^5).
+constexpr std::size_t kMaxInstructions = std::size_t{1} << 22;
 
 struct Token {
   std::string_view text;
@@ -287,9 +290,31 @@ class Loader {
   int state_ = -1;   // global index of the state being read (context of s, t, x)
   int leaf_ = 0;     // next decision leaf id of this state
   std::vector<std::unordered_map<std::string, int>> stateByName_;
+  // Name -> position indices, built on first use so lookups stay O(1) on any input.
+  std::unordered_map<const void*, std::unordered_map<std::string, std::size_t>> paramIndex_;
+  std::unordered_map<int, std::unordered_map<std::string, std::size_t>> elementIndex_;
+  std::vector<int> childMark_;  // per option: last state that listed it as a child
+
+  const std::unordered_map<std::string, std::size_t>& paramIndex(const std::vector<ParameterInfo>& ps) {
+    auto [it, fresh] = paramIndex_.try_emplace(&ps);
+    if (fresh)
+      for (std::size_t j = 0; j < ps.size(); ++j) it->second.emplace(ps[j].name, j);
+    return it->second;
+  }
+  const std::unordered_map<std::string, std::size_t>& elementIndex(int enumeration) {
+    auto [it, fresh] = elementIndex_.try_emplace(enumeration);
+    if (fresh) {
+      const auto& els = E.enumerations[enumeration].info.elements;
+      for (std::size_t j = 0; j < els.size(); ++j) it->second.emplace(els[j].first, j);  // first wins
+    }
+    return it->second;
+  }
 };
 
 void Loader::appendProgram(Code& c, std::uint32_t& start) {
+  if (E.code.size() + c.ins.size() >= kMaxInstructions)
+    fail("code-too-large", "the behavior expands to more than " + std::to_string(kMaxInstructions) +
+                               " instructions");
   c.emit(Op::End, 0);
   start = static_cast<std::uint32_t>(E.code.size());
   E.code.insert(E.code.end(), c.ins.begin(), c.ins.end());
@@ -323,12 +348,11 @@ void Loader::internalEnumerations() {
     int idx = E.enumerationFor(en, true);
     E.enumerations[idx].info.internal = true;
     int m = count("number of elements");
+    std::unordered_map<std::string, int> seen;
     for (int j = 0; j < m; ++j) {
       std::string el = name("element name");
-      auto& els = E.enumerations[idx].info.elements;
-      for (const auto& x : els)
-        if (x.first == el) fail("duplicate-element", "element '" + el + "' appears twice");
-      els.emplace_back(el, j);
+      if (!seen.emplace(el, j).second) fail("duplicate-element", "element '" + el + "' appears twice");
+      E.enumerations[idx].info.elements.emplace_back(el, j);
     }
   }
 }
@@ -371,6 +395,7 @@ void Loader::optionDeclarations() {
     o.info.name = on;
     o.firstParam = static_cast<int>(E.paramValues.size());
     int p = count("number of option parameters");
+    std::unordered_map<std::string, int> seen;
     for (int j = 0; j < p; ++j) {
       char t = code("parameter type (d, b or e)");
       ParameterInfo pi;
@@ -385,8 +410,7 @@ void Loader::optionDeclarations() {
         fail("unknown-type-code", "unknown parameter type " + quoted() + " (expected d, b or e)");
       }
       pi.name = name("parameter name");
-      for (const auto& q : o.info.parameters)
-        if (q.name == pi.name) fail("duplicate-parameter", "parameter '" + pi.name + "' declared twice");
+      if (!seen.emplace(pi.name, j).second) fail("duplicate-parameter", "parameter '" + pi.name + "' declared twice");
       o.paramTypes.push_back(pi.type);
       o.info.parameters.push_back(pi);
       E.paramValues.push_back(initial);
@@ -396,6 +420,7 @@ void Loader::optionDeclarations() {
     E.options.push_back(std::move(o));
   }
   stateByName_.resize(E.options.size());
+  childMark_.assign(E.options.size(), -1);
 }
 
 void Loader::optionDefinition(int oi) {
@@ -470,9 +495,10 @@ void Loader::action(std::size_t number) {
       act.kind = ActionKind::CallOption;
       act.target = it->second;
       parameterList(code, E.options[it->second].info.parameters, "option '" + on + "'");
-      auto& ch = E.stateChildren;
-      std::uint32_t first = E.states[state_].firstChild;
-      if (std::find(ch.begin() + first, ch.end(), it->second) == ch.end()) ch.push_back(it->second);
+      if (childMark_[it->second] != state_) {  // each called option once per state
+        childMark_[it->second] = state_;
+        E.stateChildren.push_back(it->second);
+      }
       break;
     }
     case 'a': {
@@ -530,10 +556,10 @@ void Loader::parameterList(Code& out, const std::vector<ParameterInfo>& params, 
       fail("unknown-type-code", "unknown parameter type " + quoted() + " (expected d, b or e)");
     }
     std::string pn = name("parameter name");
-    std::size_t idx = params.size();
-    for (std::size_t j = 0; j < params.size(); ++j)
-      if (params[j].name == pn) idx = j;
-    if (idx == params.size()) fail("unknown-parameter", callee + " has no parameter '" + pn + "'");
+    const auto& index = paramIndex(params);
+    auto found = index.find(pn);
+    if (found == index.end()) fail("unknown-parameter", callee + " has no parameter '" + pn + "'");
+    std::size_t idx = found->second;
     const ParameterInfo& p = params[idx];
     if (p.type != type)
       fail("parameter-type-mismatch", "parameter '" + pn + "' is " + typeWord(p.type) + ", not " + typeWord(type));
@@ -596,13 +622,13 @@ int Loader::inputSymbol(SymbolType type, Code& c) {
 int Loader::optionParam(SymbolType type) {
   std::string pn = name("option parameter name");
   const Option& o = E.options[option_];
-  for (int j = 0; j < o.paramCount; ++j)
-    if (o.info.parameters[j].name == pn) {
-      if (o.paramTypes[j] != type)
-        fail("parameter-type-mismatch", "parameter '" + pn + "' is " + typeWord(o.paramTypes[j]) + ", not " + typeWord(type));
-      return j;
-    }
-  fail("unknown-parameter", "option '" + o.info.name + "' has no parameter '" + pn + "'");
+  const auto& index = paramIndex(o.info.parameters);
+  auto found = index.find(pn);
+  if (found == index.end()) fail("unknown-parameter", "option '" + o.info.name + "' has no parameter '" + pn + "'");
+  int j = static_cast<int>(found->second);
+  if (o.paramTypes[j] != type)
+    fail("parameter-type-mismatch", "parameter '" + pn + "' is " + typeWord(o.paramTypes[j]) + ", not " + typeWord(type));
+  return j;
 }
 
 void Loader::conditional(Code& c, int& enumeration, SymbolType type) {
@@ -735,11 +761,11 @@ int Loader::enumerated(Code& c, int expected) {
       if (expected < 0)
         fail("enumeration-unknown", "element '" + el +
                                         "' cannot be resolved: its enumeration is not known here (a bare element cannot be the left operand of a comparison)");
-      const auto& els = E.enumerations[expected].info.elements;
-      auto it = std::find_if(els.begin(), els.end(), [&](const auto& x) { return x.first == el; });
-      if (it == els.end())
+      const auto& index = elementIndex(expected);
+      auto it = index.find(el);
+      if (it == index.end())
         fail("unknown-element", "'" + el + "' is not an element of enumeration '" + E.enumerations[expected].info.name + "'");
-      c.emitConst(it->second);
+      c.emitConst(E.enumerations[expected].info.elements[it->second].second);
       en = expected;
       break;
     }
@@ -779,11 +805,11 @@ void Loader::agents() {
   Ctx c(*this, "agents");
   int n = count("number of agents");
   if (n == 0) fail("no-agents", "the intermediate code defines no agent");
+  std::unordered_map<std::string, int> seen;
   for (int i = 0; i < n; ++i) {
     Agent a;
     a.name = name("agent name");
-    for (const auto& b : E.agents)
-      if (b.name == a.name) fail("duplicate-agent", "agent '" + a.name + "' defined twice");
+    if (!seen.emplace(a.name, i).second) fail("duplicate-agent", "agent '" + a.name + "' defined twice");
     std::string root = name("root option name");
     auto it = E.optionByName.find(root);
     if (it == E.optionByName.end()) fail("unknown-option", "root option '" + root + "' of agent '" + a.name + "' does not exist");

@@ -164,6 +164,31 @@ TEST(Loader, HostileCountsAndNesting) {
   EXPECT_EQ(loadError(deepIf).code, "nesting-too-deep");
 }
 
+// Inputs built to make a loader quadratic or to expand into huge code.
+TEST(Loader, HostileSizesStayFast) {
+  const int n = 60000;
+  // One state calling n distinct options, each referenced by parameter name lookups.
+  std::string wide = "0 0 " + std::to_string(n + 1) + " root 0 ";
+  for (int i = 0; i < n; ++i) wide += "c" + std::to_string(i) + " 1 d c" + std::to_string(i) + ".p ";
+  wide += "1 s n s 0 " + std::to_string(n) + " ";
+  for (int i = 0; i < n; ++i) wide += "o c" + std::to_string(i) + " 1 d c" + std::to_string(i) + ".p v 1 ";
+  wide += "t s ";
+  for (int i = 0; i < n; ++i) wide += "1 s n s 0 0 t s ";
+  wide += "1 ag root";
+  Rig r;
+  r.load(wide);
+  r.engine.execute(0);
+  EXPECT_EQ(r.engine.activationGraph().nodes.size(), static_cast<std::size_t>(n + 1));
+
+  // A callee with many parameters called many times expands to params x calls instructions.
+  std::string big = "0 0 2 callee 20000";
+  for (int i = 0; i < 20000; ++i) big += " d callee.p" + std::to_string(i);
+  big += " root 0 1 s n s 0 0 t s 1 s n s 0 20000 ";
+  for (int i = 0; i < 20000; ++i) big += "o callee 0 ";
+  big += "t s 1 ag root";
+  EXPECT_EQ(loadError(big).code, "code-too-large");
+}
+
 TEST(Loader, VeryDeepOptionChainIsRefused) {
   std::string ic = "0 0 2000 ";
   for (int i = 0; i < 2000; ++i) ic += "o" + std::to_string(i) + " 0 ";
