@@ -4,7 +4,6 @@ Runs inline during the LALR parse. Tokens arrive as `SpanToken`s (strings with a
 """
 from __future__ import annotations
 
-from lark import Transformer
 
 from ..source import Span, cover
 from . import ast as A
@@ -43,7 +42,7 @@ def _tok(x, kind: str) -> bool:
     return isinstance(x, SpanToken) and x.type == kind
 
 
-class AstBuilder(Transformer):
+class AstBuilder:
     """Bottom-up construction of the syntax tree; see the grammar for the child layouts."""
 
     # ---- files

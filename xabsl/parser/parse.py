@@ -8,12 +8,8 @@ with its name and an empty body, so names and graphs stay available to the edito
 """
 from __future__ import annotations
 
-import os
 from functools import lru_cache
 from importlib import resources
-
-import lark
-from lark import Lark
 
 from .. import diagnostics as D
 from ..diagnostics import Diagnostic
@@ -26,30 +22,10 @@ from .lexer import SpanToken, tokenize
 _STARTS = ["start", "include", "agent", "member", "param_decl", "common", "state"]
 
 
-def _cache_file() -> str | bool:
-    """Where Lark keeps the analysed grammar (it checks the grammar's hash itself); False: no cache."""
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    directory = os.path.join(base, "xabsl")
-    try:
-        os.makedirs(directory, exist_ok=True)
-    except OSError:
-        return False
-    if not os.access(directory, os.W_OK):
-        return False
-    return os.path.join(directory, f"grammar-lark-{lark.__version__}.cache")
-
-
 @lru_cache(maxsize=1)
-def _lark() -> Lark:
+def _tables() -> Tables:
     grammar = resources.files(__package__).joinpath("xabsl.lark").read_text()
-    options = dict(parser="lalr", lexer="basic", start=_STARTS, transformer=AstBuilder(), maybe_placeholders=False)
-    cache = _cache_file()
-    if cache:
-        try:
-            return Lark(grammar, cache=cache, **options)
-        except (OSError, EOFError, ValueError):  # an unreadable or foreign cache file: build afresh
-            pass
-    return Lark(grammar, **options)
+    return Tables.load(grammar, _STARTS, AstBuilder())
 
 
 def parse(source: SourceFile) -> tuple[A.File, list[Diagnostic]]:
@@ -61,11 +37,6 @@ def parse(source: SourceFile) -> tuple[A.File, list[Diagnostic]]:
         return _file(source, result), diags
     diags.append(error)
     return _recover(source, tokens, diags), diags
-
-
-@lru_cache(maxsize=1)
-def _tables() -> Tables:
-    return Tables(_lark())
 
 
 def _run(tokens, start: str, source: SourceFile):
