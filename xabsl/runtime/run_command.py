@@ -15,7 +15,11 @@ import sys
 def register(subparsers) -> argparse.ArgumentParser:
     """Adds the ``run`` subcommand to an argparse subparsers object."""
     p = subparsers.add_parser("run", help="run compiled intermediate code with pseudo-random inputs and print a trace",
-                              description=__doc__.split("\n\n")[0])
+                              description="Runs compiled intermediate code in the engine with the seeded "
+                                          "pseudo-random input model of the trace format and prints one line per "
+                                          "tick (or, with --summary, one summary line with a checksum). Exit "
+                                          "status: 0 ok, 2 bad arguments or unreadable file, 3 the intermediate "
+                                          "code does not load, 4 unknown agent, 5 run-time error.")
     p.add_argument("--ic", required=True, help="intermediate code file")
     p.add_argument("--syms", help="symbol table (default: the --ic path with extension .syms)")
     p.add_argument("--agent", help="agent to run (default: the first)")
