@@ -52,7 +52,11 @@ class AnalysisSession:
         self.versions: dict[Path, int] = {}
         self.analysis = None
         self.stale = True
-        self.call_graph = True  # build the agent call graph with every graph message
+        # What the graph pane shows: "option" (state machine only), "agents" (plus the call
+        # graph, of `agent` or of all agents) or "decision" (plus the decision tree of `state`).
+        self.view = "agents"
+        self.agent: str | None = None
+        self.state: str | None = None
         self._texts: dict[Path, _Text] = {}
 
     @property
@@ -202,8 +206,10 @@ class AnalysisSession:
         message["option"] = option
         known = model is not None and option in model.options
         try:
-            if self.call_graph:
-                message["call_dot"] = call_graph(model, None, option if known else None)
+            if self.view == "agents":
+                agent = self.agent if model is not None and model.agent(self.agent or "") is not None else None
+                message["call_dot"] = call_graph(model, agent, option if known else None)
+                message["agent"] = agent
         except Exception as exc:  # a graph builder failing must not end the session
             message["call_error"] = f"{type(exc).__name__}: {exc}"
         if option is None:
@@ -227,6 +233,14 @@ class AnalysisSession:
             for s in definition.states
         ]
         message["ok"] = True
+        if self.view == "decision" and self.state and any(s.name == self.state for s in definition.states):
+            decision_graph = _optional("xabsl.compiler.graphs", "decision_tree_dot")
+            if decision_graph is not None:
+                try:
+                    message["decision_dot"] = decision_graph(model, option, self.state)
+                    message["decision_state"] = self.state
+                except Exception as exc:
+                    message["decision_error"] = f"{type(exc).__name__}: {exc}"
         return message
 
     # -- requests at a position ---------------------------------------------------------------

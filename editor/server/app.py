@@ -168,8 +168,9 @@ class EditorSocket:
     Browser to server (JSON objects with a `type`):
       open/change {path, text, version}   set the unsaved buffer of a file
       close {path}                        drop it (the disk content counts again)
-      focus {path, view}                  the file whose option graph is shown; the call graph
-                                          is built only while view == "agents"
+      focus {path, view, agent?, state?}  the file whose option graph is shown; the call graph
+                                          (of `agent`) only while view == "agents", the decision
+                                          tree of `state` only while view == "decision"
       complete|hover|definition|references|state {id, path, offset}
       search {id, query, regex, case}; compile {id}; doc {id, option}; agents {id}
     Server to browser:
@@ -285,7 +286,9 @@ class EditorSocket:
             return None
         if kind == "focus":
             self.focus = self._path(message)
-            self.session.call_graph = message.get("view") == "agents"
+            session.view = str(message.get("view") or "option")
+            session.agent = message.get("agent") if isinstance(message.get("agent"), str) else None
+            session.state = message.get("state") if isinstance(message.get("state"), str) else None
             if session.stale:
                 await self._publish()  # sends the graph of the new focus too
             else:

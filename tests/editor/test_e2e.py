@@ -264,3 +264,18 @@ def test_a_crlf_file_opens_clean_and_keeps_its_line_ends(ide_page, behavior_copy
     data = target.read_bytes()
     assert data.startswith(b"// crlf\r\n")
     assert data.count(b"\n") == data.count(b"\r\n")
+
+
+@needs_analysis
+def test_decision_view_shows_the_tree_of_the_state_under_the_cursor(ide_page):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    text = editor_text(page)
+    wait_for_graph(page, states_of(text)[0])
+    page.click("button[data-view=decision]")
+    last = states_of(text)[-1]
+    set_cursor(page, re.search(rf"\bstate\s+{re.escape(last)}\b", text).end())
+    page.wait_for_function("s => window.xabslIde.store.getState().graph.decisionState === s", arg=last)
+    page.wait_for_selector("#decision-graph g.node")
+    labels = " ".join(page.locator("#decision-graph g.node text").all_text_contents())
+    assert "goto" in labels or "stay" in labels

@@ -73,7 +73,7 @@ export class GraphView {
   /**
    * @param {HTMLElement} container  where the SVG goes
    * @param {HTMLElement} banner  the message line above it
-   * @param {{onNode: (id: string, title: string) => void}} handlers
+   * @param {{onNode: (id: string, title: string, node: Element) => void}} handlers
    */
   constructor(container, banner, handlers) {
     this.container = container;
@@ -98,7 +98,7 @@ export class GraphView {
       const node = target.closest?.("g.node");
       if (!node) return;
       const title = node.querySelector("title")?.textContent ?? "";
-      handlers.onNode(node.id, title);
+      handlers.onNode(node.id, title, node);
     });
   }
 
@@ -203,4 +203,17 @@ export class GraphView {
   }
 
   get dot() { return this._dot; }
+
+  /** The SVG shown, as a standalone document, with `metadata` (source path, version) embedded. @param {Record<string, string>} metadata */
+  svgDocument(metadata) {
+    const svg = this.container.querySelector("svg");
+    if (!svg) return null;
+    const copy = /** @type {SVGSVGElement} */ (svg.cloneNode(true));
+    copy.removeAttribute("style");
+    copy.querySelectorAll(".current").forEach((n) => n.classList.remove("current"));
+    const meta = document.createElementNS("http://www.w3.org/2000/svg", "metadata");
+    meta.textContent = JSON.stringify(metadata);
+    copy.insertBefore(meta, copy.firstChild);
+    return `<?xml version="1.0" encoding="UTF-8"?>\n${new XMLSerializer().serializeToString(copy)}\n`;
+  }
 }

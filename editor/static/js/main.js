@@ -39,8 +39,7 @@ const channel = new Channel({
       const text = pane.text(tab.path);
       if (text != null) channel.send({ type: "open", path: tab.path, text, version: versions[tab.path] ?? 1 });
     }
-    const active = store.getState().active;
-    if (active) channel.send({ type: "focus", path: active, view: store.getState().graphView });
+    sendFocus();
   },
   onMessage: (message) => {
     performance.mark(`xabsl:${message.type}-received`);
@@ -48,6 +47,9 @@ const channel = new Channel({
       store.dispatch({ type: "analysis", diagnostics: message.diagnostics, versions: message.versions,
         options: message.options, available: message.available });
       pane.setDiagnostics(message.diagnostics, message.versions, versions);
+      if (!store.getState().agents.length) {
+        channel.request("agents").then((agents) => store.dispatch({ type: "agents", agents })).catch(() => {});
+      }
     } else if (message.type === "graph") {
       if (message.path === store.getState().active) store.dispatch({ ...message, type: "graph" });
     } else if (message.type === "disk") {
@@ -89,6 +91,18 @@ const pane = new EditorPane($("editor"), {
 
 const optionGraph = new GraphView($("option-graph"), $("graph-banner"), { onNode: (id, title) => onStateNode(id, title) });
 const callGraph = new GraphView($("call-graph"), $("call-banner"), { onNode: (id, title) => onOptionNode(id, title) });
+const decisionGraph = new GraphView($("decision-graph"), $("decision-banner"), { onNode: (id, title, node) => onDecisionNode(node) });
+/** @type {number|undefined} */
+let focusTimer;
+
+/** Tell the server what the graph pane shows (file, view, agent filter, state for its decision tree). */
+function sendFocus() {
+  clearTimeout(focusTimer);
+  const state = store.getState();
+  if (!state.active) return;
+  const cursor = state.cursorState?.startsWith("state_") ? state.cursorState.slice("state_".length) : null;
+  channel.send({ type: "focus", path: state.active, view: state.graphView, agent: state.graphAgent, state: cursor });
+}
 
 /** Send the buffer of `path` now (cancelling its debounce). @param {string} path */
 function flushChange(path) {
@@ -148,7 +162,7 @@ async function openFile(path) {
 function activate(path) {
   pane.show(path);
   store.dispatch({ type: "tab-activated", path });
-  channel.send({ type: "focus", path, view: store.getState().graphView });
+  sendFocus();
   saveLayout();
 }
 
@@ -245,6 +259,13 @@ function onStateNode(id, title) {
   if (match) jump({ path: graph.path, from: match.index + match[0].length - name.length });
 }
 
+/** A click on a leaf of the decision tree ("goto X" / "stay") jumps to that state. @param {Element} node */
+function onDecisionNode(node) {
+  const label = [...node.querySelectorAll("text")].map((t) => t.textContent).join(" ").trim();
+  const target = /^goto\s+(\S+)/.exec(label)?.[1] ?? (label === "stay" ? store.getState().graph.decisionState : null);
+  if (target) onStateNode(`state_${target}`, target);
+}
+
 /** A click on an option of the call graph. @param {string} id @param {string} title */
 function onOptionNode(id, title) {
   const options = store.getState().options;
@@ -327,6 +348,11 @@ function render(state, prev) {
   }
   if (state.graph !== prev.graph || state.graphView !== prev.graphView || state.graphLabels !== prev.graphLabels) renderGraphs(state, prev);
   if (state.cursorState !== prev.cursorState || state.graph !== prev.graph) optionGraph.highlight(state.cursorState);
+  if (state.cursorState !== prev.cursorState && state.graphView === "decision") {
+    clearTimeout(focusTimer);
+    focusTimer = window.setTimeout(sendFocus, 80);
+  }
+  if (state.agents !== prev.agents || state.graphAgent !== prev.graphAgent) renderAgentFilter(state);
   if (state.doc !== prev.doc) renderDoc(state);
   if (state.connection !== prev.connection || state.notice !== prev.notice || state.analysisAvailable !== prev.analysisAvailable) {
     $("connection").textContent = state.connection === "open" ? "" : state.connection === "connecting" ? "connecting\u2026" : "disconnected";
@@ -349,7 +375,9 @@ function renderGraphs(state, prev) {
   }
   $("option-view").hidden = view !== "option";
   $("agents-view").hidden = view !== "agents";
+  $("decision-view").hidden = view !== "decision";
   $("doc-view").hidden = view !== "doc";
+  $("agent-filter").hidden = view !== "agents";
   const g = state.graph;
   $("graph-title").textContent = g.option ? `option ${g.option}` : "";
   if (view === "option") {
@@ -359,9 +387,40 @@ function renderGraphs(state, prev) {
     $("labels").classList.toggle("active", state.graphLabels);
   } else if (view === "agents") {
     callGraph.show(g.callDot, { message: g.callDot ? "" : "no call graph yet" });
+  } else if (view === "decision") {
+    const message = g.decisionDot ? (g.ok ? "" : `${g.error ?? "errors"}: showing the last good tree`)
+      : g.ok ? "Put the cursor into a state to see its decision tree." : g.error ?? "";
+    decisionGraph.show(g.decisionDot, { stale: !g.ok && !!g.decisionDot, message, labels: true });
+    $("graph-title").textContent = g.decisionState ? `option ${g.option}, state ${g.decisionState}` : $("graph-title").textContent;
   } else if (view === "doc" && (prev.graphView !== "doc" || g.option !== prev.graph.option || (g.ok && g.version !== prev.graph.version))) {
     refreshDoc();
   }
+}
+
+/** @param {import("./state.js").AppState} state */
+function renderAgentFilter(state) {
+  const select = /** @type {HTMLSelectElement} */ ($("agent-filter"));
+  select.replaceChildren(h("option", { value: "" }, "all agents"),
+    ...state.agents.map((a) => h("option", { value: a.name, selected: a.name === state.graphAgent }, a.title || a.name)));
+}
+
+/** Save the shown graph as SVG (with its source path and version in <metadata>) or as DOT. @param {"svg"|"dot"} format */
+function exportGraph(format) {
+  const state = store.getState();
+  const view = state.graphView === "agents" ? callGraph : state.graphView === "decision" ? decisionGraph : optionGraph;
+  const tab = state.tabs.find((t) => t.path === state.active);
+  const name = state.graphView === "agents" ? "call_graph" : state.graphView === "decision"
+    ? `${state.graph.option}_${state.graph.decisionState}` : state.graph.option ?? "graph";
+  const text = format === "dot" ? view.dot
+    : view.svgDocument({ source: state.active ?? "", version: String(tab?.version ?? ""), project: state.project?.name ?? "",
+      saved: tab?.dirty ? "no (unsaved changes)" : "yes" });
+  if (!text) return;
+  const url = URL.createObjectURL(new Blob([text], { type: format === "dot" ? "text/vnd.graphviz" : "image/svg+xml" }));
+  const link = h("a", { href: url, download: `${name}.${format}` });
+  document.body.append(link);
+  link.click();
+  link.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 1000);
 }
 
 /** @param {import("./state.js").AppState} state */
@@ -418,7 +477,16 @@ function bindChrome() {
   bindDocLinks();
   $("save").addEventListener("click", () => { const a = store.getState().active; if (a) save(a); });
   $("compile").addEventListener("click", () => compile());
-  const shownGraph = () => (store.getState().graphView === "agents" ? callGraph : optionGraph);
+  const shownGraph = () => {
+    const view = store.getState().graphView;
+    return view === "agents" ? callGraph : view === "decision" ? decisionGraph : optionGraph;
+  };
+  $("export-svg").addEventListener("click", () => exportGraph("svg"));
+  $("export-dot").addEventListener("click", () => exportGraph("dot"));
+  $("agent-filter").addEventListener("change", (event) => {
+    store.dispatch({ type: "graph-agent", agent: /** @type {HTMLSelectElement} */ (event.target).value || null });
+    sendFocus();
+  });
   $("zoom-in").addEventListener("click", () => shownGraph().zoom(1.25));
   $("zoom-out").addEventListener("click", () => shownGraph().zoom(1 / 1.25));
   $("zoom-fit").addEventListener("click", () => shownGraph().fit());
@@ -427,8 +495,7 @@ function bindChrome() {
     el.addEventListener("click", () => {
       const view = /** @type {HTMLElement} */ (el).dataset.view;
       store.dispatch({ type: "graph-view", view });
-      const active = store.getState().active;
-      if (active) channel.send({ type: "focus", path: active, view });
+      sendFocus();
       saveLayout();
     });
   }
@@ -475,4 +542,4 @@ async function start() {
 
 start();
 // For tests and the latency bench: read-only access to the store and the editor view.
-Object.defineProperty(window, "xabslIde", { value: Object.freeze({ store, pane, optionGraph, callGraph }) });
+Object.defineProperty(window, "xabslIde", { value: Object.freeze({ store, pane, optionGraph, callGraph, decisionGraph }) });

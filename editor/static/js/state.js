@@ -12,7 +12,8 @@
  *            span: SpanJson|null, path: string|null}} DiagnosticJson
  * @typedef {{name: string, id: string, span: SpanJson|null, initial: boolean, target: boolean}} GraphState
  * @typedef {{path: string|null, option: string|null, dot: string|null, ok: boolean,
- *            error: string|null, states: GraphState[], callDot: string|null, version: number|null}} GraphInfo
+ *            error: string|null, states: GraphState[], callDot: string|null, version: number|null,
+ *            decisionDot: string|null, decisionState: string|null}} GraphInfo
  * @typedef {{path: string, line: number, col: number, from: number, to: number, text: string}} Match
  * @typedef {{
  *   project: null|{name: string, agents: string, key: string, analysis: boolean},
@@ -23,7 +24,8 @@
  *   diagnostics: DiagnosticJson[], versions: Record<string, number>,
  *   options: Record<string, SpanJson|null>,
  *   graph: GraphInfo, cursorState: string|null,
- *   graphView: "option"|"agents"|"doc", graphLabels: boolean,
+ *   graphView: "option"|"agents"|"decision"|"doc", graphLabels: boolean,
+ *   agents: {name: string, title: string, root: string}[], graphAgent: string|null,
  *   bottom: "problems"|"output"|"references"|"search"|"simulation",
  *   references: SpanJson[], search: {query: string, regex: boolean, case: boolean, matches: Match[], note: string},
  *   output: {ok: boolean|null, message: string, written: string[]},
@@ -44,10 +46,13 @@ export const initialState = Object.freeze({
   diagnostics: [],
   versions: {},
   options: {},
-  graph: { path: null, option: null, dot: null, ok: false, error: null, states: [], callDot: null, version: null },
+  graph: { path: null, option: null, dot: null, ok: false, error: null, states: [], callDot: null, version: null,
+    decisionDot: null, decisionState: null },
   cursorState: null,
   graphView: "option",
   graphLabels: true,
+  agents: [],
+  graphAgent: null,
   bottom: "problems",
   references: [],
   search: { query: "", regex: false, case: false, matches: [], note: "" },
@@ -116,12 +121,18 @@ export function reduce(state, action) {
       const states = action.ok ? action.states : samePlace ? previous.states : [];
       return { ...state, graph: { path: action.path, option: action.option ?? null, dot, ok: !!action.ok,
         error: action.ok ? null : action.error ?? "no graph", states, callDot: action.call_dot ?? previous.callDot,
-        version: action.version ?? null } };
+        version: action.version ?? null,
+        decisionDot: action.decision_dot ?? (samePlace && !action.ok ? previous.decisionDot : null),
+        decisionState: action.decision_state ?? (samePlace && !action.ok ? previous.decisionState : null) } };
     }
     case "cursor-state":
       return state.cursorState === action.name ? state : { ...state, cursorState: action.name };
     case "graph-view":
       return { ...state, graphView: action.view };
+    case "agents":
+      return { ...state, agents: action.agents };
+    case "graph-agent":
+      return { ...state, graphAgent: action.agent };
     case "graph-labels":
       return { ...state, graphLabels: action.on };
     case "bottom":
