@@ -279,3 +279,23 @@ def test_decision_view_shows_the_tree_of_the_state_under_the_cursor(ide_page):
     page.wait_for_selector("#decision-graph g.node")
     labels = " ".join(page.locator("#decision-graph g.node text").all_text_contents())
     assert "goto" in labels or "stay" in labels
+
+
+@needs_analysis
+def test_alt_left_goes_back_after_go_to_definition(ide_page):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    text = editor_text(page)
+    wait_for_graph(page, states_of(text)[0])
+    match = re.search(r"goto\s+([A-Za-z_][\w.]*)\s*;", text)
+    start_line = text[:match.start(1)].count("\n") + 1
+    set_cursor(page, match.start(1) + 1)
+    page.keyboard.press("F12")
+    page.wait_for_function("l => { const s = window.xabslIde.pane.view.state; return s.doc.lineAt(s.selection.main.head).number !== l; }",
+                           arg=start_line)
+    page.keyboard.press("Alt+ArrowLeft")
+    page.wait_for_function("l => { const s = window.xabslIde.pane.view.state; return s.doc.lineAt(s.selection.main.head).number === l; }",
+                           arg=start_line)
+    page.keyboard.press("Alt+ArrowRight")
+    page.wait_for_function("l => { const s = window.xabslIde.pane.view.state; return s.doc.lineAt(s.selection.main.head).number !== l; }",
+                           arg=start_line)

@@ -240,11 +240,24 @@ async function reloadFromDisk(path) {
 
 // -- navigation -------------------------------------------------------------------------------
 
-/** @param {{path: string|null, from?: number|null, line?: number, col?: number}} loc */
-async function jump(loc) {
+/** @param {{path: string|null, from?: number|null, line?: number, col?: number}} loc @param {boolean} [remember] */
+async function jump(loc, remember = true) {
   if (!loc.path) return;
+  const here = pane.path ? { path: pane.path, offset: pane.cursor } : null;
   if (store.getState().active !== loc.path) await openFile(loc.path);
   pane.jump(loc.from ?? null, loc.line, loc.col);
+  if (remember && here && (here.path !== loc.path || Math.abs(here.offset - pane.cursor) > 0)) {
+    store.dispatch({ type: "nav-push", from: here });
+  }
+}
+
+/** Alt+Left / Alt+Right: back to where a jump started, and forward again. @param {"back"|"forward"} direction */
+async function navigate(direction) {
+  const { nav } = store.getState();
+  const target = direction === "back" ? nav.back[nav.back.length - 1] : nav.forward[0];
+  if (!target || !pane.path) return;
+  store.dispatch({ type: direction === "back" ? "nav-back" : "nav-forward", from: { path: pane.path, offset: pane.cursor } });
+  await jump({ path: target.path, from: target.offset }, false);
 }
 
 /** A click on a state of the option graph. @param {string} id @param {string} title */
@@ -513,7 +526,12 @@ function bindChrome() {
     if (mod && event.key.toLowerCase() === "s") { event.preventDefault(); const a = store.getState().active; if (a) save(a); }
     else if (mod && event.key.toLowerCase() === "b") { event.preventDefault(); compile(); }
     else if (mod && event.shiftKey && event.key.toLowerCase() === "f") { event.preventDefault(); $("search-query").focus(); }
-  });
+    else if (event.altKey && event.key === "ArrowLeft" && store.getState().nav.back.length) {
+      event.preventDefault(); event.stopPropagation(); navigate("back");
+    } else if (event.altKey && event.key === "ArrowRight" && store.getState().nav.forward.length) {
+      event.preventDefault(); event.stopPropagation(); navigate("forward");
+    }
+  }, true); // capture: before CodeMirror's own Alt+arrow bindings
   window.addEventListener("beforeunload", (event) => {
     drafts?.flush();
     for (const path of [...sendTimers.keys()]) flushChange(path);

@@ -30,6 +30,7 @@
  *   references: SpanJson[], search: {query: string, regex: boolean, case: boolean, matches: Match[], note: string},
  *   output: {ok: boolean|null, message: string, written: string[]},
  *   doc: {option: string|null, html: string|null, message: string},
+ *   nav: {back: {path: string, offset: number}[], forward: {path: string, offset: number}[]},
  *   notice: string
  * }} AppState
  * @typedef {{type: string, [key: string]: any}} Action
@@ -59,7 +60,10 @@ export const initialState = Object.freeze({
   output: { ok: null, message: "", written: [] },
   doc: { option: null, html: null, message: "" },
   notice: "",
+  nav: { back: [], forward: [] },
 });
+
+const NAV_LIMIT = 50; // places remembered for back/forward navigation
 
 /**
  * @param {Tab[]} tabs @param {string} path @param {(t: Tab) => Tab} change
@@ -145,6 +149,18 @@ export function reduce(state, action) {
       return { ...state, output: action.output, bottom: action.output.ok ? "output" : "problems" };
     case "doc":
       return { ...state, doc: action.doc };
+    case "nav-push": // leaving `from` for somewhere else
+      return { ...state, nav: { back: [...state.nav.back, action.from].slice(-NAV_LIMIT), forward: [] } };
+    case "nav-back": {
+      const back = state.nav.back;
+      if (!back.length) return state;
+      return { ...state, nav: { back: back.slice(0, -1), forward: [action.from, ...state.nav.forward].slice(0, NAV_LIMIT) } };
+    }
+    case "nav-forward": {
+      const forward = state.nav.forward;
+      if (!forward.length) return state;
+      return { ...state, nav: { back: [...state.nav.back, action.from].slice(-NAV_LIMIT), forward: forward.slice(1) } };
+    }
     case "notice":
       return { ...state, notice: action.text };
     default:
