@@ -123,8 +123,11 @@ def test_clicking_a_graph_node_moves_the_cursor_to_its_state(ide_page):
     expected = text[:re.search(rf"\bstate\s+{re.escape(last)}\b", text).start()].count("\n") + 1
     page.wait_for_function("l => { const s = window.xabslIde.pane.view.state; return s.doc.lineAt(s.selection.main.head).number === l; }",
                            arg=expected)
-    # and the state under the cursor is highlighted in the graph
+    # and the state under the cursor is highlighted in the graph (visibly: its shape is filled)
     page.wait_for_selector(f'#option-graph g.node.current[id="state_{last}"]')
+    fills = page.evaluate("id => [...document.querySelectorAll(`#option-graph g.node[id=\"${id}\"] ellipse`)].map(e => getComputedStyle(e).fill)",
+                          f"state_{last}")
+    assert "rgb(255, 179, 0)" in fills, fills
 
 
 def test_an_unsaved_edit_survives_a_page_reload(ide_page):

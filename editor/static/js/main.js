@@ -7,7 +7,7 @@ import { http, Channel } from "./api.js";
 import { EditorPane } from "./editor-pane.js";
 import { GraphView } from "./graph-view.js";
 import { Drafts } from "./drafts.js";
-import { renderTree } from "./project-tree.js";
+import { renderTree, renderOutline } from "./project-tree.js";
 import { renderTabs } from "./tabs.js";
 import { renderProblems, renderLocations, renderOutput } from "./problems.js";
 import { h } from "./dom.js";
@@ -194,6 +194,11 @@ async function save(path, force = false) {
     const stillDirty = pane.text(path) !== text;
     store.dispatch({ type: "saved", path, sha: result.sha256, encoding: result.encoding, dirty: stillDirty });
     if (!stillDirty) drafts.clear(path);
+    if (compileOnSave && !compiling) {
+      const others = store.getState().tabs.filter((t) => t.dirty && t.path !== path);
+      if (others.length) store.dispatch({ type: "notice", text: `compile on save skipped: ${others.length} other file(s) unsaved` });
+      else compile();
+    }
     return true;
   } catch (error) {
     const err = /** @type {Error & {status?: number}} */ (error);
@@ -289,8 +294,16 @@ function onOptionNode(id, title) {
 
 // -- compile, documentation, search ------------------------------------------------------------
 
+let compileOnSave = false;
+let compiling = false;
+
 async function compile() {
-  await saveAll();
+  compiling = true;
+  try {
+    await saveAll();
+  } finally {
+    compiling = false;
+  }
   store.dispatch({ type: "output", output: { ok: null, message: "compiling\u2026", written: [] } });
   try {
     const result = await channel.request("compile", {}, 60000);
@@ -361,6 +374,9 @@ function render(state, prev) {
   }
   if (state.graph !== prev.graph || state.graphView !== prev.graphView || state.graphLabels !== prev.graphLabels) renderGraphs(state, prev);
   if (state.cursorState !== prev.cursorState || state.graph !== prev.graph) optionGraph.highlight(state.cursorState);
+  if (state.graph !== prev.graph || state.cursorState !== prev.cursorState || state.active !== prev.active || state.options !== prev.options) {
+    renderOutline($("outline"), state, { jump });
+  }
   if (state.cursorState !== prev.cursorState && state.graphView === "decision") {
     clearTimeout(focusTimer);
     focusTimer = window.setTimeout(sendFocus, 80);
@@ -490,6 +506,12 @@ function bindChrome() {
   bindDocLinks();
   $("save").addEventListener("click", () => { const a = store.getState().active; if (a) save(a); });
   $("compile").addEventListener("click", () => compile());
+  const onSave = /** @type {HTMLInputElement} */ ($("compile-on-save"));
+  onSave.checked = compileOnSave = localStorage.getItem("xabsl-ide:compile-on-save") === "1";
+  onSave.addEventListener("change", () => {
+    compileOnSave = onSave.checked;
+    localStorage.setItem("xabsl-ide:compile-on-save", compileOnSave ? "1" : "0");
+  });
   const shownGraph = () => {
     const view = store.getState().graphView;
     return view === "agents" ? callGraph : view === "decision" ? decisionGraph : optionGraph;

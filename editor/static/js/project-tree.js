@@ -56,3 +56,23 @@ export function renderTree(root, state, handlers) {
   if (others.length) sections.push(h("div", { class: "tree-heading" }, "Not included"), h("ul", { class: "tree" }, ...grouped(others)));
   root.replaceChildren(...sections);
 }
+
+/**
+ * The outline: the states of the option in the shown file (from its last good graph).
+ * @param {HTMLElement} root @param {import("./state.js").AppState} state
+ * @param {{jump: (span: import("./state.js").SpanJson) => void}} handlers
+ */
+export function renderOutline(root, state, handlers) {
+  const graph = state.graph;
+  if (!graph.option || graph.path !== state.active) {
+    root.replaceChildren(h("div", { class: "empty" }, "No option in this file."));
+    return;
+  }
+  root.replaceChildren(h("ul", { class: "outline" }, h("li", { class: "option", onclick: () => {
+    const span = state.options[/** @type {string} */ (graph.option)];
+    if (span) handlers.jump(span);
+  } }, `option ${graph.option}`), ...graph.states.map((s) => h("li", {
+    class: `state${s.id === state.cursorState ? " current" : ""}`, dataset: { state: s.name },
+    onclick: () => s.span && handlers.jump(s.span),
+  }, s.name, s.initial || s.target ? h("span", { class: "kind" }, [s.initial ? "initial" : "", s.target ? "target" : ""].filter(Boolean).join(" ")) : null))));
+}
