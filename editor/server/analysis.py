@@ -28,6 +28,11 @@ def _optional(module: str, name: str):
         return None
 
 
+def analysis_available() -> bool:
+    """Whether the analysis service (xabsl.compiler.workspace) can be imported."""
+    return _optional("xabsl.compiler.workspace", "Workspace") is not None
+
+
 def _graph_builders():
     """The graph builders of the toolchain (xabsl.compiler.graphs), or Nones if absent."""
     return (_optional("xabsl.compiler.graphs", "option_graph_dot"),

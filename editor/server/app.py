@@ -29,7 +29,7 @@ from starlette.routing import Mount, Route, WebSocketRoute
 from starlette.staticfiles import StaticFiles
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
-from .analysis import AnalysisSession
+from .analysis import AnalysisSession, analysis_available
 from .project import Project, ProjectError, SOURCE_SUFFIXES, digest
 
 STATIC_DIR = Path(__file__).resolve().parent.parent / "static"
@@ -104,10 +104,9 @@ def create_app(project: Project, *, out_dir: Path | None = None, watch: bool = T
                     pass
 
     async def project_info(request: Request) -> Response:
-        session = AnalysisSession(project, out_dir)
         key = digest(str(project.root).encode("utf-8"))[:16]  # localStorage namespace of drafts
         return JSONResponse({"name": project.root.name, "agents": project.relative(project.agents_file),
-                             "key": key, "analysis": session.available})
+                             "key": key, "analysis": analysis_available()})
 
     async def files(request: Request) -> Response:
         return JSONResponse(project.tree())
@@ -174,7 +173,8 @@ class EditorSocket:
       complete|hover|definition|references|state {id, path, offset}
       search {id, query, regex, case}; compile {id}; doc {id, option}; agents {id}
     Server to browser:
-      analysis {versions, diagnostics, files}; graph {path, option, ok, dot, states, call_dot}
+      analysis {versions, diagnostics, files, options}
+      graph {path, version, option, ok, error, dot, states, call_dot?, decision_dot?}
       reply {id, result} or {id, error, status}; disk {path, deleted, sha256}
     Messages are handled in order by one worker; edits that arrive while an analysis runs are
     coalesced, so the next analysis sees the newest text of every buffer.
@@ -195,6 +195,8 @@ class EditorSocket:
             await self._work()
         except WebSocketDisconnect:
             pass
+        except Exception as exc:  # the browser went away mid-send, or a bug: end this socket only
+            log.debug("websocket session ended: %s", exc)
         finally:
             reader.cancel()
             self.events.unsubscribe(self.inbox)
