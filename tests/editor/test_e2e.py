@@ -167,6 +167,10 @@ def test_a_file_changed_on_disk_offers_reload_or_keep_mine(ide_page, behavior_co
     target.write_text("// theirs\n" + target.read_text())
     bar = page.locator("#conflict-bar")
     bar.wait_for(state="visible", timeout=10000)
+    bar.locator("button.diff").click()
+    page.wait_for_selector("#panel-diff pre.diff")
+    assert page.locator("#panel-diff .add").first.inner_text().strip() == "+ // mine"
+    assert page.locator("#panel-diff .del").first.inner_text().strip() == "- // theirs"
     bar.locator("button.reload").click()
     page.wait_for_function("() => window.xabslIde.pane.view.state.doc.toString().startsWith('// theirs')")
     assert page.locator(f'.tab.dirty[data-path="{OPTION_FILE}"]').count() == 0

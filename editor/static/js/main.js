@@ -9,7 +9,8 @@ import { GraphView } from "./graph-view.js";
 import { Drafts } from "./drafts.js";
 import { renderTree, renderOutline } from "./project-tree.js";
 import { renderTabs } from "./tabs.js";
-import { renderProblems, renderLocations, renderOutput } from "./problems.js";
+import { renderProblems, renderLocations, renderOutput, renderDiff } from "./problems.js";
+import { lineDiff, hunks } from "./diff.js";
 import { h } from "./dom.js";
 
 // When buffers go to the analysis: the first keystroke after a pause of IDLE_MS at once, later
@@ -232,6 +233,13 @@ async function onDiskChange(event) {
   }
 }
 
+/** Show what differs between the disk and the editor. @param {string} path */
+async function showDiff(path) {
+  const content = await http.read(path);
+  const lines = lineDiff(fromDisk(content.text).text, pane.text(path) ?? "");
+  store.dispatch({ type: "diff", path, lines: lines && hunks(lines) });
+}
+
 /** @param {string} path */
 async function reloadFromDisk(path) {
   const content = await http.read(path);
@@ -364,6 +372,7 @@ function render(state, prev) {
     $("search-note").textContent = state.search.note;
   }
   if (state.output !== prev.output) renderOutput($("panel-output"), state.output);
+  if (state.diff !== prev.diff) renderDiff($("panel-diff"), state.diff);
   if (state.bottom !== prev.bottom) {
     for (const el of document.querySelectorAll("[data-panel]")) {
       const panel = /** @type {HTMLElement} */ (el);
@@ -479,6 +488,7 @@ function renderConflict(state) {
   bar.replaceChildren(...[h("span", {}, text),
     conflict.kind !== "deleted" ? h("button", { class: "reload", onclick: () => reloadFromDisk(path) }, "Reload") : null,
     h("button", { class: "keep", onclick: () => store.dispatch({ type: "keep-mine", path }) }, "Keep mine"),
+    conflict.kind !== "deleted" ? h("button", { class: "diff", onclick: () => showDiff(path) }, "Diff") : null,
     conflict.kind === "deleted" ? h("button", { class: "close", onclick: () => { drafts.clear(path); store.dispatch({ type: "edited", path, dirty: false, version: versions[path] }); closeTab(path); } }, "Close") : null,
     conflict.kind === "save" ? h("button", { class: "overwrite", onclick: () => save(path, true) }, "Overwrite") : null,
   ].filter((el) => el !== null));

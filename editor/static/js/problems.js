@@ -47,3 +47,18 @@ export function renderOutput(root, output) {
   root.replaceChildren(h("div", { class: `output ${output.ok ? "ok" : "failed"}` }, output.message),
     ...output.written.map((w) => h("div", { class: "written" }, w)));
 }
+
+/**
+ * The difference between the disk and the editor (disk lines "-", editor lines "+").
+ * @param {HTMLElement} root @param {import("./state.js").AppState["diff"]} diff
+ */
+export function renderDiff(root, diff) {
+  if (!diff.path) { root.replaceChildren(h("div", { class: "empty" }, "No diff.")); return; }
+  if (diff.lines === null) { root.replaceChildren(h("div", { class: "empty" }, `${diff.path}: too large to diff here.`)); return; }
+  const changed = diff.lines.some((l) => l && l.op !== " ");
+  root.replaceChildren(h("div", { class: "diff-title" }, `${diff.path}: disk (\u2212) against the editor (+)`),
+    changed ? h("pre", { class: "diff" }, ...diff.lines.map((l) => l === null
+      ? h("span", { class: "skip" }, "\u2026\n")
+      : h("span", { class: l.op === "+" ? "add" : l.op === "-" ? "del" : "same" }, `${l.op} ${l.text}\n`)))
+      : h("div", { class: "empty" }, "No differences."));
+}

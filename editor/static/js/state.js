@@ -26,7 +26,8 @@
  *   graph: GraphInfo, cursorState: string|null,
  *   graphView: "option"|"agents"|"decision"|"doc", graphLabels: boolean,
  *   agents: {name: string, title: string, root: string}[], graphAgent: string|null,
- *   bottom: "problems"|"output"|"references"|"search"|"simulation",
+ *   bottom: "problems"|"output"|"references"|"search"|"diff"|"simulation",
+ *   diff: {path: string|null, lines: ({op: string, text: string}|null)[] | null},
  *   references: SpanJson[], search: {query: string, regex: boolean, case: boolean, matches: Match[], note: string},
  *   output: {ok: boolean|null, message: string, written: string[]},
  *   doc: {option: string|null, html: string|null, message: string},
@@ -61,6 +62,7 @@ export const initialState = Object.freeze({
   doc: { option: null, html: null, message: "" },
   notice: "",
   nav: { back: [], forward: [] },
+  diff: { path: null, lines: [] },
 });
 
 const NAV_LIMIT = 50; // places remembered for back/forward navigation
@@ -161,6 +163,8 @@ export function reduce(state, action) {
       if (!forward.length) return state;
       return { ...state, nav: { back: [...state.nav.back, action.from].slice(-NAV_LIMIT), forward: forward.slice(1) } };
     }
+    case "diff":
+      return { ...state, diff: { path: action.path, lines: action.lines }, bottom: "diff" };
     case "notice":
       return { ...state, notice: action.text };
     default:
