@@ -40,6 +40,7 @@ target_include_directories(xabsl_engine PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_compile_options(xabsl_engine PRIVATE ${XABSL_WARNINGS})
+target_compile_features(xabsl_engine PUBLIC cxx_std_17)  # consumers need C++17 for the headers
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # Keep one dispatch jump per instruction body in the expression loop (eval.cpp).
   set_source_files_properties(src/eval.cpp PROPERTIES COMPILE_OPTIONS "-fno-gcse;-fno-crossjumping")

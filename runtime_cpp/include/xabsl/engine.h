@@ -32,6 +32,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "xabsl/activation.h"
 #include "xabsl/types.h"

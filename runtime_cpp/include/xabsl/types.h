@@ -2,6 +2,7 @@
 // the error handler interface and the team message (spec engine.md §2.1, §2.9, §11).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
