@@ -28,7 +28,7 @@ def register(subparsers) -> argparse.ArgumentParser:
     parser.add_argument("--no-browser", action="store_true", help="do not open a browser window")
     parser.add_argument("--out", type=Path, default=None, metavar="DIR",
                         help="where Compile writes the intermediate code (default: ROOT/build)")
-    parser.set_defaults(func=run)
+    parser.set_defaults(handler=run, func=run)  # the xabsl CLI calls `handler`
     return parser
 
 
@@ -82,7 +82,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="xabsl")
     register(parser.add_subparsers(dest="command", required=True))
     args = parser.parse_args(["edit", *(sys.argv[1:] if argv is None else argv)])
-    return args.func(args)
+    return args.handler(args)
 
 
 if __name__ == "__main__":

@@ -296,7 +296,7 @@ def test_register_adds_the_edit_subcommand():
     edit_command.register(parser.add_subparsers(dest="command"))
     args = parser.parse_args(["edit", "somewhere", "--port", "8123", "--no-browser"])
     assert args.command == "edit" and args.port == 8123 and args.no_browser
-    assert args.host == "127.0.0.1" and args.func is edit_command.run
+    assert args.host == "127.0.0.1" and args.handler is edit_command.run
 
 
 def test_run_without_agents_file_is_a_usage_error(tmp_path, capsys):
@@ -438,3 +438,9 @@ def test_documentation_preview_or_a_clear_not_available(client):
             assert "go_to_ball" in result["html"]
         else:
             assert result["message"]
+
+
+def test_the_xabsl_cli_runs_the_edit_subcommand(tmp_path, capsys):
+    cli = pytest.importorskip("xabsl.cli")
+    assert cli.main(["edit", str(tmp_path), "--no-browser"]) == 2  # no agents file there
+    assert "no agents.xabsl" in capsys.readouterr().err
