@@ -168,7 +168,21 @@ class AnalysisSession:
             "diagnostics": self.diagnostics_json(),
             "files": [self.project.relative(p) for p in self.files()],
             "options": self.options_json(),
+            "nodes": self.graph_nodes_json(),
         }
+
+    def graph_nodes_json(self) -> dict:
+        """Where the call-graph nodes `option_X`, `behavior_X` and `agent_X` are declared."""
+        model = self.analysis.model if self.analysis is not None else None
+        if model is None:
+            return {}
+        nodes = {}
+        for prefix, decls in (("option_", model.options.values()), ("behavior_", model.basic_behaviors.values()),
+                              ("agent_", model.agents)):
+            for decl in decls:
+                span = getattr(decl, "name_span", None) or getattr(decl, "span", None)
+                nodes[prefix + decl.name] = self.span_json(span)
+        return nodes
 
     def options_json(self) -> dict:
         """Where each option is defined (for the call graph and navigation)."""

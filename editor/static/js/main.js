@@ -46,7 +46,7 @@ const channel = new Channel({
     performance.mark(`xabsl:${message.type}-received`);
     if (message.type === "analysis") {
       store.dispatch({ type: "analysis", diagnostics: message.diagnostics, versions: message.versions,
-        options: message.options, available: message.available });
+        options: message.options, nodes: message.nodes, available: message.available });
       pane.setDiagnostics(message.diagnostics, message.versions, versions);
       if (!store.getState().agents.length) {
         channel.request("agents").then((agents) => store.dispatch({ type: "agents", agents })).catch(() => {});
@@ -294,9 +294,8 @@ function onDecisionNode(node) {
 
 /** A click on an option of the call graph. @param {string} id @param {string} title */
 function onOptionNode(id, title) {
-  const options = store.getState().options;
-  const name = id.startsWith("option_") ? id.slice("option_".length) : title;
-  const span = options[name] ?? options[title];
+  const { options, nodes } = store.getState();
+  const span = nodes[id] ?? options[id.startsWith("option_") ? id.slice("option_".length) : title];
   if (span) jump(span);
 }
 

@@ -22,7 +22,7 @@
  *   connection: "connecting"|"open"|"closed",
  *   analysisAvailable: boolean,
  *   diagnostics: DiagnosticJson[], versions: Record<string, number>,
- *   options: Record<string, SpanJson|null>,
+ *   options: Record<string, SpanJson|null>, nodes: Record<string, SpanJson|null>,
  *   graph: GraphInfo, cursorState: string|null,
  *   graphView: "option"|"agents"|"decision"|"doc", graphLabels: boolean,
  *   agents: {name: string, title: string, root: string}[], graphAgent: string|null,
@@ -48,6 +48,7 @@ export const initialState = Object.freeze({
   diagnostics: [],
   versions: {},
   options: {},
+  nodes: {},
   graph: { path: null, option: null, dot: null, ok: false, error: null, states: [], callDot: null, version: null,
     decisionDot: null, decisionState: null },
   cursorState: null,
@@ -118,6 +119,7 @@ export function reduce(state, action) {
       return { ...state, tabs: updateTab(state.tabs, action.path, (t) => ({ ...t, baseSha: t.conflict?.sha ?? null, conflict: null })) };
     case "analysis":
       return { ...state, diagnostics: action.diagnostics, versions: action.versions, options: action.options ?? state.options,
+        nodes: action.nodes ?? state.nodes,
         analysisAvailable: action.available };
     case "graph": {
       const previous = state.graph;
