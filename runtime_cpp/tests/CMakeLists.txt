@@ -10,6 +10,7 @@ add_executable(engine_tests
   test_loader.cpp
   test_api.cpp
   test_fixture_traces.cpp
+  test_compat.cpp
 )
 target_link_libraries(engine_tests PRIVATE xabsl_trace GTest::gtest_main)
 target_compile_definitions(engine_tests PRIVATE XABSL_TEST_DATA="${XABSL_TEST_DATA}")
