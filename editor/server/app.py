@@ -237,9 +237,10 @@ class EditorSocket:
         ran = await anyio.to_thread.run_sync(self._analyze)
         if not ran:
             return
-        await self._send(self.session.analysis_message())
+        # The graph first: the browser lays it out in a worker while it applies the diagnostics.
         if self.focus is not None:
             await self._send(await anyio.to_thread.run_sync(self.session.graph_message, self.focus))
+        await self._send(self.session.analysis_message())
 
     def _analyze(self) -> bool:
         try:
