@@ -15,6 +15,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <unordered_map>
 
 #include "xabsl/engine.h"
@@ -95,13 +96,13 @@ class PyEngine {
     bool ok;
     switch (t) {
       case SymbolType::Decimal:
-        ok = engine_->registerDecimalInputSymbol(name, [](void* c) { return nb::cast<double>(call(c)); }, cb);
+        ok = engine_->registerDecimalInputSymbol(name, [](void* c) { return callAs<double>(c); }, cb);
         break;
       case SymbolType::Boolean:
-        ok = engine_->registerBooleanInputSymbol(name, [](void* c) { return nb::cast<bool>(call(c)); }, cb);
+        ok = engine_->registerBooleanInputSymbol(name, [](void* c) { return callAs<bool>(c); }, cb);
         break;
       default:
-        ok = engine_->registerEnumeratedInputSymbol(name, en, [](void* c) { return nb::cast<int>(call(c)); }, cb);
+        ok = engine_->registerEnumeratedInputSymbol(name, en, [](void* c) { return callAs<int>(c); }, cb);
     }
     for (std::size_t i = 0; ok && i < params.size(); ++i) {
       const auto& [pn, pt] = params[i];
@@ -248,7 +249,37 @@ class PyEngine {
     if (!pending_) pending_.emplace(std::move(e));
   }
 
+  // Garbage-collector support: callbacks may refer back to the engine.
+  static int traverse(PyObject* self, visitproc visit, void* arg) {
+    Py_VISIT(Py_TYPE(self));
+    if (!nb::inst_ready(self)) return 0;
+    PyEngine* e = nb::inst_ptr<PyEngine>(self);
+    for (const auto& cb : e->callbacks_) Py_VISIT(cb->fn.ptr());
+    return 0;
+  }
+  static int clear(PyObject* self) {
+    PyEngine* e = nb::inst_ptr<PyEngine>(self);
+    for (auto& cb : e->callbacks_) cb->fn = nb::none();
+    e->pending_.reset();
+    return 0;
+  }
+
  private:
+  /// Calls the callback and converts its result; never lets an exception into
+  /// the engine (it is kept and re-raised after the tick; the value is then 0).
+  template <class T>
+  static T callAs(void* c) {
+    auto* p = static_cast<PyCallback*>(c);
+    nb::object r = call(c);
+    T value{};
+    if (!nb::try_cast<T>(r, value)) {
+      std::string msg = "input function returned " + std::string(nb::str(nb::handle(r.type())).c_str()) +
+                        ", expected " + (std::is_same_v<T, double> ? "a number" : std::is_same_v<T, bool> ? "a bool" : "an int");
+      PyErr_SetString(PyExc_TypeError, msg.c_str());
+      p->owner->keep(nb::python_error());
+    }
+    return value;
+  }
   static nb::object call(void* c) {
     auto* p = static_cast<PyCallback*>(c);
     try {
@@ -324,7 +355,10 @@ NB_MODULE(_engine, m) {
       .value("BOOLEAN", SymbolType::Boolean)
       .value("ENUMERATED", SymbolType::Enumerated);
 
-  nb::class_<PyEngine>(m, "Engine", "Low-level engine handle; use xabsl.runtime.Engine.")
+  static PyType_Slot slots[] = {{Py_tp_traverse, reinterpret_cast<void*>(&PyEngine::traverse)},
+                                {Py_tp_clear, reinterpret_cast<void*>(&PyEngine::clear)},
+                                {0, nullptr}};
+  nb::class_<PyEngine>(m, "Engine", "Low-level engine handle; use xabsl.runtime.Engine.", nb::type_slots(slots))
       .def(nb::init<>())
       .def("enumeration", &PyEngine::enumeration, "name"_a, "elements"_a)
       .def("add_input", &PyEngine::addInput, "name"_a, "type"_a, "enumeration"_a = "")

@@ -154,3 +154,36 @@ def test_team_messages_arbitrate_a_capacity_state():
     assert states[3] == ("wait", "cap")  # t = 300: the higher priority enters
     assert states[-1] == ("wait", "cap")
     assert mb.executed == (0,) and mb.priority == 2
+
+
+def test_wrong_return_type_is_a_type_error_and_the_engine_stays_consistent():
+    e = Engine()
+    e.input_function("f", SymbolType.DECIMAL, lambda: None)
+    out = e.decimal_output("o")
+    assert e.load("0 0 1 root 0 1 s n s 0 1 d o + i f 0 v 2 t s 1 ag root").ok
+    for t in range(3):
+        with pytest.raises(TypeError, match="expected a number"):
+            e.execute(t)
+        assert out.value == 2.0  # the tick completed with 0 for the bad value
+    assert not e.errors_occurred and e.runtime_error_count == 0  # no option ran twice
+
+
+def test_callbacks_referring_to_the_engine_are_collected():
+    import gc
+    import weakref
+
+    class Sentinel:
+        pass
+
+    e = Engine()
+    out = e.decimal_output("o")
+    sentinel = Sentinel()
+    e.input_function("f", SymbolType.DECIMAL, lambda: out.value + 1 + 0 * id(sentinel))  # a cycle via the engine
+    assert e.load("0 0 1 root 0 1 s n s 0 1 d o i f 0 t s 1 ag root").ok
+    e.execute(0)
+    e.execute(1)
+    assert out.value == 2
+    ref = weakref.ref(sentinel)
+    del e, out, sentinel
+    gc.collect()
+    assert ref() is None
