@@ -232,7 +232,7 @@ class AnalysisSession:
         except Exception as exc:  # a graph builder failing must not end the session
             message["call_error"] = f"{type(exc).__name__}: {exc}"
         if option is None:
-            message["error"] = "no option is defined in this file"
+            message["error"] = "the file has errors" if self._file_has_errors(path) else "no option is defined in this file"
             return message
         if self._file_has_errors(path):
             message["error"] = "the file has errors"

@@ -306,3 +306,20 @@ def test_alt_left_goes_back_after_go_to_definition(ide_page):
     page.keyboard.press("Alt+ArrowRight")
     page.wait_for_function("l => { const s = window.xabslIde.pane.view.state; return s.doc.lineAt(s.selection.main.head).number !== l; }",
                            arg=start_line)
+
+
+@needs_analysis
+def test_a_syntax_error_keeps_the_last_good_graph_dimmed(ide_page):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    text = editor_text(page)
+    first = states_of(text)[0]
+    wait_for_graph(page, first)
+    at = text.index("decision {") + len("decision")
+    select(page, at, at + 2)  # " {" -> the decision block no longer opens
+    page.keyboard.type(" ((( ")
+    page.wait_for_selector("#panel-problems li.problem.error")
+    page.wait_for_selector("#option-graph.stale")
+    assert page.locator(f'#option-graph g.node[id="state_{first}"]').count() == 1
+    page.keyboard.press("Control+z")
+    page.wait_for_function("() => !document.querySelector('#option-graph').classList.contains('stale')")

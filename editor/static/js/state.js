@@ -123,11 +123,12 @@ export function reduce(state, action) {
         analysisAvailable: action.available };
     case "graph": {
       const previous = state.graph;
-      const samePlace = previous.path === action.path && previous.option === action.option;
+      // While the file does not parse, the analysis may not know its option any more (null).
+      const samePlace = previous.path === action.path && (action.option == null || previous.option === action.option);
       // A failed graph keeps the last good DOT of the same option (shown dimmed).
       const dot = action.ok ? action.dot : samePlace ? previous.dot : null;
       const states = action.ok ? action.states : samePlace ? previous.states : [];
-      return { ...state, graph: { path: action.path, option: action.option ?? null, dot, ok: !!action.ok,
+      return { ...state, graph: { path: action.path, option: action.option ?? (samePlace ? previous.option : null), dot, ok: !!action.ok,
         error: action.ok ? null : action.error ?? "no graph", states, callDot: action.call_dot ?? previous.callDot,
         version: action.version ?? null,
         decisionDot: action.decision_dot ?? (samePlace && !action.ok ? previous.decisionDot : null),
