@@ -55,6 +55,65 @@ TEST(NoAllocation, TinySoccerTicks) {
   }
 }
 
+TEST(NoAllocation, WorkedExampleWithFunctionsAndInternalSymbols) {
+  Engine engine;
+  bool ballSeen = true;
+  double distance = 3000, px = 0, py = 0, speed = 0;
+  int mode = 0, stands = 0;
+  engine.registerEnumElement("example.mode", "example.mode.idle", 10);
+  engine.registerEnumElement("example.mode", "example.mode.approach", 20);
+  engine.registerEnumElement("example.mode", "example.mode.done", 30);
+  engine.registerEnumeratedOutputSymbol("example.mode", "example.mode", &mode);
+  engine.registerDecimalOutputSymbol("example.speed", std::function<void(double)>([&](double v) { speed = v; }),
+                                     std::function<double()>([&] { return speed; }));
+  engine.registerBooleanInputSymbol("example.ball_seen", &ballSeen);
+  engine.registerDecimalInputSymbol("example.distance_to", [&] { return distance; });
+  engine.registerInputSymbolDecimalParameter("example.distance_to", "example.distance_to.x", &px);
+  engine.registerInputSymbolDecimalParameter("example.distance_to", "example.distance_to.y", &py);
+  engine.registerBasicBehavior("example_stand", [&] { ++stands; });
+  ASSERT_TRUE(engine.load(readFile(XABSL_TEST_DATA "/worked_example.ic")).ok);
+  engine.execute(0);
+  long before = allocations.load();
+  for (int t = 1; t < 3000; ++t) {
+    ballSeen = (t / 40) % 5 != 0;
+    distance = 3000 - (t % 70) * 40;
+    engine.execute(static_cast<TimeMs>(t * 100));
+  }
+  EXPECT_EQ(allocations.load() - before, 0);
+  EXPECT_GT(stands, 0);
+  EXPECT_FALSE(engine.errorsOccurred());
+}
+
+TEST(NoAllocation, CooperativeStatesWithTeamMessages) {
+  const char* ic =
+      "0 0 1 root 0 3 wait n cap c 1 sync s 2 wait "
+      "0 0 i g s v 100 t cap t wait 0 0 i x t wait i g s v 300 t sync t cap 0 0 t sync 1 ag root";
+  Engine a, b;
+  ASSERT_TRUE(a.load(ic).ok);
+  ASSERT_TRUE(b.load(ic).ok);
+  a.setAgentPriority(1);
+  b.setAgentPriority(2);
+  a.setSynchronizationTicks(2);
+  b.setSynchronizationTicks(2);
+  TeamMessage ma, mb;
+  a.generateOutgoingMessage(ma);  // gives the messages their capacity
+  b.generateOutgoingMessage(mb);
+  long inExecute = 0;
+  for (int t = 0; t < 2000; ++t) {
+    a.prepareIncomingMessages();
+    b.prepareIncomingMessages();
+    a.processIncomingMessage(mb);
+    b.processIncomingMessage(ma);
+    long before = allocations.load();
+    a.execute(static_cast<TimeMs>(t * 100));
+    b.execute(static_cast<TimeMs>(t * 100));
+    inExecute += allocations.load() - before;
+    a.generateOutgoingMessage(ma);
+    b.generateOutgoingMessage(mb);
+  }
+  EXPECT_EQ(inExecute, 0);
+}
+
 TEST(NoAllocation, CounterWorks) {
   long before = allocations.load();
   void* p = ::operator new(16);  // a direct call cannot be elided
