@@ -1,5 +1,6 @@
 // One tick: root actions, options, states, basic behaviors and the activation
 // tree (engine.md §4, §5, §6, §7), plus the public accessors of Engine.
+#include <algorithm>
 #include <charconv>
 #include <utility>
 
@@ -65,7 +66,7 @@ void Engine::Impl::runAction(ActionKind kind, int target, std::uint32_t pc,
     case ActionKind::AssignD:
     case ActionKind::AssignB:
     case ActionKind::AssignE: {
-      run(pc, program);
+      evaluateArguments(pc, program);
       writeOutput(target, stack[--sp]);  // immediately; last assignment wins (§7)
       return;
     }
@@ -78,13 +79,11 @@ void Engine::Impl::runAction(ActionKind kind, int target, std::uint32_t pc,
         return;
       }
       std::size_t base = sp;
-      run(pc, program);  // pushes every parameter in declaration order, caller's context
-      for (int i = 0; i < o.paramCount; ++i) {
-        double v = stack[base + i];
-        if (o.paramTypes[i] == SymbolType::Boolean) v = v != 0 ? 1 : 0;
-        else if (o.paramTypes[i] == SymbolType::Enumerated) v = static_cast<int>(v);
-        paramValues[o.firstParam + i] = v;
-      }
+      evaluateArguments(pc, program);  // every parameter in declaration order, caller's context
+      // Typed expressions already yield 0/1 for booleans and integers for enumerations.
+      std::copy(stack.begin() + static_cast<std::ptrdiff_t>(base),
+                stack.begin() + static_cast<std::ptrdiff_t>(base + static_cast<std::size_t>(o.paramCount)),
+                paramValues.begin() + o.firstParam);
       sp = base;
       if (!o.wasActive) o.timeActivated = now;
       o.timeOfExecution = now - o.timeActivated;
@@ -96,7 +95,7 @@ void Engine::Impl::runAction(ActionKind kind, int target, std::uint32_t pc,
     case ActionKind::CallBB: {
       BasicBehavior& b = behaviors[target];
       std::size_t base = sp;
-      run(pc, program);
+      evaluateArguments(pc, program);
       bool changed = false;
       for (std::size_t i = 0; i < b.params.size(); ++i) {
         double v = stack[base + i];

@@ -263,6 +263,18 @@ struct Engine::Impl {
   // eval.cpp
   /// Runs code from `pc` until End (values stay on the stack) or Goto (sets gotoState/gotoLeaf).
   void run(std::uint32_t pc, const std::vector<Instr>& program);
+  /// run() with a fast path for code made only of constants (literal arguments,
+  /// defaults of omitted parameters, constant assignments): no dispatch at all.
+  void evaluateArguments(std::uint32_t pc, const std::vector<Instr>& program) {
+    const Instr* ip = program.data() + pc;
+    double* s = stack.data() + sp;
+    while (ip->op == Op::PushConst) *s++ = (ip++)->k;
+    if (ip->op == Op::End) {
+      sp = static_cast<std::size_t>(s - stack.data());
+      return;
+    }
+    run(pc, program);  // general case: start over (copying constants had no effect)
+  }
   double evaluate(std::uint32_t pc) {
     run(pc, code);
     return stack[--sp];
