@@ -323,3 +323,22 @@ def test_a_syntax_error_keeps_the_last_good_graph_dimmed(ide_page):
     assert page.locator(f'#option-graph g.node[id="state_{first}"]').count() == 1
     page.keyboard.press("Control+z")
     page.wait_for_function("() => !document.querySelector('#option-graph').classList.contains('stale')")
+
+
+@needs_analysis
+def test_signature_help_inside_a_call(ide_page):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    text = editor_text(page)
+    wait_for_graph(page, states_of(text)[0])
+    match = re.search(r"\b([A-Za-z_][\w.]*)\(\s*[A-Za-z_]\w*\s*=", text[text.index("action {"):])
+    assert match, "the option file has a call with arguments"
+    at = text.index("action {") + match.end(1) + 1  # just after "("
+    set_cursor(page, at)
+    page.keyboard.type(" ")
+    tooltip = page.locator(".xabsl-signature")
+    tooltip.wait_for(timeout=10000)
+    assert match.group(1) in tooltip.inner_text()
+    set_cursor(page, text.index("action {") - 2)
+    page.keyboard.type(" ")
+    tooltip.wait_for(state="detached", timeout=10000)

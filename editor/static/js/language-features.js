@@ -1,7 +1,9 @@
 // @ts-check
 // Completion, hover, go to definition and find references: CodeMirror extensions that ask the
 // server (which asks the analysis service) about a position in the current document.
-import { autocompletion, snippetCompletion, hoverTooltip, keymap, EditorView } from "../vendor/codemirror.js";
+import {
+  autocompletion, snippetCompletion, hoverTooltip, keymap, EditorView, StateField, StateEffect, showTooltip, ViewPlugin,
+} from "../vendor/codemirror.js";
 
 /**
  * @typedef {{
@@ -106,6 +108,94 @@ export async function findReferences(services, view) {
 }
 
 /**
+ * The call whose argument list holds `pos`: the offset of the callee's name and of its "(".
+ * Scans back at most 2000 characters; strings and comments are not special (XABSL arguments
+ * contain neither).
+ * @param {string} text @param {number} pos @returns {{name: number, open: number}|null}
+ */
+export function enclosingCall(text, pos) {
+  let depth = 0;
+  for (let i = pos - 1; i >= Math.max(0, pos - 2000); i--) {
+    const ch = text[i];
+    if (ch === ")") depth++;
+    else if (ch === "(") {
+      if (depth > 0) { depth--; continue; }
+      const before = text.slice(Math.max(0, i - 200), i);
+      const match = /([A-Za-z_][\w.]*)(\s+(?:option|behavior))?\s*$/.exec(before);
+      if (!match || /^(if|decision|state|option|behavior)$/.test(match[1])) return null;
+      return { name: i - before.length + match.index, open: i };
+    } else if (ch === ";" || ch === "{" || ch === "}") return null;
+  }
+  return null;
+}
+
+/** @typedef {{pos: number, text: string}} Signature */
+/** @type {import("@codemirror/state").StateEffectType<Signature|null>} */
+const setSignature = StateEffect.define();
+
+/** Signature help: while the cursor is inside a call's parentheses, the callee's declaration. @param {Services} services */
+function signatureHelp(services) {
+  /** @typedef {import("@codemirror/view").Tooltip | null} Shown */
+  /** @type {import("@codemirror/state").StateField<Shown>} */
+  const field = StateField.define({
+    /** @returns {Shown} */
+    create: () => null,
+    /** @param {Shown} tooltip @param {import("@codemirror/state").Transaction} tr @returns {Shown} */
+    update(tooltip, tr) {
+      for (const effect of tr.effects) {
+        if (effect.is(setSignature)) {
+          const sig = effect.value;
+          return sig ? { pos: sig.pos, above: true, strictSide: false, create: () => {
+            const dom = document.createElement("div");
+            dom.className = "xabsl-signature";
+            dom.textContent = sig.text;
+            return { dom };
+          } } : null;
+        }
+      }
+      if (tooltip && tr.docChanged) return { ...tooltip, pos: tr.changes.mapPos(tooltip.pos) };
+      return tooltip;
+    },
+    provide: (f) => showTooltip.from(f),
+  });
+  const plugin = ViewPlugin.fromClass(class {
+    /** @param {EditorView} view */
+    constructor(view) {
+      this.view = view;
+      /** @type {number|undefined} */
+      this.timer = undefined;
+      this.asked = -1;
+    }
+    /** @param {import("@codemirror/view").ViewUpdate} update */
+    update(update) {
+      if (!update.docChanged && !update.selectionSet) return;
+      clearTimeout(this.timer);
+      this.timer = window.setTimeout(() => this.check(), 150);
+    }
+    async check() {
+      const view = this.view;
+      const path = services.path();
+      const state = view.state;
+      const call = path ? enclosingCall(state.doc.toString(), state.selection.main.head) : null;
+      if (!call) {
+        this.asked = -1;
+        if (state.field(field)) view.dispatch({ effects: setSignature.of(null) });
+        return;
+      }
+      if (call.name === this.asked && state.field(field)) return;
+      this.asked = call.name;
+      services.flush();
+      const doc = await services.request("hover", { path, offset: call.name + 1 }).catch(() => null);
+      if (this.asked !== call.name) return;
+      const signature = typeof doc === "string" ? doc.split("\n")[0] : null;
+      view.dispatch({ effects: setSignature.of(signature ? { pos: call.open, text: signature } : null) });
+    }
+    destroy() { clearTimeout(this.timer); }
+  });
+  return [field, plugin];
+}
+
+/**
  * All language features as one extension array.
  * @param {Services} services
  */
@@ -114,6 +204,7 @@ export function languageFeatures(services) {
     autocompletion({ override: [completionSource(services)], activateOnTyping: true, icons: true,
       activateOnTypingDelay: 50 }),
     hover(services),
+    signatureHelp(services),
     keymap.of([
       { key: "F12", run: (view) => { goToDefinition(services, view); return true; } },
       { key: "Shift-F12", run: (view) => { findReferences(services, view); return true; } },
