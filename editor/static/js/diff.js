@@ -53,7 +53,7 @@ export function hunks(lines, context = 3) {
   const out = [];
   lines.forEach((line, index) => {
     if (keep[index]) out.push(line);
-    else if (out.length && out[out.length - 1] !== null) out.push(null);
+    else if (out.length === 0 || out[out.length - 1] !== null) out.push(null);
   });
   return out;
 }

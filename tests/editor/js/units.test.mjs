@@ -1,0 +1,67 @@
+// Unit tests of the browser modules that need no DOM: the reducer and the line diff.
+// Run by tests/editor/test_frontend_units.py (node --test).
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import { reduce, initialState, createStore } from "../../../editor/static/js/state.js";
+import { lineDiff, hunks } from "../../../editor/static/js/diff.js";
+
+test("a failed graph keeps the last good DOT of the same option", () => {
+  let state = reduce(initialState, { type: "graph", path: "a.xabsl", option: "a", ok: true, dot: "digraph{}", states: [{ id: "state_s" }] });
+  state = reduce(state, { type: "graph", path: "a.xabsl", option: "a", ok: false, error: "the file has errors" });
+  assert.equal(state.graph.dot, "digraph{}");
+  assert.equal(state.graph.ok, false);
+  assert.equal(state.graph.states.length, 1);
+  // the option cannot be found while the file does not parse: still the same place
+  state = reduce(state, { type: "graph", path: "a.xabsl", option: null, ok: false, error: "the file has errors" });
+  assert.equal(state.graph.dot, "digraph{}");
+  assert.equal(state.graph.option, "a");
+  // another file: nothing to keep
+  state = reduce(state, { type: "graph", path: "b.xabsl", option: "b", ok: false, error: "x" });
+  assert.equal(state.graph.dot, null);
+});
+
+test("tabs: open, edit, save, conflict, keep mine, close", () => {
+  let state = reduce(initialState, { type: "tab-opened", path: "a.xabsl", sha: "1" });
+  state = reduce(state, { type: "tab-opened", path: "b.xabsl", sha: "2" });
+  assert.equal(state.active, "b.xabsl");
+  state = reduce(state, { type: "edited", path: "a.xabsl", dirty: true, version: 2 });
+  assert.deepEqual(state.tabs.map((t) => t.dirty), [true, false]);
+  state = reduce(state, { type: "conflict", path: "a.xabsl", conflict: { kind: "changed", sha: "9" } });
+  state = reduce(state, { type: "keep-mine", path: "a.xabsl" });
+  assert.equal(state.tabs[0].baseSha, "9");
+  assert.equal(state.tabs[0].conflict, null);
+  state = reduce(state, { type: "saved", path: "a.xabsl", sha: "10" });
+  assert.equal(state.tabs[0].dirty, false);
+  state = reduce(state, { type: "tab-closed", path: "b.xabsl" });
+  assert.equal(state.active, "a.xabsl");
+});
+
+test("navigation history: back and forward", () => {
+  let state = reduce(initialState, { type: "nav-push", from: { path: "a", offset: 1 } });
+  state = reduce(state, { type: "nav-back", from: { path: "b", offset: 2 } });
+  assert.deepEqual(state.nav, { back: [], forward: [{ path: "b", offset: 2 }] });
+  state = reduce(state, { type: "nav-forward", from: { path: "a", offset: 1 } });
+  assert.deepEqual(state.nav, { back: [{ path: "a", offset: 1 }], forward: [] });
+});
+
+test("the store tells subscribers only about changes", () => {
+  const store = createStore(reduce, initialState);
+  const seen = [];
+  store.subscribe((s, prev, action) => seen.push(action.type));
+  store.dispatch({ type: "unknown" });
+  store.dispatch({ type: "notice", text: "hi" });
+  assert.deepEqual(seen, ["notice"]);
+  assert.ok(Object.isFrozen(initialState));
+});
+
+test("line diff", () => {
+  const diff = lineDiff("a\nb\nc\nd", "a\nB\nc\nd\ne");
+  assert.deepEqual(diff.map((l) => l.op + l.text), [" a", "+B", "-b", " c", " d", "+e"]);
+  assert.deepEqual(lineDiff("x", "x").map((l) => l.op), [" "]);
+  const many = Array.from({ length: 40 }, (_, i) => `line ${i}`);
+  const changed = [...many]; changed[20] = "changed";
+  const shown = hunks(lineDiff(many.join("\n"), changed.join("\n")), 2);
+  assert.equal(shown[0], null);
+  assert.equal(shown.filter((l) => l && l.op !== " ").length, 2);
+  assert.equal(shown.length, 2 + 2 + 2 + 2); // skip, 2 context, -/+, 2 context, skip
+});
