@@ -38,6 +38,12 @@ def _free_port(host: str) -> int:
         return probe.getsockname()[1]
 
 
+def _free_port_check(host: str, port: int) -> None:
+    """Raise OSError if `port` cannot be bound on `host` (in use, or not an address of this machine)."""
+    with socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET) as probe:
+        probe.bind((host, port))
+
+
 def run(args) -> int:
     from .project import Project, UsageError
 
@@ -52,6 +58,13 @@ def run(args) -> int:
         print(f"xabsl edit: warning: listening on {host}: anyone who can reach it can read and "
               "write the files of this project", file=sys.stderr)
     try:
+        port = args.port or _free_port(host)
+        if args.port:
+            _free_port_check(host, port)
+    except OSError as exc:
+        print(f"xabsl edit: error: cannot listen on {host}:{args.port or 0}: {exc.strerror or exc}", file=sys.stderr)
+        return 2
+    try:
         import uvicorn
         from .app import STATIC_DIR, create_app
     except ImportError as exc:
@@ -61,7 +74,6 @@ def run(args) -> int:
         print("xabsl edit: error: the front-end bundle is missing; build it with "
               "`cd editor/frontend && npm ci && npm run build`", file=sys.stderr)
         return 2
-    port = args.port or _free_port(host)
     app = create_app(project, out_dir=args.out, allowed_hosts=None if loopback else ["*"])
     shown_host = f"[{host}]" if ":" in host else host
     url = f"http://{shown_host}:{port}/"

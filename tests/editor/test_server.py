@@ -444,3 +444,15 @@ def test_the_xabsl_cli_runs_the_edit_subcommand(tmp_path, capsys):
     cli = pytest.importorskip("xabsl.cli")
     assert cli.main(["edit", str(tmp_path), "--no-browser"]) == 2  # no agents file there
     assert "no agents.xabsl" in capsys.readouterr().err
+
+
+def test_run_on_a_port_in_use_is_an_error(behavior, capsys):
+    import socket
+    with socket.socket() as busy:
+        busy.bind(("127.0.0.1", 0))
+        busy.listen()
+        parser = argparse.ArgumentParser(prog="xabsl")
+        edit_command.register(parser.add_subparsers(dest="command"))
+        args = parser.parse_args(["edit", str(behavior), "--no-browser", "--port", str(busy.getsockname()[1])])
+        assert edit_command.run(args) == 2
+    assert "cannot listen" in capsys.readouterr().err
