@@ -112,6 +112,9 @@ function flushChange(path) {
   const text = pane.text(path);
   if (text != null) channel.send({ type: "change", path, text, version: versions[path] ?? 1 });
   lastSent.set(path, performance.now());
+  // Timing marks of one edit's way to the graph (read by bench/editor_latency.py); the previous
+  // edit's marks go, so they do not pile up.
+  performance.clearMarks();
   performance.mark("xabsl:change-sent");
 }
 
