@@ -342,3 +342,42 @@ def test_signature_help_inside_a_call(ide_page):
     set_cursor(page, text.index("action {") - 2)
     page.keyboard.type(" ")
     tooltip.wait_for(state="detached", timeout=10000)
+
+
+@needs_analysis
+def test_f2_renames_a_state_everywhere_in_the_option(ide_page):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    text = editor_text(page)
+    old = states_of(text)[-1]
+    wait_for_graph(page, old)
+    uses = len(re.findall(rf"\bgoto\s+{re.escape(old)}\b", text))
+    assert uses >= 1
+    page.once("dialog", lambda dialog: dialog.accept("renamed_state"))
+    set_cursor(page, re.search(rf"\bstate\s+{re.escape(old)}\b", text).end() - 1)
+    page.keyboard.press("F2")
+    page.wait_for_function("() => window.xabslIde.pane.view.state.doc.toString().includes('state renamed_state')")
+    new_text = editor_text(page)
+    assert len(re.findall(r"\bgoto\s+renamed_state\b", new_text)) == uses
+    assert not re.search(rf"\b(goto|state)\s+{re.escape(old)}\b", new_text)
+    wait_for_graph(page, "renamed_state")
+    assert page.locator(f'.tab.dirty[data-path="{OPTION_FILE}"]').count() == 1
+
+
+@needs_analysis
+def test_f2_renames_an_option_across_files_without_saving(ide_page, behavior_copy):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    text = editor_text(page)
+    wait_for_graph(page, states_of(text)[0])
+    name = re.search(r"^option\s+(\w+)", text, re.MULTILINE)
+    callers = [p for p in (behavior_copy / "Options").glob("*.xabsl")
+               if p.name != "go_to_ball.xabsl" and re.search(rf"\b{name.group(1)}\s*(option\s*)?\(", p.read_text())]
+    assert callers, "some option calls go_to_ball"
+    page.once("dialog", lambda dialog: dialog.accept("walk_to_ball"))
+    set_cursor(page, name.start(1) + 1)
+    page.keyboard.press("F2")
+    caller = f"Options/{callers[0].name}"
+    page.wait_for_selector(f'.tab.dirty[data-path="{caller}"]', timeout=10000)
+    assert "walk_to_ball" in page.evaluate("p => window.xabslIde.pane.text(p)", caller)
+    assert "go_to_ball" in callers[0].read_text()  # nothing saved

@@ -114,6 +114,39 @@ export class EditorPane {
     else this._states.set(path, state.update(spec).state);
   }
 
+  /**
+   * Replace ranges of a document given by 1-based line/column and length (positions that survive
+   * CR LF normalisation) by `replace(old text)`; a null replacement skips the range. Returns how
+   * many ranges were replaced.
+   * @param {string} path @param {{line: number, col: number, length: number}[]} edits
+   * @param {(text: string) => string|null} replace
+   */
+  applyEdits(path, edits, replace) {
+    const state = this._state(path);
+    if (!state) return 0;
+    const doc = state.doc;
+    const changes = [];
+    for (const edit of edits) {
+      if (edit.line < 1 || edit.line > doc.lines) continue;
+      const line = doc.line(edit.line);
+      const from = line.from + edit.col - 1;
+      const to = from + edit.length;
+      const insert = to <= line.to ? replace(doc.sliceString(from, to)) : null;
+      if (insert === null) continue;
+      changes.push({ from, to, insert });
+    }
+    if (!changes.length) return 0;
+    if (path === this.path) {
+      this.view.dispatch({ changes });
+    } else {
+      const next = state.update({ changes }).state;
+      this._states.set(path, next);
+      const text = next.doc.toString();
+      this._handlers.onEdit(path, text, text !== this._saved.get(path));
+    }
+    return changes.length;
+  }
+
   /** Show the project's diagnostics in every open document. @param {import("./state.js").DiagnosticJson[]} diagnostics @param {Record<string, number>} versions @param {Record<string, number>} current */
   setDiagnostics(diagnostics, versions, current) {
     for (const path of this._states.keys()) {

@@ -12,6 +12,7 @@ import { renderTabs } from "./tabs.js";
 import { renderProblems, renderLocations, renderOutput, renderDiff } from "./problems.js";
 import { lineDiff, hunks } from "./diff.js";
 import { h } from "./dom.js";
+import { KEYWORDS } from "./xabsl-language.js";
 
 // When buffers go to the analysis: the first keystroke after a pause of IDLE_MS at once, later
 // ones of a burst after EDIT_DEBOUNCE_MS without typing. Short on purpose: the server analyses
@@ -134,9 +135,9 @@ function toDisk(text, eol) {
   return eol === "\r\n" ? text.replace(/\r?\n/g, "\r\n") : text;
 }
 
-/** Open `path` in a tab (restoring an unsaved draft) and show it. @param {string} path */
-async function openFile(path) {
-  if (pane.has(path)) { activate(path); return; }
+/** Open `path` in a tab (restoring an unsaved draft) and show it (unless `show` is false). @param {string} path @param {boolean} [show] */
+async function openFile(path, show = true) {
+  if (pane.has(path)) { if (show) activate(path); return; }
   let content;
   try {
     content = await http.read(path);
@@ -144,7 +145,7 @@ async function openFile(path) {
     store.dispatch({ type: "notice", text: `cannot open ${path}: ${/** @type {Error} */ (error).message}` });
     return;
   }
-  if (pane.has(path)) { activate(path); return; }
+  if (pane.has(path)) { if (show) activate(path); return; }
   const disk = fromDisk(content.text);
   const draft = drafts.load(path);
   const restored = !!draft && draft.text !== disk.text;
@@ -159,7 +160,8 @@ async function openFile(path) {
   }
   if (restored) store.dispatch({ type: "notice", text: `restored unsaved changes of ${path}` });
   channel.send({ type: "open", path, text, version: 1 });
-  activate(path);
+  if (show) activate(path);
+  else renderTabs($("tabs"), store.getState(), { activate, close: closeTab });
 }
 
 /** @param {string} path */
@@ -300,6 +302,56 @@ function onOptionNode(id, title) {
   const { options, nodes } = store.getState();
   const span = nodes[id] ?? options[id.startsWith("option_") ? id.slice("option_".length) : title];
   if (span) jump(span);
+}
+
+// -- rename -------------------------------------------------------------------------------------
+
+const NAME = /^[A-Za-z_][A-Za-z0-9_.]*$/;
+
+/**
+ * F2: rename the option, state, symbol, parameter ... under the cursor everywhere it is named.
+ * Files that are not open are opened; nothing is saved, so every change can be reviewed.
+ */
+async function rename() {
+  const path = pane.path;
+  if (!path) return;
+  services.flush();
+  const offset = pane.cursor;
+  const doc = pane.view.state.doc;
+  const line = doc.lineAt(offset);
+  let start = offset - line.from, end = start;
+  while (start > 0 && /[\w.@]/.test(line.text[start - 1])) start--;
+  while (end < line.text.length && /[\w.]/.test(line.text[end])) end++;
+  const oldName = line.text.slice(start, end).replace(/^@/, "");
+  if (!oldName) return;
+  /** @type {import("./state.js").SpanJson[]} */
+  const spans = await channel.request("references", { path, offset }).catch(() => []);
+  if (!spans.length) { store.dispatch({ type: "notice", text: `nothing to rename at ${oldName}` }); return; }
+  const newName = prompt(`Rename ${oldName} to`, oldName);
+  if (!newName || newName === oldName) return;
+  if (!NAME.test(newName) || KEYWORDS.includes(newName)) {
+    store.dispatch({ type: "notice", text: `${newName} is not a valid name` });
+    return;
+  }
+  /** @type {Map<string, {line: number, col: number, length: number}[]>} */
+  const byPath = new Map();
+  for (const span of spans) {
+    if (!span.path || span.line !== span.end_line) continue;
+    const list = byPath.get(span.path) ?? [];
+    list.push({ line: span.line, col: span.col, length: span.end_col - span.col });
+    byPath.set(span.path, list);
+  }
+  // A span may be "@name" (an option parameter) or "owner.name" (a qualified name): keep the prefix.
+  /** @param {string} text */
+  const replace = (text) => text === oldName ? newName : text === `@${oldName}` ? `@${newName}`
+    : text.endsWith(`.${oldName}`) ? text.slice(0, -oldName.length) + newName : null;
+  let applied = 0;
+  for (const [file, edits] of byPath) {
+    await openFile(file, false);
+    applied += pane.applyEdits(file, edits, replace);
+  }
+  store.dispatch({ type: "notice", text: `renamed ${oldName} to ${newName}: ${applied} place(s) in ${byPath.size} file(s), not saved yet` });
+  activate(path);
 }
 
 // -- compile, documentation, search ------------------------------------------------------------
@@ -560,6 +612,7 @@ function bindChrome() {
     if (mod && event.key.toLowerCase() === "s") { event.preventDefault(); const a = store.getState().active; if (a) save(a); }
     else if (mod && event.key.toLowerCase() === "b") { event.preventDefault(); compile(); }
     else if (mod && event.shiftKey && event.key.toLowerCase() === "f") { event.preventDefault(); $("search-query").focus(); }
+    else if (event.key === "F2" && pane.view.hasFocus) { event.preventDefault(); rename(); }
     else if (event.altKey && event.key === "ArrowLeft" && store.getState().nav.back.length) {
       event.preventDefault(); event.stopPropagation(); navigate("back");
     } else if (event.altKey && event.key === "ArrowRight" && store.getState().nav.forward.length) {
