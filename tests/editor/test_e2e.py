@@ -381,3 +381,23 @@ def test_f2_renames_an_option_across_files_without_saving(ide_page, behavior_cop
     page.wait_for_selector(f'.tab.dirty[data-path="{caller}"]', timeout=10000)
     assert "walk_to_ball" in page.evaluate("p => window.xabslIde.pane.text(p)", caller)
     assert "go_to_ball" in callers[0].read_text()  # nothing saved
+
+
+@needs_analysis
+def test_completion_pops_up_in_code_but_not_in_comments(ide_page):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    text = editor_text(page)
+    wait_for_graph(page, states_of(text)[0])
+    comment = text.index("/**", text.index("state ")) + 3
+    set_cursor(page, comment)
+    page.keyboard.type(" go_to")
+    page.wait_for_timeout(700)
+    assert page.locator(".cm-tooltip-autocomplete").count() == 0
+    page.keyboard.press("Escape")
+    text = editor_text(page)
+    action = text.index("action {") + len("action {")
+    set_cursor(page, action)
+    page.keyboard.press("Enter")
+    page.keyboard.type("motion")
+    page.locator(".cm-tooltip-autocomplete").wait_for(timeout=10000)

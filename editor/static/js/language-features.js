@@ -4,6 +4,7 @@
 import {
   autocompletion, snippetCompletion, hoverTooltip, keymap, EditorView, StateField, StateEffect, showTooltip, ViewPlugin,
 } from "../vendor/codemirror.js";
+import { inCommentOrString } from "./xabsl-language.js";
 
 /**
  * @typedef {{
@@ -41,6 +42,8 @@ function completionSource(services) {
   return async (context) => {
     const path = services.path();
     if (!path) return null;
+    // Nothing to complete inside comments, strings and ranges.
+    if (!context.explicit && inCommentOrString(context.state.doc.sliceString(0, context.pos), context.pos)) return null;
     const word = context.matchBefore(/@?[A-Za-z_][A-Za-z0-9_.]*|@/);
     const afterGoto = context.matchBefore(/\bgoto\s+$/);
     if (!word && !afterGoto && !context.explicit && !context.matchBefore(/[(,=]\s*$/)) return null;

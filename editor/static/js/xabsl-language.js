@@ -21,6 +21,27 @@ const DEFINES = new Set(["option", "state", "agent", "namespace", "behavior"]);
 export const KEYWORDS = [...CONTROL, ...DEFINITION, ...MODIFIER, ...TYPES, ...ATOMS, ...BUILTINS].sort();
 
 /**
+ * Whether offset `pos` of `text` lies inside a comment, a string or a range literal (spec 1.3,
+ * 1.7, 1.8: comments do not nest, strings and ranges have no escapes and may span lines).
+ * @param {string} text  at least the text before `pos` @param {number} pos
+ */
+export function inCommentOrString(text, pos) {
+  let i = 0;
+  while (i < pos) {
+    const two = text.slice(i, i + 2);
+    let end = -1;
+    if (two === "//") end = text.indexOf("\n", i);
+    else if (two === "/*") { end = text.indexOf("*/", i + 2); if (end >= 0) end += 2; }
+    else if (text[i] === '"') { end = text.indexOf('"', i + 1); if (end >= 0) end += 1; }
+    else if (text[i] === "[") { end = text.indexOf("]", i + 1); if (end >= 0) end += 1; }
+    else { i++; continue; }
+    if (end < 0 || end > pos) return true; // still open at pos
+    i = end;
+  }
+  return false;
+}
+
+/**
  * @typedef {{comment: null|"doc"|"block", string: null|"string"|"range", after: null|"goto"|"define"}} LexState
  */
 
