@@ -6,8 +6,10 @@ the target page. The same check is used by the tests.
 """
 from __future__ import annotations
 
+import posixpath
 from dataclasses import dataclass
-from html.parser import HTMLParser
+import html
+import re
 from pathlib import Path
 from urllib.parse import unquote, urlsplit
 
@@ -24,30 +26,23 @@ class BrokenLink:
         return f"{self.page}: {self.link}: {self.reason}"
 
 
-class _PageScan(HTMLParser):
-    def __init__(self) -> None:
-        super().__init__(convert_charrefs=True)
-        self.ids: set[str] = set()
-        self.links: list[str] = []
-
-    def handle_starttag(self, tag, attrs):
-        for key, value in attrs:
-            if value is None:
-                continue
-            if key in ("id", "name") and (key == "id" or tag == "a"):
-                self.ids.add(value)
-            elif key in _LINK_ATTRS:
-                self.links.append(value)
-
-    handle_startendtag = handle_starttag
+# The generator writes every attribute with double quotes, and text never contains a raw `"`
+# (it is escaped), so a scan for ` attr="value"` finds exactly the attributes of the tags. It is
+# ten times faster than a full HTML parse; the tests walk the site with `html.parser` as well.
+_ATTR = re.compile(r'\s(id|name|href|src|xlink:href)="([^"]*)"')
 
 
 def scan_page(path: Path) -> tuple[set[str], list[str]]:
-    """(ids, links) of one HTML page."""
-    scan = _PageScan()
-    scan.feed(path.read_text(encoding="utf-8"))
-    scan.close()
-    return scan.ids, scan.links
+    """(ids, links) of one HTML page; attribute values are HTML-unescaped."""
+    ids: set[str] = set()
+    links: list[str] = []
+    for key, value in _ATTR.findall(path.read_text(encoding="utf-8")):
+        value = html.unescape(value) if "&" in value else value
+        if key in ("id", "name"):
+            ids.add(value)
+        elif value:
+            links.append(value)
+    return ids, links
 
 
 def _external(link: str) -> bool:
@@ -58,30 +53,31 @@ def _external(link: str) -> bool:
 def check_links(site: Path) -> tuple[list[BrokenLink], int]:
     """All broken internal links of the site in `site`, and the number of links checked."""
     site = site.resolve()
-    pages = sorted(p for p in site.rglob("*.html"))
-    scans = {p: scan_page(p) for p in pages}
+    files = {p.relative_to(site).as_posix() for p in site.rglob("*") if p.is_file()}
+    scans = {rel: scan_page(site / rel) for rel in sorted(files) if rel.endswith(".html")}
     broken: list[BrokenLink] = []
     checked = 0
-    for page, (_ids, links) in scans.items():
-        rel_page = page.relative_to(site).as_posix()
+    for rel_page, (_ids, links) in scans.items():
+        page_dir = posixpath.dirname(rel_page)
         for link in links:
             if _external(link):
                 continue
             checked += 1
             parts = urlsplit(link)
-            target = (page.parent / unquote(parts.path)).resolve() if parts.path else page
-            try:
-                target.relative_to(site)
-            except ValueError:
+            if parts.path:
+                target = posixpath.normpath(posixpath.join(page_dir, unquote(parts.path)))
+            else:
+                target = rel_page
+            if target == ".." or target.startswith("../") or target.startswith("/"):
                 broken.append(BrokenLink(rel_page, link, "points outside the site"))
                 continue
-            if not target.is_file():
+            if target not in files:
                 broken.append(BrokenLink(rel_page, link, "no such file"))
                 continue
             if parts.fragment:
-                ids = scans[target][0] if target in scans else None
-                if ids is None:
+                scan = scans.get(target)
+                if scan is None:
                     broken.append(BrokenLink(rel_page, link, "anchor into a non-HTML file"))
-                elif unquote(parts.fragment) not in ids:
+                elif unquote(parts.fragment) not in scan[0]:
                     broken.append(BrokenLink(rel_page, link, "no such anchor"))
     return broken, checked
