@@ -10,6 +10,7 @@ timestamps, stable graph ids.
 from __future__ import annotations
 
 import json
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Mapping
@@ -35,15 +36,25 @@ def _environment() -> Environment:
                       undefined=StrictUndefined, trim_blocks=True, lstrip_blocks=True,
                       keep_trailing_newline=True)
     env.filters["first_sentence"] = _first_sentence
+    env.filters["paragraphs"] = lambda text: [p.strip() for p in re.split(r"\n\s*\n", _clean_description(text)) if p.strip()]
     return env
 
 
+_SENTENCE_END = re.compile(r"[.!?](?=\s+[A-Z])")
+
+
 def _first_sentence(text: str) -> str:
-    text = " ".join((text or "").split())
-    for end in (". ", "! ", "? "):
-        if end in text:
-            return text[: text.index(end) + 1]
-    return text
+    """The first sentence of a description (a period followed by a capitalised word ends it)."""
+    text = " ".join(_clean_description(text).split())
+    match = _SENTENCE_END.search(text)
+    return text[: match.end()] if match else text
+
+
+def _clean_description(text: str) -> str:
+    """A doc comment's text for display: the leading `*` of continuation lines removed (the
+    language keeps them verbatim, spec 1.3)."""
+    lines = (text or "").splitlines()
+    return "\n".join([lines[0]] + [re.sub(r"^\s*\*( |$)", "", line) for line in lines[1:]]) if lines else ""
 
 
 class PageLinks:
