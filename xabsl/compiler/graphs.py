@@ -15,11 +15,12 @@ Stability: DOT is emitted in source order only (states, then callees in order of
 every node carries a stable `id` attribute (`state_<name>`, `option_<name>`, `behavior_<name>`,
 `agent_<name>`) that Graphviz copies to the SVG `<g class="node">` element. An edit that adds
 or removes one state therefore keeps the names and the relative order of all other nodes, and
-the layout changes little.
+the layout changes little. A rank hint puts the initial state on top.
 """
 from __future__ import annotations
 
 import re
+import textwrap
 from dataclasses import dataclass
 from typing import Callable, Iterable, Iterator
 
@@ -68,6 +69,9 @@ class Links:
 
 
 NO_LINKS = Links()
+
+LABEL_WIDTH = 32
+"""Edge labels are wrapped at this many characters."""
 
 
 # ---- node ids ------------------------------------------------------------------------------------
@@ -271,12 +275,16 @@ def option_graph_dot(model: M.Model, option_name: str, *, links: Links = NO_LINK
            f"    graph{_attrs(id='cluster_states', label=option.name, style='rounded', color='#888888', URL=links.option_url(option.name))};"]
     for state in option.states:
         out.append(f"    {dot_quote(state_node_id(state.name))}{_attrs(**_state_attrs(option, state, links))};")
+    initial = option.initial_state
+    if initial is not None:
+        # rank hint (inside the cluster, so the state stays in it): the initial state on top
+        out.append(f"    {{ rank=min; {dot_quote(state_node_id(initial.name))}; }}")
     out.append("  }")
 
     def label_of(labels: list[str]) -> str | None:
         if not edge_labels or not labels:
             return None
-        return "\nor ".join(labels)
+        return "\nor ".join(textwrap.fill(label, LABEL_WIDTH, break_long_words=False) for label in labels)
 
     common_edges = _transition_edges_common(option)
     for state in option.states:
