@@ -10,6 +10,9 @@
  * 100-state option then lays out in ~40 ms instead of ~1.5 s. */
 export const LARGE_GRAPH_STATES = 30;
 const LARGE_GRAPH_ATTRIBUTES = { nslimit: 1, nslimit1: 1, mclimit: 0.3, forcelabels: true };
+/** Above this many states edges are also drawn straight (spline routing is a quarter of the rest). */
+export const HUGE_GRAPH_STATES = 60;
+const HUGE_GRAPH_ATTRIBUTES = { ...LARGE_GRAPH_ATTRIBUTES, splines: "line" };
 
 /**
  * The DOT to lay out: edge labels dropped (`labels` false) or turned into xlabels (`large`).
@@ -124,7 +127,9 @@ export class GraphView {
     let svgText;
     try {
       performance.mark("xabsl:layout-start");
-      svgText = await sharedLayout.render(prepared, large ? LARGE_GRAPH_ATTRIBUTES : {});
+      const states = opts.states ?? 0;
+      svgText = await sharedLayout.render(prepared,
+        states > HUGE_GRAPH_STATES ? HUGE_GRAPH_ATTRIBUTES : large ? LARGE_GRAPH_ATTRIBUTES : {});
       performance.mark("xabsl:layout-end");
     } catch (error) {
       if (this._wanted === prepared) {
