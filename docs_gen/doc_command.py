@@ -65,6 +65,7 @@ class ProgressBar:
         self.stream.flush()
 
     def finish(self) -> None:
+        """Clear the bar line."""
         if self.enabled:
             self.stream.write("\r" + " " * (self.WIDTH + 55) + "\r")
             self.stream.flush()

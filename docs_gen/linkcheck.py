@@ -18,6 +18,7 @@ _LINK_ATTRS = ("href", "src", "xlink:href")
 
 @dataclass(frozen=True)
 class BrokenLink:
+    """A link that does not resolve inside the site."""
     page: str        # root-relative page containing the link
     link: str        # the link as written
     reason: str

@@ -58,6 +58,7 @@ class _Lines:
 
 
 def transition_html(transition: M.Transition, link: Linker) -> str:
+    """`goto S;` (S linked) or `stay;` as HTML."""
     if transition.stay:
         return f"{_kw('stay')};"
     target = transition.target
@@ -113,12 +114,14 @@ def decision_html(option: M.Option, state: M.State, link: Linker) -> Markup:
 
 
 def call_html(action: M.OptionCall | M.BehaviorCall, link: Linker) -> str:
+    """A call with its arguments as HTML: callee and parameters linked."""
     callee = action.option if isinstance(action, M.OptionCall) else action.behavior
     args = ", ".join(f"{link(a.param, a.param.name)} = {expression_html(a.value, link)}" for a in action.args)
     return f"{link(callee, callee.name)}({args});"
 
 
 def action_html(action: M.Action, link: Linker) -> str:
+    """One action entry (assignment or call) as HTML."""
     if isinstance(action, M.Assign):
         return f"{link(action.symbol, action.symbol.name)} = {expression_html(action.value, link)};"
     return call_html(action, link)

@@ -65,12 +65,15 @@ class PageLinks:
         self.page = page
 
     def href(self, obj: object) -> str | None:
+        """The URL of a declaration relative to this page, or None."""
         return self.sitemap.href(obj, self.page)
 
     def rel(self, root_relative: str) -> str:
+        """A root-relative site path made relative to this page."""
         return relative(root_relative, self.page)
 
     def source(self, span) -> str | None:
+        """The URL of the source line of a span, relative to this page, or None."""
         url = self.sitemap.source_url(span)
         return relative(url, self.page) if url else None
 
@@ -86,6 +89,7 @@ class PageLinks:
         return f'<a class="ref ref-{kind}" href="{escape(href)}"{title_attr}>{escape(text)}</a>'
 
     def markup(self, obj: object, text: str | None = None) -> Markup:
+        """As calling the object, marked safe for templates."""
         return Markup(self(obj, text))
 
 
@@ -147,14 +151,17 @@ class _Graphs:
         self._items: dict[str, _Graph] = {}
 
     def add(self, key: str, dot: str) -> None:
+        """Queue a graph under a key."""
         self._items[key] = _Graph(dot)
 
     def render(self, jobs: int) -> None:
+        """Render every queued graph (batched, `jobs` Graphviz processes)."""
         items = list(self._items.values())
         for item, svg in zip(items, G.render_svgs([i.dot for i in items], inline=True, jobs=jobs)):
             item.svg = svg
 
     def svg(self, key: str) -> Markup:
+        """The inline SVG of a rendered graph."""
         return Markup(self._items[key].svg)
 
     def __len__(self) -> int:
@@ -323,6 +330,7 @@ class _Site:
     # -- build ----------------------------------------------------------------------------------
 
     def build(self) -> dict[str, bytes]:
+        """Render every page and asset: `{root-relative path: bytes}`."""
         model = self.model
         graphs = _Graphs()
         for option in model.options.values():

@@ -24,6 +24,7 @@ class Location:
 
     @property
     def url(self) -> str:
+        """`page#anchor`, or the page alone."""
         return f"{self.page}#{self.anchor}" if self.anchor else self.page
 
 
@@ -45,6 +46,7 @@ def relative(target: str, from_page: str) -> str:
 
 
 def namespace_key(namespace: M.Namespace | None) -> str:
+    """The page key of a namespace (`NO_NAMESPACE` for none)."""
     return namespace.name if namespace is not None else NO_NAMESPACE
 
 
@@ -139,6 +141,7 @@ class SiteMap:
     # -- queries --------------------------------------------------------------------------------
 
     def location(self, obj: object) -> Location | None:
+        """Where an object is documented, or None."""
         return self._locations.get(id(obj))
 
     def url(self, obj: object) -> str | None:
@@ -147,6 +150,7 @@ class SiteMap:
         return loc.url if loc else None
 
     def href(self, obj: object, from_page: str) -> str | None:
+        """The URL of an object relative to `from_page`, or None."""
         url = self.url(obj)
         return relative(url, from_page) if url else None
 

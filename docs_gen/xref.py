@@ -13,6 +13,7 @@ from xabsl.compiler import model as M
 
 
 class UseKind(enum.Enum):
+    """How an option uses a declaration."""
     CALL = "calls"
     READ = "reads"
     WRITE = "writes"

@@ -56,15 +56,19 @@ class Links:
         return template.format(**fields)
 
     def option_url(self, name: str) -> str | None:
+        """The link of an option node, or None."""
         return self._resolve(self.option, name, name=name)
 
     def behavior_url(self, name: str) -> str | None:
+        """The link of a basic-behavior node, or None."""
         return self._resolve(self.behavior, name, name=name)
 
     def state_url(self, option: str, name: str) -> str | None:
+        """The link of a state node (or decision-tree leaf) of `option`, or None."""
         return self._resolve(self.state, option, name, name=name, option=option)
 
     def agent_url(self, name: str) -> str | None:
+        """The link of an agent node, or None."""
         return self._resolve(self.agent, name, name=name)
 
 
