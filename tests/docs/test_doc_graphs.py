@@ -167,3 +167,13 @@ def test_missing_graphviz_is_a_clear_error(monkeypatch):
 def test_graphviz_syntax_error_is_reported():
     with pytest.raises(G.GraphvizError):
         G.render_svg("digraph { a -> }")
+
+
+def test_call_graph_depth_limit_around_the_focus(tiny_soccer):
+    model = tiny_soccer.model
+    near = nodes(G.call_graph_dot(model, focus_option="play_striker", depth=1))
+    assert sorted(n for n in near if n.startswith("option_")) == \
+        ["option_go_to_ball", "option_kick_ball", "option_play_soccer", "option_play_striker"]
+    only = nodes(G.call_graph_dot(model, focus_option="kick_ball", depth=0))
+    assert [n for n in only if n.startswith("option_")] == ["option_kick_ball"]
+    assert not any(n.startswith("agent_") for n in only)

@@ -529,15 +529,37 @@ def agent_tree_dot(model: M.Model, agent_name: str, *, links: Links = NO_LINKS,
     return _call_graph(model, "agent_tree_" + agent.name, [agent], options, links, behaviors, None)
 
 
+def _within(model: M.Model, focus: M.Option, depth: int) -> set[int]:
+    """Ids of the options at most `depth` calls away from `focus`, as caller or callee."""
+    callers: dict[int, list[M.Option]] = {}
+    for option in model.options.values():
+        for callee in _callees(option):
+            callers.setdefault(id(callee), []).append(option)
+    seen = {id(focus)}
+    frontier = [focus]
+    for _ in range(depth):
+        step = []
+        for option in frontier:
+            neighbours = [c for c in _callees(option) if isinstance(c, M.Option)] + callers.get(id(option), [])
+            for n in neighbours:
+                if id(n) not in seen:
+                    seen.add(id(n))
+                    step.append(n)
+        frontier = step
+    return seen
+
+
 def call_graph_dot(model: M.Model, agent_name: str | None = None, focus_option: str | None = None, *,
-                   links: Links = NO_LINKS, behaviors: bool = False) -> str:
+                   links: Links = NO_LINKS, behaviors: bool = False, depth: int | None = None) -> str:
     """The call graph of the behavior as DOT (agents -> root options -> called options).
 
     Without `agent_name` every agent and every option (reachable or not) appears; with it, only
     that agent and the options reachable from its root. With `focus_option`, that option is
     coloured (gold), its direct callers (green) and callees (blue) get their own
     colours and the edges touching it are highlighted. Basic behaviors are included when
-    `behaviors` is True. Raises KeyError for an unknown agent or focus option.
+    `behaviors` is True. With `focus_option` and `depth`, only options at most `depth` calls
+    away from the focus (up or down) are kept, and agents whose root is among them. Raises
+    KeyError for an unknown agent or focus option.
     """
     focus = _require_option(model, focus_option) if focus_option is not None else None
     if agent_name is None:
@@ -549,6 +571,10 @@ def call_graph_dot(model: M.Model, agent_name: str | None = None, focus_option: 
             raise KeyError(f"no agent named {agent_name!r}")
         agents = [agent]
         options = _reachable(agent.root) if agent.root is not None else []
+    if focus is not None and depth is not None:
+        near = _within(model, focus, depth)
+        options = [o for o in options if id(o) in near]
+        agents = [a for a in agents if a.root is not None and id(a.root) in near]
     return _call_graph(model, "call_graph", agents, options, links, behaviors, focus)
 
 
