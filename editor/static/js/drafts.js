@@ -5,6 +5,7 @@
 const PREFIX = "xabsl-ide";
 
 /** @typedef {{text: string, baseSha: string|null, encoding: string, savedAt: number}} Draft */
+/** @typedef {{tabs: string[], active: string|null, graphView?: string, agent?: string|null, bottom?: string}} Layout */
 
 export class Drafts {
   /** @param {string} projectKey */
@@ -64,7 +65,7 @@ export class Drafts {
     localStorage.removeItem(this._draftKey(path));
   }
 
-  /** The open tabs and the active one, as left. @returns {{tabs: string[], active: string|null, graphView?: string}} */
+  /** The open tabs and the active one, as left. @returns {Layout} */
   loadLayout() {
     try {
       const raw = localStorage.getItem(`${PREFIX}:${this.key}:layout`);
@@ -74,7 +75,7 @@ export class Drafts {
     }
   }
 
-  /** @param {{tabs: string[], active: string|null, graphView?: string}} layout */
+  /** @param {Layout} layout */
   saveLayout(layout) {
     try {
       localStorage.setItem(`${PREFIX}:${this.key}:layout`, JSON.stringify(layout));

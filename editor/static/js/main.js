@@ -186,7 +186,8 @@ function closeTab(path) {
 
 function saveLayout() {
   const state = store.getState();
-  drafts.saveLayout({ tabs: state.tabs.map((t) => t.path), active: state.active, graphView: state.graphView });
+  drafts.saveLayout({ tabs: state.tabs.map((t) => t.path), active: state.active, graphView: state.graphView,
+    agent: state.graphAgent, bottom: state.bottom });
 }
 
 /** Save one file; with `force`, overwrite a file that changed on disk. @param {string} path @param {boolean} [force] */
@@ -585,6 +586,7 @@ function bindChrome() {
   $("agent-filter").addEventListener("change", (event) => {
     store.dispatch({ type: "graph-agent", agent: /** @type {HTMLSelectElement} */ (event.target).value || null });
     sendFocus();
+    saveLayout();
   });
   $("zoom-in").addEventListener("click", () => shownGraph().zoom(1.25));
   $("zoom-out").addEventListener("click", () => shownGraph().zoom(1 / 1.25));
@@ -599,7 +601,10 @@ function bindChrome() {
     });
   }
   for (const el of document.querySelectorAll("[data-panel]")) {
-    el.addEventListener("click", () => store.dispatch({ type: "bottom", panel: /** @type {HTMLElement} */ (el).dataset.panel }));
+    el.addEventListener("click", () => {
+      store.dispatch({ type: "bottom", panel: /** @type {HTMLElement} */ (el).dataset.panel });
+      saveLayout();
+    });
   }
   const form = /** @type {HTMLFormElement} */ ($("search-form"));
   form.addEventListener("submit", (event) => {
@@ -636,6 +641,8 @@ async function start() {
   store.dispatch({ type: "files", files: (await http.files()).files });
   const layout = drafts.loadLayout();
   if (layout.graphView) store.dispatch({ type: "graph-view", view: layout.graphView });
+  if (layout.agent) store.dispatch({ type: "graph-agent", agent: layout.agent });
+  if (layout.bottom) store.dispatch({ type: "bottom", panel: layout.bottom });
   const known = new Set(store.getState().files.map((f) => f.path));
   const tabs = layout.tabs.filter((p) => known.has(p));
   if (!tabs.length) tabs.push(project.agents);
