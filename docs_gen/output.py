@@ -6,7 +6,6 @@ previous output that the new one no longer has are removed; anything else is nev
 """
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 MARKER = ".xabsl-doc"

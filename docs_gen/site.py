@@ -171,8 +171,7 @@ class _Graphs:
 def _namespaces(model: M.Model, kind: M.NamespaceKind) -> list[tuple[str, M.Namespace | None]]:
     """(page key, namespace) of every namespace of one kind, in source order; declarations
     without a namespace come last under `NO_NAMESPACE`."""
-    result = [(ns.name, ns) for ns in model.namespaces if ns.kind is kind]
-    return result
+    return [(ns.name, ns) for ns in model.namespaces if ns.kind is kind]
 
 
 def _option_context(model: M.Model, option: M.Option, links: PageLinks, graphs: _Graphs,
@@ -365,7 +364,7 @@ class _Site:
         tick("index")
         for agent in model.agents:
             page = self.sitemap.url(agent)
-            reachable = G._reachable(agent.root) if agent.root is not None else []
+            reachable = G.reachable_options(agent.root) if agent.root is not None else []
             self._render("agent.html", page, f"Agent {agent.name}", agent=agent,
                          graph=graphs.svg(f"agent:{agent.name}"), reachable=reachable)
             tick(page)

@@ -4,7 +4,6 @@ from __future__ import annotations
 import argparse
 import io
 import shutil
-from pathlib import Path
 
 import pytest
 

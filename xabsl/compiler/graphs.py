@@ -28,7 +28,7 @@ from . import model as M
 
 __all__ = [
     "Links", "GraphvizMissing", "GraphvizError", "option_graph_dot", "decision_tree_dot", "agent_tree_dot",
-    "call_graph_dot", "render_svg", "render_svgs", "expression_text", "dot_quote", "html_escape",
+    "call_graph_dot", "reachable_options", "render_svg", "render_svgs", "expression_text", "dot_quote", "html_escape",
     "state_node_id", "option_node_id", "behavior_node_id", "agent_node_id",
 ]
 
@@ -441,6 +441,12 @@ def _reachable(root: M.Option) -> list[M.Option]:
         seen.append(option)
         stack.extend(reversed([c for c in _callees(option) if isinstance(c, M.Option)]))
     return seen
+
+
+def reachable_options(root: M.Option) -> list[M.Option]:
+    """The options reachable from `root` through calls (root first, depth-first in call order),
+    as the agent tree shows them."""
+    return _reachable(root)
 
 
 def _option_node(option: M.Option, links: Links, **extra: str | None) -> str:
