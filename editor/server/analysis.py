@@ -8,6 +8,7 @@ from one thread at a time (the websocket session serialises them).
 """
 from __future__ import annotations
 
+import bisect
 import importlib
 import re
 from dataclasses import dataclass
@@ -15,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from .positions import OffsetMap
-from .project import Project, ProjectError, decode
+from .project import Project, ProjectError, atomic_write, decode
 
 _SEARCH_LIMIT = 500  # matches returned by one project search
 
@@ -344,7 +345,6 @@ class AnalysisSession:
         if emit_symtab is not None:
             outputs.append((f"{stem}.syms", emit_symtab))
         self.out_dir.mkdir(parents=True, exist_ok=True)
-        from .project import atomic_write
         written = []
         for name, emit in outputs:
             try:
@@ -379,6 +379,5 @@ class AnalysisSession:
 
 
 def _line_of(line_starts: list[int], offset: int) -> int:
-    import bisect
     return bisect.bisect_right(line_starts, offset)
 
