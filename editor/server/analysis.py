@@ -139,11 +139,12 @@ class AnalysisSession:
 
     # -- analysis results -----------------------------------------------------------------------
 
-    def diagnostics_json(self) -> list[dict]:
-        if self.analysis is None:
-            return []
+    def diagnostics_json(self, diagnostics=None) -> list[dict]:
+        """The analysis' diagnostics (or the given ones) as protocol objects."""
+        if diagnostics is None:
+            diagnostics = self.analysis.diagnostics if self.analysis is not None else []
         result = []
-        for diag in self.analysis.diagnostics:
+        for diag in diagnostics:
             span = self.span_json(diag.span)
             path = getattr(diag, "path", None) if span is None else None
             result.append({
@@ -341,23 +342,27 @@ class AnalysisSession:
             return {"ok": False, "message": "the intermediate-code back end is not available",
                     "diagnostics": diagnostics}
         stem = self.project.root.name
-        outputs = [(f"{stem}.ic", emit_ic)]
+        model = self.analysis.model
+        backend_diagnostics: list = []  # what the IC back end reports (warnings)
+        outputs = [(f"{stem}.ic", lambda: emit_ic(model, backend_diagnostics))]
         if emit_symtab is not None:
-            outputs.append((f"{stem}.syms", emit_symtab))
+            outputs.append((f"{stem}.syms", lambda: emit_symtab(model)))
+        texts = []
+        for name, emit in outputs:  # everything is generated before anything is written
+            try:
+                texts.append((name, emit()))
+            except Exception as exc:  # a bug in a back end, never a property of the behavior
+                return {"ok": False, "message": f"{name}: internal error {type(exc).__name__}: {exc}",
+                        "diagnostics": diagnostics}
         self.out_dir.mkdir(parents=True, exist_ok=True)
         written = []
-        for name, emit in outputs:
-            try:
-                text = emit(self.analysis.model)
-            except Exception as exc:
-                return {"ok": False, "message": f"{name}: {type(exc).__name__}: {exc}",
-                        "diagnostics": diagnostics}
+        for name, text in texts:
             target = self.out_dir / name
-            # The IC spec asks for CR LF line ends; the back end decides, we write its text as is.
+            # The back end decides the line ends (CR LF for the IC); the text is written as is.
             atomic_write(target, text.encode("utf-8"))
-            written.append(self.project.relative(target) or str(target.name))
+            written.append(self.project.relative(target) or str(target))
         return {"ok": True, "message": "wrote " + ", ".join(written), "written": written,
-                "diagnostics": diagnostics}
+                "diagnostics": diagnostics + self.diagnostics_json(backend_diagnostics)}
 
     def doc_preview(self, option: str) -> dict:
         render = _optional("docs_gen", "render_option_preview")
