@@ -442,7 +442,8 @@ def build_site(model: M.Model, sources: Mapping | None = None, *, progress: Prog
 def render_option_preview(model: M.Model, option_name: str) -> str:
     """One option page as a self-contained HTML fragment for the editor's preview pane.
 
-    The fragment is a `<div class="xabsl-doc-preview">` with its own `<style>`, the state-machine
+    The fragment is a `<div class="xabsl-doc-preview doc">` with its own `<style>` (colour
+    variables scoped to the fragment), the state-machine
     SVG (state nodes link to `#state-<name>` inside the fragment; node ids are those of
     `option_graph_dot`), and the text of the option page. Links to other declarations have
     `href="#"` and `data-ref="<kind>:<name>"` (kinds: option, behavior, input, output, internal,
@@ -467,4 +468,6 @@ def render_option_preview(model: M.Model, option_name: str) -> str:
     context = _option_context(model, option, links, graphs, UsageIndex(model))
     body = env.get_template("option_body.html").render(
         link=links.markup, href=links.href, src=links.source, pseudo=P, preview=True, **context)
-    return (f'<div class="xabsl-doc-preview">\n<style>\n{css}</style>\n{body}</div>\n')
+    # scope the colour variables to the fragment, so the host page's own are not overridden
+    css = css.replace(":root", ".xabsl-doc-preview")
+    return (f'<div class="xabsl-doc-preview doc">\n<style>\n{css}</style>\n{body}</div>\n')

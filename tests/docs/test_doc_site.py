@@ -157,7 +157,8 @@ def test_output_is_deterministic(behavior, tmp_path):
 
 def test_option_preview_fragment(tiny_soccer):
     html = docs_gen.render_option_preview(tiny_soccer.model, "go_to_ball")
-    assert html.startswith('<div class="xabsl-doc-preview">') and "<style>" in html
+    assert html.startswith('<div class="xabsl-doc-preview doc">') and "<style>" in html
+    assert ":root" not in html
     assert "<html" not in html and "<nav" not in html
     assert sorted(re.findall(r'<g id="state_([^"]+)" class="node">', html[:html.index("</svg>")])) == \
         ["approach", "arrived", "search"]
