@@ -166,3 +166,16 @@ def test_option_preview_fragment(tiny_soccer):
     assert 'xlink:href="#state-approach"' in html
     assert 'href="../' not in html
 
+
+
+def test_markup_in_names_and_descriptions_is_escaped(tmp_path):
+    from doc_factory import demo_model
+    model = demo_model()
+    model.options["demo"].description = "Uses <script>alert(1)</script> & more."
+    docs_gen.generate_site(model, tmp_path / "site")
+    page = (tmp_path / "site" / "options" / "demo.html").read_text(encoding="utf-8")
+    assert "<script>alert" not in page and "&lt;script&gt;alert(1)&lt;/script&gt; &amp; more." in page
+    assert "a &lt;quoted&gt; &#34;case&#34;" in page or "a &lt;quoted&gt; &quot;case&quot;" in page
+    problems, _count = walk_site(tmp_path / "site")
+    assert problems == []
+    assert docs_gen.check_links(tmp_path / "site")[0] == []
