@@ -65,8 +65,17 @@ class NamespaceKind(enum.Enum):
 
 # ---- declarations ------------------------------------------------------------------------------
 
-@dataclass(eq=False)
-class Namespace:
+class _Declaration:
+    """Declarations refer to each other in cycles (an element to its enumeration, a call to its
+    option); their repr names them instead of printing everything they reach."""
+
+    def __repr__(self) -> str:
+        name = getattr(self, "qualified", None) or getattr(self, "name", None) or getattr(self, "root_file", "")
+        return f"<{type(self).__name__} {name}>"
+
+
+@dataclass(eq=False, repr=False)
+class Namespace(_Declaration):
     name: str
     title: str
     description: str
@@ -77,8 +86,8 @@ class Namespace:
     members: list = field(default_factory=list)   # declarations in source order
 
 
-@dataclass(eq=False)
-class EnumElement:
+@dataclass(eq=False, repr=False)
+class EnumElement(_Declaration):
     name: str                      # short name, e.g. "playing"
     enumeration: "Enumeration"
     index: int                     # 0-based position in the declaration
@@ -91,8 +100,8 @@ class EnumElement:
     name_span = property(lambda self: self.span)
 
 
-@dataclass(eq=False)
-class Enumeration:
+@dataclass(eq=False, repr=False)
+class Enumeration(_Declaration):
     name: str
     internal: bool
     description: str
@@ -109,8 +118,8 @@ class Enumeration:
         return None
 
 
-@dataclass(eq=False)
-class Parameter:
+@dataclass(eq=False, repr=False)
+class Parameter(_Declaration):
     """A parameter of an option, an input symbol or a basic behavior."""
     name: str                      # short name, without `@`
     owner: str                     # option, symbol or basic behavior name
@@ -126,8 +135,8 @@ class Parameter:
         return f"{self.owner}.{self.name}"
 
 
-@dataclass(eq=False)
-class InputSymbol:
+@dataclass(eq=False, repr=False)
+class InputSymbol(_Declaration):
     name: str
     type: ValueType
     params: list[Parameter]
@@ -141,8 +150,8 @@ class InputSymbol:
     kind: SymbolKind = SymbolKind.INPUT
 
 
-@dataclass(eq=False)
-class OutputSymbol:
+@dataclass(eq=False, repr=False)
+class OutputSymbol(_Declaration):
     """An output symbol (set by the behavior, read by the host) or an internal symbol."""
     name: str
     type: ValueType
@@ -159,8 +168,8 @@ class OutputSymbol:
         return SymbolKind.INTERNAL if self.internal else SymbolKind.OUTPUT
 
 
-@dataclass(eq=False)
-class Constant:
+@dataclass(eq=False, repr=False)
+class Constant(_Declaration):
     name: str
     text: str                      # the literal as written, with its sign ("-4500", "3.50")
     value: float
@@ -172,8 +181,8 @@ class Constant:
     type: ValueType = DECIMAL
 
 
-@dataclass(eq=False)
-class BasicBehavior:
+@dataclass(eq=False, repr=False)
+class BasicBehavior(_Declaration):
     name: str
     params: list[Parameter]
     description: str
@@ -419,8 +428,8 @@ class BehaviorCall:
 Action = Union[Assign, OptionCall, BehaviorCall]
 
 
-@dataclass(eq=False)
-class State:
+@dataclass(eq=False, repr=False)
+class State(_Declaration):
     name: str
     is_initial: bool
     is_target: bool
@@ -433,8 +442,8 @@ class State:
     leading_else: bool = False
 
 
-@dataclass(eq=False)
-class Option:
+@dataclass(eq=False, repr=False)
+class Option(_Declaration):
     name: str
     description: str
     params: list[Parameter]
@@ -466,8 +475,8 @@ class Option:
                     yield action
 
 
-@dataclass(eq=False)
-class Agent:
+@dataclass(eq=False, repr=False)
+class Agent(_Declaration):
     name: str
     title: str
     root: Option | None
@@ -478,8 +487,8 @@ class Agent:
 
 # ---- the whole compilation ---------------------------------------------------------------------
 
-@dataclass(eq=False)
-class Model:
+@dataclass(eq=False, repr=False)
+class Model(_Declaration):
     root_file: Path
     files: list[Path]                                   # the compilation, in include order
     title: str = ""
