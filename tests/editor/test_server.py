@@ -321,9 +321,10 @@ def test_edit_produces_diagnostics_and_graph(client, behavior):
         assert not [d for d in messages["analysis"]["diagnostics"] if d["severity"] == "error"]
         graph = messages["graph"]
         assert graph["ok"] and graph["option"] == "go_to_ball"
-        assert {s["id"] for s in graph["states"]} >= {"state_search", "state_approach"}
-        assert "state_search" in graph["dot"]
-        broken = text.replace("goto approach;", "goto nowhere;", 1)
+        states = set(re.findall(r"\bstate\s+(\w+)", text))
+        assert {s["id"] for s in graph["states"]} == {f"state_{name}" for name in states}
+        assert all(f"state_{name}" in graph["dot"] for name in states)
+        broken = re.sub(r"goto\s+\w+;", "goto nowhere;", text, count=1)
         ws.send_text(json.dumps({"type": "change", "path": path, "text": broken, "version": 2}))
         messages = _collect(ws, {"analysis", "graph"}, version=2)
         errors = [d for d in messages["analysis"]["diagnostics"] if d["severity"] == "error"]
@@ -337,13 +338,13 @@ def test_edit_produces_diagnostics_and_graph(client, behavior):
 def test_completion_after_goto_offers_states(client, behavior):
     path = "Options/go_to_ball.xabsl"
     text = (behavior / path).read_text()
-    offset = text.index("goto approach;") + len("goto ")
+    offset = text.index("goto ") + len("goto ")
     with client.websocket_connect("/ws") as ws:
         ws.send_text(json.dumps({"type": "open", "path": path, "text": text, "version": 1}))
         ws.send_text(json.dumps({"type": "complete", "id": 7, "path": path, "offset": offset}))
         reply = _collect(ws, {"reply"})["reply"]
         labels = {item["label"] for item in reply["result"]}
-        assert {"search", "approach", "arrived"} <= labels
+        assert set(re.findall(r"\bstate\s+(\w+)", text)) <= labels
 
 
 def _answer(ws) -> dict:
