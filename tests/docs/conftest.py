@@ -9,9 +9,6 @@ import pytest
 REPO = Path(__file__).resolve().parents[2]
 FIXTURE = Path(__file__).resolve().parents[3] / "shared" / "fixtures" / "tiny_soccer"
 EXAMPLE = REPO / "examples" / "behaviors" / "soccer"
-CHROMIUM = "/usr/bin/chromium"
-CHROMIUM_ARGS = ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-                 "--disable-component-update", "--no-first-run", "--disable-sync"]
 
 BEHAVIORS = {"tiny_soccer": FIXTURE, "soccer_example": EXAMPLE}
 
@@ -57,14 +54,3 @@ def site(behavior, tmp_path_factory):
     out = tmp_path_factory.mktemp(f"site_{behavior.name}")
     docs_gen.generate_site(behavior.model, out, behavior.sources)
     return Compiled(behavior.name, behavior.result, out)
-
-
-@pytest.fixture(scope="session")
-def chromium():
-    if not Path(CHROMIUM).exists():
-        pytest.skip("Debian chromium is not installed")
-    sync_api = pytest.importorskip("playwright.sync_api")
-    with sync_api.sync_playwright() as playwright:
-        browser = playwright.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
-        yield browser
-        browser.close()
