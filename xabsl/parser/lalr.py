@@ -125,7 +125,9 @@ class Tables:
     @classmethod
     def load(cls, grammar: str, starts: list[str], builder) -> "Tables":
         """The tables for `grammar`, from the cache when it holds them for exactly this grammar."""
-        key = hashlib.sha256(repr((FORMAT, grammar, starts, _lark_version())).encode()).hexdigest()[:20]
+        # The tables are a function of the grammar alone (Lark's version may number the states
+        # differently, which does not matter), so the grammar text keys the cache.
+        key = hashlib.sha256(repr((FORMAT, grammar, starts)).encode()).hexdigest()[:20]
         path = _cache_path(f"tables-{key}.marshal")
         if path is not None:
             try:
@@ -202,14 +204,6 @@ def _plain(data):
     if isinstance(data, (list, tuple)):
         return type(data)(_plain(x) for x in data) if type(data) in (list, tuple) else list(map(_plain, data))
     raise TypeError(f"cannot cache {type(data).__name__}")
-
-
-def _lark_version() -> str:
-    try:
-        from importlib.metadata import version
-        return version("lark")
-    except Exception:  # pragma: no cover - metadata missing: the grammar text still keys the cache
-        return "?"
 
 
 def _cache_path(name: str) -> str | None:
