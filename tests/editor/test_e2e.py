@@ -401,3 +401,20 @@ def test_completion_pops_up_in_code_but_not_in_comments(ide_page):
     page.keyboard.press("Enter")
     page.keyboard.type("motion")
     page.locator(".cm-tooltip-autocomplete").wait_for(timeout=10000)
+
+
+@needs_analysis
+def test_diagnostics_land_on_the_right_text_after_characters_beyond_the_bmp(ide_page):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    set_cursor(page, 0)
+    page.keyboard.insert_text("// \U0001F600 \U0001F600 wide characters\n")
+    text = editor_text(page)
+    match = re.search(r"goto\s+([A-Za-z_][\w.]*)\s*;", text)
+
+    def utf16(offset: int) -> int:  # CodeMirror counts UTF-16 code units, Python code points
+        return len(text[:offset].encode("utf-16-le")) // 2
+    assert utf16(match.start(1)) == match.start(1) + 2
+    select(page, utf16(match.start(1)), utf16(match.end(1)))
+    page.keyboard.type("nowhere")
+    page.wait_for_function("() => [...document.querySelectorAll('.cm-lintRange-error')].some(e => e.textContent === 'nowhere')")

@@ -263,8 +263,12 @@ async function reloadFromDisk(path) {
 async function jump(loc, remember = true) {
   if (!loc.path) return;
   const here = pane.path ? { path: pane.path, offset: pane.cursor } : null;
+  // Spans in an open file were computed from its buffer: their UTF-16 offsets are exact. For a
+  // file opened just now they came from the disk text (maybe CR LF): line and column are safer.
+  const wasOpen = pane.has(loc.path);
   if (store.getState().active !== loc.path) await openFile(loc.path);
-  pane.jump(loc.from ?? null, loc.line, loc.col);
+  if (wasOpen && loc.from != null) pane.jump(loc.from);
+  else pane.jump(loc.from ?? null, loc.line, loc.col);
   if (remember && here && (here.path !== loc.path || Math.abs(here.offset - pane.cursor) > 0)) {
     store.dispatch({ type: "nav-push", from: here });
   }
