@@ -418,3 +418,19 @@ def test_diagnostics_land_on_the_right_text_after_characters_beyond_the_bmp(ide_
     select(page, utf16(match.start(1)), utf16(match.end(1)))
     page.keyboard.type("nowhere")
     page.wait_for_function("() => [...document.querySelectorAll('.cm-lintRange-error')].some(e => e.textContent === 'nowhere')")
+
+
+@needs_analysis
+def test_breadcrumbs_follow_the_cursor_and_find_marks_graph_nodes(ide_page):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    text = editor_text(page)
+    last = states_of(text)[-1]
+    wait_for_graph(page, last)
+    set_cursor(page, re.search(rf"\bstate\s+{re.escape(last)}\b", text).end())
+    page.wait_for_function("s => document.getElementById('breadcrumbs').textContent.includes('state ' + s)", arg=last)
+    assert "option go_to_ball" in page.locator("#breadcrumbs").inner_text()
+    page.fill("#graph-find", last)
+    assert page.locator(f'#option-graph g.node.found[id="state_{last}"]').count() == 1
+    page.fill("#graph-find", "")
+    assert page.locator("#option-graph g.node.found").count() == 0

@@ -91,6 +91,8 @@ export class GraphView {
     this.lastRenderMs = 0;
     /** @type {number|null} scale against the natural size; null fits the pane */
     this._zoom = null;
+    /** the text of the last find, re-applied after every render */
+    this._find = "";
     container.addEventListener("wheel", (event) => {
       if (!event.ctrlKey) return;
       event.preventDefault();
@@ -156,6 +158,7 @@ export class GraphView {
     const highlight = this._highlight;
     this._highlight = null;
     this.highlight(highlight);
+    if (this._find) this.find(this._find);
   }
 
   /** Zoom by `factor` (from the fitted size on the first zoom). @param {number} factor */
@@ -208,6 +211,21 @@ export class GraphView {
   }
 
   get dot() { return this._dot; }
+
+  /** Mark the nodes whose label contains `text` (case-insensitive) and scroll to the first; returns how many. @param {string} text */
+  find(text) {
+    this._find = text;
+    const needle = text.trim().toLowerCase();
+    let first = null, count = 0;
+    for (const node of this.container.querySelectorAll("g.node")) {
+      const label = [...node.querySelectorAll("text")].map((t) => t.textContent).join(" ").toLowerCase();
+      const hit = !!needle && label.includes(needle);
+      node.classList.toggle("found", hit);
+      if (hit) { count++; first ??= node; }
+    }
+    first?.scrollIntoView({ block: "center", inline: "center" });
+    return count;
+  }
 
   /** The SVG shown, as a standalone document, with `metadata` (source path, version) embedded. @param {Record<string, string>} metadata */
   svgDocument(metadata) {

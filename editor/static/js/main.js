@@ -7,7 +7,7 @@ import { http, Channel } from "./api.js";
 import { EditorPane } from "./editor-pane.js";
 import { GraphView } from "./graph-view.js";
 import { Drafts } from "./drafts.js";
-import { renderTree, renderOutline } from "./project-tree.js";
+import { renderTree, renderOutline, renderBreadcrumbs } from "./project-tree.js";
 import { renderTabs } from "./tabs.js";
 import { renderProblems, renderLocations, renderOutput, renderDiff } from "./problems.js";
 import { lineDiff, hunks } from "./diff.js";
@@ -444,6 +444,7 @@ function render(state, prev) {
   if (state.cursorState !== prev.cursorState || state.graph !== prev.graph) optionGraph.highlight(state.cursorState);
   if (state.graph !== prev.graph || state.cursorState !== prev.cursorState || state.active !== prev.active || state.options !== prev.options) {
     renderOutline($("outline"), state, { jump });
+    renderBreadcrumbs($("breadcrumbs"), state, { jump });
   }
   if (state.cursorState !== prev.cursorState && state.graphView === "decision") {
     clearTimeout(focusTimer);
@@ -585,6 +586,11 @@ function bindChrome() {
     const view = store.getState().graphView;
     return view === "agents" ? callGraph : view === "decision" ? decisionGraph : optionGraph;
   };
+  $("graph-find").addEventListener("input", (event) => {
+    const text = /** @type {HTMLInputElement} */ (event.target).value;
+    const count = shownGraph().find(text);
+    store.dispatch({ type: "notice", text: text ? `${count} node(s) match "${text}"` : "" });
+  });
   $("export-svg").addEventListener("click", () => exportGraph("svg"));
   $("export-dot").addEventListener("click", () => exportGraph("dot"));
   $("agent-filter").addEventListener("change", (event) => {

@@ -76,3 +76,25 @@ export function renderOutline(root, state, handlers) {
     onclick: () => s.span && handlers.jump(s.span),
   }, s.name, s.initial || s.target ? h("span", { class: "kind" }, [s.initial ? "initial" : "", s.target ? "target" : ""].filter(Boolean).join(" ")) : null))));
 }
+
+/**
+ * Breadcrumbs above the editor: file, option, state under the cursor; each jumps to its place.
+ * @param {HTMLElement} root @param {import("./state.js").AppState} state
+ * @param {{jump: (span: import("./state.js").SpanJson) => void}} handlers
+ */
+export function renderBreadcrumbs(root, state, handlers) {
+  if (!state.active) { root.replaceChildren(); return; }
+  const parts = [h("span", { class: "file" }, state.active)];
+  const graph = state.graph;
+  if (graph.option && graph.path === state.active) {
+    const optionSpan = state.options[graph.option];
+    parts.push(h("span", { class: "sep" }, "\u203a"),
+      h("span", { class: "crumb", onclick: () => optionSpan && handlers.jump(optionSpan) }, `option ${graph.option}`));
+    const current = graph.states.find((s) => s.id === state.cursorState);
+    if (current) {
+      parts.push(h("span", { class: "sep" }, "\u203a"),
+        h("span", { class: "crumb state", onclick: () => current.span && handlers.jump(current.span) }, `state ${current.name}`));
+    }
+  }
+  root.replaceChildren(...parts);
+}
