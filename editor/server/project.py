@@ -207,7 +207,8 @@ class Project:
                     continue
                 seen.add(current)
                 included.append(current)
-                todo.extend(self.includes_of(current))
+                if self.relative(current) is not None:  # never read outside the root
+                    todo.extend(self.includes_of(current))
         files = []
         listed: set[str] = set()
         for path in included:

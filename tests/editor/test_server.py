@@ -457,3 +457,14 @@ def test_run_on_a_port_in_use_is_an_error(behavior, capsys):
         args = parser.parse_args(["edit", str(behavior), "--no-browser", "--port", str(busy.getsockname()[1])])
         assert edit_command.run(args) == 2
     assert "cannot listen" in capsys.readouterr().err
+
+
+def test_the_tree_does_not_follow_includes_out_of_the_root(behavior, outside, monkeypatch):
+    agents = behavior / "agents.xabsl"
+    agents.write_text(f'include "../{outside.name}";\n' + agents.read_text())
+    read = []
+    real = Path.read_bytes
+    monkeypatch.setattr(Path, "read_bytes", lambda self: (read.append(self.resolve()), real(self))[1])
+    tree = Project.open(behavior).tree()
+    assert outside.resolve() not in read
+    assert all(not f["path"].startswith("..") for f in tree["files"])
