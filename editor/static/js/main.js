@@ -200,6 +200,9 @@ async function save(path, force = false) {
     pane.markSaved(path, text);
     const stillDirty = pane.text(path) !== text;
     store.dispatch({ type: "saved", path, sha: result.sha256, encoding: result.encoding, dirty: stillDirty });
+    if (result.encoding !== tab.encoding) {
+      store.dispatch({ type: "notice", text: `${path} saved as ${result.encoding}: ${tab.encoding} cannot hold all its characters` });
+    }
     if (!stillDirty) drafts.clear(path);
     if (compileOnSave && !compiling) {
       const others = store.getState().tabs.filter((t) => t.dirty && t.path !== path);
