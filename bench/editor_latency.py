@@ -4,10 +4,11 @@ Generates a behavior whose option `big` has 100 states (each with a described tr
 serves it with `xabsl edit` on a free 127.0.0.1 port, opens it in headless Debian chromium and
 types one character at a time into a transition's description (which changes the edge label, so
 every keystroke yields a new graph). For each keystroke it measures, in the page, the time from
-the keydown event to the moment the new SVG is in the DOM. It also times the server's share
+the keydown event to the moment the new SVG, showing the typed text, is in the DOM; the same
+for bursts of four keys 60 ms apart, from the last key. It also times the server's share
 (analysis + DOT) in-process. Prints figures; asserts nothing (budget: median <= 150 ms).
 
-    python bench/editor_latency.py [--states 100] [--keys 30]
+    python bench/editor_latency.py [--states 100] [--keys 30] [--bursts 15]
 """
 from __future__ import annotations
 
@@ -108,7 +109,7 @@ def free_port() -> int:
         return probe.getsockname()[1]
 
 
-def browser_latency(root: Path, keys: int) -> dict:
+def browser_latency(root: Path, keys: int, bursts: int) -> dict:
     from playwright.sync_api import sync_playwright
 
     port = free_port()
@@ -134,29 +135,41 @@ def browser_latency(root: Path, keys: int) -> dict:
             page.wait_for_selector("body[data-ready=true]")
             page.click('li.file[data-path="Options/big.xabsl"]')
             page.wait_for_selector('#option-graph g.node[id="state_s99"]', timeout=60000)
+            # The graph counts as updated when its SVG shows the label text typed so far.
             page.evaluate("""() => {
-                window.__bench = {keydown: 0, results: []};
+                window.__bench = {keydown: 0, expect: null, results: []};
                 document.addEventListener('keydown', () => { window.__bench.keydown = performance.now(); }, true);
                 const graph = document.getElementById('option-graph');
                 new MutationObserver(() => {
                     const b = window.__bench;
-                    if (!b.keydown) return;
+                    // (long labels are wrapped into lines by the graph builder: compare without spaces)
+                    if (!b.expect || !graph.textContent.replace(/\s+/g, '').includes(b.expect.replace(/\s+/g, ''))) return;
                     const marks = {};
                     for (const m of performance.getEntriesByType('mark')) if (m.startTime >= b.keydown) marks[m.name] ??= m.startTime - b.keydown;
                     b.results.push([performance.now() - b.keydown, window.xabslIde.optionGraph.lastRenderMs, marks]);
-                    b.keydown = 0;
+                    b.expect = null;
                 }).observe(graph, {childList: true});
             }""")
             text = page.evaluate("() => window.xabslIde.pane.view.state.doc.toString()")
             offset = text.index("selector says 1 */") + len("selector says 1")
             page.evaluate("o => { const v = window.xabslIde.pane.view; v.focus(); v.dispatch({selection: {anchor: o}}); }", offset)
             time.sleep(0.5)
-            for i in range(keys + 2):
-                before = page.evaluate("() => window.__bench.results.length")
-                page.keyboard.type("x")
+            label = "selector says 1"
+
+            def measure(keys_typed: str, delay_ms: float) -> None:
+                nonlocal label
+                label += keys_typed
+                before = page.evaluate("e => { window.__bench.expect = e; return window.__bench.results.length; }", label)
+                page.keyboard.type(keys_typed, delay=delay_ms)
                 page.wait_for_function("n => window.__bench.results.length > n", arg=before, timeout=10000)
-                time.sleep(0.25)
-            results = page.evaluate("() => window.__bench.results")[2:]  # the first two warm up
+                time.sleep(0.3)
+
+            for _ in range(keys + 2):  # isolated keystrokes; the first two warm up
+                measure("x", 0)
+            isolated = page.evaluate("() => window.__bench.results")[2:]
+            for _ in range(bursts):  # bursts: 4 keys 60 ms apart, timed from the last one
+                measure("abcd", 60)
+            burst = page.evaluate("() => window.__bench.results")[keys + 2:]
             nodes = page.locator("#option-graph g.node").count()
             browser.close()
     finally:
@@ -164,11 +177,11 @@ def browser_latency(root: Path, keys: int) -> dict:
         server.wait(timeout=10)
         log.close()
     stages: dict[str, list[float]] = {}
-    for r in results:
+    for r in isolated:
         for name, at in r[2].items():
             stages.setdefault(name, []).append(at)
-    return {"total": [r[0] for r in results], "render": [r[1] for r in results], "nodes": nodes,
-            "stages": stages}
+    return {"total": [r[0] for r in isolated], "render": [r[1] for r in isolated], "nodes": nodes,
+            "stages": stages, "burst": [r[0] for r in burst]}
 
 
 def describe(values: list[float]) -> str:
@@ -182,11 +195,12 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--states", type=int, default=100)
     parser.add_argument("--keys", type=int, default=30)
+    parser.add_argument("--bursts", type=int, default=15)
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         root = write_behavior(Path(tmp) / "bench_behavior", args.states)
         server = server_share(root)
-        browser = browser_latency(root, args.keys)
+        browser = browser_latency(root, args.keys, args.bursts)
     EDIT_DEBOUNCE_MS = debounce_ms()
     print(f"option with {args.states} states ({browser['nodes']} graph nodes), {args.keys} keystrokes")
     print(f"keystroke -> updated graph (browser, isolated keystrokes): {describe(browser['total'])}")
@@ -195,8 +209,8 @@ def main() -> int:
     print("stages, time after the keydown (median):")
     for name, values in sorted(browser["stages"].items(), key=lambda kv: statistics.median(kv[1])):
         print(f"  {name:28s} {statistics.median(values):6.1f} ms")
-    burst = [t + EDIT_DEBOUNCE_MS for t in browser["total"]]
-    print(f"last keystroke of a burst -> graph (adds the {EDIT_DEBOUNCE_MS} ms debounce): {describe(burst)}")
+    burst = browser["burst"]
+    print(f"last keystroke of a 4-key burst -> graph (incl. {EDIT_DEBOUNCE_MS} ms debounce): {describe(burst)}")
     print(f"target: median <= 150 ms -> {'met' if statistics.median(browser['total']) <= 150 else 'NOT met'} "
           f"(isolated keystroke), {'met' if statistics.median(burst) <= 150 else 'NOT met'} (end of a burst)")
     print(f"machine load average while measuring: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
