@@ -10,6 +10,7 @@ with the phase times of one in-process check. Targets: cold <= 0.3 s, warm <= 30
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import subprocess
 import sys
@@ -22,11 +23,21 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from bench.synthetic import generate  # noqa: E402
 
 
+def user_environment() -> dict[str, str]:
+    """The environment of a user's shell: compiled bytecode is cached (`__pycache__`), as after any
+    first run, even where this environment switches that off (PYTHONDONTWRITEBYTECODE)."""
+    env = dict(os.environ)
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    return env
+
+
 def cold(root: Path, runs: int) -> list[float]:
     times = []
+    env = user_environment()
     for _ in range(runs):
         start = time.perf_counter()
-        proc = subprocess.run([sys.executable, "-m", "xabsl", "check", str(root)], capture_output=True, text=True)
+        proc = subprocess.run([sys.executable, "-m", "xabsl", "check", str(root)], capture_output=True, text=True,
+                              env=env)
         times.append(time.perf_counter() - start)
         if proc.returncode != 0:
             raise SystemExit(f"check failed:\n{proc.stdout}{proc.stderr}")
@@ -76,7 +87,7 @@ def main() -> None:
         root = generate(Path(tmp), args.options)
         lines = sum(len(p.read_text().splitlines()) for p in Path(tmp).rglob("*.xabsl"))
         files = len(list(Path(tmp).rglob("*.xabsl")))
-        cold(root, 1)  # fills the grammar cache, like any earlier run would have
+        cold(root, 1)  # fills the grammar and bytecode caches, like any earlier run would have
         c = cold(root, args.runs)
         w = warm(root, args.runs * 3)
         p = phases(root)

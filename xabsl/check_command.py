@@ -6,6 +6,7 @@ from pathlib import Path
 
 from .compiler.project import SOURCE_SUFFIXES
 from .diagnostics import render_json, render_text, summary_line
+from .gc_pause import paused_gc
 
 
 def register(subparsers) -> None:
@@ -38,6 +39,11 @@ def resolve_root(path: Path) -> Path:
 
 
 def run(args) -> int:
+    with paused_gc():  # also while printing: the first collection after analysis scans everything
+        return _check(args)
+
+
+def _check(args) -> int:
     from .compiler import compile_project
 
     problem = usable_root(args.agents_file)

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 
 from . import __version__
@@ -64,5 +65,16 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_OK
 
 
+def entry() -> None:
+    """The console script: `main`, then exit without tearing down the heap object by object.
+
+    A check leaves hundreds of thousands of objects behind; freeing them one by one at exit takes
+    a good part of a check's time, so the process flushes its output and ends at once, as mypy does."""
+    code = main()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    entry()

@@ -14,7 +14,6 @@ unreadable input file, an unwritable output, or an internal error.
 from __future__ import annotations
 
 import argparse
-import gc
 import sys
 import time
 from pathlib import Path
@@ -22,6 +21,7 @@ from typing import TextIO
 
 from .. import diagnostics as D
 from ..atomic import write_atomic
+from ..gc_pause import paused_gc
 
 EXIT_OK = 0
 EXIT_ERRORS = 1
@@ -78,16 +78,8 @@ def _print_diagnostics(args, result, diagnostics: list, base: Path,
 
 def run(args, stdout: TextIO | None = None, stderr: TextIO | None = None) -> int:
     """Run `xabsl compile` with parsed arguments; returns the exit status."""
-    # The front end allocates many small objects and no garbage cycles worth collecting; the
-    # cyclic collector's passes cost about a fifth of a large compile. Pause it for this one
-    # short-lived run (and restore it, for callers that run in-process).
-    was_enabled = gc.isenabled()
-    gc.disable()
-    try:
+    with paused_gc():
         return _run(args, stdout, stderr)
-    finally:
-        if was_enabled:
-            gc.enable()
 
 
 def _run(args, stdout: TextIO | None, stderr: TextIO | None) -> int:

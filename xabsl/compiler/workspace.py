@@ -7,12 +7,12 @@ generator all go through it.
 """
 from __future__ import annotations
 
-import gc
 from dataclasses import dataclass
 from pathlib import Path
 
 from .. import diagnostics as D
 from ..diagnostics import Diagnostic, sorted_diagnostics
+from ..gc_pause import paused_gc
 from ..source import SourceFile, Span
 from . import CompileResult
 from . import model as M
@@ -87,16 +87,8 @@ class Workspace:
         return content
 
     def analyze(self) -> "Analysis":
-        # Analysis allocates hundreds of thousands of small objects and frees few of them; the
-        # cyclic collector would repeatedly traverse them all for nothing (about a fifth of the
-        # time), so it waits until the analysis is done.
-        was_enabled = gc.isenabled()
-        gc.disable()
-        try:
+        with paused_gc():
             return self._analyze()
-        finally:
-            if was_enabled:
-                gc.enable()
 
     def _analyze(self) -> "Analysis":
         texts: dict[Path, str] = {}
