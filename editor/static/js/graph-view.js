@@ -28,35 +28,44 @@ export function prepareDot(dot, opts) {
   }).join("\n");
 }
 
-/** The worker, fed one graph at a time: while it lays one out, only the newest request waits
- * (older waiting ones are dropped, resolving to null), so a burst of edits costs one extra layout. */
+/** Layout workers. Two, so that the graph of the newest text starts at once even while the
+ * previous one is still being laid out (whose result is then dropped); beyond that only the
+ * newest request waits (older waiting ones resolve to null), so a burst of edits coalesces. */
+const LANES = 2;
+
 class Layout {
   constructor() {
     this._seq = 0;
-    /** @type {{seq: number, resolve: (svg: string|null) => void, reject: (e: Error) => void}|null} */
-    this._running = null;
+    /** @typedef {{seq: number, resolve: (svg: string|null) => void, reject: (e: Error) => void}} Job */
+    /** @type {{worker: Worker, running: Job|null}[]} */
+    this._lanes = [];
     /** @type {{dot: string, attrs: object, resolve: (svg: string|null) => void, reject: (e: Error) => void}|null} */
     this._waiting = null;
     this.lastMs = 0;
-    this._worker = new Worker(new URL("./graph-worker.js", import.meta.url), { type: "module" });
-    this._worker.onmessage = (event) => {
-      const { seq, svg, error, ms } = event.data;
-      const running = this._running;
-      if (!running || running.seq !== seq) return;
-      this._running = null;
-      this.lastMs = ms ?? 0;
-      if (error) running.reject(new Error(error)); else running.resolve(svg);
-      this._next();
-    };
+    for (let i = 0; i < LANES; i++) {
+      const lane = { worker: new Worker(new URL("./graph-worker.js", import.meta.url), { type: "module" }),
+        /** @type {Job|null} */ running: null };
+      lane.worker.onmessage = (event) => {
+        const { seq, svg, error, ms } = event.data;
+        const running = lane.running;
+        if (!running || running.seq !== seq) return;
+        lane.running = null;
+        this.lastMs = ms ?? 0;
+        if (error) running.reject(new Error(error)); else running.resolve(svg);
+        this._next();
+      };
+      this._lanes.push(lane);
+    }
   }
 
   _next() {
     const job = this._waiting;
-    if (!job || this._running) return;
+    const lane = this._lanes.find((l) => !l.running);
+    if (!job || !lane) return;
     this._waiting = null;
     const seq = ++this._seq;
-    this._running = { seq, resolve: job.resolve, reject: job.reject };
-    this._worker.postMessage({ seq, dot: job.dot, graphAttributes: job.attrs });
+    lane.running = { seq, resolve: job.resolve, reject: job.reject };
+    lane.worker.postMessage({ seq, dot: job.dot, graphAttributes: job.attrs });
   }
 
   /** @param {string} dot @param {object} attrs @returns {Promise<string|null>} null: superseded */
