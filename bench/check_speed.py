@@ -10,7 +10,6 @@ with the phase times of one in-process check. Targets: cold <= 0.3 s, warm <= 30
 from __future__ import annotations
 
 import argparse
-import os
 import statistics
 import subprocess
 import sys
@@ -20,15 +19,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from bench.process_env import user_environment  # noqa: E402
 from bench.synthetic import generate  # noqa: E402
-
-
-def user_environment() -> dict[str, str]:
-    """The environment of a user's shell: compiled bytecode is cached (`__pycache__`), as after any
-    first run, even where this environment switches that off (PYTHONDONTWRITEBYTECODE)."""
-    env = dict(os.environ)
-    env.pop("PYTHONDONTWRITEBYTECODE", None)
-    return env
 
 
 def cold(root: Path, runs: int) -> list[float]:

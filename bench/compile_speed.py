@@ -24,11 +24,13 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 sys.path.insert(0, str(REPO / "bench"))
 
+from process_env import user_environment  # noqa: E402
+
 
 def _cold_runs(agents: Path, out: Path, runs: int) -> tuple[list[float], list[float]]:
     """(wall seconds, CPU seconds) per run. CPU time (user + system of the child) is the figure
     to compare on a busy machine; wall time is what a user waits."""
-    env = dict(os.environ, PYTHONPATH=str(REPO))
+    env = user_environment(PYTHONPATH=str(REPO))
     command = [sys.executable, "-m", "xabsl", "compile", str(agents), "-o", str(out / "b.ic"),
                "--symbol-table", str(out / "b.syms")]
     wall, cpu = [], []
@@ -65,7 +67,7 @@ def _phases(agents: Path) -> dict[str, float]:
 
 def _startup() -> float:
     """Cost of a bare `python -c pass` plus importing the CLI (the floor of any cold run)."""
-    env = dict(os.environ, PYTHONPATH=str(REPO))
+    env = user_environment(PYTHONPATH=str(REPO))
     times = []
     for _ in range(5):
         start = time.perf_counter()
