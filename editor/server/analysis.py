@@ -202,11 +202,6 @@ class AnalysisSession:
                 return True
         return False
 
-    def option_of(self, path: Path) -> str | None:
-        if self.analysis is None:
-            return None
-        return self.analysis.option_at(path, 0)
-
     def graph_message(self, path: Path) -> dict:
         """The state machine of the option defined in `path`, plus the agent call graph.
 
