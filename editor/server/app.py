@@ -188,6 +188,7 @@ class EditorSocket:
         self.session = AnalysisSession(project, out_dir)
         self.focus: Path | None = None
         self.inbox: asyncio.Queue = events.subscribe()
+        self._failure: str | None = None  # the last analysis crash, not yet reported
 
     async def run(self) -> None:
         reader = asyncio.create_task(self._read())
@@ -235,6 +236,10 @@ class EditorSocket:
     async def _publish(self) -> None:
         """Analyse and send diagnostics and the graph of the focused file."""
         ran = await anyio.to_thread.run_sync(self._analyze)
+        if self._failure is not None:
+            failure, self._failure = self._failure, None
+            await self._send({"type": "error", "request": "analysis", "status": 500,
+                              "error": f"internal error, please report: {failure}"})
         if not ran:
             return
         # The graph first: the browser lays it out in a worker while it applies the diagnostics.
@@ -245,8 +250,9 @@ class EditorSocket:
     def _analyze(self) -> bool:
         try:
             return self.session.ensure_analyzed()
-        except Exception:
+        except Exception as exc:  # a bug in the analysis service: keep the session, tell the browser
             log.exception("analysis failed")
+            self._failure = f"{type(exc).__name__}: {exc}"
             self.session.stale = False
             return False
 

@@ -468,3 +468,18 @@ def test_the_tree_does_not_follow_includes_out_of_the_root(behavior, outside, mo
     tree = Project.open(behavior).tree()
     assert outside.resolve() not in read
     assert all(not f["path"].startswith("..") for f in tree["files"])
+
+
+@needs_workspace
+def test_an_analysis_crash_is_reported_and_the_session_survives(client, monkeypatch, caplog):
+    from editor.server import analysis as analysis_module
+
+    def broken(self):
+        raise RuntimeError("boom")
+    monkeypatch.setattr(analysis_module.AnalysisSession, "ensure_analyzed", broken)
+    with client.websocket_connect("/ws") as ws:
+        ws.send_text(json.dumps({"type": "change", "path": "agents.xabsl", "text": "// x\n", "version": 2}))
+        reply = _answer(ws)
+        assert reply["type"] == "error" and "boom" in reply["error"]
+        ws.send_text(json.dumps({"type": "ping", "id": 5}))
+        assert _answer(ws)["result"] == "pong"
