@@ -15,8 +15,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from xabsl.atomic import write_atomic
+
 from .positions import OffsetMap
-from .project import Project, ProjectError, atomic_write, decode
+from .project import Project, ProjectError, decode
 
 _SEARCH_LIMIT = 500  # matches returned by one project search
 
@@ -354,7 +356,7 @@ class AnalysisSession:
         for name, text in texts:
             target = self.out_dir / name
             # The back end decides the line ends (CR LF for the IC); the text is written as is.
-            atomic_write(target, text.encode("utf-8"))
+            write_atomic(target, text.encode("utf-8"))
             written.append(self.project.relative(target) or str(target))
         return {"ok": True, "message": "wrote " + ", ".join(written), "written": written,
                 "diagnostics": diagnostics + self.diagnostics_json(backend_diagnostics)}

@@ -11,9 +11,10 @@ from __future__ import annotations
 import hashlib
 import os
 import re
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path, PurePosixPath
+
+from xabsl.atomic import write_atomic
 
 SOURCE_SUFFIXES = (".xabsl", ".yabsl")
 AGENTS_FILE_NAME = "agents.xabsl"
@@ -174,7 +175,7 @@ class Project:
             data = text.encode(encoding)
         except (UnicodeEncodeError, LookupError):
             encoding, data = "utf-8", text.encode("utf-8")
-        atomic_write(path, data)
+        write_atomic(path, data)
         sha = digest(data)
         self.known[path] = sha
         return FileContent(text, encoding, path.stat().st_mtime_ns, sha)
@@ -230,31 +231,3 @@ class Project:
             files.append({"path": rel, "included": False, "exists": True, "agents": False})
         return {"root": self.root.name, "agents": self.relative(self.agents_file), "files": files}
 
-
-def atomic_write(path: Path, data: bytes) -> None:
-    """Replace `path` by `data` atomically (temp file in the same directory, fsync, rename)."""
-    mode = None
-    if path.exists():
-        mode = path.stat().st_mode & 0o7777
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-            handle.flush()
-            os.fsync(handle.fileno())
-        if mode is not None:
-            os.chmod(tmp, mode)
-        else:
-            os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
-    dir_fd = os.open(path.parent, os.O_RDONLY)
-    try:
-        os.fsync(dir_fd)
-    finally:
-        os.close(dir_fd)

@@ -1,7 +1,7 @@
 """Fixtures for the IDE tests: a copy of the example behavior, a running `xabsl edit`, Chromium.
 
-The browser is Debian's chromium driven by Python Playwright (no downloaded browser); tests that
-need it are marked `browser` and skip when it or the front-end bundle is missing.
+The browser is the session's Debian chromium (`chromium` in tests/conftest.py); tests that need it
+are marked `browser` and skip when it or the front-end bundle is missing.
 """
 from __future__ import annotations
 
@@ -19,9 +19,6 @@ import pytest
 REPO = Path(__file__).resolve().parents[2]
 EXAMPLE = REPO / "examples" / "behaviors" / "soccer"
 FIXTURE = REPO.parent / "shared" / "fixtures" / "tiny_soccer"
-CHROMIUM = "/usr/bin/chromium"
-CHROMIUM_ARGS = ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-                 "--disable-component-update", "--no-first-run", "--disable-sync"]
 BUNDLE = REPO / "editor" / "static" / "vendor" / "codemirror.js"
 
 
@@ -86,17 +83,6 @@ def ide(behavior_copy, tmp_path):
     server = IdeServer(behavior_copy, tmp_path / "server.log")
     yield server
     server.stop()
-
-
-@pytest.fixture(scope="session")
-def chromium():
-    if not Path(CHROMIUM).exists():
-        pytest.skip("Debian chromium is not installed")
-    sync_api = pytest.importorskip("playwright.sync_api")
-    with sync_api.sync_playwright() as playwright:
-        browser = playwright.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
-        yield browser
-        browser.close()
 
 
 @pytest.fixture
