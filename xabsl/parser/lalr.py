@@ -9,7 +9,6 @@ helper rules, `?rule` inlining, then the `AstBuilder` method), the same expected
 """
 from __future__ import annotations
 
-import hashlib
 import marshal
 import os
 from dataclasses import dataclass
@@ -126,16 +125,18 @@ class Tables:
     def load(cls, grammar: str, starts: list[str], builder) -> "Tables":
         """The tables for `grammar`, from the cache when it holds them for exactly this grammar."""
         # The tables are a function of the grammar alone (Lark's version may number the states
-        # differently, which does not matter), so the grammar text keys the cache.
-        key = hashlib.sha256(repr((FORMAT, grammar, starts)).encode()).hexdigest()[:20]
-        path = _cache_path(f"tables-{key}.marshal")
+        # differently, which does not matter): the cache holds the grammar it was made from.
+        key = [FORMAT, grammar, list(starts)]
+        path = _cache_path(f"tables-{FORMAT}.marshal")
         if path is not None:
             try:
                 with open(path, "rb") as f:
-                    return cls(marshal.load(f), builder)
+                    data = marshal.load(f)
+                if data["key"] == key:
+                    return cls(data, builder)
             except (OSError, EOFError, ValueError, TypeError, KeyError):
-                pass  # absent or unreadable: analyse afresh
-        data = cls.analyse(grammar, starts, builder)
+                pass  # absent, unreadable or for another grammar: analyse afresh
+        data = dict(cls.analyse(grammar, starts, builder), key=key)
         if path is not None:
             tmp = f"{path}.{os.getpid()}.tmp"
             try:

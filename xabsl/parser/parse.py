@@ -9,7 +9,7 @@ with its name and an empty body, so names and graphs stay available to the edito
 from __future__ import annotations
 
 from functools import lru_cache
-from importlib import resources
+from pathlib import Path
 
 from .. import diagnostics as D
 from ..diagnostics import Diagnostic
@@ -24,7 +24,7 @@ _STARTS = ["start", "include", "agent", "member", "param_decl", "common", "state
 
 @lru_cache(maxsize=1)
 def _tables() -> Tables:
-    grammar = resources.files(__package__).joinpath("xabsl.lark").read_text()
+    grammar = Path(__file__).with_name("xabsl.lark").read_text()
     return Tables.load(grammar, _STARTS, AstBuilder())
 
 
