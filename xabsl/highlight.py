@@ -36,14 +36,8 @@ from pygments.token import (
 
 __all__ = ["XabslLexer", "KEYWORDS"]
 
-#: The 31 reserved words of language.md 1.4.
-KEYWORDS = frozenset(
-    """
-    action action_done agent behavior bool capacity common conflict const decision else enum
-    false float function goto if include initial input internal namespace option option_time
-    output state state_time stay synchronized target true
-    """.split()
-)
+#: The 31 reserved words of language.md 1.4 (the parser's own list).
+from .parser.lexer import KEYWORDS  # noqa: E402
 
 # Keyword groups, only for the choice of token type (all of them are in the Keyword tree).
 _TYPES = ("bool", "enum", "float")
