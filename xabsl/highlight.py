@@ -34,10 +34,10 @@ from pygments.token import (
     Whitespace,
 )
 
+from .parser.lexer import KEYWORDS  # the 31 reserved words of language.md 1.4
+
 __all__ = ["XabslLexer", "KEYWORDS"]
 
-#: The 31 reserved words of language.md 1.4 (the parser's own list).
-from .parser.lexer import KEYWORDS  # noqa: E402
 
 # Keyword groups, only for the choice of token type (all of them are in the Keyword tree).
 _TYPES = ("bool", "enum", "float")
