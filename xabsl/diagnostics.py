@@ -84,15 +84,10 @@ DEAD_BRANCH = _code("XB206", "dead-branch", "A decision branch that can never be
 ELEMENT_SHADOWS = _code("XB207", "element-shadows-symbol", "An enumeration element hides a symbol of the same name.")
 BOOLEAN_CONDITIONAL = _code("XB208", "boolean-conditional", "A boolean `?:`, which the reference engine cannot load.")
 EMPTY_FILE = _code("XB209", "empty-file", "A file that declares nothing.")
-KEYWORD_HYPHEN = _code("XB210", "keyword-followed-by-hyphen", "A keyword directly followed by `-` is read as a name.")
 OPTION_TWICE = _code("XB211", "option-called-twice", "The same option is called twice from one state.")
 LONG_NAME = _code("XB212", "name-too-long", "A name longer than 99 characters, which reference engines truncate or split.")
 LONG_LITERAL = _code("XB213", "literal-too-precise", "A number with more than 15 significant digits, which the intermediate code rounds.")
 CASE_COLLISION = _code("XB214", "names-differ-only-in-case", "Two options, internal enumerations or internal symbols whose names differ only in case.")
-
-
-def code_info(code: str) -> Code:
-    return _CODES[code]
 
 
 def all_codes() -> list[Code]:

@@ -85,8 +85,3 @@ class SourceFile:
         start = self._line_starts[line - 1]
         end = self._line_starts[line] - 1 if line < len(self._line_starts) else len(self.text)
         return self.text[start:end].rstrip("\r")
-
-    def offset_of(self, line: int, col: int) -> int:
-        """Character offset of a 1-based line/column (clamped to the file)."""
-        line = max(1, min(line, len(self._line_starts)))
-        return min(self._line_starts[line - 1] + max(col, 1) - 1, len(self.text))

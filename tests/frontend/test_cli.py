@@ -68,3 +68,15 @@ def test_console_script_runs_as_module():
     assert proc.returncode == 0, proc.stderr
     proc = subprocess.run([sys.executable, "-m", "xabsl", "check"], capture_output=True, text=True, cwd=REPO)
     assert proc.returncode == 2
+
+
+def test_code_registry():
+    import re
+
+    from xabsl.diagnostics import all_codes
+
+    codes = all_codes()
+    assert len({c.code for c in codes}) == len(codes) and len({c.name for c in codes}) == len(codes)
+    assert all(re.fullmatch(r"X\d{4}|XB\d{3}", c.code) and re.fullmatch(r"[a-z]+(-[a-z0-9]+)*", c.name)
+               for c in codes)
+    assert {"X5552", "X5723", "X2537", "XB108"} <= {c.code for c in codes}
