@@ -39,7 +39,8 @@ class Span(NamedTuple):
 
 def cover(first: Span, last: Span) -> Span:
     """The span from the start of `first` to the end of `last` (same file)."""
-    return Span(first.file, first.start, last.end, first.line, first.col, last.end_line, last.end_col)
+    # tuple.__new__ skips the named tuple's Python-level constructor (the parser calls this a lot)
+    return tuple.__new__(Span, (first[0], first[1], last[2], first[3], first[4], last[5], last[6]))
 
 
 def decode(data: bytes) -> tuple[str, str]:

@@ -91,7 +91,10 @@ class Tables:
         self.actions: list[dict[str, int]] = data["actions"]
         self.start_states: dict[str, int] = data["start"]
         self.end_states: dict[str, int] = data["end"]
-        self.rules = [(size, _make_callback(steps, builder), origin) for size, origin, steps in data["rules"]]
+        # A `?rule` reduced from a single child just passes that child on (callback None): the
+        # chain exp -> or_exp -> ... -> primary does so for every operand.
+        self.rules = [(size, None if size == 1 and steps[0] == ("single",) else _make_callback(steps, builder), origin)
+                      for size, origin, steps in data["rules"]]
 
     @staticmethod
     def analyse(grammar: str, starts: list[str], builder) -> dict:
@@ -168,13 +171,15 @@ class Tables:
                     push_value(tok)
                     break
                 size, callback, origin = rules[~a]
-                if size:
+                if callback is None:
+                    states.pop()
+                elif size:
                     children = values[-size:]
                     del states[-size:]
                     del values[-size:]
+                    push_value(callback(children))
                 else:
-                    children = []
-                push_value(callback(children))
+                    push_value(callback([]))
                 push_state(actions[states[-1]][origin])
                 if tok is _END and states[-1] == end_state:
                     return values[-1]

@@ -73,6 +73,7 @@ def tokenize(source: SourceFile, diags: list[Diagnostic]) -> list[SpanToken]:
     append = tokens.append
     match = _TOKEN.match
     new = str.__new__
+    new_span = tuple.__new__  # Span(...) without the named tuple's Python-level __new__
     pos = 0
     line, line_start = 1, 0          # the line of `pos` and the offset where it starts
     last_bracket = text.rfind("]")
@@ -91,7 +92,7 @@ def tokenize(source: SourceFile, diags: list[Diagnostic]) -> list[SpanToken]:
         else:
             end_line, end_line_start, line_here = line, line_start, line
         tok.type = kind
-        tok.span = Span(path, start, end, line_here, col, end_line, end - end_line_start + 1)
+        tok.span = new_span(Span, (path, start, end, line_here, col, end_line, end - end_line_start + 1))
         append(tok)
 
     def report(code: str, message: str, start: int, end: int, *hints: str) -> None:
@@ -133,7 +134,7 @@ def tokenize(source: SourceFile, diags: list[Diagnostic]) -> list[SpanToken]:
             tok = new(SpanToken, value)
             tok.type = ttype
             col = pos - line_start + 1
-            tok.span = Span(path, pos, end, line, col, line, col + end - pos)
+            tok.span = new_span(Span, (path, pos, end, line, col, line, col + end - pos))
             append(tok)
         elif kind == "string":
             emit_lines("STRING", text[pos + 1:end - 1], pos, end)
