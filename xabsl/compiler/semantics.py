@@ -306,9 +306,9 @@ class Analyzer:
         for member in ns.members:
             is_symbol = isinstance(member, symbol_like)
             if (kind is M.NamespaceKind.BEHAVIORS) == is_symbol:
-                what = "symbol" if is_symbol else "basic-behavior"
-                self.error(D.NAMESPACE_MIX, f"a {kind.value.rstrip('s').replace('basic-behavior', 'basic-behavior')} "
-                           f"namespace cannot contain {what} declarations", _member_name_span(member),
+                this, other = ("basic-behavior", "symbol") if is_symbol else ("symbol", "basic-behavior")
+                self.error(D.NAMESPACE_MIX, f"a {this} namespace cannot contain {other} declarations",
+                           _member_name_span(member), "its first declaration made it a " + this + " namespace; "
                            "put symbols and basic behaviors into separate namespaces")
                 continue
             if isinstance(member, A.EnumDecl):
@@ -354,8 +354,7 @@ class Analyzer:
                       "write `input`, `output` or `internal` before the name (the reference compiler crashes here)")
             kind = A.SymbolKind.INPUT
         type_ = self.resolve_type(s.type)
-        what = "symbol"
-        self.check_decimal_extras(s, type_, what)
+        self.check_decimal_extras(s, type_, "symbol")
         if type_ is None:
             type_ = M.DECIMAL
         enum = type_.enum
