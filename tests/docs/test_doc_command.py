@@ -4,12 +4,14 @@ from __future__ import annotations
 import argparse
 import io
 import shutil
+from pathlib import Path
 
 import pytest
 
-from conftest import FIXTURE
 from docs_gen import MARKER, check_links
 from docs_gen.doc_command import ProgressBar, register, run
+
+FIXTURE = Path(__file__).resolve().parents[3] / "shared" / "fixtures" / "tiny_soccer"
 
 
 def parse(*argv: str) -> argparse.Namespace:

@@ -4,6 +4,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -136,6 +137,7 @@ def mutation(draw):
     return path, text
 
 
+@pytest.mark.skipif(not TEXTS, reason="shared fixtures not present")
 @settings(max_examples=300, deadline=2000)
 @given(case=mutation())
 def test_mutated_programs_only_give_diagnostics(case):
@@ -153,6 +155,3 @@ def test_mutated_programs_only_give_diagnostics(case):
         analysis.hover_at(path, offset)
         analysis.references_at(path, offset)
 
-
-if not TEXTS:  # pragma: no cover - the shared fixtures are missing
-    test_mutated_programs_only_give_diagnostics = None  # noqa: F811

@@ -7,7 +7,6 @@ from pathlib import Path
 
 import pytest
 
-from xabsl.compiler.compile_command import register  # noqa: F401  (the command exists)
 from xabsl.cli import main
 from xabsl.runtime.trace import ExitStatus, run_trace
 

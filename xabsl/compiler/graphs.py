@@ -275,7 +275,7 @@ def option_graph_dot(model: M.Model, option_name: str, *, links: Links = NO_LINK
            f"  graph{_attrs(id='option_graph_' + option.name, rankdir='TB', nodesep='0.4', ranksep='0.5', fontname='Helvetica', fontsize='10', tooltip=option.name)};",
            f"  node{_attrs(fontname='Helvetica', fontsize='10')};",
            f"  edge{_attrs(fontname='Helvetica', fontsize='9')};",
-           f"  subgraph cluster_states {{",
+           "  subgraph cluster_states {",
            f"    graph{_attrs(id='cluster_states', label=option.name, style='rounded', color='#888888', URL=links.option_url(option.name))};"]
     for state in option.states:
         out.append(f"    {dot_quote(state_node_id(state.name))}{_attrs(**_state_attrs(option, state, links))};")

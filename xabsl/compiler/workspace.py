@@ -13,7 +13,7 @@ from pathlib import Path
 from .. import diagnostics as D
 from ..diagnostics import Diagnostic, sorted_diagnostics
 from ..gc_pause import paused_gc
-from ..source import SourceFile, Span
+from ..source import Span
 from . import CompileResult
 from . import model as M
 from .checks import check_graph, check_option

@@ -13,7 +13,7 @@ from pathlib import Path
 
 from .. import diagnostics as D
 from ..diagnostics import Diagnostic
-from ..source import SourceFile, Span, cover
+from ..source import SourceFile, cover
 from . import ast as A
 from .build import AstBuilder
 from .lalr import ParseError, Tables

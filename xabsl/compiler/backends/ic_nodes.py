@@ -11,7 +11,7 @@ building nodes, so the printer never looks at values.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Union
 
 # The line terminator of every IC line, the last one included (spec 1.1).

@@ -1,0 +1,54 @@
+"""What the semantic passes share: how they name types, point at places and suggest names."""
+from __future__ import annotations
+
+import difflib
+from dataclasses import dataclass
+
+from ...parser import ast as A
+from ...source import Span
+from .. import model as M
+
+TYPE_NAMES = {M.TypeKind.DECIMAL: "decimal", M.TypeKind.BOOLEAN: "boolean", M.TypeKind.ENUM: "enumerated"}
+
+
+def type_word(t: M.ValueType | None) -> str:
+    if t is None:
+        return "invalid"
+    if t.kind is M.TypeKind.ENUM:
+        return f"`{t.enum_name}` value"
+    return f"{TYPE_NAMES[t.kind]} value"
+
+
+def did_you_mean(name: str, candidates) -> str:
+    matches = difflib.get_close_matches(name, sorted(set(candidates)), n=3, cutoff=0.6)
+    if not matches:
+        return ""
+    return "did you mean " + " or ".join(f"`{m}`" for m in matches) + "?"
+
+
+def location_of(span: Span) -> str:
+    """`file:line:col` of a span, for messages that point at a second place."""
+    return f"{span.file.name}:{span.line}:{span.col}"
+
+
+def doc_of(text: A.Text | None) -> str:
+    return text.value if text is not None else ""
+
+
+def text_of(t: A.Text | None) -> str | None:
+    return t.value if t is not None else None
+
+
+def describe_decl(d) -> str:
+    if isinstance(d, M.Constant):
+        return "a constant"
+    if isinstance(d, M.InputSymbol):
+        return f"a {d.type} input symbol"
+    return f"a {d.type} {d.kind.value} symbol"
+
+
+@dataclass
+class Reference:
+    """A use of a declared thing: where it is written and what it denotes."""
+    span: Span
+    target: object
