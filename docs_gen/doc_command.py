@@ -19,9 +19,7 @@ import time
 from pathlib import Path
 from typing import TextIO
 
-EXIT_OK = 0
-EXIT_ERRORS = 1
-EXIT_USAGE = 2
+from xabsl.cli import EXIT_ERRORS, EXIT_OK, EXIT_USAGE
 
 
 def register(subparsers) -> argparse.ArgumentParser:

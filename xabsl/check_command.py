@@ -4,6 +4,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from .cli import EXIT_ERRORS, EXIT_OK, EXIT_USAGE
 from .compiler.project import SOURCE_SUFFIXES
 from .diagnostics import render_json, render_text, summary_line
 from .gc_pause import paused_gc
@@ -49,7 +50,7 @@ def _check(args) -> int:
     problem = usable_root(args.agents_file)
     if problem:
         print(f"xabsl: error: {problem}", file=sys.stderr)
-        return 2
+        return EXIT_USAGE
     root = resolve_root(args.agents_file)
     result = compile_project(root)
     diags = result.diagnostics
@@ -61,5 +62,5 @@ def _check(args) -> int:
             print(render_text(d, result.sources.get, relative_to=base), end="\n\n", file=sys.stdout)
         print(summary_line(diags, len(result.sources)))
     if result.has_errors or (args.werror and diags):
-        return 1
-    return 0
+        return EXIT_ERRORS
+    return EXIT_OK

@@ -21,11 +21,8 @@ from typing import TextIO
 
 from .. import diagnostics as D
 from ..atomic import write_atomic
+from ..cli import EXIT_ERRORS, EXIT_OK, EXIT_USAGE
 from ..gc_pause import paused_gc
-
-EXIT_OK = 0
-EXIT_ERRORS = 1
-EXIT_USAGE = 2
 
 
 def register(subparsers) -> argparse.ArgumentParser:
