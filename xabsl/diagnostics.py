@@ -7,7 +7,6 @@ returns diagnostics as values; only `render_text` / `render_json` turn them into
 from __future__ import annotations
 
 import enum
-import json
 from dataclasses import dataclass, field
 from typing import Callable, Iterable
 
@@ -184,6 +183,8 @@ def render_text(diag: Diagnostic, source_of: Callable[[object], SourceFile | Non
 
 
 def render_json(diags: Iterable[Diagnostic]) -> str:
+    import json  # only JSON output needs it; a check's start-up does not
+
     return json.dumps([d.to_json() for d in diags], indent=2)
 
 

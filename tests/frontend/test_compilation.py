@@ -174,3 +174,9 @@ def test_model_resolves_references(tmp_path):
     assert [a.param.qualified for a in fo.value.left.args] == ["fn.a", "fn.c"]
     assert isinstance(fo.value.left.args[0].value, M.ParameterRef)
     assert co.value.type.enum_name == "color" and isinstance(co.value.then, M.ElementRef)
+
+
+def test_two_broken_conditions_are_not_a_repeated_condition(tmp_path):
+    decision = "if (nope1) goto a; else if (nope2) stay; else stay;"
+    result = compile_project(write_project(tmp_path, option_with(decision=decision)))
+    assert sorted(d.code for d in result.diagnostics) == ["X5552", "X5552"]

@@ -123,21 +123,31 @@ def _constant_value(expr) -> bool | None:
     return None
 
 
+# What identifies each kind of expression, besides its operands (`_expression_key`).
+_KEY_PARTS = {
+    M.DecimalLiteral: lambda e: e.value,
+    M.BooleanLiteral: lambda e: e.value,
+    M.ConstantRef: lambda e: e.constant.name,
+    M.OutputRef: lambda e: e.symbol.name,
+    M.ParameterRef: lambda e: e.param.qualified,
+    M.ElementRef: lambda e: e.element.qualified,
+    M.BuiltinRef: lambda e: e.builtin,
+    M.Arithmetic: lambda e: e.op,
+    M.Comparison: lambda e: e.op,
+    M.Logical: lambda e: e.op,
+}
+
+
 def _expression_key(expr) -> tuple:
     """A structural key of an expression, to recognise a condition repeated in an else-if chain."""
-    parts: list = [type(expr).__name__]
-    for attr in ("op", "value", "text", "enumerated"):
-        if hasattr(expr, attr):
-            parts.append(getattr(expr, attr))
-    for attr in ("symbol", "param", "element", "constant", "builtin"):
-        if hasattr(expr, attr):
-            target = getattr(expr, attr)
-            parts.append(getattr(target, "qualified", None) or getattr(target, "name", None) or target)
-    if isinstance(expr, M.InputRef):
-        parts.extend((a.param.name, _expression_key(a.value)) for a in expr.args)
-    else:
-        parts.extend(_expression_key(sub) for sub in M.subexpressions(expr))
-    return tuple(parts)
+    kind = type(expr)
+    if kind is M.InputRef:
+        return (kind, expr.symbol.name, *((a.param.name, _expression_key(a.value)) for a in expr.args))
+    if kind is M.InvalidExpr:
+        return (kind, id(expr))  # an expression that did not resolve equals no other
+    part = _KEY_PARTS.get(kind)
+    head = (kind,) if part is None else (kind, part(expr))
+    return head + tuple(_expression_key(sub) for sub in M.subexpressions(expr))
 
 
 def _dead_branches(option: M.Option, diags: list[Diagnostic]) -> None:

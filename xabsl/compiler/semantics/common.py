@@ -1,7 +1,6 @@
 """What the semantic passes share: how they name types, point at places and suggest names."""
 from __future__ import annotations
 
-import difflib
 from dataclasses import dataclass
 
 from ...parser import ast as A
@@ -20,6 +19,8 @@ def type_word(t: M.ValueType | None) -> str:
 
 
 def did_you_mean(name: str, candidates) -> str:
+    import difflib  # only on errors
+
     matches = difflib.get_close_matches(name, sorted(set(candidates)), n=3, cutoff=0.6)
     if not matches:
         return ""
