@@ -24,6 +24,11 @@ class TypeKind(enum.Enum):
     BOOLEAN = "boolean"
     ENUM = "enumerated"
 
+    @property
+    def letter(self) -> str:
+        """d, b or e: how the intermediate code and the symbol table write the type."""
+        return self.value[0]
+
 
 @dataclass(frozen=True, eq=True)
 class ValueType:
@@ -39,7 +44,7 @@ class ValueType:
     @property
     def letter(self) -> str:
         """The type letter used by the intermediate code and the symbol table: d, b or e."""
-        return {TypeKind.DECIMAL: "d", TypeKind.BOOLEAN: "b", TypeKind.ENUM: "e"}[self.kind]
+        return self.kind.letter
 
     def __str__(self) -> str:
         if self.kind is TypeKind.ENUM:
