@@ -15,11 +15,10 @@ from dataclasses import dataclass
 from pathlib import Path, PurePosixPath
 
 from xabsl.atomic import write_atomic
+from xabsl.compiler.project import SOURCE_SUFFIXES, ParseCache, load_project, read_disk
 
-SOURCE_SUFFIXES = (".xabsl", ".yabsl")
 AGENTS_FILE_NAME = "agents.xabsl"
 
-_INCLUDE = re.compile(r'^\s*include\s+"([^"]*)"\s*;', re.MULTILINE)
 _AGENT = re.compile(r"^\s*agent\s+[A-Za-z_][\w.]*\s*\(", re.MULTILINE)
 _SKIPPED_DIRS = {".git", "node_modules", "__pycache__", ".venv"}
 
@@ -182,34 +181,20 @@ class Project:
 
     # -- the project tree --------------------------------------------------------------------
 
-    def includes_of(self, path: Path) -> list[Path]:
-        """Files named by the include directives of one file (relative to its directory)."""
-        try:
-            text, _ = decode(path.read_bytes())
-        except OSError:
-            return []
-        return [Path(os.path.normpath(path.parent / m.group(1))) for m in _INCLUDE.finditer(text)]
-
     def tree(self, compilation: list[Path] | None = None) -> dict:
         """The project tree: the agents file, its includes (transitively) and other sources.
 
-        `compilation` (the analysis service's file list) wins when given; otherwise the include
-        directives are followed textually.
+        `compilation` (the analysis service's file list) wins when given; otherwise the includes
+        are resolved by the compiler's own project loader, reading only files inside the root.
         """
-        included: list[Path] = []
         if compilation:
             included = [Path(os.path.normpath(p)) for p in compilation]
         else:
-            seen: set[Path] = set()
-            todo = [self.agents_file]
-            while todo:
-                current = todo.pop(0)
-                if current in seen:
-                    continue
-                seen.add(current)
-                included.append(current)
-                if self.relative(current) is not None:  # never read outside the root
-                    todo.extend(self.includes_of(current))
+            def read_inside(path: Path):
+                return read_disk(path) if self.relative(path) is not None else None
+
+            loaded = load_project(self.agents_file, ParseCache(), read_inside)
+            included = [f.path for f in loaded.files]
         files = []
         listed: set[str] = set()
         for path in included:
