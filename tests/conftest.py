@@ -1,7 +1,8 @@
 """Fixtures shared by every test suite: one headless Chromium for the whole session.
 
 Debian's chromium driven by Python Playwright (no downloaded browser). Playwright's sync API may
-run only once per process, so the docs and the editor tests share this one browser.
+run only once per process, so the docs and the editor tests share this one browser. Without it the
+browser tests fail (scripts/setup installs it); `-m "not browser"` leaves them out on purpose.
 """
 from __future__ import annotations
 
@@ -18,8 +19,9 @@ CHROMIUM_ARGS = ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-b
 @pytest.fixture(scope="session")
 def chromium():
     if not Path(CHROMIUM).exists():
-        pytest.skip("Debian chromium is not installed")
-    sync_api = pytest.importorskip("playwright.sync_api")
+        pytest.fail(f"Debian chromium is not installed at {CHROMIUM}: run scripts/setup, "
+                    "or leave the browser tests out with -m 'not browser'")
+    from playwright import sync_api
     with sync_api.sync_playwright() as playwright:
         browser = playwright.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
         yield browser

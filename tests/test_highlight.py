@@ -21,10 +21,10 @@ from pygments.token import (
     Whitespace,
 )
 
+from fixture_paths import TINY_SOCCER
 from xabsl.highlight import KEYWORDS, XabslLexer
 
 REPO = Path(__file__).resolve().parents[1]
-TINY_SOCCER = Path(__file__).resolve().parents[2] / "shared" / "fixtures" / "tiny_soccer"
 SOCCER_EXAMPLE = REPO / "examples" / "behaviors" / "soccer"
 
 
@@ -38,17 +38,15 @@ def tokens(text: str) -> list[tuple[object, str]]:
 
 
 def source_files(root: Path) -> list[Path]:
-    return sorted(root.rglob("*.xabsl")) if root.is_dir() else []
+    files = sorted(root.rglob("*.xabsl"))
+    assert files, f"no .xabsl files under {root}"
+    return files
 
 
 def lex_file_cases() -> list[object]:
     cases: list[object] = []
     for label, root in (("tiny_soccer", TINY_SOCCER), ("soccer", SOCCER_EXAMPLE)):
-        files = source_files(root)
-        if not files:
-            cases.append(pytest.param(None, id=f"{label}-absent", marks=pytest.mark.skip(
-                reason=f"{label} behavior not available")))
-        for path in files:
+        for path in source_files(root):
             cases.append(pytest.param(path, id=f"{label}/{path.relative_to(root)}"))
     return cases
 
@@ -64,8 +62,6 @@ def test_valid_files_have_no_error_tokens(path: Path) -> None:
 
 
 def test_example_behavior_is_present() -> None:
-    if not SOCCER_EXAMPLE.is_dir():
-        pytest.skip("example behavior not available")
     assert len(source_files(SOCCER_EXAMPLE / "Options")) >= 20
 
 
@@ -171,24 +167,25 @@ def test_declared_names() -> None:
     assert (Keyword, "behavior") in toks
 
 
-def test_lexer_found_by_pygments() -> None:
-    from pygments.lexers import find_lexer_class_for_filename, get_lexer_by_name
-
+def assert_lexer_entry_point() -> None:
+    # The package is installed into the project's venv (scripts/setup), so a missing entry point
+    # is a packaging bug, not a reason to skip.
     installed = any(
         ep.name == "xabsl" for ep in importlib.metadata.entry_points(group="pygments.lexers")
     )
-    if not installed:
-        pytest.skip("xabsl package not installed: pygments entry point absent")
+    assert installed, "xabsl's pygments entry point is absent: is the package installed (pip install -e .)?"
+
+
+def test_lexer_found_by_pygments() -> None:
+    from pygments.lexers import find_lexer_class_for_filename, get_lexer_by_name
+
+    assert_lexer_entry_point()
     assert isinstance(get_lexer_by_name("xabsl"), XabslLexer)
     assert find_lexer_class_for_filename("agents.xabsl").__name__ == "XabslLexer"
 
 
 def test_pygmentize_command() -> None:
-    installed = any(
-        ep.name == "xabsl" for ep in importlib.metadata.entry_points(group="pygments.lexers")
-    )
-    if not installed:
-        pytest.skip("xabsl package not installed: pygments entry point absent")
+    assert_lexer_entry_point()
     result = subprocess.run(
         [sys.executable, "-m", "pygments", "-l", "xabsl", "-f", "html"],
         input="option o { initial state s { action { } } }\n",

@@ -2,6 +2,11 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 set(XABSL_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
+# tiny_soccer's reference outputs: the repository's one copy, which the Python tests read too.
+get_filename_component(XABSL_TINY_SOCCER ${CMAKE_CURRENT_SOURCE_DIR}/../../tests/fixtures/tiny_soccer/expected ABSOLUTE)
+if(NOT EXISTS ${XABSL_TINY_SOCCER}/tiny_soccer.ic)
+  message(FATAL_ERROR "test fixture missing: ${XABSL_TINY_SOCCER}/tiny_soccer.ic")
+endif()
 
 add_executable(engine_tests
   test_worked_example.cpp
@@ -13,13 +18,15 @@ add_executable(engine_tests
   test_compat.cpp
 )
 target_link_libraries(engine_tests PRIVATE xabsl_trace GTest::gtest_main)
-target_compile_definitions(engine_tests PRIVATE XABSL_TEST_DATA="${XABSL_TEST_DATA}")
+target_compile_definitions(engine_tests PRIVATE XABSL_TEST_DATA="${XABSL_TEST_DATA}"
+  XABSL_TINY_SOCCER="${XABSL_TINY_SOCCER}")
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 30)
 
 # Separate binary: it replaces the global operator new to count allocations.
 add_executable(alloc_tests test_no_allocation.cpp)
 target_link_libraries(alloc_tests PRIVATE xabsl_trace GTest::gtest_main)
-target_compile_definitions(alloc_tests PRIVATE XABSL_TEST_DATA="${XABSL_TEST_DATA}")
+target_compile_definitions(alloc_tests PRIVATE XABSL_TEST_DATA="${XABSL_TEST_DATA}"
+  XABSL_TINY_SOCCER="${XABSL_TINY_SOCCER}")
 gtest_discover_tests(alloc_tests DISCOVERY_TIMEOUT 30)
 
 # The real xabsl-run binary against all 8 reference traces.
@@ -30,16 +37,16 @@ if(TARGET xabsl-run)
         add_test(NAME xabsl_run.${agent}.seed${seed}.hold${hold}
           COMMAND ${CMAKE_COMMAND}
             -DRUN=$<TARGET_FILE:xabsl-run>
-            -DIC=${XABSL_TEST_DATA}/tiny_soccer/tiny_soccer.ic
+            -DIC=${XABSL_TINY_SOCCER}/tiny_soccer.ic
             -DAGENT=${agent} -DSEED=${seed} -DHOLD=${hold}
-            -DEXPECTED=${XABSL_TEST_DATA}/tiny_soccer/${agent}.seed${seed}.hold${hold}.txt
+            -DEXPECTED=${XABSL_TINY_SOCCER}/${agent}.seed${seed}.hold${hold}.txt
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/trace.${agent}.seed${seed}.hold${hold}.txt
             -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_trace.cmake)
       endforeach()
     endforeach()
   endforeach()
   add_test(NAME xabsl_run.exit_codes
-    COMMAND ${CMAKE_COMMAND} -DRUN=$<TARGET_FILE:xabsl-run> -DDATA=${XABSL_TEST_DATA}
+    COMMAND ${CMAKE_COMMAND} -DRUN=$<TARGET_FILE:xabsl-run> -DTINY_SOCCER=${XABSL_TINY_SOCCER}
       -DWORK=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/exit_codes.cmake)
   add_test(NAME minimal_host COMMAND minimal_host)
 endif()

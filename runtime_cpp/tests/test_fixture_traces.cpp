@@ -27,7 +27,7 @@ class FixtureTrace : public ::testing::TestWithParam<TraceCase> {};
 TEST_P(FixtureTrace, MatchesReference) {
   const TraceCase& c = GetParam();
   std::ostringstream out, err;
-  std::string dir = XABSL_TEST_DATA "/tiny_soccer/";
+  std::string dir = XABSL_TINY_SOCCER "/";
   int rc = trace::runDriver({"--ic", dir + "tiny_soccer.ic", "--agent", c.agent, "--ticks", "500", "--seed",
                              std::to_string(c.seed), "--hold", std::to_string(c.hold)},
                             out, err);
@@ -49,7 +49,7 @@ INSTANTIATE_TEST_SUITE_P(TinySoccer, FixtureTrace,
                          });
 
 TEST(Summary, IsOneLineWithStableChecksum) {
-  std::string dir = XABSL_TEST_DATA "/tiny_soccer/";
+  std::string dir = XABSL_TINY_SOCCER "/";
   std::string sums[2];
   for (auto& s : sums) {
     std::ostringstream out, err;

@@ -208,8 +208,8 @@ struct TinySoccer {
   std::string ic;
   TinySoccer() {
     std::string err;
-    EXPECT_TRUE(table.parse(readFile(XABSL_TEST_DATA "/tiny_soccer/tiny_soccer.syms"), err)) << err;
-    ic = readFile(XABSL_TEST_DATA "/tiny_soccer/tiny_soccer.ic");
+    EXPECT_TRUE(table.parse(readFile(XABSL_TINY_SOCCER "/tiny_soccer.syms"), err)) << err;
+    ic = readFile(XABSL_TINY_SOCCER "/tiny_soccer.ic");
   }
   LoadResult load(const std::string& text, bool run) {
     Engine e;

@@ -28,8 +28,8 @@ namespace {
 TEST(NoAllocation, TinySoccerTicks) {
   trace::SymbolTable table;
   std::string err;
-  ASSERT_TRUE(table.parse(readFile(XABSL_TEST_DATA "/tiny_soccer/tiny_soccer.syms"), err));
-  std::string ic = readFile(XABSL_TEST_DATA "/tiny_soccer/tiny_soccer.ic");
+  ASSERT_TRUE(table.parse(readFile(XABSL_TINY_SOCCER "/tiny_soccer.syms"), err));
+  std::string ic = readFile(XABSL_TINY_SOCCER "/tiny_soccer.ic");
   for (const char* agent : {"soccer", "striker_test"}) {
     Engine engine;
     trace::RandomHost host(table, 1, 1);

@@ -11,9 +11,10 @@ from pathlib import Path
 
 import pytest
 
+from fixture_paths import TINY_SOCCER as FIXTURE
+
 REPO = Path(__file__).resolve().parents[2]
 GOLDEN = REPO / "tests" / "golden"
-FIXTURE = Path(__file__).resolve().parents[3] / "shared" / "fixtures" / "tiny_soccer"
 ENGINE = REPO / "build" / "cpp" / "xabsl-run"
 UPDATE = os.environ.get("XABSL_UPDATE_GOLDENS") == "1"
 
@@ -36,8 +37,6 @@ def compile_ok(agents: Path):
 def case_paths(case: str) -> tuple[Path, Path, Path]:
     """(agents file, expected IC, expected symbol table) of a golden case."""
     if case == "tiny_soccer":
-        if not FIXTURE.is_dir():
-            pytest.skip("the shared tiny_soccer fixture is not available")
         return (FIXTURE / "agents.xabsl", FIXTURE / "expected" / "tiny_soccer.ic",
                 FIXTURE / "expected" / "tiny_soccer.syms")
     d = GOLDEN / case
@@ -52,8 +51,11 @@ def check_golden(expected: Path, actual: bytes, writable: bool) -> None:
     assert actual == expected.read_bytes()
 
 
-def engine_available() -> bool:
-    return ENGINE.is_file() and os.access(ENGINE, os.X_OK)
+def require_engine() -> None:
+    """Fail (not skip) without the C++ driver: scripts/setup builds it, and a test that quietly
+    does not run would hide that."""
+    if not (ENGINE.is_file() and os.access(ENGINE, os.X_OK)):
+        pytest.fail(f"{ENGINE.relative_to(REPO)} is not built: run scripts/cpp-build")
 
 
 def copy_case(case: str, target: Path) -> Path:

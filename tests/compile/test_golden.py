@@ -11,7 +11,7 @@ import subprocess
 
 import pytest
 
-from golden_cases import (OWN_CASES, case_paths, check_golden, compile_ok, engine_available, ENGINE)
+from golden_cases import (OWN_CASES, case_paths, check_golden, compile_ok, ENGINE, require_engine)
 from ic_reader import read_ic
 from xabsl.compiler.backends.ic import emit_ic
 from xabsl.compiler.backends.symtab import emit_symtab
@@ -60,8 +60,7 @@ def test_reader_accepts(case):
 
 @pytest.mark.parametrize("case", CASES)
 def test_engine_loads(case, tmp_path):
-    if not engine_available():
-        pytest.skip("build/cpp/xabsl-run is not built")
+    require_engine()
     agents, _, _ = case_paths(case)
     model = compile_ok(agents).model
     ic = tmp_path / "behavior.ic"
@@ -96,8 +95,6 @@ def test_synthetic_behavior(tmp_path):
 
     from golden_cases import REPO
     bench = REPO / "bench"
-    if not (bench / "synthetic.py").is_file():
-        pytest.skip("bench/synthetic.py is not there")
     sys.path.insert(0, str(bench))
     try:
         from synthetic import generate
@@ -108,9 +105,9 @@ def test_synthetic_behavior(tmp_path):
     ic, syms = emit_ic(model), emit_symtab(model)
     program = read_ic(ic, syms, boolean_q=False)
     assert len(program.options) == 20
-    if engine_available():
-        (tmp_path / "b.ic").write_bytes(ic.encode("ascii"))
-        (tmp_path / "b.syms").write_text(syms)
-        run = subprocess.run([str(ENGINE), "--ic", str(tmp_path / "b.ic"), "--ticks", "100", "--summary"],
-                             capture_output=True, text=True, timeout=60)
-        assert run.returncode == 0, run.stderr
+    require_engine()
+    (tmp_path / "b.ic").write_bytes(ic.encode("ascii"))
+    (tmp_path / "b.syms").write_text(syms)
+    run = subprocess.run([str(ENGINE), "--ic", str(tmp_path / "b.ic"), "--ticks", "100", "--summary"],
+                         capture_output=True, text=True, timeout=60)
+    assert run.returncode == 0, run.stderr

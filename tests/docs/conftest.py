@@ -6,8 +6,9 @@ from pathlib import Path
 
 import pytest
 
+from fixture_paths import TINY_SOCCER as FIXTURE
+
 REPO = Path(__file__).resolve().parents[2]
-FIXTURE = Path(__file__).resolve().parents[3] / "shared" / "fixtures" / "tiny_soccer"
 EXAMPLE = REPO / "examples" / "behaviors" / "soccer"
 
 BEHAVIORS = {"tiny_soccer": FIXTURE, "soccer_example": EXAMPLE}
@@ -28,8 +29,6 @@ class Compiled:
 
 
 def _compile(directory: Path):
-    if not (directory / "agents.xabsl").is_file():
-        pytest.skip(f"{directory.name} behavior is not present")
     from xabsl.compiler import compile_project
     result = compile_project(directory / "agents.xabsl")
     assert not result.has_errors, [d.message for d in result.diagnostics]

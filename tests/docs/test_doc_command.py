@@ -4,14 +4,12 @@ from __future__ import annotations
 import argparse
 import io
 import shutil
-from pathlib import Path
 
 import pytest
 
 from docs_gen import MARKER, check_links
 from docs_gen.doc_command import ProgressBar, register, run
-
-FIXTURE = Path(__file__).resolve().parents[3] / "shared" / "fixtures" / "tiny_soccer"
+from fixture_paths import TINY_SOCCER as FIXTURE
 
 
 def parse(*argv: str) -> argparse.Namespace:
@@ -28,8 +26,6 @@ def doc(*argv: str) -> tuple[int, str]:
 
 @pytest.fixture
 def fixture_copy(tmp_path):
-    if not (FIXTURE / "agents.xabsl").is_file():
-        pytest.skip("tiny_soccer fixture is not present")
     copy = tmp_path / "tiny_soccer"
     shutil.copytree(FIXTURE, copy, ignore=shutil.ignore_patterns("expected"))
     return copy

@@ -1,7 +1,7 @@
 """Fixtures for the IDE tests: a copy of the example behavior, a running `xabsl edit`, Chromium.
 
 The browser is the session's Debian chromium (`chromium` in tests/conftest.py); tests that need it
-are marked `browser` and skip when it or the front-end bundle is missing.
+are marked `browser` and fail when it or the front-end bundle is missing (scripts/setup makes both).
 """
 from __future__ import annotations
 
@@ -18,7 +18,6 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[2]
 EXAMPLE = REPO / "examples" / "behaviors" / "soccer"
-FIXTURE = REPO.parent / "shared" / "fixtures" / "tiny_soccer"
 BUNDLE = REPO / "editor" / "static" / "vendor" / "codemirror.js"
 
 
@@ -64,11 +63,8 @@ class IdeServer:
 
 
 def copy_behavior(target: Path) -> Path:
-    for source in (EXAMPLE, FIXTURE):
-        if (source / "agents.xabsl").is_file():
-            shutil.copytree(source, target, ignore=shutil.ignore_patterns("expected", "build"))
-            return target
-    pytest.skip("no example behavior")
+    shutil.copytree(EXAMPLE, target, ignore=shutil.ignore_patterns("expected", "build"))
+    return target
 
 
 @pytest.fixture
@@ -79,7 +75,7 @@ def behavior_copy(tmp_path) -> Path:
 @pytest.fixture
 def ide(behavior_copy, tmp_path):
     if not BUNDLE.is_file():
-        pytest.skip("front-end bundle not built (cd editor/frontend && npm ci && npm run build)")
+        pytest.fail("front-end bundle not built: run scripts/setup (or cd editor/frontend && npm ci && npm run build)")
     server = IdeServer(behavior_copy, tmp_path / "server.log")
     yield server
     server.stop()

@@ -11,17 +11,6 @@ pytestmark = pytest.mark.browser
 OPTION_FILE = "Options/go_to_ball.xabsl"
 
 
-def _workspace_available() -> bool:
-    try:
-        from xabsl.compiler.workspace import Workspace  # noqa: F401
-    except ImportError:
-        return False
-    return True
-
-
-needs_analysis = pytest.mark.skipif(not _workspace_available(), reason="analysis service not available")
-
-
 def open_file(page, path: str) -> None:
     page.click(f'li.file[data-path="{path}"]')
     page.wait_for_selector(f'.tab.active[data-path="{path}"]')
@@ -53,7 +42,6 @@ def wait_for_graph(page, state: str, timeout: float = 10000) -> None:
     page.wait_for_selector(f'#option-graph g.node[id="state_{state}"]', timeout=timeout)
 
 
-@needs_analysis
 def test_adding_a_state_adds_its_node_to_the_graph(ide_page):
     page = ide_page
     open_file(page, OPTION_FILE)
@@ -69,7 +57,6 @@ def test_adding_a_state_adds_its_node_to_the_graph(ide_page):
         assert page.locator(f'#option-graph g.node[id="state_{state}"]').count() == 1
 
 
-@needs_analysis
 def test_an_error_is_shown_at_its_line_and_the_graph_dims(ide_page):
     page = ide_page
     open_file(page, OPTION_FILE)
@@ -94,7 +81,6 @@ def test_an_error_is_shown_at_its_line_and_the_graph_dims(ide_page):
     assert cursor_line(page) == line
 
 
-@needs_analysis
 def test_completion_after_goto_offers_the_states_of_the_option(ide_page):
     page = ide_page
     open_file(page, OPTION_FILE)
@@ -111,7 +97,6 @@ def test_completion_after_goto_offers_the_states_of_the_option(ide_page):
         assert state in labels, labels
 
 
-@needs_analysis
 def test_clicking_a_graph_node_moves_the_cursor_to_its_state(ide_page):
     page = ide_page
     open_file(page, OPTION_FILE)
@@ -176,7 +161,6 @@ def test_a_file_changed_on_disk_offers_reload_or_keep_mine(ide_page, behavior_co
     assert page.locator(f'.tab.dirty[data-path="{OPTION_FILE}"]').count() == 0
 
 
-@needs_analysis
 def test_hover_shows_the_doc_comment_and_f12_goes_to_the_definition(ide_page):
     page = ide_page
     open_file(page, OPTION_FILE)
@@ -197,7 +181,6 @@ def test_hover_shows_the_doc_comment_and_f12_goes_to_the_definition(ide_page):
                            arg=expected)
 
 
-@needs_analysis
 def test_an_edit_that_keeps_the_graph_does_not_redraw_it(ide_page):
     page = ide_page
     open_file(page, OPTION_FILE)
@@ -216,7 +199,6 @@ def test_an_edit_that_keeps_the_graph_does_not_redraw_it(ide_page):
     assert before == after
 
 
-@needs_analysis
 def test_agents_view_colours_the_current_option_and_its_nodes_open_options(ide_page):
     page = ide_page
     open_file(page, OPTION_FILE)
@@ -235,7 +217,6 @@ def test_agents_view_colours_the_current_option_and_its_nodes_open_options(ide_p
     assert re.search(rf"^option\s+{option}\b", editor_text(page), re.MULTILINE)
 
 
-@needs_analysis
 def test_find_references_and_project_search_list_locations_that_jump(ide_page):
     page = ide_page
     open_file(page, OPTION_FILE)
@@ -273,7 +254,6 @@ def test_a_crlf_file_opens_clean_and_keeps_its_line_ends(ide_page, behavior_copy
     assert data.count(b"\n") == data.count(b"\r\n")
 
 
-@needs_analysis
 def test_decision_view_shows_the_tree_of_the_state_under_the_cursor(ide_page):
     page = ide_page
     open_file(page, OPTION_FILE)
@@ -288,7 +268,6 @@ def test_decision_view_shows_the_tree_of_the_state_under_the_cursor(ide_page):
     assert "goto" in labels or "stay" in labels
 
 
-@needs_analysis
 def test_alt_left_goes_back_after_go_to_definition(ide_page):
     page = ide_page
     open_file(page, OPTION_FILE)
@@ -308,7 +287,6 @@ def test_alt_left_goes_back_after_go_to_definition(ide_page):
                            arg=start_line)
 
 
-@needs_analysis
 def test_a_syntax_error_keeps_the_last_good_graph_dimmed(ide_page):
     page = ide_page
     open_file(page, OPTION_FILE)
@@ -325,7 +303,6 @@ def test_a_syntax_error_keeps_the_last_good_graph_dimmed(ide_page):
     page.wait_for_function("() => !document.querySelector('#option-graph').classList.contains('stale')")
 
 
-@needs_analysis
 def test_signature_help_inside_a_call(ide_page):
     page = ide_page
     open_file(page, OPTION_FILE)
@@ -344,7 +321,6 @@ def test_signature_help_inside_a_call(ide_page):
     tooltip.wait_for(state="detached", timeout=10000)
 
 
-@needs_analysis
 def test_f2_renames_a_state_everywhere_in_the_option(ide_page):
     page = ide_page
     open_file(page, OPTION_FILE)
@@ -364,7 +340,6 @@ def test_f2_renames_a_state_everywhere_in_the_option(ide_page):
     assert page.locator(f'.tab.dirty[data-path="{OPTION_FILE}"]').count() == 1
 
 
-@needs_analysis
 def test_f2_renames_an_option_across_files_without_saving(ide_page, behavior_copy):
     page = ide_page
     open_file(page, OPTION_FILE)
@@ -383,7 +358,6 @@ def test_f2_renames_an_option_across_files_without_saving(ide_page, behavior_cop
     assert "go_to_ball" in callers[0].read_text()  # nothing saved
 
 
-@needs_analysis
 def test_completion_pops_up_in_code_but_not_in_comments(ide_page):
     page = ide_page
     open_file(page, OPTION_FILE)
@@ -403,7 +377,6 @@ def test_completion_pops_up_in_code_but_not_in_comments(ide_page):
     page.locator(".cm-tooltip-autocomplete").wait_for(timeout=10000)
 
 
-@needs_analysis
 def test_diagnostics_land_on_the_right_text_after_characters_beyond_the_bmp(ide_page):
     page = ide_page
     open_file(page, OPTION_FILE)
@@ -420,7 +393,6 @@ def test_diagnostics_land_on_the_right_text_after_characters_beyond_the_bmp(ide_
     page.wait_for_function("() => [...document.querySelectorAll('.cm-lintRange-error')].some(e => e.textContent === 'nowhere')")
 
 
-@needs_analysis
 def test_breadcrumbs_follow_the_cursor_and_find_marks_graph_nodes(ide_page):
     page = ide_page
     open_file(page, OPTION_FILE)

@@ -12,7 +12,7 @@ HERE = Path(__file__).resolve().parent
 
 def test_browser_module_units():
     if shutil.which("node") is None:
-        pytest.skip("node is not installed")
+        pytest.fail("node is not installed (scripts/setup installs it)")
     result = subprocess.run(["node", "--test", str(HERE / "js" / "units.test.mjs")], capture_output=True,
                             text=True, timeout=120)
     assert result.returncode == 0, result.stdout + result.stderr

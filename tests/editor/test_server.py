@@ -15,22 +15,13 @@ from editor.server import edit_command, project as project_module
 from editor.server.app import create_app
 from editor.server.positions import OffsetMap
 from editor.server.project import Project, UsageError
-
-FIXTURE = Path(__file__).resolve().parents[3] / "shared" / "fixtures" / "tiny_soccer"
-EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "behaviors" / "soccer"
-
-
-def _behavior_source() -> Path:
-    for candidate in (FIXTURE, EXAMPLE):
-        if (candidate / "agents.xabsl").is_file():
-            return candidate
-    pytest.skip("no example behavior available")
+from fixture_paths import TINY_SOCCER as FIXTURE
 
 
 @pytest.fixture
 def behavior(tmp_path) -> Path:
     root = tmp_path / "behavior"
-    shutil.copytree(_behavior_source(), root, ignore=shutil.ignore_patterns("expected"))
+    shutil.copytree(FIXTURE, root, ignore=shutil.ignore_patterns("expected"))
     return root
 
 
@@ -39,17 +30,6 @@ def client(behavior):
     app = create_app(Project.open(behavior), watch=False, allowed_hosts=["testserver"])
     with TestClient(app) as test_client:
         yield test_client
-
-
-def _workspace_available() -> bool:
-    try:
-        from xabsl.compiler.workspace import Workspace  # noqa: F401
-    except ImportError:
-        return False
-    return True
-
-
-needs_workspace = pytest.mark.skipif(not _workspace_available(), reason="analysis service not available")
 
 
 # -- the project --------------------------------------------------------------------------------
@@ -309,7 +289,6 @@ def test_run_without_agents_file_is_a_usage_error(tmp_path, capsys):
 
 # -- analysis over the websocket (needs the analysis service) -------------------------------------
 
-@needs_workspace
 def test_edit_produces_diagnostics_and_graph(client, behavior):
     path = "Options/go_to_ball.xabsl"
     text = (behavior / path).read_text()
@@ -334,7 +313,6 @@ def test_edit_produces_diagnostics_and_graph(client, behavior):
         assert messages["graph"]["ok"] is False
 
 
-@needs_workspace
 def test_completion_after_goto_offers_states(client, behavior):
     path = "Options/go_to_ball.xabsl"
     text = (behavior / path).read_text()
@@ -380,7 +358,6 @@ def _request(ws, kind: str, **payload):
     return reply["result"]
 
 
-@needs_workspace
 def test_hover_definition_and_references(client, behavior):
     path = "Options/go_to_ball.xabsl"
     text = (behavior / path).read_text()
@@ -399,7 +376,6 @@ def test_hover_definition_and_references(client, behavior):
         assert _request(ws, "state", path=path, offset=goto) is not None
 
 
-@needs_workspace
 def test_project_search_finds_text_in_all_files_and_open_buffers(client, behavior):
     path = "Options/go_to_ball.xabsl"
     text = "// a unique_marker_word here\n" + (behavior / path).read_text()
@@ -413,7 +389,6 @@ def test_project_search_finds_text_in_all_files_and_open_buffers(client, behavio
         assert len(_request(ws, "search", query="option ")["matches"]) >= 4
 
 
-@needs_workspace
 def test_compile_writes_intermediate_code_and_symbol_table(behavior, tmp_path):
     out = tmp_path / "out"
     app = create_app(Project.open(behavior), out_dir=out, watch=False, allowed_hosts=["testserver"])
@@ -421,17 +396,13 @@ def test_compile_writes_intermediate_code_and_symbol_table(behavior, tmp_path):
         result = _request(ws, "compile")
         assert result["ok"], result
         assert {p.suffix for p in out.iterdir()} == {".ic", ".syms"}
-        if FIXTURE.is_dir() and behavior.name == "behavior" and (FIXTURE / "expected").is_dir() \
-                and _behavior_source() == FIXTURE:
-            expected = (FIXTURE / "expected" / "tiny_soccer.ic").read_bytes()
-            assert (out / "behavior.ic").read_bytes() == expected
+        assert (out / "behavior.ic").read_bytes() == (FIXTURE / "expected" / "tiny_soccer.ic").read_bytes()
         path = "Options/go_to_ball.xabsl"
         _open(ws, path, (behavior / path).read_text().replace("goto ", "goto nowhere_", 1))
         result = _request(ws, "compile")
         assert not result["ok"] and "error" in result["message"]
 
 
-@needs_workspace
 def test_documentation_preview_or_a_clear_not_available(client):
     with client.websocket_connect("/ws") as ws:
         result = _request(ws, "doc", option="go_to_ball")
@@ -442,7 +413,7 @@ def test_documentation_preview_or_a_clear_not_available(client):
 
 
 def test_the_xabsl_cli_runs_the_edit_subcommand(tmp_path, capsys):
-    cli = pytest.importorskip("xabsl.cli")
+    from xabsl import cli
     assert cli.main(["edit", str(tmp_path), "--no-browser"]) == 2  # no agents file there
     assert "no agents.xabsl" in capsys.readouterr().err
 
@@ -470,7 +441,6 @@ def test_the_tree_does_not_follow_includes_out_of_the_root(behavior, outside, mo
     assert all(not f["path"].startswith("..") for f in tree["files"])
 
 
-@needs_workspace
 def test_an_analysis_crash_is_reported_and_the_session_survives(client, monkeypatch, caplog):
     from editor.server import analysis as analysis_module
 

@@ -6,12 +6,12 @@ import subprocess
 import sys
 from pathlib import Path
 
+from fixture_paths import TINY_SOCCER as FIXTURE
 from xabsl.cli import main
 
 from .project_builder import option_with, write_project
 
 REPO = Path(__file__).resolve().parents[2]
-FIXTURE = REPO.parent / "shared" / "fixtures" / "tiny_soccer"
 
 
 def test_clean_behavior_exits_zero(capsys):

@@ -5,20 +5,18 @@ from pathlib import Path
 
 import pytest
 
+from fixture_paths import TINY_SOCCER as FIXTURE
 from xabsl.compiler import compile_project
 from xabsl.compiler import model as M
 
 from .project_builder import AGENTS, option_with, write_project
 
 REPO = Path(__file__).resolve().parents[2]
-FIXTURE = REPO.parent / "shared" / "fixtures" / "tiny_soccer"
 EXAMPLE = REPO / "examples" / "behaviors" / "soccer" / "agents.xabsl"
 
 
 @pytest.mark.parametrize("root", [FIXTURE / "agents.xabsl", EXAMPLE], ids=["tiny_soccer", "example"])
 def test_bundled_behaviors_check_clean(root):
-    if not root.exists():
-        pytest.skip("behavior not present")
     result = compile_project(root)
     assert result.diagnostics == []
     assert result.model.agents and all(a.root is not None for a in result.model.agents)

@@ -18,7 +18,7 @@ from xabsl.source import SourceFile
 
 REPO = Path(__file__).resolve().parents[2]
 SOURCES = sorted(REPO.glob("examples/**/*.xabsl")) + sorted(REPO.glob("tests/golden/**/*.xabsl")) + sorted(
-    (REPO.parent / "shared" / "fixtures").glob("**/*.xabsl"))
+    REPO.glob("tests/fixtures/**/*.xabsl"))
 GRAMMAR = resources.files("xabsl.parser").joinpath("xabsl.lark").read_text()
 LARK = Lark(GRAMMAR, parser="lalr", lexer="basic", start=_STARTS, transformer=AstBuilder(), maybe_placeholders=False)
 

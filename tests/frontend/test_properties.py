@@ -2,18 +2,16 @@
 from __future__ import annotations
 
 import re
-from pathlib import Path
 
-import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from fixture_paths import TINY_SOCCER as FIXTURE
 from xabsl.compiler import compile_project
 from xabsl.compiler.workspace import Workspace
 
 from .project_builder import write_project
 
-FIXTURE = Path(__file__).resolve().parents[3] / "shared" / "fixtures" / "tiny_soccer"
 
 # ---- generated valid programs ------------------------------------------------------------------
 # Types follow the context of project_builder.SYMBOLS: b (bool input), f (float input),
@@ -104,13 +102,7 @@ def test_generated_programs_check_clean(tmp_path, source):
 
 # ---- mutated programs --------------------------------------------------------------------------
 
-def _fixture_texts():
-    if not FIXTURE.is_dir():
-        return {}
-    return {p: p.read_text() for p in sorted(FIXTURE.rglob("*.xabsl"))}
-
-
-TEXTS = _fixture_texts()
+TEXTS = {p: p.read_text() for p in sorted(FIXTURE.rglob("*.xabsl"))}
 TOKEN = re.compile(r"/\*.*?\*/|//[^\n]*|\"[^\"]*\"|\[[^\]]*\]|[A-Za-z_@][A-Za-z0-9_.]*|\d+(?:\.\d*)?|&&|\|\||[<>=!]=|\S",
                    re.S)
 
@@ -137,7 +129,6 @@ def mutation(draw):
     return path, text
 
 
-@pytest.mark.skipif(not TEXTS, reason="shared fixtures not present")
 @settings(max_examples=300, deadline=2000)
 @given(case=mutation())
 def test_mutated_programs_only_give_diagnostics(case):

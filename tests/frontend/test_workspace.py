@@ -2,14 +2,11 @@
 from __future__ import annotations
 
 import shutil
-from pathlib import Path
 
 import pytest
 
+from fixture_paths import TINY_SOCCER as FIXTURE
 from xabsl.compiler.workspace import Workspace
-
-FIXTURE = Path(__file__).resolve().parents[3] / "shared" / "fixtures" / "tiny_soccer"
-pytestmark = pytest.mark.skipif(not FIXTURE.is_dir(), reason="shared fixtures not present")
 
 
 @pytest.fixture

@@ -7,12 +7,12 @@ from pathlib import Path
 
 import pytest
 
+from fixture_paths import TINY_SOCCER as FIXTURE
 from xabsl.cli import main
 from xabsl.runtime.trace import ExitStatus, run_trace
 
 ROOT = Path(__file__).resolve().parents[2]
 XABSL_RUN = ROOT / "build" / "cpp" / "xabsl-run"
-FIXTURE = ROOT.parent / "shared" / "fixtures" / "tiny_soccer"
 EXAMPLE = ROOT / "examples" / "behaviors" / "soccer" / "agents.xabsl"
 
 
@@ -38,7 +38,6 @@ def _driver_trace(ic: Path, syms: Path, agent: str, ticks: int, seed: int, hold:
     return "".join(line for line in proc.stdout.splitlines(keepends=True) if not line.startswith("#"))
 
 
-@pytest.mark.skipif(not FIXTURE.is_dir(), reason="shared fixtures not present")
 @pytest.mark.parametrize("agent,seed,hold", [("soccer", 1, 30), ("striker_test", 2, 1)])
 def test_fixture_from_source_reproduces_the_reference_trace(tmp_path, agent, seed, hold):
     ic, syms = _compile(FIXTURE / "agents.xabsl", tmp_path)
@@ -48,8 +47,7 @@ def test_fixture_from_source_reproduces_the_reference_trace(tmp_path, agent, see
 
 @pytest.mark.parametrize("agent", ["soccer", "passing_challenge"])
 def test_example_behavior_runs_the_same_in_both_engines(tmp_path, agent):
-    if not XABSL_RUN.exists():
-        pytest.skip("the C++ build (scripts/cpp-build) is missing")
+    assert XABSL_RUN.exists(), "the C++ build is missing: run scripts/cpp-build"
     ic, syms = _compile(EXAMPLE, tmp_path)
     python = _binding_trace(ic, syms, agent=agent, ticks=300, seed=3, hold=10)
     native = _driver_trace(ic, syms, agent, 300, 3, 10)

@@ -44,9 +44,10 @@ def test_compiled_synthetic(tmp_path):
     env = dict(os.environ, PYTHONPATH=str(ROOT), SKBUILD_EDITABLE_VERBOSE="0")
     gen = subprocess.run([sys.executable, str(ROOT / "bench" / "synthetic.py"), str(tmp_path / "src")],
                          env=env, capture_output=True, text=True)
+    # A generator or compiler failure is a failure of this test, never a reason to skip it.
+    assert gen.returncode == 0, gen.stderr
     comp = subprocess.run([sys.executable, "-m", "xabsl", "compile", str(tmp_path / "src" / "agents.xabsl"),
                            "-o", str(tmp_path / "s.ic"), "--symbol-table", str(tmp_path / "s.syms")],
-                          env=env, capture_output=True, text=True) if gen.returncode == 0 else gen
-    if comp.returncode != 0 or not (tmp_path / "s.ic").exists():
-        pytest.skip("the compiler or bench/synthetic.py is not usable here")
+                          env=env, capture_output=True, text=True)
+    assert comp.returncode == 0 and (tmp_path / "s.ic").exists(), comp.stderr
     _compare(tmp_path / "s.ic", tmp_path / "s.syms", 300, 1)
