@@ -74,6 +74,7 @@ CALL_CYCLE = _code("XB108", "option-call-cycle", "Options that call each other i
 NO_AGENTS = _code("XB109", "agents-file-count", "A compilation needs exactly one agents file.")
 INCLUDE_CYCLE = _code("XB110", "include-cycle", "Files that include each other in a cycle.")
 UNREADABLE = _code("XB111", "unreadable-file", "A file that cannot be read.")
+BAD_INCLUDE_PATH = _code("XB112", "impossible-include-path", "An include path no file can have: a NUL byte, a character file names cannot hold, or a name too long.")
 MISSING_KIND = _code("XB201", "missing-symbol-kind", "A symbol declared without `input`, `output` or `internal` (read as an input symbol).")
 INTERNAL_ENUM_USE = _code("XB202", "internal-enumeration-outside", "An internal enumeration used by a host-provided symbol or parameter.")
 SYMBOL_TWIN = _code("XB203", "symbol-name-twin", "Two constants or symbols share a name, so every use of it is ambiguous.")

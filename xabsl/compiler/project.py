@@ -2,10 +2,12 @@
 
 Files are identified by their normalised absolute path, so one file reached by two paths is one
 file, and include cycles are reported and cut instead of looping. Parsing goes through a
-`ParseCache` keyed by file content, so a re-check parses only files whose text changed.
+`ParseCache` keyed by file content, so a re-check parses only files whose text changed. An include
+path no file system can hold (a NUL byte, a name too long) is a diagnostic like any other.
 """
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
@@ -53,7 +55,7 @@ def read_disk(path: Path) -> tuple[str, str] | None:
     """The text and encoding of a file on disk, or None when it cannot be read."""
     try:
         return decode(path.read_bytes())
-    except OSError:
+    except (OSError, ValueError):   # ValueError: a path the OS cannot take (NUL, lone surrogate)
         return None
 
 
@@ -68,19 +70,47 @@ def normalise(path: Path) -> Path:
     return Path(path).expanduser().resolve()
 
 
+def shown(raw: str) -> str:
+    """An include path as messages quote it: control characters and lone surrogates escaped, so
+    a message never carries a NUL or a terminal escape, and always prints."""
+    return "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii") for c in raw)
+
+
+def include_target(directory: Path, raw: str) -> Path | str:
+    """The normalised path an include names (relative to `directory`; a leading "/" is joined
+    too, as the reference does), or why no file can have that path."""
+    if "\0" in raw:
+        return "it contains a NUL byte"
+    try:
+        target = normalise(directory / raw.lstrip("/"))
+        target.lstat()  # what the OS refuses to look up (a name too long) is said here, once
+    except (FileNotFoundError, NotADirectoryError):
+        return target  # a missing file: reported where the include is read
+    except UnicodeEncodeError:  # a lone surrogate, from an editor buffer
+        return "it contains a character that file names cannot hold"
+    except OSError as exc:
+        return exc.strerror or str(exc)
+    except ValueError as exc:
+        return str(exc)
+    return target
+
+
 def load_project(root: Path, cache: ParseCache,
                  read: Callable[[Path], tuple[str, str] | None] = read_disk) -> LoadedProject:
     """Load `root` and every file reached through includes."""
-    root = normalise(root)
     diags: list[Diagnostic] = []
     files: list[ParsedFile] = []
     done: set[Path] = set()
     visiting: list[Path] = []
 
-    content = read(root)
+    try:
+        root = normalise(root)
+        content = read(root)
+    except (OSError, ValueError):   # a root path the OS cannot take
+        content = None
     if content is None:
-        diags.append(D.error(D.UNREADABLE, f"cannot read `{root}`", None, file=root))
-        return LoadedProject(root, files, diags)
+        diags.append(D.error(D.UNREADABLE, f"cannot read `{shown(str(root))}`", None, file=root))
+        return LoadedProject(Path(root), files, diags)
 
     def visit(path: Path, content: tuple[str, str]) -> None:
         done.add(path)
@@ -91,18 +121,22 @@ def load_project(root: Path, cache: ParseCache,
         for inc in parsed.ast.includes:
             raw = inc.path.value
             if raw in seen_strings:
-                diags.append(D.error(D.DUPLICATE_INCLUDE, f'"{raw}" is included twice in this file', inc.span))
+                diags.append(D.error(D.DUPLICATE_INCLUDE, f'"{shown(raw)}" is included twice in this file', inc.span))
                 continue
             seen_strings.add(raw)
             if not raw.endswith(SOURCE_SUFFIXES):
-                diags.append(D.error(D.INCLUDE_EXTENSION, f'included file "{raw}" does not end in .xabsl or .yabsl',
-                                     inc.path.span))
+                diags.append(D.error(D.INCLUDE_EXTENSION,
+                                     f'included file "{shown(raw)}" does not end in .xabsl or .yabsl', inc.path.span))
                 continue
-            # Relative to the including file; a leading "/" is joined too, as the reference does.
             key = (path.parent, raw)
             target = cache.resolved.get(key)
             if target is None:
-                target = cache.resolved[key] = normalise(path.parent / raw.lstrip("/"))
+                target = include_target(path.parent, raw)
+                if isinstance(target, str):
+                    diags.append(D.error(D.BAD_INCLUDE_PATH,
+                                         f'include path "{shown(raw)}" cannot name a file: {target}', inc.path.span))
+                    continue
+                cache.resolved[key] = target
             if target in visiting:
                 chain = " -> ".join(p.name for p in visiting[visiting.index(target):]) + f" -> {target.name}"
                 diags.append(D.warning(D.INCLUDE_CYCLE, f"include cycle: {chain}", inc.span,
@@ -110,13 +144,16 @@ def load_project(root: Path, cache: ParseCache,
                 continue
             if target in done:
                 continue
-            sub = read(target)
+            try:
+                sub = read(target)
+            except (OSError, ValueError):   # a reader that does not catch what the OS refuses
+                sub = None
             if sub is None:
-                if target.exists():
-                    diags.append(D.error(D.UNREADABLE, f'cannot read included file "{raw}"', inc.path.span))
+                if os.path.exists(target):
+                    diags.append(D.error(D.UNREADABLE, f'cannot read included file "{shown(raw)}"', inc.path.span))
                 else:
-                    diags.append(D.error(D.INCLUDE_NOT_FOUND, f'included file "{raw}" not found', inc.path.span,
-                                         f"looked for {target}"))
+                    diags.append(D.error(D.INCLUDE_NOT_FOUND, f'included file "{shown(raw)}" not found',
+                                         inc.path.span, f"looked for {shown(str(target))}"))
                 continue
             visit(target, sub)
         visiting.pop()
