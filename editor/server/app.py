@@ -9,6 +9,8 @@ Routes:
   /                          the static front end (editor/static)
 
 Every path is relative to the project root and checked by `Project.resolve` (403 outside it).
+Every payload is checked by `payloads` first: a wrong one is a 400 (or an error reply on the
+websocket) naming the field, one over `payloads.MAX_BODY_BYTES` a 413.
 """
 from __future__ import annotations
 
@@ -29,6 +31,7 @@ from starlette.routing import Mount, Route, WebSocketRoute
 from starlette.staticfiles import StaticFiles
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
+from . import payloads
 from .analysis import AnalysisSession, analysis_available
 from .project import Project, ProjectError, SOURCE_SUFFIXES, digest
 
@@ -124,16 +127,8 @@ def create_app(project: Project, *, out_dir: Path | None = None, watch: bool = T
         rel = request.query_params.get("path", "")
         try:
             project.resolve(rel, must_exist=False)  # refuse before reading the body
-            body = await request.json()
-        except ProjectError as exc:
-            return JSONResponse({"error": str(exc)}, status_code=exc.status)
-        except (json.JSONDecodeError, UnicodeDecodeError):
-            return JSONResponse({"error": "the body must be JSON"}, status_code=400)
-        if not isinstance(body, dict) or not isinstance(body.get("text"), str):
-            return JSONResponse({"error": "the body needs a 'text' string"}, status_code=400)
-        try:
-            content = project.write(rel, body["text"], encoding=body.get("encoding") or "utf-8",
-                                    base_sha=body.get("base_sha256"))
+            body = payloads.file_body(await payloads.read_body(request))
+            content = project.write(rel, body.text, encoding=body.encoding, base_sha=body.base_sha256)
         except ProjectError as exc:
             return JSONResponse({"error": str(exc)}, status_code=exc.status)
         return JSONResponse({"path": rel, "sha256": content.sha256, "mtime_ns": content.mtime_ns,
@@ -207,11 +202,11 @@ class EditorSocket:
             while True:
                 raw = await self.websocket.receive_text()
                 try:
-                    message = json.loads(raw)
-                except json.JSONDecodeError:
+                    message = payloads.parse_json(raw, "message")
+                except ProjectError as exc:  # answered in order, by the worker
+                    await self.inbox.put(("invalid", None, exc))
                     continue
-                if isinstance(message, dict):
-                    await self.inbox.put(("client", None, message))
+                await self.inbox.put(("client", None, message))
         except WebSocketDisconnect:
             await self.inbox.put(("closed", None, None))
         except Exception:
@@ -228,6 +223,8 @@ class EditorSocket:
             if kind == "disk":
                 await anyio.to_thread.run_sync(self.session.invalidate, path)
                 await self._send(message)
+            elif kind == "invalid":
+                await self._send({"type": "error", "error": str(message), "status": message.status})
             else:
                 await self._handle(message)
             if self.inbox.empty() and self.session.stale:
@@ -256,17 +253,15 @@ class EditorSocket:
             self.session.stale = False
             return False
 
-    def _path(self, message: dict) -> Path:
-        rel = message.get("path")
-        if not isinstance(rel, str):
-            raise ProjectError("a 'path' string is required")
-        return self.project.resolve(rel, must_exist=False)
+    def _path(self, fields: dict) -> Path:
+        return self.project.resolve(fields["path"], must_exist=False)
 
-    async def _handle(self, message: dict) -> None:
-        kind = message.get("type")
-        request_id = message.get("id")
+    async def _handle(self, message: Any) -> None:
+        kind = message.get("type") if isinstance(message, dict) else None
+        request_id = message.get("id") if isinstance(message, dict) else None
         try:
-            result = await self._dispatch(kind, message)
+            kind, fields = payloads.client_message(message)
+            result = await self._dispatch(kind, fields)
         except ProjectError as exc:
             await self._send({"type": "reply" if request_id is not None else "error", "id": request_id,
                               "error": str(exc), "status": exc.status, "request": kind})
@@ -279,33 +274,31 @@ class EditorSocket:
         if request_id is not None:
             await self._send({"type": "reply", "id": request_id, "result": result})
 
-    async def _dispatch(self, kind: Any, message: dict) -> Any:
+    async def _dispatch(self, kind: str, fields: dict) -> Any:
+        """Answer one message; `fields` are checked by `payloads.client_message`."""
         session = self.session
         if kind in ("open", "change"):
-            path = self._path(message)
-            text = message.get("text")
-            if not isinstance(text, str):
-                raise ProjectError("a 'text' string is required")
-            session.set_buffer(path, text, int(message.get("version") or 0))
+            path = self._path(fields)
+            session.set_buffer(path, fields["text"], fields["version"])
             if kind == "open" and self.focus is None:
                 self.focus = path
             return None
         if kind == "close":
-            session.drop_buffer(self._path(message))
+            session.drop_buffer(self._path(fields))
             return None
         if kind == "focus":
-            self.focus = self._path(message)
-            session.view = str(message.get("view") or "option")
-            session.agent = message.get("agent") if isinstance(message.get("agent"), str) else None
-            session.state = message.get("state") if isinstance(message.get("state"), str) else None
+            self.focus = self._path(fields)
+            session.view = fields["view"]
+            session.agent = fields["agent"]
+            session.state = fields["state"]
             if session.stale:
                 await self._publish()  # sends the graph of the new focus too
             else:
                 await self._send(await anyio.to_thread.run_sync(session.graph_message, self.focus))
             return None
         if kind in ("complete", "hover", "definition", "references", "state"):
-            path = self._path(message)
-            offset = int(message.get("offset") or 0)
+            path = self._path(fields)
+            offset = fields["offset"]
             if session.stale:
                 await self._publish()
             handler = {"complete": session.completions, "hover": session.hover,
@@ -314,8 +307,7 @@ class EditorSocket:
             return await anyio.to_thread.run_sync(handler, path, offset)
         if kind == "search":
             return await anyio.to_thread.run_sync(
-                lambda: session.search(str(message.get("query") or ""), regex=bool(message.get("regex")),
-                                       case=bool(message.get("case"))))
+                lambda: session.search(fields["query"], regex=fields["regex"], case=fields["case"]))
         if kind == "compile":
             if session.stale:
                 await self._publish()
@@ -323,11 +315,11 @@ class EditorSocket:
         if kind == "doc":
             if session.stale:
                 await self._publish()
-            return await anyio.to_thread.run_sync(session.doc_preview, str(message.get("option") or ""))
+            return await anyio.to_thread.run_sync(session.doc_preview, fields["option"])
         if kind == "agents":
             if session.stale:
                 await self._publish()
             return session.agents()
         if kind == "ping":
             return "pong"
-        raise ProjectError(f"unknown message type {kind!r}")
+        raise payloads.BadRequest(f"unknown message type {kind!r}")  # in MESSAGES but not here

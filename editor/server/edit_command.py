@@ -32,16 +32,21 @@ def register(subparsers) -> argparse.ArgumentParser:
     return parser
 
 
-def _free_port(host: str) -> int:
-    with socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET) as probe:
-        probe.bind((host, 0))
-        return probe.getsockname()[1]
+def listening_socket(host: str, port: int) -> socket.socket:
+    """The server's socket, bound here (port 0: a free one) and handed to uvicorn, so a port that
+    cannot be had is a clear error before anything starts, and nothing can take it in between.
 
-
-def _free_port_check(host: str, port: int) -> None:
-    """Raise OSError if `port` cannot be bound on `host` (in use, or not an address of this machine)."""
-    with socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET) as probe:
-        probe.bind((host, port))
+    SO_REUSEADDR as every server sets it: without it the port of a server that had a browser
+    connected stays unusable while its closed connections sit in TIME_WAIT (about a minute).
+    On Linux it still refuses a port another socket listens on. Raises OSError."""
+    sock = socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET, socket.SOCK_STREAM)
+    try:
+        sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        sock.bind((host, port))
+    except BaseException:
+        sock.close()
+        raise
+    return sock
 
 
 def run(args) -> int:
@@ -58,15 +63,9 @@ def run(args) -> int:
         print(f"xabsl edit: warning: listening on {host}: anyone who can reach it can read and "
               "write the files of this project", file=sys.stderr)
     try:
-        port = args.port or _free_port(host)
-        if args.port:
-            _free_port_check(host, port)
-    except OSError as exc:
-        print(f"xabsl edit: error: cannot listen on {host}:{args.port or 0}: {exc.strerror or exc}", file=sys.stderr)
-        return 2
-    try:
         import uvicorn
         from .app import STATIC_DIR, create_app
+        from .payloads import MAX_BODY_BYTES
     except ImportError as exc:
         print(f"xabsl edit: error: {exc}", file=sys.stderr)
         return 2
@@ -74,6 +73,13 @@ def run(args) -> int:
         print("xabsl edit: error: the front-end bundle is missing; build it with "
               "`cd editor/frontend && npm ci && npm run build`", file=sys.stderr)
         return 2
+    try:
+        sock = listening_socket(host, args.port)
+    except (OSError, OverflowError) as exc:   # OverflowError: a port above 65535
+        print(f"xabsl edit: error: cannot listen on {host}:{args.port}: {getattr(exc, 'strerror', None) or exc}",
+              file=sys.stderr)
+        return 2
+    port = sock.getsockname()[1]
     app = create_app(project, out_dir=args.out, allowed_hosts=None if loopback else ["*"])
     shown_host = f"[{host}]" if ":" in host else host
     url = f"http://{shown_host}:{port}/"
@@ -81,11 +87,14 @@ def run(args) -> int:
           file=sys.stderr)
     if not args.no_browser:
         threading.Timer(0.8, lambda: webbrowser.open(url)).start()
-    config = uvicorn.Config(app, host=host, port=port, log_level="warning", ws="websockets-sansio")
+    config = uvicorn.Config(app, host=host, port=port, log_level="warning", ws="websockets-sansio",
+                            ws_max_size=MAX_BODY_BYTES)
     try:
-        uvicorn.Server(config).run()
+        uvicorn.Server(config).run(sockets=[sock])
     except KeyboardInterrupt:
         return 130
+    finally:
+        sock.close()
     return 0
 
 

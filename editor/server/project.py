@@ -8,6 +8,7 @@ or the new file, never half of one.
 """
 from __future__ import annotations
 
+import errno
 import hashlib
 import os
 import re
@@ -43,6 +44,24 @@ class Conflict(ProjectError):
     """The file changed on disk since the client read it."""
 
     status = 409
+
+
+class StorageError(ProjectError):
+    """The file system refused a save for a reason of its own (disk full, I/O error)."""
+
+    status = 500
+
+
+def _refusal(rel: str, exc: OSError) -> ProjectError:
+    """What the browser is told when the file system refuses `rel`: a 4xx for the requests that
+    cannot work (no permission, a name too long, a directory), else a 500, always with a reason."""
+    reason = exc.strerror or str(exc)
+    rel = rel if len(rel) <= 80 else rel[:60] + "\u2026" + rel[-12:]
+    if isinstance(exc, PermissionError):
+        return Forbidden(f"{rel}: {reason}")
+    if exc.errno in (errno.ENAMETOOLONG, errno.EISDIR, errno.ENOTDIR, errno.EINVAL, errno.ELOOP):
+        return ProjectError(f"{rel}: {reason}")
+    return StorageError(f"cannot save {rel}: {reason}")
 
 
 class UsageError(Exception):
@@ -137,6 +156,12 @@ class Project:
             raise Forbidden("the path resolves outside the project")
         if path.suffix not in SOURCE_SUFFIXES:
             raise Forbidden("only .xabsl and .yabsl files can be opened")
+        try:
+            is_dir = path.is_dir()
+        except OSError as exc:  # a name too long, for one: is_dir raises for that
+            raise _refusal(rel, exc) from None
+        if is_dir:
+            raise ProjectError(f"{rel} is a directory")
         if must_exist and not path.is_file():
             raise NotFound(f"{rel} does not exist")
         return path
@@ -168,13 +193,16 @@ class Project:
         path = self.resolve(rel, must_exist=False)
         if not path.parent.is_dir():
             raise NotFound(f"directory of {rel} does not exist")
-        if base_sha is not None and path.exists() and digest(path.read_bytes()) != base_sha:
-            raise Conflict(f"{rel} changed on disk")
         try:
             data = text.encode(encoding)
         except (UnicodeEncodeError, LookupError):
             encoding, data = "utf-8", text.encode("utf-8")
-        write_atomic(path, data)
+        try:
+            if base_sha is not None and path.exists() and digest(path.read_bytes()) != base_sha:
+                raise Conflict(f"{rel} changed on disk")
+            write_atomic(path, data)
+        except OSError as exc:
+            raise _refusal(rel, exc) from None
         sha = digest(data)
         self.known[path] = sha
         return FileContent(text, encoding, path.stat().st_mtime_ns, sha)

@@ -28,13 +28,13 @@ def free_port() -> int:
 
 
 class IdeServer:
-    """`xabsl edit DIR` as a child process on a free loopback port."""
+    """`xabsl edit DIR` as a child process on a loopback port (a free one unless given)."""
 
-    def __init__(self, root: Path, log: Path):
+    def __init__(self, root: Path, log: Path, port: int | None = None):
         self.root = root
         self.log_path = log
         self._log = open(log, "w")
-        self.port = free_port()
+        self.port = port or free_port()
         self.url = f"http://127.0.0.1:{self.port}/"
         env = {**os.environ, "PYTHONPATH": str(REPO) + os.pathsep + os.environ.get("PYTHONPATH", "")}
         self.process = subprocess.Popen(
@@ -70,6 +70,20 @@ def copy_behavior(target: Path) -> Path:
 @pytest.fixture
 def behavior_copy(tmp_path) -> Path:
     return copy_behavior(tmp_path / "behavior")
+
+
+@pytest.fixture
+def start_ide(tmp_path):
+    """`start_ide(root, port=None)` starts `xabsl edit` on `root`; every server is stopped at the end."""
+    servers: list[IdeServer] = []
+
+    def start(root: Path, port: int | None = None) -> IdeServer:
+        servers.append(IdeServer(root, tmp_path / f"server{len(servers)}.log", port))
+        return servers[-1]
+
+    yield start
+    for server in servers:
+        server.stop()
 
 
 @pytest.fixture

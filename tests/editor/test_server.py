@@ -198,8 +198,8 @@ def test_failed_save_leaves_the_old_file_and_no_temp_file(client, behavior, monk
     def broken_fsync(fd):
         raise OSError("disk full")
     monkeypatch.setattr(project_module.os, "fsync", broken_fsync)
-    with pytest.raises(OSError):
-        client.put("/api/file", params={"path": "agents.xabsl"}, json={"text": "half"})
+    response = client.put("/api/file", params={"path": "agents.xabsl"}, json={"text": "half"})
+    assert response.status_code == 500 and response.json()["error"] == "cannot save agents.xabsl: disk full"
     assert target.read_text() == before
     assert not [p for p in behavior.iterdir() if p.name.endswith(".tmp")]
 
@@ -238,6 +238,148 @@ def test_save_keeps_a_latin1_file_latin1(client, behavior):
 def test_bad_put_bodies_are_400(client):
     assert client.put("/api/file", params={"path": "agents.xabsl"}, content=b"not json").status_code == 400
     assert client.put("/api/file", params={"path": "agents.xabsl"}, json={"txt": 1}).status_code == 400
+
+
+# -- hostile and odd requests: a 4xx with a clear message, never a 500 ---------------------------------
+
+def _put(client, path: str, **kw):
+    return client.put("/api/file", params={"path": path}, **kw)
+
+
+@pytest.mark.parametrize("body,field", [
+    ({"text": "x", "encoding": 5}, "'encoding' must be one of utf-8, latin-1, not 5"),
+    ({"text": "x", "encoding": "ebcdic"}, "'encoding' must be one of"),
+    ({"text": "x", "encoding": ["utf-8"]}, "not a list"),
+    ({"text": 5}, "'text' must be a string, not 5"),
+    ({"text": None}, "'text' is required"),
+    ({"text": "x", "base_sha256": 5}, "'base_sha256' must be a string"),
+    (["text"], "a JSON object"),
+    ("text", "a JSON object"),
+])
+def test_put_bodies_of_the_wrong_shape_name_the_field(client, behavior, body, field):
+    before = (behavior / "agents.xabsl").read_bytes()
+    response = _put(client, "agents.xabsl", json=body)
+    assert response.status_code == 400 and field in response.json()["error"]
+    assert (behavior / "agents.xabsl").read_bytes() == before
+
+
+@pytest.mark.parametrize("raw", [b'{"text": "a\\ud800b"}', b'{"text": "\\udfff"}'], ids=["high", "low"])
+def test_put_with_a_lone_surrogate_is_400(client, behavior, raw):
+    before = (behavior / "agents.xabsl").read_bytes()
+    response = _put(client, "agents.xabsl", content=raw, headers={"content-type": "application/json"})
+    assert response.status_code == 400 and "lone surrogate" in response.json()["error"]
+    assert (behavior / "agents.xabsl").read_bytes() == before
+
+
+@pytest.mark.parametrize("raw", [b"\xff\xfe{", b'{"text": "x"', b"[" * 100_000, b""],
+                         ids=["bad utf-8", "truncated", "deeply nested", "empty"])
+def test_put_with_a_body_that_is_not_json_is_400(client, raw):
+    response = _put(client, "agents.xabsl", content=raw)
+    assert response.status_code == 400 and response.json()["error"] == "the body must be JSON"
+
+
+def test_a_directory_is_not_a_file(client, behavior):
+    (behavior / "Folder.xabsl").mkdir()
+    for response in (_put(client, "Folder.xabsl", json={"text": "x"}),
+                     client.get("/api/file", params={"path": "Folder.xabsl"})):
+        assert response.status_code == 400 and response.json()["error"] == "Folder.xabsl is a directory"
+    assert (behavior / "Folder.xabsl").is_dir()
+
+
+def test_a_file_name_too_long_for_the_file_system_is_400(client, behavior):
+    name = "a" * 300 + ".xabsl"
+    for response in (_put(client, name, json={"text": "x"}), client.get("/api/file", params={"path": name})):
+        assert response.status_code == 400 and "too long" in response.json()["error"]
+        assert len(response.json()["error"]) < 120  # the name is shortened in the message
+
+
+def test_a_file_name_near_the_limit_can_be_saved(client, behavior):
+    name = "b" * (255 - len(".xabsl")) + ".xabsl"  # the temporary file's name must still fit
+    assert _put(client, name, json={"text": "// long\n"}).status_code == 200
+    assert (behavior / name).read_text() == "// long\n"
+
+
+def test_a_body_over_the_limit_is_413_and_nothing_is_written(client, behavior):
+    from editor.server.payloads import MAX_BODY_BYTES
+    text = "/" * MAX_BODY_BYTES
+    response = _put(client, "big.xabsl", json={"text": text})
+    assert response.status_code == 413 and "larger than 16 MiB" in response.json()["error"]
+    assert not (behavior / "big.xabsl").exists()
+
+
+def test_a_chunked_body_over_the_limit_is_413(client, behavior, monkeypatch):
+    from editor.server import payloads
+    monkeypatch.setattr(payloads, "MAX_BODY_BYTES", 1000)
+    chunks = (b'{"text": "' + b"/" * 400, b"/" * 400, b"/" * 400 + b'"}')
+    response = _put(client, "big.xabsl", content=iter(chunks))  # no Content-Length
+    assert response.status_code == 413
+    assert not (behavior / "big.xabsl").exists()
+    assert _put(client, "small.xabsl", content=b'{"text": "// ok"}').status_code == 200
+
+
+def test_the_body_limit_is_documented():
+    from editor.server.payloads import MAX_BODY_BYTES
+    readme = (Path(__file__).resolve().parents[2] / "editor" / "README.md").read_text()
+    assert f"{MAX_BODY_BYTES // 2**20} MiB" in readme and "413" in readme
+
+
+@pytest.mark.parametrize("message,field", [
+    ({"type": "hover", "path": "agents.xabsl", "offset": "abc"}, "'offset' must be a whole number from 0, not \"abc\""),
+    ({"type": "complete", "path": "agents.xabsl", "offset": -1}, "'offset' must be a whole number"),
+    ({"type": "state", "path": "agents.xabsl", "offset": 1.5}, "'offset' must be a whole number"),
+    ({"type": "definition", "path": "agents.xabsl", "offset": True}, "'offset' must be a whole number"),
+    ({"type": "references", "path": "agents.xabsl", "offset": 2 ** 64}, "'offset' must be a whole number"),
+    ({"type": "open", "path": "agents.xabsl", "text": "x", "version": "v1"}, "'version' must be a whole number"),
+    ({"type": "change", "path": "agents.xabsl", "text": 5, "version": 1}, "'text' must be a string, not 5"),
+    ({"type": "change", "path": "agents.xabsl", "version": 1}, "'text' is required"),
+    ({"type": "change", "path": "agents.xabsl", "text": "a\ud800", "version": 1}, "lone surrogate (U+D800)"),
+    ({"type": "close", "path": 5}, "'path' must be a string"),
+    ({"type": "hover", "path": "a\udc80.xabsl", "offset": 0}, "'path' contains a lone surrogate"),
+    ({"type": "hover", "offset": 0}, "'path' is required"),
+    ({"type": "focus", "path": "agents.xabsl", "view": 5}, "'view' must be a string"),
+    ({"type": "focus", "path": "agents.xabsl", "agent": ["a"]}, "'agent' must be a string, not a list"),
+    ({"type": "search", "query": {"q": 1}}, "'query' must be a string, not an object"),
+    ({"type": "search", "query": "x", "regex": "yes"}, "'regex' must be true or false"),
+    ({"type": "doc", "option": 7}, "'option' must be a string"),
+    ({"type": "launch"}, 'unknown message type "launch"'),
+    ({"type": 5}, "unknown message type 5"),
+    ({}, "unknown message type null"),
+])
+def test_websocket_messages_of_the_wrong_shape_get_a_400_reply(client, message, field):
+    with client.websocket_connect("/ws") as ws:
+        ws.send_text(json.dumps({**message, "id": 9}))
+        reply = _answer(ws)
+        assert reply["type"] == "reply" and reply["id"] == 9 and reply["status"] == 400, reply
+        assert field in reply["error"] and "Error" not in reply["error"], reply
+        # without an id the answer is an error message; the session goes on either way
+        ws.send_text(json.dumps(message))
+        reply = _answer(ws)
+        assert reply["type"] == "error" and reply["status"] == 400 and field in reply["error"]
+        ws.send_text(json.dumps({"type": "ping", "id": 10}))
+        assert _answer(ws) == {"type": "reply", "id": 10, "result": "pong"}
+
+
+@pytest.mark.parametrize("raw,error", [("not json", "the message must be JSON"),
+                                       ("[1, 2]", "a message must be a JSON object"),
+                                       ("[" * 100_000, "the message must be JSON")])
+def test_websocket_text_that_is_no_message_gets_an_error(client, raw, error):
+    with client.websocket_connect("/ws") as ws:
+        ws.send_text(raw)
+        reply = _answer(ws)
+        assert (reply["type"], reply["error"], reply["status"]) == ("error", error, 400)
+        ws.send_text(json.dumps({"type": "ping", "id": 1}))
+        assert _answer(ws)["result"] == "pong"
+
+
+def test_a_websocket_message_over_the_limit_is_413(client, monkeypatch):
+    from editor.server import payloads
+    monkeypatch.setattr(payloads, "MAX_BODY_BYTES", 1000)
+    with client.websocket_connect("/ws") as ws:
+        ws.send_text(json.dumps({"type": "change", "path": "agents.xabsl", "text": "/" * 2000, "version": 1}))
+        reply = _answer(ws)
+        assert reply["status"] == 413 and "larger than" in reply["error"]
+        ws.send_text(json.dumps({"type": "ping", "id": 1}))
+        assert _answer(ws)["result"] == "pong"
 
 
 # -- external changes --------------------------------------------------------------------------
@@ -416,6 +558,21 @@ def test_the_xabsl_cli_runs_the_edit_subcommand(tmp_path, capsys):
     from xabsl import cli
     assert cli.main(["edit", str(tmp_path), "--no-browser"]) == 2  # no agents file there
     assert "no agents.xabsl" in capsys.readouterr().err
+
+
+def test_restart_on_the_same_port_after_a_browser_was_connected(start_ide, behavior):
+    import socket
+    import urllib.request
+    first = start_ide(behavior)
+    # A browser's keep-alive connection, open when the server stops: the server closes it first,
+    # so the server's end of it stays in TIME_WAIT on the port for a minute.
+    browser = socket.create_connection(("127.0.0.1", first.port))
+    browser.sendall(b"GET /api/project HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n")
+    assert browser.recv(65536).startswith(b"HTTP/1.1 200")
+    first.stop()
+    browser.close()
+    second = start_ide(behavior, first.port)  # raises if it cannot start at once
+    assert urllib.request.urlopen(second.url + "api/project", timeout=5).status == 200
 
 
 def test_run_on_a_port_in_use_is_an_error(behavior, capsys):
