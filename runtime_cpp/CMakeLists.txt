@@ -34,6 +34,7 @@ add_library(xabsl_engine
   src/eval.cpp
   src/engine.cpp
   src/team.cpp
+  src/state.cpp
 )
 add_library(xabsl::engine ALIAS xabsl_engine)
 target_include_directories(xabsl_engine PUBLIC
@@ -102,7 +103,12 @@ endif()
 if(XABSL_BUILD_PYTHON)
   find_package(Python 3.8 COMPONENTS Interpreter Development.Module REQUIRED)
   find_package(nanobind CONFIG REQUIRED)
-  nanobind_add_module(_engine NB_STATIC python/engine_module.cpp)
+  # NOMINSIZE: the module is on the per-tick path of hosts that run many engines, so
+  # it is optimized for speed (-O3) like the engine library, not for size (-Os).
+  nanobind_add_module(_engine NB_STATIC NOMINSIZE python/engine_module.cpp)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(_engine PRIVATE -O3)
+  endif()
   target_link_libraries(_engine PRIVATE xabsl_trace)
   install(TARGETS _engine LIBRARY DESTINATION xabsl/runtime)
 endif()

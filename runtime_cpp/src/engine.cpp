@@ -426,6 +426,8 @@ int Engine::optionActiveState(int o) const {
   return op.activeState - op.firstState;
 }
 bool Engine::optionWasActive(int o) const { return impl_->options.at(o).wasActive; }
+TimeMs Engine::optionTime(int o) const { return impl_->options.at(o).timeOfExecution; }
+TimeMs Engine::stateTime(int o) const { return impl_->states[impl_->options.at(o).activeState].stateTime; }
 
 int Engine::basicBehaviorCount() const { return static_cast<int>(impl_->behaviors.size()); }
 const BasicBehaviorInfo& Engine::basicBehaviorInfo(int b) const { return impl_->behaviors.at(b).info; }

@@ -19,7 +19,12 @@ Typical use::
 
 Plain input and output symbols live in storage owned by the engine, so the
 behavior reads them without calling back into Python; only input functions
-(symbols with parameters) and basic behaviors call Python. ``xabsl run`` (see
+(symbols with parameters) and basic behaviors call Python. Hosts that run many
+engines per frame can avoid even those calls: array-bound symbols
+(:meth:`Engine.array_input`, :meth:`Engine.array_output`) live in two numpy
+arrays, :meth:`Engine.native_function` computes input functions in C++,
+:meth:`Engine.array_basic_behavior` reports into the output array, and
+:func:`execute_all` runs every engine of a frame with one call. ``xabsl run`` (see
 :mod:`xabsl.runtime.run_command`) is the trace driver of the trace-format spec
 built on this API.
 """
@@ -32,6 +37,7 @@ __all__ = [
     "Symbol",
     "SymbolType",
     "TeamMessage",
+    "execute_all",
     "format_number",
 ]
 

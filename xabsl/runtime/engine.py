@@ -12,6 +12,21 @@ SymbolType = _engine.SymbolType
 format_number = _engine.format_number
 """Shortest round-trip text of a float, exactly as the C++ trace driver prints it."""
 
+execute_all = _engine.execute_all
+"""``execute_all(engines, now_ms, inputs, outputs)``: one tick of every engine with one Python call.
+
+``inputs`` and ``outputs`` are C-contiguous float64 numpy arrays of shape
+``(len(engines), n)``, ``n`` at least the largest input / output array of the
+engines (a row may be longer than an engine's array). For each engine ``i`` in
+order: copies ``inputs[i, :n_in]`` into its :attr:`Engine.input_array`, runs
+:meth:`Engine.execute` at ``now_ms`` and copies its :attr:`Engine.output_array`
+into ``outputs[i, :n_out]`` (the rest of the row is left alone). An exception
+raised by a Python callback of engine ``i`` is re-raised after its outputs are
+copied; the engines after it do not run. A wrong row count, a row shorter than
+an engine's array or a non-2-D array raises ``ValueError``; another dtype or a
+non-contiguous array raises ``TypeError``.
+"""
+
 
 @dataclass(frozen=True)
 class Diagnostic:
@@ -108,7 +123,7 @@ class Symbol:
     next evaluation; ``value`` of an output reads what the behavior last assigned.
     """
 
-    __slots__ = ("_engine", "_name", "_type", "_output", "_core")
+    __slots__ = ("_engine", "_name", "_type", "_output", "_core", "_index", "_enumeration")
 
     def __init__(self, engine: "Engine", name: str, type_: Any, output: bool) -> None:
         self._engine = engine
@@ -116,6 +131,8 @@ class Symbol:
         self._name = name
         self._type = type_
         self._output = output
+        self._index = -1  # the output's index in the engine, looked up on the first read
+        self._enumeration = -1
 
     @property
     def name(self) -> str:
@@ -124,7 +141,9 @@ class Symbol:
     @property
     def value(self) -> Any:
         if self._output:
-            return self._engine.output(self._name)
+            if self._index < 0:
+                self._index, self._enumeration = self._engine._output_slot(self._name, self._type)
+            return self._engine._display(self._type, self._enumeration, self._core.output_value(self._index))
         return self._core.get_input(self._name, self._type)
 
     @value.setter
@@ -144,6 +163,9 @@ class Engine:
     def __init__(self) -> None:
         self._core = _engine.Engine()
         self._enum_names: dict[str, int] = {}
+        self._outputs: dict[tuple[str, Any], tuple[int, Any, int]] = {}  # (name, type) -> (index, type, enumeration)
+        self._input_view: Any = None
+        self._output_view: Any = None
 
     # ---------------------------------------------------------------- registration
     def enumeration(self, name: str, elements: Sequence[str] | Mapping[str, int]) -> None:
@@ -180,6 +202,84 @@ class Engine:
         """A basic behavior: ``fn(*param_values)`` runs each time its action is reached (``None``: do nothing)."""
         ps = list(params)
         return self._core.add_basic_behavior(name, fn, [(p.name, p.type) for p in ps], [p.enumeration for p in ps])
+
+    # ---------------------------------------------------------------- array-bound symbols
+    def array_input(self, name: str, type: Any, enumeration: str = "") -> int:
+        """An input symbol whose value is element ``k`` of :attr:`input_array`; returns ``k``.
+
+        Indices count 0, 1, 2, ... in registration order. Booleans read
+        ``value != 0``, enumerated symbols ``int(value)``. Every array symbol
+        must be registered before :meth:`load` and before the first use of
+        :attr:`input_array` / :attr:`output_array`, which fix the arrays' size
+        (later calls return -1 with a diagnostic).
+        """
+        return self._core.array_input(name, type, enumeration)
+
+    def array_output(self, name: str, type: Any, enumeration: str = "") -> int:
+        """An output symbol stored as element ``k`` of :attr:`output_array`; returns ``k``.
+
+        Booleans are written as 0 / 1, enumerated values as their integer. The
+        behavior also reads the element back (``o`` expressions), so a host may
+        write it, e.g. after :meth:`restore_state`.
+        """
+        return self._core.array_output(name, type, enumeration)
+
+    @property
+    def input_array(self) -> Any:
+        """The array-bound inputs: a writable numpy float64 view of engine memory (``e.input_array[:] = row``)."""
+        if self._input_view is None:
+            self._input_view = self._core.input_array
+        return self._input_view
+
+    @property
+    def output_array(self) -> Any:
+        """The array-bound outputs and array basic behaviors' flags and parameters: a numpy float64 view."""
+        if self._output_view is None:
+            self._output_view = self._core.output_array
+        return self._output_view
+
+    def native_function(self, name: str, type: Any, kernel: str, params: Iterable[Param],
+                        args: Sequence[int] = (), enumeration: str = "") -> bool:
+        """An input symbol with parameters computed in C++ by ``kernel``, with no Python call.
+
+        ``params`` are the symbol's parameters in declaration order; they are the
+        kernel's arguments in that order. Kernels:
+
+        * ``"abs"(v)``: ``|v|``
+        * ``"min"(a, b)``, ``"max"(a, b)``: as Python's ``min`` / ``max``
+        * ``"clip"(v, lo, hi)``: ``max(lo, min(hi, v))``
+        * ``"distance"(x1, y1, x2, y2)``: ``hypot(x2 - x1, y2 - y1)``
+        * ``"normalize_deg"(a)``: the angle in (-180, 180] degrees
+
+        The field kernels relate a field point ``(x, y)`` (mm) to the robot pose,
+        read from :attr:`input_array` at ``args = [robot x (mm), robot y (mm),
+        robot heading (deg)]`` (indices returned by :meth:`array_input`):
+
+        * ``"field_angle_to"(x, y)``: bearing of the point relative to the robot heading, deg in (-180, 180]
+        * ``"field_direction_to"(x, y)``: field-frame direction from the robot to the point, deg in (-180, 180]
+        * ``"field_distance_to"(x, y)``: distance from the robot to the point, mm
+        * ``"field_to_robot_x"(x, y)``, ``"field_to_robot_y"(x, y)``: the point in robot
+          coordinates (x forward, y left), mm
+
+        Returns False with a diagnostic (:meth:`diagnostics`) for an unknown
+        kernel, a wrong number of parameters or bad ``args``. A boolean symbol
+        reads ``result != 0``, an enumerated one ``int(result)``.
+        """
+        ps = list(params)
+        return self._core.native_function(name, type, enumeration, kernel, [(p.name, p.type) for p in ps],
+                                          [p.enumeration for p in ps], list(args))
+
+    def array_basic_behavior(self, name: str, params: Iterable[Param] = ()) -> tuple[int, list[int]]:
+        """A basic behavior with no Python callback; returns ``(flag, parameter indices)`` in :attr:`output_array`.
+
+        When the behavior runs in a tick, ``output_array[flag]`` becomes 1 and
+        its parameter values (declaration order; booleans 0 / 1, enumerated
+        values as integers) are written to the parameter indices. Every flag is
+        cleared to 0 at the start of each :meth:`execute`; parameter elements
+        keep the last values written.
+        """
+        ps = list(params)
+        return self._core.array_basic_behavior(name, [(p.name, p.type) for p in ps], [p.enumeration for p in ps])
 
     def use_random_host(self, syms: str, seed: int, hold: int) -> None:
         """Binds every symbol of a ``.syms`` text to the seeded pseudo-random input model of the trace spec."""
@@ -226,6 +326,30 @@ class Engine:
         """Restarts all options and timers at the next tick and clears the error flag."""
         self._core.reset()
 
+    def save_state(self) -> bytes:
+        """The complete run-time state between two ticks as an opaque blob (``b""`` if not loaded).
+
+        It holds the engine's state (options, states, timers, parameters,
+        internal symbols, cooperative-state counters, agent and root actions,
+        the last activation tree) and the values of the plain symbols bound to
+        engine storage (:meth:`decimal_input` ..., :meth:`decimal_output` ...).
+        Not part of it: :attr:`input_array` and :attr:`output_array` (the host
+        owns those values, including the array basic behaviors' flags and
+        parameters), the :meth:`use_random_host` input model and whatever
+        Python callbacks keep themselves.
+        """
+        return self._core.save_state()
+
+    def restore_state(self, data: bytes) -> bool:
+        """Restores a :meth:`save_state` blob; the next :meth:`execute` continues exactly as the saved engine's would.
+
+        The engine must have loaded the same intermediate code with the same
+        registrations (it may be a fresh engine in another process). A blob of
+        another behavior or a damaged one is refused: False, a diagnostic
+        ("state-mismatch" / "state-corrupt") and the engine unchanged.
+        """
+        return self._core.restore_state(data)
+
     def diagnostics(self) -> list[Diagnostic]:
         """Errors and messages reported since the last call (registration and run time)."""
         return [Diagnostic._from(d) for d in self._core.take_diagnostics()]
@@ -269,10 +393,40 @@ class Engine:
     # ---------------------------------------------------------------- debugging
     def output(self, name: str) -> Any:
         """Current value of an output or internal symbol (enumerated: the element name, or ``#N``)."""
-        for n, t, enum, value, _internal in self._core.outputs():
-            if n == name:
-                return self._display(t, enum, value)
-        raise KeyError(name)
+        index, type_, enumeration = self._find_output(name)
+        return self._display(type_, enumeration, self._core.output_value(index))
+
+    def _find_output(self, name: str, type_: Any = None) -> tuple[int, Any, int]:
+        # Output indices never change once a symbol is registered, so one lookup per name is enough.
+        found = self._outputs.get((name, type_))
+        if found is None:
+            for n, t, enum, _value, _internal in self._core.outputs():
+                if n == name and (type_ is None or t == type_):
+                    found = self._outputs[(name, type_)] = (self._core.find_output(n, t), t, enum)
+                    break
+            else:
+                raise KeyError(name)
+        return found
+
+    def _output_slot(self, name: str, type_: Any) -> tuple[int, int]:
+        index, _t, enumeration = self._find_output(name, type_)
+        return index, enumeration
+
+    def active_states(self) -> Any:
+        """``[option index, active state index]`` of each option of the last tick's activation tree, in pre-order.
+
+        A numpy int32 array of shape (k, 2), cheap enough for every tick; map
+        the indices to names with :meth:`option_names` / :meth:`state_names`.
+        """
+        return self._core.active_states()
+
+    def option_names(self) -> list[str]:
+        """Option names by option index (as in :meth:`active_states`)."""
+        return self._core.option_names()
+
+    def state_names(self, option: int) -> list[str]:
+        """State names of an option by state index (as in :meth:`active_states`)."""
+        return self._core.state_names(option)
 
     def outputs(self) -> dict[str, Any]:
         """All output symbols (host and internal) with their current values, sorted by name."""

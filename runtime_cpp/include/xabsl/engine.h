@@ -181,6 +181,23 @@ class Engine {
   /// Number of run-time errors reported by execute() so far.
   [[nodiscard]] std::size_t runtimeErrorCount() const;
 
+  // ---------------------------------------------------------------- run-time state
+  /// The complete run-time state between two ticks as an opaque binary blob:
+  /// option, state and basic-behavior activity and times, option parameter
+  /// values, internal output symbol values, which outputs were set, the
+  /// cooperative-state counters, the `now` of the last tick, the selected agent,
+  /// the root actions and the last activation tree. Values behind host
+  /// variables and getters are the host's and not part of it. "" if not loaded.
+  /// Allocates; call it between ticks, not from a callback.
+  [[nodiscard]] std::string saveState() const;
+  /// Restores a saveState() blob into an engine that loaded the same
+  /// intermediate code with the same registrations (possibly in another
+  /// process): the next execute() continues exactly as the saved engine's
+  /// would. A blob of another behavior ("state-mismatch") or a truncated or
+  /// corrupt one ("state-corrupt") is refused with false and an error; the
+  /// engine is then unchanged. Allocates; call it between ticks.
+  bool restoreState(std::string_view blob);
+
   // ---------------------------------------------------------------- team (engine.md §9)
   void setAgentPriority(int priority);
   void setSynchronizationTicks(int ticks);
@@ -207,6 +224,10 @@ class Engine {
   [[nodiscard]] int optionActiveState(int option) const;
   /// Was the option executed in the last tick?
   [[nodiscard]] bool optionWasActive(int option) const;
+  /// option_time of the option's last execution (ms since it was activated).
+  [[nodiscard]] TimeMs optionTime(int option) const;
+  /// state_time of the option's active state at its last execution (ms).
+  [[nodiscard]] TimeMs stateTime(int option) const;
 
   [[nodiscard]] int basicBehaviorCount() const;
   [[nodiscard]] const BasicBehaviorInfo& basicBehaviorInfo(int behavior) const;
