@@ -1,4 +1,4 @@
-"""The `xabsl` command line: one entry point with subcommands (`check`, `compile`, `doc`, `run`, `edit`).
+"""The `xabsl` command line: one entry point with subcommands (`check`, `compile`, `doc`, `run`, `sim`, `edit`).
 
 Exit status: 0 success, 1 the input has errors, 2 usage error or unreadable input, 130 interrupted.
 Subcommands live with the part of the project they drive; each module offers `register(subparsers)`
@@ -21,6 +21,7 @@ SUBCOMMANDS = {
     "compile": "xabsl.compiler.compile_command",
     "doc": "docs_gen.doc_command",
     "run": "xabsl.runtime.run_command",
+    "sim": "xabsl.sim.sim_command",
     "edit": "editor.server.edit_command",
 }
 

@@ -1,0 +1,100 @@
+"""Simulation speed: simulated seconds per wall second on one core, and where a frame's time goes.
+
+    .venv/bin/python bench/sim_speed.py [--seconds S]
+
+P1: physics and percepts, 4 v 4, trivial numpy controllers (no engine).
+P2: the full stack, 4 v 4: the soccer example against the ball chaser in the C++ engine, Kalman
+    ball models.
+Then the milliseconds per frame by module for P2, and the size of a logged game (JSON Lines),
+measured on a logged stretch and scaled to a full game (2 x 10 min plus the READY and SET phases).
+Prints figures; asserts nothing.
+"""
+from __future__ import annotations
+
+import argparse
+import io
+import time
+from collections import defaultdict
+from pathlib import Path
+
+from xabsl.sim import SimConfig, Simulation, TeamSetup
+from xabsl.sim.log import LogWriter
+
+ROOT = Path(__file__).resolve().parents[1]
+SOCCER = ROOT / "examples" / "behaviors" / "soccer" / "agents.xabsl"
+CHASER = ROOT / "examples" / "behaviors" / "ball_chaser" / "agents.xabsl"
+
+
+def p1() -> Simulation:
+    return Simulation(SimConfig(blue=TeamSetup(controller="walk_to_ball"), red=TeamSetup(controller="walk_to_ball"),
+                                seed=1, game_state="playing"))
+
+
+def p2() -> Simulation:
+    return Simulation(SimConfig(blue=TeamSetup(SOCCER, "soccer"), red=TeamSetup(CHASER), seed=1,
+                                game_state="playing"))
+
+
+def speed(sim: Simulation, seconds: float) -> float:
+    sim.run(seconds=2)     # warm up
+    start = time.process_time()
+    sim.run(seconds=seconds)
+    return seconds / (time.process_time() - start)
+
+
+def breakdown(sim: Simulation, seconds: float) -> dict[str, float]:
+    """ms per frame for each module, the physics steps and the rest of the frame."""
+    spent: dict[str, float] = defaultdict(float)
+    for module in sim.order:
+        run = module.run
+
+        def timed(run=run, name=module.name):
+            t = time.perf_counter()
+            run()
+            spent[name] += time.perf_counter() - t
+        module.run = timed
+    world_step = sim.world.step
+
+    def physics(command):
+        t = time.perf_counter()
+        world_step(command)
+        spent["physics (4 steps)"] += time.perf_counter() - t
+    sim.world.step = physics
+    frames = 0
+    start = time.perf_counter()
+    while frames * 32 < seconds * 1000:
+        sim.step()
+        frames += 1
+    total = time.perf_counter() - start
+    out = {k: v / frames * 1000 for k, v in spent.items()}
+    out["rest (referee, sensing, messages, hash)"] = (total - sum(spent.values())) / frames * 1000
+    out["total"] = total / frames * 1000
+    return out
+
+
+def log_size(seconds: float) -> float:
+    sim = p2()
+    stream = io.StringIO()
+    sim.add_observer(LogWriter(stream, sim))
+    sim.run(seconds=seconds)
+    per_second = len(stream.getvalue().encode()) / seconds
+    return per_second * (2 * 600 + 2 * 40)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--seconds", type=float, default=60.0)
+    args = ap.parse_args()
+    print(f"P1 physics + percepts, 4 v 4, numpy controllers: {speed(p1(), args.seconds):7.1f} x real time "
+          f"(target >= 2000)")
+    print(f"P2 full stack, 4 v 4, XABSL in the engine, Kalman: {speed(p2(), args.seconds):7.1f} x real time "
+          f"(target >= 100)")
+    print("P2 milliseconds per frame (32 ms of simulated time):")
+    for name, ms in breakdown(p2(), args.seconds / 2).items():
+        print(f"  {name:42s} {ms:7.3f}")
+    size = log_size(min(args.seconds, 30.0))
+    print(f"log of a full game, every frame: about {size / 1e6:.0f} MB ({size / 1e6 / 20:.1f} MB with --log-every 20)")
+
+
+if __name__ == "__main__":
+    main()

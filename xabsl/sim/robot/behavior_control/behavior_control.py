@@ -1,0 +1,236 @@
+"""Behavior control: each robot runs its team's XABSL agent in the C++ engine.
+
+The `xabsl` solution gathers every robot's input symbols from the blackboard into one array per
+team, runs all engines in one call of the binding, and scatters the output arrays back into the
+MotionRequest and BehaviorOutput representations. `walk_to_ball` is a trivial numpy controller
+(no engine) for physics and perception work and benchmarks.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ...framework import Module, Solution
+from ...representations import MOTION
+from .compiled_behavior import CompiledBehavior
+
+_TYPES = {"decimal": "DECIMAL", "boolean": "BOOLEAN", "enumerated": "ENUMERATED"}
+
+
+class TeamEngines:
+    """The engines of one team's robots, set up from one compiled behavior, and the index maps
+    between their arrays and the blackboard."""
+
+    def __init__(self, sim, behavior: CompiledBehavior, robots: list[int]) -> None:
+        from xabsl.runtime import Engine, Param, SymbolType
+
+        self.behavior = behavior
+        self.robots = np.array(robots, dtype=np.intp)
+        board = sim.board
+        self.in_cols = np.array([board.column(b.field) for b in behavior.inputs], dtype=np.intp)
+        self.in_scale = np.array([b.scale for b in behavior.inputs])
+        self.out_cols: list[int] = []
+        self.out_scale: list[float] = []
+        self.engines = []
+        self.option_names: list[str] = []
+        self.state_names: list[list[str]] = []
+        for r in robots:
+            e = Engine()
+            for name, elements in behavior.enumerations.items():
+                e.enumeration(name, dict(elements))
+            index = {}
+            for b in behavior.inputs:
+                index[b.symbol] = e.array_input(b.symbol, getattr(SymbolType, _TYPES[b.type]), b.enumeration)
+            pose_args = [index.get(s, -1) for s in ("robot_pose.x", "robot_pose.y", "robot_pose.angle")]
+            for f in behavior.functions:
+                ok = e.native_function(f.symbol, SymbolType.DECIMAL, f.kernel,
+                                       [Param.decimal(f"{f.symbol}.{p}") for p in f.params],
+                                       pose_args if f.pose_args else [])
+                if not ok:
+                    raise RuntimeError(f"binding {f.symbol}: " + "; ".join(d.text for d in e.diagnostics()))
+            outs: list[tuple[int, int, float]] = []
+            for b in behavior.outputs:
+                k = e.array_output(b.symbol, getattr(SymbolType, _TYPES[b.type]), b.enumeration)
+                outs.append((k, board.column(b.field), b.scale))
+            for bb in behavior.behaviors:
+                flag, params = e.array_basic_behavior(bb.behavior, [Param.decimal(f"{bb.behavior}.{p}")
+                                                                    for p, _, _ in bb.params])
+                outs.append((flag, board.column(bb.flag), 1.0))
+                outs += [(k, board.column(field), scale) for k, (_, field, scale) in zip(params, bb.params)]
+            result = e.load(behavior.ic)
+            if not result.ok:
+                raise RuntimeError("the engine refused the behavior:\n" + result.text())
+            if not e.select_agent(behavior.agent):
+                raise RuntimeError(f"no agent {behavior.agent}")
+            self.engines.append(e)
+            if not self.out_cols:
+                order = sorted(outs)
+                self.out_index = np.array([k for k, _, _ in order], dtype=np.intp)
+                self.out_cols = [c for _, c, _ in order]
+                self.out_scale = [s for _, _, s in order]
+        self.out_cols_arr = np.array(self.out_cols, dtype=np.intp)
+        self.gather = np.ix_(self.robots, self.in_cols)            # board -> input rows
+        self.scatter = np.ix_(self.robots, self.out_cols_arr)      # output rows -> board
+        self.outputs_used = np.ix_(np.arange(len(robots)), self.out_index)
+        self.out_scale_arr = np.array(self.out_scale)
+        first = self.engines[0]
+        self.n_in = len(behavior.inputs)
+        self.n_out = len(first.output_array)
+        self.inputs = np.zeros((len(robots), max(self.n_in, 1)))
+        self.outputs = np.zeros((len(robots), max(self.n_out, 1)))
+        self.option_names = first.option_names()
+        self.state_names = [first.state_names(o) for o in range(len(self.option_names))]
+        self.cooperative = behavior.cooperative
+        self.input_index = {b.symbol: i for i, b in enumerate(behavior.inputs)}
+        self.output_index = {b.symbol: int(k) for b, (k, _, _) in zip(behavior.outputs, outs)}
+
+
+class XabslBehavior(Solution):
+    name = "xabsl"
+    description = "the team's XABSL agent in the C++ engine (one engine per robot)"
+
+    def __init__(self, sim) -> None:
+        super().__init__(sim)
+        self.teams: list[TeamEngines] = []
+        self.row_of: dict[int, tuple[TeamEngines, int]] = {}
+        self.input_overrides: dict[int, dict[str, float]] = {}
+        self.output_overrides: dict[int, dict[str, float]] = {}
+
+    def setup(self, behaviors: list[tuple[CompiledBehavior, list[int]]]) -> None:
+        self.teams = [TeamEngines(self.sim, b, robots) for b, robots in behaviors if robots]
+        self.row_of = {int(r): (t, i) for t in self.teams for i, r in enumerate(t.robots)}
+
+    def run(self, robots: np.ndarray) -> None:
+        from xabsl.runtime import execute_all
+
+        sim = self.sim
+        matrix = sim.board.matrix
+        active = set(int(r) for r in robots)
+        for team in self.teams:
+            rows = [i for i, r in enumerate(team.robots) if int(r) in active]
+            if not rows:
+                continue
+            np.multiply(matrix[team.gather], team.in_scale, out=team.inputs[:, :team.n_in])
+            for r, values in self.input_overrides.items():
+                if r in self.row_of and self.row_of[r][0] is team:
+                    i = self.row_of[r][1]
+                    for symbol, v in values.items():
+                        team.inputs[i, team.input_index[symbol]] = v
+            engines = team.engines if len(rows) == len(team.robots) else [team.engines[i] for i in rows]
+            if team.cooperative:
+                self._team_messages_in(team, rows)
+            if len(rows) == len(team.robots):
+                execute_all(engines, sim.time_ms, team.inputs, team.outputs)
+            else:
+                sub_in = np.ascontiguousarray(team.inputs[rows])
+                sub_out = np.ascontiguousarray(team.outputs[rows])
+                execute_all(engines, sim.time_ms, sub_in, sub_out)
+                team.outputs[rows] = sub_out
+            for r, values in self.output_overrides.items():
+                if r in self.row_of and self.row_of[r][0] is team:
+                    i = self.row_of[r][1]
+                    for symbol, v in values.items():
+                        team.outputs[i, team.output_index[symbol]] = v
+            if len(rows) == len(team.robots):
+                matrix[team.scatter] = team.outputs[team.outputs_used] * team.out_scale_arr
+            else:
+                matrix[np.ix_(team.robots[rows], team.out_cols_arr)] = \
+                    team.outputs[np.ix_(rows, team.out_index)] * team.out_scale_arr
+            if team.cooperative:
+                for i in rows:
+                    sim.coop_outgoing[int(team.robots[i])] = team.engines[i].generate_outgoing_message()
+
+    def _team_messages_in(self, team: TeamEngines, rows: list[int]) -> None:
+        comm = self.sim.comm
+        for i in rows:
+            e = team.engines[i]
+            e.prepare_incoming_messages()
+            for _sender, message in comm.coop_in[int(team.robots[i])]:
+                e.process_incoming_message(message)
+
+    # ---------------------------------------------------------------- inspection
+    def engine(self, robot: int):
+        return self.row_of[robot][0].engines[self.row_of[robot][1]]
+
+    def active_path(self, robot: int) -> list[list[str]]:
+        team, i = self.row_of[robot]
+        states = team.engines[i].active_states()
+        return [[team.option_names[o], team.state_names[o][s]] for o, s in states.tolist()]
+
+    def state(self):
+        # The engine's run-time state, plus the host-owned symbol arrays: an output keeps its
+        # value in ticks that do not assign it.
+        engines = {r: (t.engines[i].save_state(), t.engines[i].input_array.copy(), t.engines[i].output_array.copy())
+                   for r, (t, i) in sorted(self.row_of.items())}
+        overrides = ({r: dict(v) for r, v in self.input_overrides.items()},
+                     {r: dict(v) for r, v in self.output_overrides.items()})
+        return {"engines": engines, "overrides": overrides}
+
+    def set_state(self, state) -> None:
+        for r, (t, i) in self.row_of.items():
+            blob, inputs, outputs = state["engines"][r]
+            e = t.engines[i]
+            if not e.restore_state(blob):
+                raise RuntimeError(f"robot {r}: the engine refused the saved state: "
+                                   + "; ".join(d.text for d in e.diagnostics()))
+            e.input_array[:] = inputs
+            e.output_array[:] = outputs
+            t.outputs[i, :len(outputs)] = outputs
+        self.input_overrides, self.output_overrides = ({r: dict(v) for r, v in x.items()}
+                                                       for x in state["overrides"])
+
+
+class WalkToBall(Solution):
+    name = "walk_to_ball"
+    description = "a trivial numpy controller: face the true ball and walk to it, kick when close"
+
+    def run(self, robots: np.ndarray) -> None:
+        sim = self.sim
+        world = sim.world
+        req = sim.board["MotionRequest"]
+        bx, by = world.ball_in_robot_frames()
+        bx, by = bx[robots], by[robots]
+        angle = np.arctan2(by, bx)
+        req.type[robots] = np.where((bx > 60) & (bx < 160) & (np.abs(by) < 40), MOTION["kick_k"], MOTION["walk"])
+        req.walk_x[robots] = np.clip(bx - 100.0, -200.0, 400.0)
+        req.walk_y[robots] = np.clip(by, -200.0, 200.0)
+        req.walk_rot[robots] = np.clip(2.0 * angle, -3.0, 3.0)
+        req.pan[robots] = np.clip(angle, -1.5, 1.5)
+        req.tilt[robots] = -0.35
+        req.nod[robots] = 0.0
+        req.planner[robots] = 0.0
+        req.around[robots] = 0.0
+
+
+class Stand(Solution):
+    name = "stand"
+    description = "stands still and looks ahead (robots that only take part in the physics)"
+
+    def run(self, robots: np.ndarray) -> None:
+        req = self.sim.board["MotionRequest"]
+        for f in ("walk_x", "walk_y", "walk_rot", "pan", "tilt", "nod", "planner", "around"):
+            getattr(req, f)[robots] = 0.0
+        req.type[robots] = MOTION["stand"]
+
+
+class Replay(Solution):
+    """Feeds recorded motion requests back, frame by frame (simulation design D3)."""
+
+    name = "replay"
+    description = "replays recorded MotionRequest rows (set sim.replay to a list of arrays, one per frame)"
+
+    def run(self, robots: np.ndarray) -> None:
+        sim = self.sim
+        rows = sim.replay[sim.frame] if sim.frame < len(sim.replay) else None
+        if rows is None:
+            return
+        req = sim.board["MotionRequest"]
+        for i, f in enumerate(req.FIELDS):
+            getattr(req, f)[robots] = rows[robots, i]
+
+
+class BehaviorControl(Module):
+    name = "behavior_control"
+    kind = "behavior_control"
+    requires = ("GameInfo", "SensorData", "RobotPose", "BallModel", "TeamInfo")
+    provides = ("MotionRequest", "BehaviorOutput")
+    solutions = (XabslBehavior, WalkToBall, Stand, Replay)
