@@ -15,11 +15,6 @@ from .field import Field
 from .physics import Physics
 
 
-def rotate(x: np.ndarray, y: np.ndarray, angle: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    c, s = np.cos(angle), np.sin(angle)
-    return c * x - s * y, s * x + c * y
-
-
 class World:
     """Truth arrays (rows in game order) over the physics."""
 
@@ -181,9 +176,6 @@ class World:
         r = int(np.argmin(d))
         if d[r] < self.profile.robot.body_length:
             self.last_touch = r
-            if self.blocking[r]:   # the widened footprint of a block stops the ball
-                self.ball[2:4] = 0.0
-                self._push()
 
     def block_check(self) -> None:
         """A blocking robot stops a ball that reaches its widened footprint."""
