@@ -29,12 +29,6 @@ target_link_libraries(alloc_tests PRIVATE xabsl_trace GTest::gtest_main)
 target_compile_definitions(alloc_tests PRIVATE XABSL_TEST_DATA="${XABSL_TEST_DATA}"
   XABSL_TINY_SOCCER="${XABSL_TINY_SOCCER}")
 gtest_discover_tests(alloc_tests DISCOVERY_TIMEOUT 30)
-# The same for ticks after restoreState(), in a binary of its own for the same reason.
-add_executable(state_alloc_tests test_state_no_allocation.cpp)
-target_link_libraries(state_alloc_tests PRIVATE xabsl_trace GTest::gtest_main)
-target_compile_definitions(state_alloc_tests PRIVATE XABSL_TEST_DATA="${XABSL_TEST_DATA}"
-  XABSL_TINY_SOCCER="${XABSL_TINY_SOCCER}")
-gtest_discover_tests(state_alloc_tests DISCOVERY_TIMEOUT 30)
 
 # The real xabsl-run binary against all 8 reference traces.
 if(TARGET xabsl-run)

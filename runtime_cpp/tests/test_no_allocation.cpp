@@ -1,4 +1,5 @@
-// execute() performs no heap allocation once loaded: the global operator new
+// execute() performs no heap allocation once loaded, also after restoreState()
+// (restore may allocate; the ticks after it may not): the global operator new
 // is replaced by a counting one (style: the hot path is allocation-free).
 #include <atomic>
 #include <cstdlib>
@@ -112,6 +113,42 @@ TEST(NoAllocation, CooperativeStatesWithTeamMessages) {
     b.generateOutgoingMessage(mb);
   }
   EXPECT_EQ(inExecute, 0);
+}
+
+// A fresh engine restored from a blob, and the same engine rewound.
+TEST(NoAllocation, TicksAfterRestore) {
+  trace::SymbolTable table;
+  std::string err;
+  ASSERT_TRUE(table.parse(readFile(XABSL_TINY_SOCCER "/tiny_soccer.syms"), err));
+  std::string ic = readFile(XABSL_TINY_SOCCER "/tiny_soccer.ic");
+  for (const char* agent : {"soccer", "striker_test"}) {
+    Engine a, b;
+    trace::RandomHost hostA(table, 1, 1), hostB(table, 1, 1);
+    ASSERT_TRUE(hostA.registerWith(a));
+    ASSERT_TRUE(hostB.registerWith(b));
+    ASSERT_TRUE(a.load(ic).ok);
+    ASSERT_TRUE(b.load(ic).ok);
+    ASSERT_TRUE(a.selectAgent(agent));
+    for (int t = 0; t < 300; ++t) {
+      hostA.beginTick(t);
+      a.execute(static_cast<TimeMs>(33 * t));
+    }
+    std::string blob = a.saveState();
+    ASSERT_TRUE(b.restoreState(blob));  // a fresh engine, still on the default agent
+    ASSERT_TRUE(a.restoreState(blob));  // the same engine, rewound
+    long inExecute = 0;
+    for (int t = 300; t < 2000; ++t) {
+      hostA.beginTick(t);
+      hostB.beginTick(t);
+      long before = allocations.load();
+      a.execute(static_cast<TimeMs>(33 * t));
+      b.execute(static_cast<TimeMs>(33 * t));
+      inExecute += allocations.load() - before;
+    }
+    EXPECT_EQ(inExecute, 0) << agent;
+    EXPECT_FALSE(a.errorsOccurred());
+    EXPECT_FALSE(b.errorsOccurred());
+  }
 }
 
 TEST(NoAllocation, CounterWorks) {
