@@ -27,17 +27,16 @@ import tempfile
 import time
 from pathlib import Path
 
+from xabsl.runtime.symbol_table import read_declarations
+from xabsl.sim.robot.behavior_control import symbol_binding
+
 REPO = Path(__file__).resolve().parents[1]
 EXAMPLE = REPO / "examples" / "behaviors" / "soccer" / "agents.xabsl"
 ROBOTS = 8
 FRAMES_PER_S = 31
-KERNELS = {
-    "math.abs": "abs", "math.min": "min", "math.max": "max", "math.clip": "clip", "math.distance": "distance",
-    "math.normalize": "normalize_deg", "field.angle_to": "field_angle_to", "field.direction_to": "field_direction_to",
-    "field.distance_to": "field_distance_to", "field.to_robot_x": "field_to_robot_x",
-    "field.to_robot_y": "field_to_robot_y",
-}
-POSE = ("robot_pose.x", "robot_pose.y", "robot_pose.angle")
+# The simulation profile's binding: which input functions are which C++ kernels.
+KERNELS = {f.symbol: f.kernel for f in symbol_binding.FUNCTIONS}
+POSE = symbol_binding.POSE_INPUTS
 
 
 def _compile() -> tuple[str, str]:
@@ -50,19 +49,6 @@ def _compile() -> tuple[str, str]:
         if status != 0:
             sys.exit("binding_speed: the soccer example does not compile")
         return ic.read_text(encoding="latin-1"), syms.read_text()
-
-
-def _decls(syms: str) -> list[tuple[str, str, list[str], list[str]]]:
-    """(kind, name, rest, parameter names) per declaration of a .syms text."""
-    decls: list[tuple[str, str, list[str], list[str]]] = []
-    for line in syms.splitlines():
-        kind, *words = line.split()
-        if kind in ("pd", "pb", "pe"):
-            decls[-1][3].append(words[-1])
-        else:
-            name, rest = (words[1], words[:1]) if kind in ("ein", "eout") else (words[0], words[1:])
-            decls.append((kind, name, rest, []))
-    return decls
 
 
 def _plain_inputs(decls) -> list[tuple[str, str, list[str]]]:
@@ -198,7 +184,7 @@ def main() -> None:
     from xabsl.runtime import execute_all
 
     ic, syms = _compile()
-    decls = _decls(syms)
+    decls = read_declarations(syms)
     frames = _frames(decls, args.frames)
     matrix = np.array(frames)  # frames x robots x inputs
     n_inputs = matrix.shape[2]

@@ -12,6 +12,7 @@ import pytest
 
 from xabsl.cli import main
 from xabsl.runtime import Engine, Param, SymbolType, execute_all
+from xabsl.runtime.symbol_table import read_declarations
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "examples" / "behaviors" / "soccer" / "agents.xabsl"
@@ -66,25 +67,12 @@ def soccer(tmp_path_factory) -> tuple[str, str]:
     return ic.read_text(encoding="latin-1"), syms.read_text()
 
 
-def _decls(syms: str) -> list[tuple[str, str, list[str], list[str]]]:
-    """(kind, name, rest, parameter names) per declaration of a .syms text."""
-    decls: list[tuple[str, str, list[str], list[str]]] = []
-    for line in syms.splitlines():
-        kind, *words = line.split()
-        if kind in ("pd", "pb", "pe"):
-            decls[-1][3].append(words[-1])
-        else:
-            name, rest = (words[1], words[:1]) if kind in ("ein", "eout") else (words[0], words[1:])
-            decls.append((kind, name, rest, []))
-    return decls
-
-
 class ArrayHost:
     """The soccer example bound to arrays only: no Python call per symbol or tick."""
 
     def __init__(self, ic: str, syms: str, agent: str = "soccer") -> None:
         self.engine = e = Engine()
-        self.decls = _decls(syms)
+        self.decls = read_declarations(syms)
         self.inputs: dict[str, int] = {}
         self.outputs: dict[str, int] = {}
         self.behaviors: dict[str, tuple[int, list[int]]] = {}
@@ -121,7 +109,7 @@ class CallbackHost:
         self.calls: dict[str, tuple] = {}
         self.values: dict[str, float] = {}
         self.function_calls = 0
-        for kind, name, rest, params in _decls(syms):
+        for kind, name, rest, params in read_declarations(syms):
             if kind == "enum":
                 e.enumeration(name, rest)
             elif kind == "din" and params:
@@ -304,6 +292,7 @@ def test_array_basic_behavior_flags_and_parameters():
     flag, (px, pstrong, pfoot) = e.array_basic_behavior(
         "kick", [Param.decimal("kick.x"), Param.boolean("kick.strong"), Param.enumerated("kick.foot", "foot")])
     out = e.array_output("out", D)
+    assert (go, x) == (0, 1)
     assert (flag, px, pstrong, pfoot, out) == (0, 1, 2, 3, 4)
     r = e.load("0 0 1 root 0 2 idle n kicking n idle "
                "0 1 d out v 1 i i in.go 0 t kicking t idle "

@@ -142,7 +142,7 @@ class Symbol:
     def value(self) -> Any:
         if self._output:
             if self._index < 0:
-                self._index, self._enumeration = self._engine._output_slot(self._name, self._type)
+                self._index, _type, self._enumeration = self._engine._find_output(self._name, self._type)
             return self._engine._display(self._type, self._enumeration, self._core.output_value(self._index))
         return self._core.get_input(self._name, self._type)
 
@@ -407,10 +407,6 @@ class Engine:
             else:
                 raise KeyError(name)
         return found
-
-    def _output_slot(self, name: str, type_: Any) -> tuple[int, int]:
-        index, _t, enumeration = self._find_output(name, type_)
-        return index, enumeration
 
     def active_states(self) -> Any:
         """``[option index, active state index]`` of each option of the last tick's activation tree, in pre-order.
