@@ -79,8 +79,8 @@ class BehaviorOutput(Representation):
 
 
 class MotionInfo(Representation):
-    """What the motion modules execute: the special action and its timing, the walk speed."""
-    FIELDS = ("type", "action_start_ms", "action_end_ms", "speed_x", "speed_y", "speed_rot")
+    """What the motion modules execute: the special action and its timing."""
+    FIELDS = ("type", "action_start_ms", "action_end_ms")
 
 
 ALL = (GameInfo, SensorData, BallPercept, LandmarkPercept, RobotPercept, RobotPose, BallModel,

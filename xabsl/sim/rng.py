@@ -21,17 +21,17 @@ class RandomStreams:
 
     def __init__(self, seed: int) -> None:
         self.seed = seed
-        self._streams: dict[str, np.random.Generator] = {}
+        self._streams: dict[tuple[str, str], np.random.Generator] = {}
 
     def get(self, owner: str, stream: str) -> np.random.Generator:
-        key = f"{owner}/{stream}"
-        g = self._streams.get(key)
+        g = self._streams.get((owner, stream))
         if g is None:
-            g = self._streams[key] = np.random.Generator(np.random.PCG64(stream_seed(self.seed, owner, stream)))
+            g = self._streams[owner, stream] = np.random.Generator(
+                np.random.PCG64(stream_seed(self.seed, owner, stream)))
         return g
 
     def state(self) -> dict[str, dict]:
-        return {k: g.bit_generator.state for k, g in sorted(self._streams.items())}
+        return {f"{o}/{s}": g.bit_generator.state for (o, s), g in sorted(self._streams.items())}
 
     def set_state(self, state: dict[str, dict]) -> None:
         """Streams not in `state` start afresh, as they would in a new process."""

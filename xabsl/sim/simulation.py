@@ -96,6 +96,7 @@ class Simulation:
         self.world = World(self.profile, np.array(team, dtype=np.int64), np.array(number, dtype=np.int64))
         n = self.world.robots
         self.streams = RandomStreams(config.seed)
+        self._owners = [f"{TEAMS[t]}{k}" for t, k in zip(team, number)]
         self.time_ms = 0
         self.frame = 0
         self.board = Blackboard(list(REPRESENTATIONS), n,
@@ -153,7 +154,8 @@ class Simulation:
         self._update_game_info()
 
     def robot_stream(self, robot: int, stream: str) -> np.random.Generator:
-        return self.streams.get(f"{TEAMS[int(self.world.team[robot])]}{int(self.world.number[robot])}", stream)
+        """The robot's generator for `stream` (owner name: team and number, e.g. "blue3")."""
+        return self.streams.get(self._owners[robot], stream)
 
     def robot_index(self, team: str, number: int) -> int:
         if team not in TEAMS:
@@ -211,8 +213,6 @@ class Simulation:
             frames += 1
             if progress is not None:
                 progress(frames)
-            if self.game.finished and end is None and until is None:
-                break
         return frames
 
     def event(self, kind: str, **data: Any) -> None:
@@ -234,8 +234,7 @@ class Simulation:
         g.side[:] = [self.game.side(int(t)) for t in world.team]
 
     def _sense(self) -> None:
-        world, s = self.world, self.board["SensorData"]
-        m = self.modules["motion"].instances["aibo"]
+        world, s, m = self.world, self.board["SensorData"], self.motion
         pose, prev = world.pose, self.prev_pose
         dx, dy = pose[:, 0] - prev[:, 0], pose[:, 1] - prev[:, 1]
         c, sn = np.cos(prev[:, 2]), np.sin(prev[:, 2])
@@ -338,7 +337,6 @@ class Simulation:
         self.prev_pose = state["prev_pose"].copy()
         self.coop_outgoing = list(state["coop_outgoing"])
         self.pass_target[:] = state["pass_target"]
-        self.motion = self.modules["motion"].instances["aibo"]
 
     # ---------------------------------------------------------------- API
     def add_observer(self, fn: Callable[["Simulation"], None]) -> None:

@@ -12,6 +12,7 @@ import numpy as np
 from ...framework import Module, Solution
 from ...representations import MOTION
 from .compiled_behavior import CompiledBehavior
+from .symbol_binding import POSE_INPUTS
 
 _TYPES = {"decimal": "DECIMAL", "boolean": "BOOLEAN", "enumerated": "ENUMERATED"}
 
@@ -21,67 +22,68 @@ class TeamEngines:
     between their arrays and the blackboard."""
 
     def __init__(self, sim, behavior: CompiledBehavior, robots: list[int]) -> None:
-        from xabsl.runtime import Engine, Param, SymbolType
-
+        board = sim.board
         self.behavior = behavior
         self.robots = np.array(robots, dtype=np.intp)
-        board = sim.board
-        self.in_cols = np.array([board.column(b.field) for b in behavior.inputs], dtype=np.intp)
+        made = [_make_engine(behavior) for _ in robots]
+        self.engines = [e for e, _ in made]
+        # Every engine registers the same symbols in the same order, so one map serves all:
+        # output array index -> blackboard column, with the unit scale.
+        registered = made[0][1]
+        self.output_index = {b.symbol: k for b, (k, _, _) in zip(behavior.outputs, registered)}
+        outs = sorted((k, board.column(field), scale) for k, field, scale in registered)
+        self.out_index = np.array([k for k, _, _ in outs], dtype=np.intp)
+        self.out_scale = np.array([s for _, _, s in outs])
+        in_cols = np.array([board.column(b.field) for b in behavior.inputs], dtype=np.intp)
         self.in_scale = np.array([b.scale for b in behavior.inputs])
-        self.out_cols: list[int] = []
-        self.out_scale: list[float] = []
-        self.engines = []
-        self.option_names: list[str] = []
-        self.state_names: list[list[str]] = []
-        for r in robots:
-            e = Engine()
-            for name, elements in behavior.enumerations.items():
-                e.enumeration(name, dict(elements))
-            index = {}
-            for b in behavior.inputs:
-                index[b.symbol] = e.array_input(b.symbol, getattr(SymbolType, _TYPES[b.type]), b.enumeration)
-            pose_args = [index.get(s, -1) for s in ("robot_pose.x", "robot_pose.y", "robot_pose.angle")]
-            for f in behavior.functions:
-                ok = e.native_function(f.symbol, SymbolType.DECIMAL, f.kernel,
-                                       [Param.decimal(f"{f.symbol}.{p}") for p in f.params],
-                                       pose_args if f.pose_args else [])
-                if not ok:
-                    raise RuntimeError(f"binding {f.symbol}: " + "; ".join(d.text for d in e.diagnostics()))
-            outs: list[tuple[int, int, float]] = []
-            for b in behavior.outputs:
-                k = e.array_output(b.symbol, getattr(SymbolType, _TYPES[b.type]), b.enumeration)
-                outs.append((k, board.column(b.field), b.scale))
-            for bb in behavior.behaviors:
-                flag, params = e.array_basic_behavior(bb.behavior, [Param.decimal(f"{bb.behavior}.{p}")
-                                                                    for p, _, _ in bb.params])
-                outs.append((flag, board.column(bb.flag), 1.0))
-                outs += [(k, board.column(field), scale) for k, (_, field, scale) in zip(params, bb.params)]
-            result = e.load(behavior.ic)
-            if not result.ok:
-                raise RuntimeError("the engine refused the behavior:\n" + result.text())
-            if not e.select_agent(behavior.agent):
-                raise RuntimeError(f"no agent {behavior.agent}")
-            self.engines.append(e)
-            if not self.out_cols:
-                order = sorted(outs)
-                self.out_index = np.array([k for k, _, _ in order], dtype=np.intp)
-                self.out_cols = [c for _, c, _ in order]
-                self.out_scale = [s for _, _, s in order]
-        self.out_cols_arr = np.array(self.out_cols, dtype=np.intp)
-        self.gather = np.ix_(self.robots, self.in_cols)            # board -> input rows
-        self.scatter = np.ix_(self.robots, self.out_cols_arr)      # output rows -> board
-        self.outputs_used = np.ix_(np.arange(len(robots)), self.out_index)
-        self.out_scale_arr = np.array(self.out_scale)
+        self.gather = np.ix_(self.robots, in_cols)                                   # board -> input rows
+        self.out_cols = np.array([c for _, c, _ in outs], dtype=np.intp)
         first = self.engines[0]
         self.n_in = len(behavior.inputs)
-        self.n_out = len(first.output_array)
         self.inputs = np.zeros((len(robots), max(self.n_in, 1)))
-        self.outputs = np.zeros((len(robots), max(self.n_out, 1)))
+        self.outputs = np.zeros((len(robots), max(len(first.output_array), 1)))
         self.option_names = first.option_names()
         self.state_names = [first.state_names(o) for o in range(len(self.option_names))]
         self.cooperative = behavior.cooperative
         self.input_index = {b.symbol: i for i, b in enumerate(behavior.inputs)}
-        self.output_index = {b.symbol: int(k) for b, (k, _, _) in zip(behavior.outputs, outs)}
+
+    def scatter(self, matrix: np.ndarray, rows: np.ndarray) -> None:
+        """Output rows `rows` (team-local) into the blackboard."""
+        matrix[np.ix_(self.robots[rows], self.out_cols)] = \
+            self.outputs[np.ix_(rows, self.out_index)] * self.out_scale
+
+
+def _make_engine(behavior: CompiledBehavior):
+    """An engine bound to arrays as the binding plan says, loaded, with the agent selected; and
+    its outputs as (output array index, "Representation.field", scale)."""
+    from xabsl.runtime import Engine, Param, SymbolType
+
+    e = Engine()
+    for name, elements in behavior.enumerations.items():
+        e.enumeration(name, dict(elements))
+    index = {b.symbol: e.array_input(b.symbol, getattr(SymbolType, _TYPES[b.type]), b.enumeration)
+             for b in behavior.inputs}
+    pose_args = [index.get(s, -1) for s in POSE_INPUTS]
+    for f in behavior.functions:
+        ok = e.native_function(f.symbol, SymbolType.DECIMAL, f.kernel,
+                               [Param.decimal(f"{f.symbol}.{p}") for p in f.params],
+                               pose_args if f.pose_args else [])
+        if not ok:
+            raise RuntimeError(f"binding {f.symbol}: " + "; ".join(d.text for d in e.diagnostics()))
+    outs: list[tuple[int, str, float]] = []
+    for b in behavior.outputs:
+        outs.append((e.array_output(b.symbol, getattr(SymbolType, _TYPES[b.type]), b.enumeration), b.field, b.scale))
+    for bb in behavior.behaviors:
+        flag, params = e.array_basic_behavior(bb.behavior, [Param.decimal(f"{bb.behavior}.{p}")
+                                                            for p, _, _ in bb.params])
+        outs.append((flag, bb.flag, 1.0))
+        outs += [(k, field, scale) for k, (_, field, scale) in zip(params, bb.params)]
+    result = e.load(behavior.ic)
+    if not result.ok:
+        raise RuntimeError("the engine refused the behavior:\n" + result.text())
+    if not e.select_agent(behavior.agent):
+        raise RuntimeError(f"no agent {behavior.agent}")
+    return e, outs
 
 
 class XabslBehavior(Solution):
@@ -115,26 +117,21 @@ class XabslBehavior(Solution):
                     i = self.row_of[r][1]
                     for symbol, v in values.items():
                         team.inputs[i, team.input_index[symbol]] = v
-            engines = team.engines if len(rows) == len(team.robots) else [team.engines[i] for i in rows]
             if team.cooperative:
                 self._team_messages_in(team, rows)
             if len(rows) == len(team.robots):
-                execute_all(engines, sim.time_ms, team.inputs, team.outputs)
+                execute_all(team.engines, sim.time_ms, team.inputs, team.outputs)
             else:
-                sub_in = np.ascontiguousarray(team.inputs[rows])
                 sub_out = np.ascontiguousarray(team.outputs[rows])
-                execute_all(engines, sim.time_ms, sub_in, sub_out)
+                execute_all([team.engines[i] for i in rows], sim.time_ms,
+                            np.ascontiguousarray(team.inputs[rows]), sub_out)
                 team.outputs[rows] = sub_out
             for r, values in self.output_overrides.items():
                 if r in self.row_of and self.row_of[r][0] is team:
                     i = self.row_of[r][1]
                     for symbol, v in values.items():
                         team.outputs[i, team.output_index[symbol]] = v
-            if len(rows) == len(team.robots):
-                matrix[team.scatter] = team.outputs[team.outputs_used] * team.out_scale_arr
-            else:
-                matrix[np.ix_(team.robots[rows], team.out_cols_arr)] = \
-                    team.outputs[np.ix_(rows, team.out_index)] * team.out_scale_arr
+            team.scatter(matrix, np.array(rows, dtype=np.intp))
             if team.cooperative:
                 for i in rows:
                     sim.coop_outgoing[int(team.robots[i])] = team.engines[i].generate_outgoing_message()

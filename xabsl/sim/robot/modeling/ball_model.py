@@ -16,7 +16,6 @@ import numpy as np
 
 from ...framework import Module, Solution
 from ...representations import BALL_MODES
-from ..perception.camera import wrap
 
 MODE = {name: i for i, name in enumerate(BALL_MODES)}
 

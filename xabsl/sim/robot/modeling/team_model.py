@@ -100,17 +100,18 @@ class MessageTeamModel(Solution):
         dx = inbox[:, :, M_X] - pose.x[robots, None]
         dy = inbox[:, :, M_Y] - pose.y[robots, None]
         dist = np.where(fresh & field_player, np.hypot(dx, dy), np.inf)
+        k = np.arange(len(robots))
         target = np.argmin(dist, axis=1)
-        known = np.isfinite(dist[np.arange(len(robots)), target])
-        angle = wrap(np.arctan2(dy, dx)[np.arange(len(robots)), target] - pose.angle[robots])
+        nearest = dist[k, target]
+        known = np.isfinite(nearest)
+        angle = wrap(np.arctan2(dy[k, target], dx[k, target]) - pose.angle[robots])
         # Seen in the image: the percept of that robot (with a team colour matching ours).
         rp = sim.board["RobotPercept"]
-        k = np.arange(len(robots))
         seen = known & (rp.seen[robots, target] > 0) & (rp.team[robots, target] == sim.world.team[robots])
         out.pass_receiver_seen[robots] = seen
         out.pass_receiver_angle[robots] = np.where(seen, rp.bearing[robots, target], np.where(known, angle, 0.0))
         out.pass_receiver_distance[robots] = np.where(
-            seen, rp.distance[robots, target], np.where(known, dist[k, np.minimum(target, dist.shape[1] - 1)], 0.0))
+            seen, rp.distance[robots, target], np.where(known, nearest, 0.0))
         sim.pass_target[robots] = np.where(known, target, -1)
         incoming = fresh & (inbox[:, :, M_PASSING] > 0) & (inbox[:, :, M_TARGET] == robots[:, None])
         out.pass_incoming[robots] = incoming.any(axis=1)

@@ -106,7 +106,7 @@ class AiboMotion(Solution):
             world.ball[2:4] = 0.0
             world.events.append({"kind": "release", "robot": int(world.holder)})
         info.type[robots] = np.where(self.action[robots] >= 0, self.action[robots],
-                                     np.where(locked & ~(self.action[robots] >= 0), MOTION["stand"], MOTION["walk"]))
+                                     np.where(locked, MOTION["stand"], MOTION["walk"]))
         info.action_start_ms[robots] = self.action_start[robots]
         info.action_end_ms[robots] = self.action_end[robots]
 

@@ -25,6 +25,18 @@ class _CameraSolution(Solution):
 
 # ------------------------------------------------------------------------------------------ ball
 
+def _publish_ball(out, robots, found, dist, bearing, distance_sd, bearing_sd, false_positive) -> None:
+    """Writes the BallPercept rows of `robots`; fields of robots that found nothing are 0."""
+    out.seen[robots] = found
+    out.false_positive[robots] = false_positive
+    out.distance[robots] = np.where(found, dist, 0.0)
+    out.bearing[robots] = np.where(found, bearing, 0.0)
+    out.x[robots] = np.where(found, dist * np.cos(bearing), 0.0)
+    out.y[robots] = np.where(found, dist * np.sin(bearing), 0.0)
+    out.distance_sd[robots] = np.where(found, distance_sd, 0.0)
+    out.bearing_sd[robots] = bearing_sd
+
+
 class BallCamera(_CameraSolution):
     name = "camera"
     description = "ball seen by the simulated camera: window, occlusion, noise, misses, false positives"
@@ -56,15 +68,7 @@ class BallCamera(_CameraSolution):
             fp_dist = 300.0 + u[:, 3] * 2500.0
             m_dist = np.where(fp, fp_dist, m_dist)
             m_bear = np.where(fp, fp_bear, m_bear)
-        found = seen | fp
-        out.seen[robots] = found
-        out.false_positive[robots] = fp
-        out.distance[robots] = np.where(found, m_dist, 0.0)
-        out.bearing[robots] = np.where(found, m_bear, 0.0)
-        out.x[robots] = np.where(found, m_dist * np.cos(m_bear), 0.0)
-        out.y[robots] = np.where(found, m_dist * np.sin(m_bear), 0.0)
-        out.distance_sd[robots] = np.where(found, view.distance_sd(m_dist), 0.0)
-        out.bearing_sd[robots] = sd_b
+        _publish_ball(out, robots, seen | fp, m_dist, m_bear, view.distance_sd(m_dist), sd_b, fp)
 
 
 class BallPerfect(Solution):
@@ -78,15 +82,7 @@ class BallPerfect(Solution):
         target = sim.world.ball[None, 0:2]
         dist, bearing = view.relative(target)
         visible = view.in_window(dist, bearing, p.ball.radius, p.camera.ball_max_distance)[robots, 0]
-        d, b = dist[robots, 0], bearing[robots, 0]
-        out.seen[robots] = visible
-        out.false_positive[robots] = 0.0
-        out.distance[robots] = np.where(visible, d, 0.0)
-        out.bearing[robots] = np.where(visible, b, 0.0)
-        out.x[robots] = np.where(visible, d * np.cos(b), 0.0)
-        out.y[robots] = np.where(visible, d * np.sin(b), 0.0)
-        out.distance_sd[robots] = np.where(visible, 1.0, 0.0)
-        out.bearing_sd[robots] = 0.001
+        _publish_ball(out, robots, visible, dist[robots, 0], bearing[robots, 0], 1.0, 0.001, False)
 
 
 class BallPerceptor(Module):
