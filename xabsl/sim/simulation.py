@@ -355,6 +355,13 @@ class Simulation:
             raise SimError(f"ball speed must be finite and at most {self.profile.ball.max_speed:g} mm/s")
         self.world.place_ball(float(x), float(y), float(vx), float(vy))
 
+    def set_challenge_home(self, team: str, number: int, x: float, y: float) -> None:
+        """The centre of a robot's passing-challenge circle (`challenge.home.*`; team frame, mm)."""
+        self._check_xy(x, y)
+        info = self.board["TeamInfo"]
+        r = self.robot_index(team, number)
+        info.home_x[r], info.home_y[r] = float(x), float(y)
+
     def _check_xy(self, x: float, y: float) -> None:
         f = self.profile.field
         if not (math.isfinite(x) and math.isfinite(y)) or abs(x) > f.carpet_length / 2 or abs(y) > f.carpet_width / 2:
