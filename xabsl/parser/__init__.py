@@ -1,5 +1,5 @@
 """The XABSL parser: source text -> syntax tree (`ast`) plus syntax diagnostics."""
 from . import ast
-from .parse import parse
+from .parse import SourceLayout, parse, parse_layout
 
-__all__ = ["ast", "parse"]
+__all__ = ["ast", "parse", "parse_layout", "SourceLayout"]

@@ -59,13 +59,18 @@ _TOKEN = re.compile(r"""
   | (?P<comment_end>\*/)
   | (?P<op><=|>=|==|!=|&&|\|\||[%!<>\[\]{}();|+\-*/=,?:])
 """, re.X)
+_LINE_COMMENT = re.compile(r"//[^\r\n]*")
 _ONE_LINE = {"word": None, "op": None, "number": "NUMBER", "param": "IDENTIFIER"}
 _IDENT_PREFIX = re.compile(r"[A-Za-z_][A-Za-z0-9_.]*")
 _COMMENT_KIND = {"/***": "INITIAL_COMMENT", "/**": "DOC_COMMENT", "/*": None}
 
 
-def tokenize(source: SourceFile, diags: list[Diagnostic]) -> list[SpanToken]:
-    """Split a file into Lark tokens (terminal names as in the spec's Appendix B)."""
+def tokenize(source: SourceFile, diags: list[Diagnostic],
+             comments: list[Span] | None = None) -> list[SpanToken]:
+    """Split a file into Lark tokens (terminal names as in the spec's Appendix B).
+
+    Plain comments (`//` and `/* */`) are not tokens; with a `comments` list, their spans are
+    appended to it in source order (the formatter keeps them)."""
     text = source.text
     path = source.path
     n = len(text)
@@ -114,6 +119,9 @@ def tokenize(source: SourceFile, diags: list[Diagnostic]) -> list[SpanToken]:
         kind = m.lastgroup
         end = m.end()
         if kind == "skip":
+            if comments is not None and "/" in m.group():
+                comments.extend(source.span(pos + c.start(), pos + c.end())
+                                for c in _LINE_COMMENT.finditer(m.group()))
             count = text.count("\n", pos, end)
             if count:
                 line += count
@@ -149,6 +157,8 @@ def tokenize(source: SourceFile, diags: list[Diagnostic]) -> list[SpanToken]:
             if comment_kind is not None:
                 emit_lines(comment_kind, text[pos + len(opener):close].strip(), pos, end)
             else:
+                if comments is not None:
+                    comments.append(source.span(pos, end))
                 count = text.count("\n", pos, end)
                 if count:
                     line += count

@@ -8,12 +8,13 @@ with its name and an empty body, so names and graphs stay available to the edito
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
 from .. import diagnostics as D
 from ..diagnostics import Diagnostic
-from ..source import SourceFile, cover
+from ..source import SourceFile, Span, cover
 from . import ast as A
 from .build import AstBuilder
 from .lalr import ParseError, Tables
@@ -31,12 +32,35 @@ def _tables() -> Tables:
 def parse(source: SourceFile) -> tuple[A.File, list[Diagnostic]]:
     """Parse one file. Never raises for bad input: problems come back as diagnostics."""
     diags: list[Diagnostic] = []
-    tokens = tokenize(source, diags)
+    return _parse(source, tokenize(source, diags), diags), diags
+
+
+@dataclass(frozen=True)
+class SourceLayout:
+    """One parsed file with what its syntax tree leaves out: every token and every plain comment
+    (`//`, `/* */`), in source order. For tools that rewrite source text, such as the formatter."""
+    source: SourceFile
+    tree: A.File
+    tokens: tuple[SpanToken, ...]
+    comments: tuple[Span, ...]
+    diagnostics: tuple[Diagnostic, ...]
+
+
+def parse_layout(source: SourceFile) -> SourceLayout:
+    """Parse one file like `parse`, keeping its tokens and comments."""
+    diags: list[Diagnostic] = []
+    comments: list[Span] = []
+    tokens = tokenize(source, diags, comments)
+    tree = _parse(source, tokens, diags)
+    return SourceLayout(source, tree, tuple(tokens), tuple(comments), tuple(diags))
+
+
+def _parse(source: SourceFile, tokens: list[SpanToken], diags: list[Diagnostic]) -> A.File:
     result, error = _run(tokens, "start", source)
     if error is None:
-        return _file(source, result), diags
+        return _file(source, result)
     diags.append(error)
-    return _recover(source, tokens, diags), diags
+    return _recover(source, tokens, diags)
 
 
 def _run(tokens, start: str, source: SourceFile):
