@@ -1,8 +1,9 @@
 """``xabsl run``: the trace driver (trace-format spec) through the Python binding.
 
-    xabsl run --ic F [--syms S] [--agent A] [--ticks N] [--seed S] [--hold H] [--summary]
+    xabsl run --ic F [--syms S] [--agent A] [--ticks N] [--seed S] [--hold H] [--summary | --explain]
 
-Prints the same trace lines as the C++ ``xabsl-run``; same exit statuses
+Prints the same trace lines as the C++ ``xabsl-run`` (or, with ``--explain``, a report for people:
+see :mod:`xabsl.runtime.explain`); same exit statuses
 (0 ok, 2 bad arguments or unreadable file, 3 load failure, 4 unknown agent,
 5 run-time error).
 """
@@ -17,7 +18,8 @@ def register(subparsers) -> argparse.ArgumentParser:
     p = subparsers.add_parser("run", help="run compiled intermediate code with pseudo-random inputs and print a trace",
                               description="Runs compiled intermediate code in the engine with the seeded "
                                           "pseudo-random input model of the trace format and prints one line per "
-                                          "tick (or, with --summary, one summary line with a checksum). Exit "
+                                          "tick (or, with --summary, one summary line with a checksum; with "
+                                          "--explain, a readable report of what changed). Exit "
                                           "status: 0 ok, 2 bad arguments or unreadable file, 3 the intermediate "
                                           "code does not load, 4 unknown agent, 5 run-time error.")
     p.add_argument("--ic", required=True, help="intermediate code file")
@@ -26,7 +28,11 @@ def register(subparsers) -> argparse.ArgumentParser:
     p.add_argument("--ticks", type=int, default=1000, help="number of ticks (default 1000)")
     p.add_argument("--seed", type=int, default=1, help="input model seed (default 1)")
     p.add_argument("--hold", type=int, default=1, help="ticks each random input is held (default 1)")
-    p.add_argument("--summary", action="store_true", help="print only a summary line with a checksum")
+    mode = p.add_mutually_exclusive_group()
+    mode.add_argument("--summary", action="store_true", help="print only a summary line with a checksum")
+    mode.add_argument("--explain", action="store_true",
+                      help="print for people: a legend, then only the ticks where something changed (inputs, "
+                           "state changes per option, basic behaviors, outputs), then the time in each state")
     p.set_defaults(handler=run, func=run)
     return p
 
@@ -35,6 +41,11 @@ def run(args: argparse.Namespace) -> int:
     """Runs the driver for parsed arguments; returns the exit status."""
     from xabsl.runtime.trace import run_trace
 
+    if args.explain:
+        from xabsl.runtime.explain import run_explained
+
+        return int(run_explained(args.ic, args.syms, args.agent, args.ticks, args.seed, args.hold,
+                                 sys.stdout, sys.stderr))
     return int(run_trace(args.ic, args.syms, args.agent, args.ticks, args.seed, args.hold, args.summary,
                          sys.stdout, sys.stderr))
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import struct
 import time
+from dataclasses import dataclass
 from enum import IntEnum
 from pathlib import Path
 from typing import TextIO
@@ -127,12 +128,20 @@ class _Formatter:
         return c
 
 
-def run_trace(ic: str, syms: str | None, agent: str | None, ticks: int, seed: int, hold: int, summary: bool,
-              out: TextIO, err: TextIO) -> int:
-    """Runs the trace driver and returns its exit status (see :class:`ExitStatus`)."""
-    if ticks < 0 or hold < 1:
-        print("xabsl run: --ticks must be >= 0 and --hold >= 1", file=err)
-        return ExitStatus.BAD_ARGUMENTS
+@dataclass
+class LoadedRun:
+    """An engine with the input model of the trace format, loaded and with its agent selected."""
+
+    engine: Engine
+    syms_path: str
+    syms_text: str
+    load_ms: float
+
+
+def open_run(ic: str, syms: str | None, agent: str | None, seed: int, hold: int,
+             err: TextIO) -> LoadedRun | ExitStatus:
+    """Reads and loads ``ic`` against the random host of ``syms`` (default: beside ``ic``) and
+    selects ``agent``; problems are reported on ``err`` and returned as the exit status."""
     syms = syms or default_syms_path(ic)
     try:
         ic_text = Path(ic).read_bytes().decode("latin-1")
@@ -159,6 +168,19 @@ def run_trace(ic: str, syms: str | None, agent: str | None, ticks: int, seed: in
     if agent and not engine.select_agent(agent):
         print(f"xabsl run: unknown agent '{agent}'; known agents: {' '.join(engine.agents())}", file=err)
         return ExitStatus.UNKNOWN_AGENT
+    return LoadedRun(engine, syms, syms_text, load_ms)
+
+
+def run_trace(ic: str, syms: str | None, agent: str | None, ticks: int, seed: int, hold: int, summary: bool,
+              out: TextIO, err: TextIO) -> int:
+    """Runs the trace driver and returns its exit status (see :class:`ExitStatus`)."""
+    if ticks < 0 or hold < 1:
+        print("xabsl run: --ticks must be >= 0 and --hold >= 1", file=err)
+        return ExitStatus.BAD_ARGUMENTS
+    loaded = open_run(ic, syms, agent, seed, hold, err)
+    if isinstance(loaded, ExitStatus):
+        return loaded
+    engine, syms, load_ms = loaded.engine, loaded.syms_path, loaded.load_ms
     fmt = _Formatter(engine)
     core = engine._core
     if not summary:
