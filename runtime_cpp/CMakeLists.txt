@@ -35,8 +35,14 @@ add_library(xabsl_engine
   src/engine.cpp
   src/team.cpp
   src/state.cpp
+  src/digest.cpp
 )
 add_library(xabsl::engine ALIAS xabsl_engine)
+# Installed as xabsl::engine and xabsl::trace, the names used in the build tree.
+set_target_properties(xabsl_engine PROPERTIES EXPORT_NAME engine)
+# SHA-256 of intermediate code (LoadOptions::expectedSha256).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+target_link_libraries(xabsl_engine PRIVATE OpenSSL::Crypto)
 target_include_directories(xabsl_engine PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
@@ -51,6 +57,7 @@ endif()
 add_library(xabsl_trace src/trace/trace.cpp)
 add_library(xabsl::trace ALIAS xabsl_trace)
 target_link_libraries(xabsl_trace PUBLIC xabsl_engine)
+set_target_properties(xabsl_trace PROPERTIES EXPORT_NAME trace)
 target_compile_options(xabsl_trace PRIVATE ${XABSL_WARNINGS})
 
 if(XABSL_BUILD_TOOLS)
@@ -111,4 +118,6 @@ if(XABSL_BUILD_PYTHON)
   endif()
   target_link_libraries(_engine PRIVATE xabsl_trace)
   install(TARGETS _engine LIBRARY DESTINATION xabsl/runtime)
+  # The simulation's compiled kernels (xabsl.sim._kernels) live beside the engine's binding.
+  add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../sim_cpp ${CMAKE_CURRENT_BINARY_DIR}/sim_cpp)
 endif()

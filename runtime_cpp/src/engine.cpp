@@ -19,6 +19,15 @@ void Engine::Impl::reportError(std::string code, std::string message) {
   if (errors) errors->onError(d);
 }
 
+void Engine::Impl::reportHostError(std::string code, std::string message) {
+  hostErrorsOccurred = true;
+  Diagnostic d;
+  d.origin = Diagnostic::Origin::Host;
+  d.code = std::move(code);
+  d.message = std::move(message);
+  if (errors) errors->onError(d);
+}
+
 void Engine::Impl::reportMessage(std::string code, std::string message) {
   Diagnostic d;
   d.severity = Diagnostic::Severity::Message;
@@ -31,7 +40,7 @@ void Engine::Impl::reportMessage(std::string code, std::string message) {
 
 void Engine::Impl::execute(TimeMs t) {
   if (!loaded) {
-    reportError("not-loaded", "execute() called without a successfully loaded behavior");
+    reportHostError("not-loaded", "execute() called without a successfully loaded behavior");
     return;
   }
   now = t;
@@ -268,7 +277,8 @@ Engine::~Engine() = default;
 Engine::Engine(Engine&&) noexcept = default;
 Engine& Engine::operator=(Engine&&) noexcept = default;
 
-LoadResult Engine::load(std::string_view ic) { return impl_->load(ic); }
+LoadResult Engine::load(std::string_view ic) { return impl_->load(ic, LoadOptions{}); }
+LoadResult Engine::load(std::string_view ic, const LoadOptions& options) { return impl_->load(ic, options); }
 bool Engine::isLoaded() const { return impl_->loaded; }
 
 int Engine::agentCount() const { return static_cast<int>(impl_->agents.size()); }
@@ -281,12 +291,20 @@ std::string Engine::agentRootOption(int a) const {
 bool Engine::selectAgent(std::string_view name) {
   for (int a = 0; a < agentCount(); ++a)
     if (impl_->agents[a].name == name) {
+      if (!impl_->options[impl_->agents[a].rootOption].runnable) {
+        impl_->reportHostError("agent-not-bound", "agent '" + std::string(name) +
+                                                      "' reaches options whose symbols or basic behaviors were not "
+                                                      "registered (it was not in LoadOptions::agents)");
+        return false;
+      }
       if (a != impl_->selectedAgent) {
         impl_->selectedAgent = a;
         impl_->installAgentRoot();
       }
       return true;
     }
+  impl_->reportHostError("unknown-agent", "selectAgent(): no agent '" + std::string(name) + "'" +
+                                              (impl_->loaded ? "" : " (nothing is loaded)"));
   return false;
 }
 std::string Engine::selectedAgent() const { return agentName(impl_->selectedAgent); }
@@ -297,14 +315,27 @@ void Engine::clearRootActions() {
 }
 bool Engine::addRootOption(std::string_view name) {
   int o = findOption(name);
-  if (o < 0) return false;
+  if (o < 0) {
+    impl_->reportHostError("unknown-option", "addRootOption(): no option '" + std::string(name) + "'" +
+                                                 (impl_->loaded ? "" : " (nothing is loaded)"));
+    return false;
+  }
+  if (!impl_->options[o].runnable) {
+    impl_->reportHostError("option-not-bound", "addRootOption(): option '" + std::string(name) +
+                                                   "' reaches symbols or basic behaviors that were not registered");
+    return false;
+  }
   impl_->rootActions.push_back({ActionKind::CallOption, o, impl_->appendRootDefaults(ActionKind::CallOption, o)});
   impl_->reserveActivationCapacity();
   return true;
 }
 bool Engine::addRootBasicBehavior(std::string_view name) {
   auto it = impl_->behaviorByName.find(std::string(name));
-  if (it == impl_->behaviorByName.end() || !impl_->loaded) return false;
+  if (it == impl_->behaviorByName.end() || !impl_->loaded) {
+    impl_->reportHostError("unknown-behavior", "addRootBasicBehavior(): no basic behavior '" + std::string(name) + "'" +
+                                                   (impl_->loaded ? "" : " (nothing is loaded)"));
+    return false;
+  }
   impl_->rootActions.push_back({ActionKind::CallBB, it->second, impl_->appendRootDefaults(ActionKind::CallBB, it->second)});
   impl_->reserveActivationCapacity();
   return true;
@@ -313,7 +344,11 @@ namespace {
 bool addRootAssignment(Engine::Impl& e, std::string_view name, SymbolType t, double v) {
   auto& m = e.outputByName[static_cast<int>(t)];
   auto it = m.find(std::string(name));
-  if (it == m.end() || !e.loaded) return false;
+  if (it == m.end() || !e.loaded) {
+    e.reportHostError("unknown-symbol", "root assignment: no output symbol '" + std::string(name) + "' of that type" +
+                                            (e.loaded ? "" : " (nothing is loaded)"));
+    return false;
+  }
   ActionKind k = t == SymbolType::Decimal ? ActionKind::AssignD : t == SymbolType::Boolean ? ActionKind::AssignB : ActionKind::AssignE;
   std::uint32_t pc = e.appendRootDefaults(k, it->second);
   e.rootCode[pc].k = v;
@@ -329,9 +364,11 @@ bool Engine::addRootBooleanAssignment(std::string_view s, bool v) {
 }
 bool Engine::addRootEnumeratedAssignment(std::string_view s, std::string_view element) {
   int o = findOutputSymbol(s, SymbolType::Enumerated);
-  if (o < 0) return false;
-  for (const auto& el : impl_->enumerations[impl_->outputs[o].enumeration].info.elements)
-    if (el.first == element) return addRootAssignment(*impl_, s, SymbolType::Enumerated, el.second);
+  if (o >= 0)
+    for (const auto& el : impl_->enumerations[impl_->outputs[o].enumeration].info.elements)
+      if (el.first == element) return addRootAssignment(*impl_, s, SymbolType::Enumerated, el.second);
+  impl_->reportHostError("unknown-symbol", "root assignment: no enumerated output symbol '" + std::string(s) +
+                                               "' with element '" + std::string(element) + "'");
   return false;
 }
 void Engine::resetRootActions() { impl_->installAgentRoot(); }
@@ -341,7 +378,7 @@ namespace {
 bool setRootParam(Engine::Impl& e, int root, std::string_view name, SymbolType t, double v, bool isEnumName,
                   std::string_view element) {
   auto fail = [&] {
-    e.reportError("unknown-parameter", "root action " + std::to_string(root) + " has no " +
+    e.reportHostError("unknown-parameter", "root action " + std::to_string(root) + " has no " +
                                            (t == SymbolType::Decimal ? "decimal" : t == SymbolType::Boolean ? "boolean" : "enumerated") +
                                            " parameter '" + std::string(name) + "'" +
                                            (isEnumName ? " with element '" + std::string(element) + "'" : ""));
@@ -398,6 +435,8 @@ void Engine::reset() {
 }
 bool Engine::errorsOccurred() const { return impl_->errorsOccurred; }
 void Engine::clearErrors() { impl_->errorsOccurred = false; }
+bool Engine::hostErrorsOccurred() const { return impl_->hostErrorsOccurred; }
+void Engine::clearHostErrors() { impl_->hostErrorsOccurred = false; }
 std::size_t Engine::runtimeErrorCount() const { return impl_->runtimeErrors; }
 
 const ActivationGraph& Engine::activationGraph() const { return impl_->graph; }

@@ -3,6 +3,7 @@
 // lookups (style: "IC is turned into an index-based form once, at load").
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -93,6 +94,8 @@ struct InputSymbol {
   std::vector<InputParam> params;
   std::function<void()> parametersChanged;
   InputSymbolInfo info;
+  /// Out-of-range values already reported (enumerated inputs; kept short, see eval.cpp).
+  std::vector<int> reportedValues;
 };
 
 struct OutputSymbol {
@@ -129,6 +132,13 @@ struct BasicBehavior {
 
 struct Enumeration {
   EnumerationInfo info;
+  // The element values, for the out-of-range check of enumerated inputs (set at load).
+  std::vector<int> values;  // sorted, unique
+  bool dense = false;       // values are exactly values.front() .. values.back()
+  bool contains(int v) const {
+    if (dense) return v >= values.front() && v <= values.back();
+    return std::binary_search(values.begin(), values.end(), v);
+  }
 };
 
 enum class ActionKind : std::uint8_t { AssignD, AssignB, AssignE, CallOption, CallBB };
@@ -166,6 +176,11 @@ struct Option {
   TimeMs timeOfExecution = 0;
   std::vector<SymbolType> paramTypes;
   OptionInfo info;
+  /// Everything this option's own code uses is registered (false only after a
+  /// load with LoadOptions::agents that did not need it).
+  bool bound = true;
+  /// bound, and so is every option it reaches: it may run.
+  bool runnable = true;
 };
 
 struct CoopState {
@@ -189,6 +204,9 @@ struct RootAction {
   std::int32_t target;
   std::uint32_t code;
 };
+
+/// Lower-case hex SHA-256 of `data` (digest.cpp).
+std::string sha256Hex(std::string_view data);
 
 struct Engine::Impl {
   ErrorHandler* errors = nullptr;
@@ -232,7 +250,8 @@ struct Engine::Impl {
   std::vector<Instr> rootCode;  // parameter constants of root actions
   int agentPriority = 0;
   int synchronizationTicks = 0;
-  bool errorsOccurred = false;
+  bool errorsOccurred = false;      // behavior errors (and failed loads)
+  bool hostErrorsOccurred = false;  // host-API misuse
   std::size_t runtimeErrors = 0;
   // What ran / was set in this and the previous tick, so the end-of-tick
   // bookkeeping visits only those (capacity reserved at load).
@@ -258,7 +277,9 @@ struct Engine::Impl {
                   std::string_view enumeration, void* variable);
 
   // loader.cpp
-  LoadResult load(std::string_view ic);
+  LoadResult load(std::string_view ic, const LoadOptions& options);
+  /// Sets Option::runnable from Option::bound over the (loop-free) option graph.
+  void markRunnableOptions();
 
   // eval.cpp
   /// Runs code from `pc` until End (values stay on the stack) or Goto (sets gotoState/gotoLeaf).
@@ -280,6 +301,11 @@ struct Engine::Impl {
     return stack[--sp];
   }
   double readInput(int symbol, const double* args);
+  /// Value `v` of enumerated input `symbol` is no element of its enumeration:
+  /// a message, once per symbol and value.
+  void reportEnumeratedOutOfRange(int symbol, int v);
+  /// Fills Enumeration::values / dense (the elements are fixed from load() on).
+  void indexEnumerationValues();
   double readOutput(int symbol) const;
   void writeOutput(int symbol, double value);
   bool actionDone(int state) const;
@@ -295,6 +321,8 @@ struct Engine::Impl {
   void reserveActivationCapacity();
   void clearActivity();
   void reportError(std::string code, std::string message);
+  /// A host-API misuse: sets hostErrorsOccurred, never errorsOccurred.
+  void reportHostError(std::string code, std::string message);
   void reportMessage(std::string code, std::string message);
 
   // team.cpp

@@ -135,6 +135,43 @@ bool Engine::Impl::actionDone(int state) const {
 }
 
 namespace {
+// Distinct out-of-range values reported per symbol; a host that returns noise
+// gets one last message instead of unbounded memory.
+constexpr std::size_t kMaxReportedValues = 16;
+}  // namespace
+
+void Engine::Impl::reportEnumeratedOutOfRange(int symbol, int v) {
+  InputSymbol& in = inputs[symbol];
+  if (in.reportedValues.size() > kMaxReportedValues) return;
+  if (std::find(in.reportedValues.begin(), in.reportedValues.end(), v) != in.reportedValues.end()) return;
+  in.reportedValues.push_back(v);
+  const Enumeration& en = enumerations[in.enumeration];
+  std::string message = "enumerated input symbol '" + in.name + "' has the value " + std::to_string(v) +
+                        ", which is no element of enumeration '" + en.info.name +
+                        "'; comparisons with its elements are false";
+  if (in.reportedValues.size() > kMaxReportedValues)
+    message += " (further out-of-range values of this symbol are not reported)";
+  Diagnostic d;
+  d.severity = Diagnostic::Severity::Message;
+  d.origin = Diagnostic::Origin::Host;
+  d.code = "enumerated-value-out-of-range";
+  d.message = std::move(message);
+  if (errors) errors->onMessage(d);
+}
+
+void Engine::Impl::indexEnumerationValues() {
+  for (Enumeration& en : enumerations) {
+    en.values.clear();
+    for (const auto& el : en.info.elements) en.values.push_back(el.second);
+    std::sort(en.values.begin(), en.values.end());
+    en.values.erase(std::unique(en.values.begin(), en.values.end()), en.values.end());
+    en.dense = !en.values.empty() &&
+               static_cast<long long>(en.values.back()) - en.values.front() + 1 ==
+                   static_cast<long long>(en.values.size());
+  }
+}
+
+namespace {
 bool fitsInt(double v) {
   return v > static_cast<double>(std::numeric_limits<int>::min()) - 1.0 &&
          v < static_cast<double>(std::numeric_limits<int>::max()) + 1.0;
@@ -165,8 +202,7 @@ void Engine::Impl::run(std::uint32_t pc, const std::vector<Instr>& program) {
     vmdispatch(cur->op) {
       vmcase(PushConst) *s++ = cur->k; vmbreak;
       vmcase(InputD)
-      vmcase(InputB)
-      vmcase(InputE) {
+      vmcase(InputB) {
         std::size_t n = inputs[cur->a].params.size();
         s -= n;
         // Host getters may not re-enter the engine, so the stack is stable here.
@@ -174,9 +210,22 @@ void Engine::Impl::run(std::uint32_t pc, const std::vector<Instr>& program) {
         *s++ = v;
         vmbreak;
       }
+      vmcase(InputE) {
+        const InputSymbol& in = inputs[cur->a];
+        s -= in.params.size();
+        int v = static_cast<int>(readInput(cur->a, s));
+        if (!enumerations[in.enumeration].contains(v)) reportEnumeratedOutOfRange(cur->a, v);
+        *s++ = v;
+        vmbreak;
+      }
       vmcase(InputVarD) *s++ = *static_cast<const double*>(cur->ptr); vmbreak;
       vmcase(InputVarB) *s++ = *static_cast<const bool*>(cur->ptr) ? 1 : 0; vmbreak;
-      vmcase(InputVarE) *s++ = *static_cast<const int*>(cur->ptr); vmbreak;
+      vmcase(InputVarE) {
+        int v = *static_cast<const int*>(cur->ptr);
+        if (!enumerations[inputs[cur->a].enumeration].contains(v)) reportEnumeratedOutOfRange(cur->a, v);
+        *s++ = v;
+        vmbreak;
+      }
       vmcase(OutputD)
       vmcase(OutputB)
       vmcase(OutputE) *s++ = readOutput(cur->a); vmbreak;

@@ -7,6 +7,7 @@
 // nesting is bounded, and the option graph must be loop-free and shallow, so a
 // later execute() cannot recurse without bound.
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -23,6 +24,9 @@ constexpr int kMaxOptionDepth = 1000;    // longest option call chain
 // Every call site expands to one value per callee parameter, so a small hostile
 // file could otherwise describe gigabytes of code (real behaviors: ~10^4-10^5).
 constexpr std::size_t kMaxInstructions = std::size_t{1} << 22;
+// Enumeration of an expression whose symbol, parameter or enumeration is not
+// registered: already reported, so nothing is checked against it.
+constexpr int kUnresolved = -2;
 
 struct Token {
   std::string_view text;
@@ -168,6 +172,14 @@ const char* typeWord(SymbolType t) {
   return "?";
 }
 
+/// One use of something the host did not register (a missing binding). Loading
+/// goes on after it, so one load reports every missing name.
+struct MissingUse {
+  std::string key;  // what is missing, e.g. "input symbol 'ball.x'": uses with one key are reported once
+  int option;       // option whose declaration or definition uses it; -1 outside options
+  Diagnostic d;
+};
+
 class Loader {
  public:
   Loader(Engine::Impl& e, std::string_view ic) : E(e), lex_(ic) {}
@@ -175,22 +187,37 @@ class Loader {
   void run();
   int maxStack = 0;
   int modSites = 0;
+  std::vector<MissingUse> missing;
 
  private:
-  // Internal failure path: thrown here, caught in Engine::Impl::load (never leaves loader.cpp).
-  [[noreturn]] void fail(const char* code, std::string message, bool atToken = true) {
-    LoadFailure f;
-    f.d.code = code;
-    f.d.message = std::move(message);
+  Diagnostic here(const char* code, std::string message, bool atToken = true) const {
+    Diagnostic d;
+    d.code = code;
+    d.message = std::move(message);
     if (atToken) {
-      f.d.line = last_.line;
-      f.d.column = last_.column;
+      d.line = last_.line;
+      d.column = last_.column;
     }
     for (std::size_t i = 0; i < ctx_.size(); ++i) {
-      if (i) f.d.context += " > ";
-      f.d.context += ctx_[i];
+      if (i) d.context += " > ";
+      d.context += ctx_[i];
     }
-    throw f;
+    return d;
+  }
+  // Internal failure path: thrown here, caught in Engine::Impl::load (never leaves loader.cpp).
+  [[noreturn]] void fail(const char* code, std::string message, bool atToken = true) {
+    throw LoadFailure{here(code, std::move(message), atToken)};
+  }
+  /// A missing binding at the last token: recorded, and reading goes on.
+  void missingBinding(const char* code, std::string key, std::string message) {
+    missing.push_back({std::move(key), option_, here(code, std::move(message))});
+  }
+  /// " (registered as boolean)" when `name` is an input/output symbol of another type.
+  std::string otherTypeHint(bool input, const std::string& n, SymbolType wanted) const {
+    for (SymbolType t : {SymbolType::Decimal, SymbolType::Boolean, SymbolType::Enumerated})
+      if (t != wanted && (input ? E.inputByName : E.outputByName)[static_cast<int>(t)].count(n))
+        return std::string(" (it is registered as ") + typeWord(t) + ")";
+    return "";
   }
 
   struct Ctx {
@@ -254,12 +281,24 @@ class Loader {
     return v;
   }
 
+  /// The enumeration's index, or kUnresolved (reported as a missing binding)
+  /// when it is not registered or, with `needElements`, has no elements.
   int enumerationNamed(const std::string& n, bool needElements) {
     auto it = E.enumerationByName.find(n);
-    if (it == E.enumerationByName.end()) fail("unknown-enumeration", "unknown enumeration '" + n + "'");
-    if (needElements && E.enumerations[it->second].info.elements.empty())
-      fail("empty-enumeration", "enumeration '" + n + "' has no elements");
+    if (it == E.enumerationByName.end()) {
+      missingBinding("unknown-enumeration", "enumeration '" + n + "'", "unknown enumeration '" + n + "'");
+      return kUnresolved;
+    }
+    if (needElements && E.enumerations[it->second].info.elements.empty()) {
+      missingBinding("empty-enumeration", "elements of enumeration '" + n + "'",
+                     "enumeration '" + n + "' has no elements");
+      return kUnresolved;
+    }
     return it->second;
+  }
+  /// Value of the enumeration's first element (initial value of enumerated storage).
+  double firstValue(int enumeration) const {
+    return enumeration < 0 ? 0 : E.enumerations[enumeration].info.elements.front().second;
   }
 
   void internalEnumerations();
@@ -270,7 +309,8 @@ class Loader {
   void checkOptionGraph();
 
   void action(std::size_t number);
-  void parameterList(Code& out, const std::vector<ParameterInfo>& params, const std::string& callee);
+  void parameterList(Code& out, const std::vector<ParameterInfo>* params, const std::string& callee,
+                     bool hostCallee);
   void statement(Code& c);
   void decimal(Code& c);
   void boolean(Code& c);
@@ -378,8 +418,7 @@ void Loader::internalSymbols() {
     if (!E.addOutput(sym, type, enName, BindingKind::Internal, nullptr, nullptr, nullptr, nullptr))
       fail("duplicate-symbol", std::string(typeWord(type)) + " internal symbol '" + sym +
                                    "' is already registered (internal symbols must not be registered by the host)");
-    if (type == SymbolType::Enumerated)
-      E.outputs.back().internalValue = E.enumerations[en].info.elements.front().second;
+    if (type == SymbolType::Enumerated) E.outputs.back().internalValue = firstValue(en);
   }
 }
 
@@ -388,6 +427,7 @@ void Loader::optionDeclarations() {
   int n = count("number of options");
   E.options.reserve(n);
   for (int i = 0; i < n; ++i) {
+    option_ = i;  // the option a missing enumeration belongs to
     std::string on = name("option name");
     Ctx c2(*this, "option '" + on + "'");
     if (E.optionByName.count(on)) fail("duplicate-option", "option '" + on + "' declared twice");
@@ -405,7 +445,7 @@ void Loader::optionDeclarations() {
       else if (t == 'e') {
         pi.type = SymbolType::Enumerated;
         pi.enumeration = enumerationNamed(name("enumeration name"), true);
-        initial = E.enumerations[pi.enumeration].info.elements.front().second;
+        initial = firstValue(pi.enumeration);
       } else {
         fail("unknown-type-code", "unknown parameter type " + quoted() + " (expected d, b or e)");
       }
@@ -419,6 +459,7 @@ void Loader::optionDeclarations() {
     E.optionByName.emplace(on, static_cast<int>(E.options.size()));
     E.options.push_back(std::move(o));
   }
+  option_ = -1;
   stateByName_.resize(E.options.size());
   childMark_.assign(E.options.size(), -1);
 }
@@ -494,7 +535,7 @@ void Loader::action(std::size_t number) {
       if (it == E.optionByName.end()) fail("unknown-option", "unknown option '" + on + "'");
       act.kind = ActionKind::CallOption;
       act.target = it->second;
-      parameterList(code, E.options[it->second].info.parameters, "option '" + on + "'");
+      parameterList(code, &E.options[it->second].info.parameters, "option '" + on + "'", false);
       if (childMark_[it->second] != state_) {  // each called option once per state
         childMark_[it->second] = state_;
         E.stateChildren.push_back(it->second);
@@ -504,10 +545,15 @@ void Loader::action(std::size_t number) {
     case 'a': {
       std::string bn = name("basic behavior name");
       auto it = E.behaviorByName.find(bn);
-      if (it == E.behaviorByName.end()) fail("unknown-behavior", "basic behavior '" + bn + "' is not registered");
       act.kind = ActionKind::CallBB;
+      if (it == E.behaviorByName.end()) {
+        missingBinding("unknown-behavior", "basic behavior '" + bn + "'", "basic behavior '" + bn + "' is not registered");
+        act.target = -1;  // never runs: the load fails or the option is not runnable
+        parameterList(code, nullptr, "basic behavior '" + bn + "'", true);
+        break;
+      }
       act.target = it->second;
-      parameterList(code, E.behaviors[it->second].info.parameters, "basic behavior '" + bn + "'");
+      parameterList(code, &E.behaviors[it->second].info.parameters, "basic behavior '" + bn + "'", true);
       break;
     }
     case 'd':
@@ -521,7 +567,7 @@ void Loader::action(std::size_t number) {
       Ctx c2(*this, "assignment to '" + sn + "'");
       if (t == SymbolType::Decimal) decimal(code);
       else if (t == SymbolType::Boolean) boolean(code);
-      else enumerated(code, E.outputs[s].enumeration);
+      else enumerated(code, s < 0 ? kUnresolved : E.outputs[s].enumeration);
       break;
     }
     default:
@@ -534,15 +580,26 @@ void Loader::action(std::size_t number) {
 int Loader::outputSymbol(SymbolType t, const std::string& n) {
   auto& m = E.outputByName[static_cast<int>(t)];
   auto it = m.find(n);
-  if (it == m.end()) fail("unknown-symbol", std::string("no ") + typeWord(t) + " output symbol '" + n + "' is registered");
+  if (it == m.end()) {
+    missingBinding("unknown-symbol", std::string(typeWord(t)) + " output symbol '" + n + "'",
+                   std::string("no ") + typeWord(t) + " output symbol '" + n + "' is registered" +
+                       otherTypeHint(false, n, t));
+    return -1;  // never read or written: the load fails or the option is not runnable
+  }
   return it->second;
 }
 
-void Loader::parameterList(Code& out, const std::vector<ParameterInfo>& params, const std::string& callee) {
+// `params` is null when the callee itself is missing (already reported): the
+// values are read and dropped. For host callees (input symbols, basic
+// behaviors) an unregistered or differently typed parameter is a missing
+// binding; for options it is an error of the intermediate code.
+void Loader::parameterList(Code& out, const std::vector<ParameterInfo>* params, const std::string& callee,
+                           bool hostCallee) {
   Ctx c(*this, "parameters of " + callee);
   int n = count("number of parameters");
-  std::vector<Code> frags(params.size());
-  std::vector<bool> given(params.size(), false);
+  const std::size_t declared = params ? params->size() : 0;
+  std::vector<Code> frags(declared);
+  std::vector<bool> given(declared, false);
   for (int i = 0; i < n; ++i) {
     char t = code("parameter type (d, b or e)");
     SymbolType type;
@@ -556,28 +613,45 @@ void Loader::parameterList(Code& out, const std::vector<ParameterInfo>& params, 
       fail("unknown-type-code", "unknown parameter type " + quoted() + " (expected d, b or e)");
     }
     std::string pn = name("parameter name");
-    const auto& index = paramIndex(params);
-    auto found = index.find(pn);
-    if (found == index.end()) fail("unknown-parameter", callee + " has no parameter '" + pn + "'");
-    std::size_t idx = found->second;
-    const ParameterInfo& p = params[idx];
-    if (p.type != type)
-      fail("parameter-type-mismatch", "parameter '" + pn + "' is " + typeWord(p.type) + ", not " + typeWord(type));
-    if (given[idx]) fail("duplicate-parameter", "parameter '" + pn + "' is given twice");
-    given[idx] = true;
+    Code dropped;
+    Code* target = &dropped;
+    int expected = kUnresolved;
+    if (params) {
+      const auto& index = paramIndex(*params);
+      auto found = index.find(pn);
+      if (found == index.end()) {
+        if (!hostCallee) fail("unknown-parameter", callee + " has no parameter '" + pn + "'");
+        missingBinding("unknown-parameter", "parameter '" + pn + "' of " + callee,
+                       callee + " has no registered parameter '" + pn + "'");
+      } else {
+        std::size_t idx = found->second;
+        const ParameterInfo& p = (*params)[idx];
+        if (given[idx]) fail("duplicate-parameter", "parameter '" + pn + "' is given twice");
+        if (p.type != type) {
+          std::string msg = "parameter '" + pn + "' is " + typeWord(p.type) + ", not " + typeWord(type);
+          if (!hostCallee) fail("parameter-type-mismatch", msg);
+          missingBinding("parameter-type-mismatch", "parameter '" + pn + "' of " + callee,
+                         msg + " (as registered for " + callee + ")");
+        } else {
+          given[idx] = true;
+          target = &frags[idx];
+          expected = p.enumeration;
+        }
+      }
+    }
     Ctx c2(*this, "parameter '" + pn + "'");
-    if (type == SymbolType::Decimal) decimal(frags[idx]);
-    else if (type == SymbolType::Boolean) boolean(frags[idx]);
+    if (type == SymbolType::Decimal) decimal(*target);
+    else if (type == SymbolType::Boolean) boolean(*target);
     else {
       int en = enumerationNamed(enName, false);
-      if (en != p.enumeration)
+      if (target != &dropped && en != kUnresolved && expected != kUnresolved && en != expected)
         fail("enumeration-mismatch", "parameter '" + pn + "' has enumeration '" +
-                                         E.enumerations[p.enumeration].info.name + "', not '" + enName + "'");
-      enumerated(frags[idx], en);
+                                         E.enumerations[expected].info.name + "', not '" + enName + "'");
+      enumerated(*target, en);
     }
   }
   // Declaration order; omitted parameters get 0 / false / raw integer 0 (engine.md §6.1).
-  for (std::size_t j = 0; j < params.size(); ++j) {
+  for (std::size_t j = 0; j < declared; ++j) {
     if (given[j]) out.append(frags[j]);
     else out.emitConst(0);
   }
@@ -608,9 +682,16 @@ int Loader::inputSymbol(SymbolType type, Code& c) {
   std::string sn = name("input symbol name");
   auto& m = E.inputByName[static_cast<int>(type)];
   auto it = m.find(sn);
-  if (it == m.end()) fail("unknown-symbol", std::string("no ") + typeWord(type) + " input symbol '" + sn + "' is registered");
+  if (it == m.end()) {
+    missingBinding("unknown-symbol", std::string(typeWord(type)) + " input symbol '" + sn + "'",
+                   std::string("no ") + typeWord(type) + " input symbol '" + sn + "' is registered" +
+                       otherTypeHint(true, sn, type));
+    parameterList(c, nullptr, "input symbol '" + sn + "'", true);
+    c.emitConst(0);  // placeholder of the right stack effect; never runs
+    return -1;
+  }
   const InputSymbol& s = E.inputs[it->second];
-  parameterList(c, s.info.parameters, "input symbol '" + sn + "'");
+  parameterList(c, &s.info.parameters, "input symbol '" + sn + "'", true);
   Op op = type == SymbolType::Decimal ? Op::InputD : type == SymbolType::Boolean ? Op::InputB : Op::InputE;
   if (s.params.empty() && s.kind == BindingKind::Variable)  // the common case: one load, no call
     op = type == SymbolType::Decimal ? Op::InputVarD : type == SymbolType::Boolean ? Op::InputVarB : Op::InputVarE;
@@ -751,26 +832,42 @@ int Loader::enumerated(Code& c, int expected) {
   char k = code("enumerated expression code");
   int en = -1;
   auto check = [&](int actual, const std::string& what) {
-    if (expected >= 0 && actual != expected)
+    if (expected >= 0 && actual >= 0 && actual != expected)
       fail("enumeration-mismatch", what + " has enumeration '" + E.enumerations[actual].info.name +
                                        "', expected '" + E.enumerations[expected].info.name + "'");
   };
   switch (k) {
     case 'v': {
       std::string el = name("enumeration element");
+      if (expected == kUnresolved) {  // its enumeration is missing (reported): any element will do
+        c.emitConst(0);
+        en = kUnresolved;
+        break;
+      }
       if (expected < 0)
         fail("enumeration-unknown", "element '" + el +
                                         "' cannot be resolved: its enumeration is not known here (a bare element cannot be the left operand of a comparison)");
       const auto& index = elementIndex(expected);
       auto it = index.find(el);
-      if (it == index.end())
-        fail("unknown-element", "'" + el + "' is not an element of enumeration '" + E.enumerations[expected].info.name + "'");
-      c.emitConst(E.enumerations[expected].info.elements[it->second].second);
+      if (it == index.end()) {
+        const std::string& en_name = E.enumerations[expected].info.name;
+        if (E.enumerations[expected].info.internal)  // internal elements come with the code itself
+          fail("unknown-element", "'" + el + "' is not an element of enumeration '" + en_name + "'");
+        missingBinding("unknown-element", "element '" + el + "' of enumeration '" + en_name + "'",
+                       "'" + el + "' is not a registered element of enumeration '" + en_name + "'");
+        c.emitConst(0);
+      } else {
+        c.emitConst(E.enumerations[expected].info.elements[it->second].second);
+      }
       en = expected;
       break;
     }
     case 'i': {
       int s = inputSymbol(SymbolType::Enumerated, c);
+      if (s < 0) {
+        en = kUnresolved;
+        break;
+      }
       en = E.inputs[s].enumeration;
       check(en, "input symbol '" + E.inputs[s].name + "'");
       break;
@@ -778,7 +875,7 @@ int Loader::enumerated(Code& c, int expected) {
     case 'o': {
       std::string sn = name("output symbol name");
       int s = outputSymbol(SymbolType::Enumerated, sn);
-      en = E.outputs[s].enumeration;
+      en = s < 0 ? kUnresolved : E.outputs[s].enumeration;
       check(en, "output symbol '" + sn + "'");
       c.emit(Op::OutputE, 1, s);
       break;
@@ -873,51 +970,170 @@ void Loader::checkOptionGraph() {
 
 }  // namespace
 
-LoadResult Engine::Impl::load(std::string_view ic) {
+namespace {
+
+/// Options that the root options `roots` reach, themselves included.
+std::vector<std::uint8_t> reachableOptions(const Engine::Impl& e, const std::vector<int>& roots) {
+  std::vector<std::uint8_t> seen(e.options.size(), 0);
+  std::vector<int> todo(roots.begin(), roots.end());
+  while (!todo.empty()) {
+    int o = todo.back();
+    todo.pop_back();
+    if (seen[o]) continue;
+    seen[o] = 1;
+    const Option& op = e.options[o];
+    for (int s = op.firstState; s < op.firstState + op.stateCount; ++s)
+      for (std::uint32_t a = e.states[s].firstAction; a < e.states[s].firstAction + e.states[s].actionCount; ++a)
+        if (e.actions[a].kind == ActionKind::CallOption && !seen[e.actions[a].target]) todo.push_back(e.actions[a].target);
+  }
+  return seen;
+}
+
+/// One diagnostic per missing name (its first use), in input order, with the number of uses.
+std::vector<Diagnostic> missingBindingDiagnostics(const std::vector<const MissingUse*>& uses) {
+  std::unordered_map<std::string, std::size_t> first;  // key -> index into out
+  std::vector<Diagnostic> out;
+  std::vector<std::size_t> useCount;
+  for (const MissingUse* u : uses) {
+    auto [it, fresh] = first.try_emplace(u->key, out.size());
+    if (fresh) {
+      out.push_back(u->d);
+      out.back().origin = Diagnostic::Origin::Host;
+      useCount.push_back(1);
+    } else {
+      ++useCount[it->second];
+    }
+  }
+  for (std::size_t i = 0; i < out.size(); ++i)
+    if (useCount[i] > 1) out[i].message += " (first of " + std::to_string(useCount[i]) + " uses)";
+  return out;
+}
+
+}  // namespace
+
+void Engine::Impl::markRunnableOptions() {
+  // An option that is not bound makes every option that reaches it unrunnable:
+  // walk the callers from the unbound ones (each option visited once).
+  std::vector<std::vector<int>> callers(options.size());
+  for (std::size_t o = 0; o < options.size(); ++o) {
+    const Option& op = options[o];
+    for (int s = op.firstState; s < op.firstState + op.stateCount; ++s)
+      for (std::uint32_t a = states[s].firstAction; a < states[s].firstAction + states[s].actionCount; ++a)
+        if (actions[a].kind == ActionKind::CallOption) callers[actions[a].target].push_back(static_cast<int>(o));
+  }
+  std::vector<int> todo;
+  for (std::size_t o = 0; o < options.size(); ++o) {
+    options[o].runnable = options[o].bound;
+    if (!options[o].bound) todo.push_back(static_cast<int>(o));
+  }
+  while (!todo.empty()) {
+    int o = todo.back();
+    todo.pop_back();
+    for (int c : callers[o])
+      if (options[c].runnable) {
+        options[c].runnable = false;
+        todo.push_back(c);
+      }
+  }
+}
+
+LoadResult Engine::Impl::load(std::string_view ic, const LoadOptions& opts) {
   LoadResult result;
   auto report = [&](Diagnostic d) {
-    errorsOccurred = true;
+    if (d.origin == Diagnostic::Origin::Host) hostErrorsOccurred = true;
+    errorsOccurred = true;  // a failed load: the engine cannot run
     if (errors) errors->onError(d);
     result.diagnostics.push_back(std::move(d));
   };
-  if (loadAttempted) {
+  auto hostError = [](const char* code, std::string message) {
     Diagnostic d;
-    d.code = "already-loaded";
-    d.message = "load() may be called only once per engine; create a new engine to reload";
-    report(d);
+    d.code = code;
+    d.message = std::move(message);
+    d.origin = Diagnostic::Origin::Host;
+    return d;
+  };
+  if (loadAttempted) {
+    report(hostError("already-loaded", "load() may be called only once per engine; create a new engine to reload"));
     return result;
   }
   loadAttempted = true;
   if (!registrationErrors.empty()) {
     result.diagnostics = registrationErrors;
-    Diagnostic d;
-    d.code = "registration-failed";
-    d.message = "not loading: symbol or behavior registration reported errors";
-    report(d);
+    report(hostError("registration-failed", "not loading: symbol or behavior registration reported errors"));
     return result;
   }
-  Loader loader(*this, ic);
-  try {
-    loader.run();
-  } catch (const LoadFailure& f) {
-    report(f.d);
-    // Leave no half-built behavior behind.
+  if (!opts.expectedSha256.empty()) {
+    std::string actual = sha256Hex(ic);
+    std::string expected = opts.expectedSha256;
+    for (char& ch : expected) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    if (actual != expected) {
+      Diagnostic d;
+      d.code = "digest-mismatch";
+      d.message = "the intermediate code's SHA-256 is " + actual + ", not the expected " + expected +
+                  ": the file is damaged or is not the one compiled";
+      report(d);
+      return result;
+    }
+  }
+  auto discard = [&] {  // leave no half-built behavior behind
     code.clear();
     options.clear();
     optionByName.clear();
     states.clear();
     actions.clear();
     agents.clear();
+  };
+  Loader loader(*this, ic);
+  try {
+    loader.run();
+  } catch (const LoadFailure& f) {
+    // Missing bindings found before the structural error, then the error itself.
+    std::vector<const MissingUse*> all;
+    for (const MissingUse& u : loader.missing) all.push_back(&u);
+    for (Diagnostic& d : missingBindingDiagnostics(all)) report(std::move(d));
+    report(f.d);
+    discard();
     return result;
   } catch (const std::bad_alloc&) {
     Diagnostic d;
     d.code = "out-of-memory";
     d.message = "out of memory while loading";
     report(d);
-    options.clear();
-    agents.clear();
+    discard();
     return result;
   }
+  // The agents the host will run, and the options they reach.
+  std::vector<int> roots;
+  int firstAgent = 0;
+  for (const std::string& name : opts.agents) {
+    auto it = std::find_if(agents.begin(), agents.end(), [&](const Agent& a) { return a.name == name; });
+    if (it == agents.end()) {
+      report(hostError("unknown-agent", "LoadOptions::agents names agent '" + name +
+                                            "', which the intermediate code does not define"));
+      continue;
+    }
+    if (roots.empty()) firstAgent = static_cast<int>(it - agents.begin());
+    roots.push_back(it->rootOption);
+  }
+  if (!result.diagnostics.empty()) {
+    discard();
+    return result;
+  }
+  if (opts.agents.empty())
+    for (const Agent& a : agents) roots.push_back(a.rootOption);
+  std::vector<std::uint8_t> needed = reachableOptions(*this, roots);
+  std::vector<const MissingUse*> neededUses;
+  for (const MissingUse& u : loader.missing) {
+    if (u.option < 0 || needed[u.option]) neededUses.push_back(&u);
+    else options[u.option].bound = false;
+  }
+  if (!neededUses.empty()) {
+    for (Diagnostic& d : missingBindingDiagnostics(neededUses)) report(std::move(d));
+    discard();
+    return result;
+  }
+  markRunnableOptions();
+  indexEnumerationValues();
   for (std::size_t s = 0; s < states.size(); ++s) {
     const StateInfo& si = options[states[s].option].info.states[s - options[states[s].option].firstState];
     if (si.coop == StateInfo::Coop::Normal) continue;
@@ -936,7 +1152,7 @@ LoadResult Engine::Impl::load(std::string_view ic) {
   stack.assign(depth + 8, 0.0);
   modReported.assign(static_cast<std::size_t>(loader.modSites), 0);
   loaded = true;
-  selectedAgent = 0;
+  selectedAgent = firstAgent;
   installAgentRoot();
   result.ok = true;
   return result;

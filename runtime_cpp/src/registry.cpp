@@ -33,9 +33,10 @@ void Engine::Impl::registrationError(std::string code, std::string message) {
   Diagnostic d;
   d.code = std::move(code);
   d.message = std::move(message);
-  errorsOccurred = true;
+  d.origin = Diagnostic::Origin::Host;
+  hostErrorsOccurred = true;
   if (errors) errors->onError(d);
-  registrationErrors.push_back(std::move(d));
+  if (!loadAttempted) registrationErrors.push_back(std::move(d));  // they fail the load
 }
 
 bool Engine::Impl::checkRegistrationOpen(const char* what, std::string_view name) {

@@ -228,9 +228,12 @@ std::uint64_t fingerprint(const Engine::Impl& e) {
   return fnv1a(d);
 }
 
+// A refused blob is the host's business (it passed the wrong or a damaged
+// one), not the behavior's: it never sets errorsOccurred().
 void stateError(Engine::Impl& e, const char* code, std::string message) {
-  e.errorsOccurred = true;
+  e.hostErrorsOccurred = true;
   Diagnostic d;
+  d.origin = Diagnostic::Origin::Host;
   d.code = code;
   d.message = std::move(message);
   if (e.errors) e.errors->onError(d);

@@ -17,6 +17,7 @@ add_executable(engine_tests
   test_fixture_traces.cpp
   test_compat.cpp
   test_state.cpp
+  test_embedding.cpp
 )
 target_link_libraries(engine_tests PRIVATE xabsl_trace GTest::gtest_main)
 target_compile_definitions(engine_tests PRIVATE XABSL_TEST_DATA="${XABSL_TEST_DATA}"

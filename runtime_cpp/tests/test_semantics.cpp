@@ -368,13 +368,23 @@ TEST(Semantics, InternalSymbolsAreEngineOwned) {
 TEST(Semantics, ErrorFlagIsStickyAndResetRestartsOptions) {
   Rig r;
   r.decimalOutput("st");
+  // Root action 2 calls `root` a second time in the tick: a behavior error.
   r.load("0 0 1 root 0 2 a n b n a 0 0 t b 0 1 d st t t b 1 ag root");
-  r.engine.setRootDecimalParameter(0, "nope", 1);
+  ASSERT_TRUE(r.engine.addRootOption("root"));
+  r.engine.execute(0);
   EXPECT_TRUE(r.engine.errorsOccurred());
+  r.engine.resetRootActions();
+  r.engine.reset();
   r.engine.execute(100);
   r.engine.execute(300);
   EXPECT_EQ(r.dv("st"), 200);
+  EXPECT_FALSE(r.engine.errorsOccurred());  // reset() cleared it
+  ASSERT_TRUE(r.engine.addRootOption("root"));
+  r.engine.execute(350);
+  r.engine.resetRootActions();
   EXPECT_TRUE(r.engine.errorsOccurred());
+  r.engine.execute(360);
+  EXPECT_TRUE(r.engine.errorsOccurred());  // sticky
   r.engine.reset();
   EXPECT_FALSE(r.engine.errorsOccurred());
   r.engine.execute(400);  // restarted: option time from 0 again

@@ -299,7 +299,8 @@ TEST(State, TruncatedAndCorruptBlobsAreRefused) {
   EXPECT_TRUE(b.rig.rec.hasError("state-corrupt"));
   EXPECT_TRUE(b.rig.rec.hasError("state-mismatch"));  // damaged fingerprint bytes
   EXPECT_EQ(b.rig.engine.saveState(), before);          // refused restores change nothing
-  EXPECT_TRUE(b.rig.engine.errorsOccurred());
+  EXPECT_TRUE(b.rig.engine.hostErrorsOccurred());       // the host passed a bad blob:
+  EXPECT_FALSE(b.rig.engine.errorsOccurred());          // not a behavior error
 }
 
 TEST(State, ValuesOutOfRangeAreRefusedEvenWithAValidChecksum) {

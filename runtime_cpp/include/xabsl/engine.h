@@ -138,9 +138,14 @@ class Engine {
 
   // ---------------------------------------------------------------- loading
   /// Parses and checks intermediate code; at most once per engine. On success the
-  /// first agent is selected. On failure the engine stays unloaded and every
-  /// diagnostic names the token position and the element being built.
+  /// first agent (of LoadOptions::agents, if given) is selected. On failure the
+  /// engine stays unloaded and every diagnostic names the token position and the
+  /// element being built. Every missing host binding (input or output symbol,
+  /// basic behavior, enumeration, enumeration element, parameter) is reported in
+  /// the same load, once per name, at its first use; a structural error of the
+  /// intermediate code stops reading at that token.
   [[nodiscard]] LoadResult load(std::string_view intermediateCode);
+  [[nodiscard]] LoadResult load(std::string_view intermediateCode, const LoadOptions& options);
   [[nodiscard]] bool isLoaded() const;
 
   // ---------------------------------------------------------------- agents and root actions
@@ -148,12 +153,17 @@ class Engine {
   [[nodiscard]] std::string agentName(int agent) const;
   [[nodiscard]] std::string agentRootOption(int agent) const;
   /// Selects an agent; its root option (all parameters default) becomes the
-  /// only root action. Selecting the current agent again changes nothing.
+  /// only root action. Selecting the current agent again changes nothing. An
+  /// unknown agent, or one that reaches an option with a missing binding (only
+  /// possible after a load with LoadOptions::agents), is refused with false and
+  /// a host error.
   bool selectAgent(std::string_view agent);
   /// "" if none.
   [[nodiscard]] std::string selectedAgent() const;
 
   /// Debug/test entry points (engine.md §2.8): root actions run in list order.
+  /// An unknown name, or an option that reaches a missing binding, is refused
+  /// with false and a host error.
   void clearRootActions();
   bool addRootOption(std::string_view option);
   bool addRootBasicBehavior(std::string_view behavior);
@@ -170,14 +180,21 @@ class Engine {
   bool setRootEnumeratedParameter(int root, std::string_view parameter, std::string_view element);
 
   // ---------------------------------------------------------------- executing
-  /// One tick at time `now` (ms). Reports an error if not loaded.
+  /// One tick at time `now` (ms). Reports a host error if not loaded.
   void execute(TimeMs now);
   /// Next tick restarts every option in its initial state and all timers;
-  /// clears errorsOccurred().
+  /// clears errorsOccurred() (not hostErrorsOccurred()).
   void reset();
-  /// Sticky: true after any error (not after messages) until reset()/clearErrors().
+  /// Sticky: true after a behavior error (a failed load, a run-time error of
+  /// execute(); not after messages) until reset()/clearErrors().
   [[nodiscard]] bool errorsOccurred() const;
   void clearErrors();
+  /// Sticky: true after a host-API misuse (Diagnostic::Origin::Host: a
+  /// registration mistake, registering after load(), a call with an unknown
+  /// name, execute() before a successful load, a refused restoreState()) until
+  /// clearHostErrors(). Such mistakes never set errorsOccurred().
+  [[nodiscard]] bool hostErrorsOccurred() const;
+  void clearHostErrors();
   /// Number of run-time errors reported by execute() so far.
   [[nodiscard]] std::size_t runtimeErrorCount() const;
 

@@ -19,7 +19,12 @@ enum class SymbolType : std::uint8_t { Decimal, Boolean, Enumerated };
 /// One problem found while registering, loading or executing.
 struct Diagnostic {
   enum class Severity : std::uint8_t { Error, Message };
+  /// Who made the mistake: the behavior (its intermediate code, or what it did
+  /// while executing) or the host program (a registration mistake, a call with
+  /// an unknown name or in the wrong phase, a refused state blob).
+  enum class Origin : std::uint8_t { Behavior, Host };
   Severity severity = Severity::Error;
+  Origin origin = Origin::Behavior;
   /// Stable kebab-case identifier, e.g. "unknown-symbol", "unexpected-end".
   std::string code;
   /// Human-readable text naming the element involved.
@@ -43,12 +48,27 @@ struct LoadResult {
   [[nodiscard]] std::string toString() const;
 };
 
+/// How Engine::load() reads intermediate code. The defaults behave like the
+/// reference engine: every symbol and basic behavior the code uses must be registered.
+struct LoadOptions {
+  /// Agents the host will run. Empty: all of them. Otherwise only options that
+  /// one of these agents' root options reaches need their symbols and basic
+  /// behaviors registered; options with missing bindings stay loaded but are
+  /// refused as root actions and as agents' roots. The first one is selected.
+  std::vector<std::string> agents;
+  /// Lower-case hex SHA-256 of the exact intermediate-code bytes (as `xabsl
+  /// compile` writes to FILE.ic.sha256). Empty: not checked. A mismatch refuses
+  /// the load with "digest-mismatch" before anything is read.
+  std::string expectedSha256;
+};
+
 /// Optional sink for errors and messages. The engine also keeps a sticky
 /// errorsOccurred() flag, so a handler is only needed for the texts.
 class ErrorHandler {
  public:
   virtual ~ErrorHandler() = default;
-  /// An error: a load failure, a registration mistake or a run-time error.
+  /// An error: a load failure, a registration mistake, a host-API misuse or a
+  /// run-time error (Diagnostic::origin tells the host's from the behavior's).
   virtual void onError(const Diagnostic& d) = 0;
   /// A message that is not an error (e.g. a capacity conflict, a modulo by zero).
   virtual void onMessage(const Diagnostic& d) { (void)d; }
