@@ -40,6 +40,7 @@ class LayoutPrinter:
             self.w.glue()
             self.w.token("RBRACE")
             return
+        self.w.newline(blank_ok=True)
         self.w.comments_before_next()
         self.w.indent -= 1
         self.w.newline()
@@ -180,6 +181,7 @@ class LayoutPrinter:
         w.token("SEMI")
 
     def _close_paren(self) -> None:
+        self.w.newline(blank_ok=True)
         self.w.comments_before_next()
         self.w.indent -= 1
         self.w.newline()

@@ -124,6 +124,7 @@ class LayoutWriter:
         if self._next_token != len(self._tokens):
             raise LayoutMismatch(f"{len(self._tokens) - self._next_token} tokens left over at "
                                  f"line {self._tokens[self._next_token].span.line}")
+        self.newline(blank_ok=True)
         self._comments_before(len(self._text))
         text = "".join(self._out).rstrip("\n")
         text = text + "\n" if text else ""
@@ -191,11 +192,12 @@ class LayoutWriter:
 
 
 def _reindent(comment: str, old_column: int, new_column: int) -> str:
-    """A comment's text with its continuation lines moved by as much as its first line moved.
+    """A comment's text with its continuation lines moved by as much as its first line moved
+    (and no spaces at the ends of its lines).
 
     Lines are only moved left as far as all of them have leading spaces; a comment with tabs in
     its indentation is left as written."""
-    lines = comment.replace("\r\n", "\n").replace("\r", "\n").split("\n")
+    lines = [line.rstrip() for line in comment.replace("\r\n", "\n").replace("\r", "\n").split("\n")]
     delta = new_column - old_column
     if len(lines) == 1 or delta == 0:
         return "\n".join(lines)
