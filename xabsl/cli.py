@@ -23,6 +23,7 @@ SUBCOMMANDS = {
     "run": "xabsl.runtime.run_command",
     "sim": "xabsl.sim.sim_command",
     "edit": "editor.server.edit_command",
+    "lsp": "xabsl.lsp.lsp_command",
 }
 
 

@@ -1,0 +1,139 @@
+"""Rename: every place that names a declaration, refused when the new name cannot work.
+
+The places come from the analysis' reference index (`Analysis.references_at`). A name is written
+either as declared (`arrived`), with the option-parameter `@`, or qualified (`owner.name`); only the
+declared part changes. Options and namespaces must be named like their files (X7235), so renaming
+one also renames its file and rewrites the include lines that name that file.
+"""
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+from ..compiler import model as M
+from ..compiler.project import include_target
+from ..compiler.workspace import Analysis
+from ..parser.lexer import KEYWORDS
+
+IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_.]*\Z")
+_INCLUDE = re.compile(r'\binclude\s+"([^"\n]*)"')
+_COMMENT = re.compile(r"/\*.*?(?:\*/|\Z)|//[^\n]*", re.S)
+
+
+class RenameRefused(Exception):
+    """The rename cannot be done; the message says why, for the user."""
+
+
+@dataclass
+class TextEdit:
+    path: Path
+    start: int      # character offsets in the file's current text
+    end: int
+    new_text: str
+
+
+@dataclass
+class RenamePlan:
+    edits: list[TextEdit] = field(default_factory=list)
+    file_rename: tuple[Path, Path] | None = None   # (old, new), applied after the edits
+
+
+def name_range(text: str, start: int, end: int, name: str) -> tuple[int, int]:
+    """The part of a reference span that is the declared name (without `@` or a qualifier)."""
+    written = text[start:end]
+    if written.endswith(name):
+        return end - len(name), end
+    return start, end
+
+
+def _kind(decl) -> str:
+    return {M.Option: "option", M.State: "state", M.Parameter: "parameter", M.InputSymbol: "symbol",
+            M.OutputSymbol: "symbol", M.Constant: "constant", M.Enumeration: "enumeration",
+            M.EnumElement: "enumeration element", M.BasicBehavior: "basic behavior", M.Agent: "agent",
+            M.Namespace: "namespace"}.get(type(decl), "declaration")
+
+
+def _clash(analysis: Analysis, target, new: str):
+    """The declaration that already has the name `new` where `target` lives, if any."""
+    model = analysis.model
+    if isinstance(target, M.State):
+        owner = next((o for o in model.options.values() if target in o.states), None)
+        return owner.state(new) if owner else None
+    if isinstance(target, (M.Option, M.BasicBehavior)):
+        return model.options.get(new) or model.basic_behaviors.get(new)
+    if isinstance(target, M.Parameter):
+        owners = [*model.options.values(), *model.basic_behaviors.values(), *model.input_symbols]
+        owner = next((o for o in owners if target in o.params), None)
+        return next((p for p in owner.params if p.name == new), None) if owner else None
+    if isinstance(target, (M.InputSymbol, M.OutputSymbol, M.Constant)):
+        return next((s for s in [*model.input_symbols, *model.output_symbols, *model.constants.values()]
+                     if s.name == new), None)
+    if isinstance(target, M.Enumeration):
+        return model.enumerations.get(new)
+    if isinstance(target, M.EnumElement):
+        return target.enumeration.element(new)
+    if isinstance(target, M.Agent):
+        return model.agent(new)
+    if isinstance(target, M.Namespace):
+        return next((n for n in model.namespaces if n.name == new), None)
+    return None
+
+
+def check_new_name(analysis: Analysis, target, new: str) -> str:
+    """The new name as it will be declared, or RenameRefused."""
+    if isinstance(target, M.Parameter) and new.startswith("@"):
+        new = new[1:]
+    if not IDENTIFIER.match(new):
+        raise RenameRefused(f"`{new}` is not an identifier: a letter or `_`, then letters, digits, `_` or `.`")
+    if new in KEYWORDS:
+        raise RenameRefused(f"`{new}` is a keyword")
+    other = _clash(analysis, target, new)
+    if other is not None and other is not target:
+        where = f" ({other.name_span.file.name}:{other.name_span.line}:{other.name_span.col})"
+        raise RenameRefused(f"cannot rename {_kind(target)} `{target.name}` to `{new}`: "
+                            f"{_kind(other)} `{new}` already exists{where}")
+    return new
+
+
+def _include_edits(analysis: Analysis, text_of: Callable[[Path], str], old: Path, new: Path) -> list[TextEdit]:
+    """Rewrite the include strings that name `old` so that they name `new`."""
+    edits = []
+    for path in analysis.sources:
+        text = text_of(path)
+        code = _COMMENT.sub(lambda m: re.sub(r"[^\n]", " ", m.group()), text)   # offsets kept
+        for match in _INCLUDE.finditer(code):
+            raw = match.group(1)
+            if raw.endswith(old.name) and include_target(path.parent, raw) == old:
+                start = match.end(1) - len(old.name)
+                edits.append(TextEdit(path, start, match.end(1), new.name))
+    return edits
+
+
+def plan_rename(analysis: Analysis, path: Path, offset: int, new_name: str,
+                text_of: Callable[[Path], str]) -> RenamePlan:
+    """What renaming the declaration at `offset` of `path` to `new_name` changes."""
+    target = analysis.target_at(path, offset)
+    if target is None:
+        raise RenameRefused("nothing that can be renamed is named here")
+    new = check_new_name(analysis, target, new_name.strip())
+    plan = RenamePlan()
+    if new == target.name:
+        return plan
+    seen = set()
+    for span in analysis.references_at(path, offset):
+        if (span.file, span.start) in seen:
+            continue
+        seen.add((span.file, span.start))
+        start, end = name_range(text_of(span.file), span.start, span.end, target.name)
+        plan.edits.append(TextEdit(span.file, start, end, new))
+    if isinstance(target, (M.Option, M.Namespace)):
+        old_file = target.file
+        new_file = old_file.with_name(new + old_file.suffix)
+        if new_file.exists() and new_file != old_file:
+            raise RenameRefused(f"cannot rename {_kind(target)} `{target.name}` to `{new}`: "
+                                f"the file {new_file.name} already exists")
+        plan.edits += _include_edits(analysis, text_of, old_file, new_file)
+        plan.file_rename = (old_file, new_file)
+    return plan

@@ -1,0 +1,429 @@
+"""The XABSL language server (pygls): LSP requests answered from the analysis service.
+
+Every answer comes from `Workspace.analyze()` of the document's compilation (projects.py) and the
+queries of its `Analysis`, the same ones the IDE uses; this module only converts positions and
+values to the protocol. Diagnostics are published for every file of a compilation after each
+change (debounced while typing). A request the server cannot read gets an error response, and an
+unexpected failure in a handler an internal-error response without a traceback; either way the
+server keeps running.
+"""
+from __future__ import annotations
+
+import asyncio
+import functools
+import json
+import logging
+import re
+from pathlib import Path
+
+import cattrs
+from lsprotocol import types as T
+from pygls import uris
+from pygls.exceptions import JsonRpcException, JsonRpcInternalError
+from pygls.lsp.server import LanguageServer
+from pygls.protocol import LanguageServerProtocol
+
+from .. import __version__
+from ..compiler import model as M
+from ..compiler.workspace import Analysis
+from .actions import quick_fixes
+from .diagnostics import to_lsp
+from .graph import option_graph
+from .outline import document_symbols, folding_ranges, workspace_symbols
+from .positions import TextPositions
+from .projects import Project, Projects
+from .rename import RenameRefused, name_range, plan_rename
+from .signatures import signature_help
+from .tokens import LEGEND, semantic_tokens
+
+logger = logging.getLogger(__name__)
+
+DEBOUNCE_S = 0.05           # quiet time after a change before diagnostics are recomputed
+OPTION_GRAPH = "xabsl/optionGraph"
+_WORD_BEFORE = re.compile(r"[@A-Za-z0-9_.]*$")
+_COMPLETION_KINDS = {
+    "option": T.CompletionItemKind.Function, "behavior": T.CompletionItemKind.Method,
+    "state": T.CompletionItemKind.EnumMember, "symbol": T.CompletionItemKind.Variable,
+    "constant": T.CompletionItemKind.Constant, "element": T.CompletionItemKind.EnumMember,
+    "parameter": T.CompletionItemKind.Variable, "builtin": T.CompletionItemKind.Keyword,
+    "keyword": T.CompletionItemKind.Keyword,
+}
+_SNIPPET_FIELD = re.compile(r"\$\{([^}:]*)\}")
+
+
+class _Unreadable:
+    """A request whose parameters do not have the protocol's shape (answered with an error)."""
+
+    def __init__(self, msg_id, method: str, reason: str):
+        self.id, self.method, self.reason = msg_id, method, reason
+
+
+class _Protocol(LanguageServerProtocol):
+    """pygls' protocol, plus an error response for requests it cannot structure (pygls only logs
+    those, and the client would wait for an answer for ever)."""
+
+    def structure_message(self, data):
+        try:
+            return super().structure_message(data)
+        except JsonRpcException as exc:
+            if isinstance(data, dict) and "jsonrpc" in data and "id" in data and "method" in data:
+                cause = exc.__cause__
+                if isinstance(cause, cattrs.ClassValidationError):
+                    reason = "; ".join(cattrs.transform_error(cause, path="params")[:3])
+                else:
+                    reason = str(cause or exc)
+                return _Unreadable(data["id"], str(data["method"]), reason)
+            raise
+
+    def handle_message(self, message):
+        if isinstance(message, _Unreadable):
+            self._send_response(message.id, None, T.ResponseError(
+                code=T.ErrorCodes.InvalidParams,
+                message=f"invalid parameters for {message.method}: {message.reason}"))
+            return
+        super().handle_message(message)
+
+
+class XabslLanguageServer(LanguageServer):
+    """The server state: the compilations of the open documents."""
+
+    def __init__(self, agents_file: Path | None = None):
+        super().__init__("xabsl", __version__, protocol_cls=_Protocol,
+                         text_document_sync_kind=T.TextDocumentSyncKind.Incremental)
+        self.projects = Projects(agents_file)
+        self.uris: dict[Path, str] = {}        # the URI the client uses for each open document
+        self._pending: asyncio.TimerHandle | None = None
+        self.shut_down = False
+
+    def report_server_error(self, error, source):
+        if isinstance(error, json.JSONDecodeError):
+            # A body that is not JSON has no id to answer; JSON-RPC answers it with id null.
+            self.protocol._send_response(None, None, T.ResponseError(
+                code=T.ErrorCodes.ParseError, message=f"the message is not JSON: {error}"))
+            return
+        super().report_server_error(error, source)
+
+    # -- documents and positions -------------------------------------------------------------
+
+    @property
+    def encoding(self) -> str:
+        return self.workspace.position_encoding or T.PositionEncodingKind.Utf16
+
+    def uri_of(self, path: Path) -> str:
+        return self.uris.get(path) or uris.from_fs_path(str(path))
+
+    def location(self, decl_or_span) -> T.Location:
+        span = getattr(decl_or_span, "name_span", decl_or_span)
+        return T.Location(self.uri_of(span.file), self.positions(span.file).span_range(span))
+
+    def positions(self, path: Path, analysis: Analysis | None = None) -> TextPositions:
+        return self.projects.positions(path, self.encoding, analysis)
+
+    def document(self, uri: str) -> tuple[Path, Project, Analysis]:
+        """The file, compilation and current analysis a request's document belongs to."""
+        fs_path = uris.to_fs_path(uri)
+        if not fs_path:
+            raise JsonRpcException(code=T.ErrorCodes.InvalidParams, message=f"not a file URI: {uri}")
+        path = Path(fs_path).resolve()
+        project = self.projects.project_of(path)
+        return path, project, project.analysis()
+
+    def at(self, uri: str, position: T.Position) -> tuple[Path, Analysis, int]:
+        path, _, analysis = self.document(uri)
+        return path, analysis, self.positions(path, analysis).offset(position)
+
+    # -- diagnostics ---------------------------------------------------------------------------
+
+    def schedule_diagnostics(self, delay: float = DEBOUNCE_S) -> None:
+        if self._pending is not None:
+            self._pending.cancel()
+        self._pending = asyncio.get_running_loop().call_later(delay, self.publish_diagnostics)
+
+    def publish_diagnostics(self) -> None:
+        self._pending = None
+        for project in list(self.projects.projects.values()):
+            try:
+                self._publish(project)
+            except Exception:   # a bug in the analysis must not end the session
+                logger.exception("analysis of %s failed", project.root)
+                self.window_show_message(T.ShowMessageParams(
+                    T.MessageType.Error, f"xabsl: the analysis of {project.root.name} failed (please report)"))
+
+    def _publish(self, project: Project) -> None:
+        analysis = project.analysis()
+        by_file: dict[Path, list] = {}
+        for diag in analysis.diagnostics:
+            path = diag.path
+            if path is not None:
+                by_file.setdefault(Path(path), []).append(diag)
+        files = list(analysis.sources)
+        cache: dict[Path, TextPositions] = {}
+
+        def positions_of(path: Path) -> TextPositions:
+            if path not in cache:
+                cache[path] = self.positions(path, analysis)
+            return cache[path]
+
+        open_here = {p for p in self.projects.buffers if p in analysis.sources}
+        for path in project.published | set(by_file) | open_here:
+            lsp = [to_lsp(d, positions_of(path), files, positions_of, self.uri_of) for d in by_file.get(path, [])]
+            document = self.workspace.text_documents.get(self.uris.get(path, ""))
+            self.text_document_publish_diagnostics(T.PublishDiagnosticsParams(
+                uri=self.uri_of(path), diagnostics=lsp, version=document.version if document else None))
+        project.published = set(by_file)
+
+
+def _guarded(handler):
+    """Turn an unexpected exception into an internal-error response without a traceback."""
+    @functools.wraps(handler)
+    def run(params):
+        try:
+            return handler(params)
+        except RenameRefused as exc:
+            raise JsonRpcException(code=T.LSPErrorCodes.RequestFailed, message=str(exc)) from None
+        except JsonRpcException:
+            raise
+        except Exception as exc:
+            logger.exception("%s failed", handler.__name__)
+            raise JsonRpcInternalError(message=f"xabsl: internal error in {handler.__name__}: "
+                                               f"{type(exc).__name__}: {exc} (please report)") from None
+    return run
+
+
+def _snippet(text: str) -> str:
+    """`${name}` fields of the completion module as numbered LSP snippet placeholders."""
+    counter = iter(range(1, 1000))
+    return _SNIPPET_FIELD.sub(lambda m: f"${{{next(counter)}:{m.group(1)}}}", text)
+
+
+def create_server(agents_file: Path | None = None) -> XabslLanguageServer:
+    """A language server for the behaviors of the client's workspace (or of `agents_file`)."""
+    server = XabslLanguageServer(agents_file)
+
+    @server.feature(T.INITIALIZE)
+    def initialize(params: T.InitializeParams):
+        options = params.initialization_options or {}
+        agents = options.get("agentsFile") if isinstance(options, dict) else None
+        folders = [uris.to_fs_path(f.uri) for f in params.workspace_folders or []]
+        if params.root_uri:
+            folders.append(uris.to_fs_path(params.root_uri))
+        server.projects = Projects(Path(agents) if agents else server.projects.agents_file,
+                                   [Path(f) for f in folders if f])
+
+    @server.feature(T.SHUTDOWN)
+    def shutdown(params):
+        server.shut_down = True
+
+    # -- document sync -------------------------------------------------------------------------
+
+    def _buffer_from_client(uri: str) -> None:
+        fs_path = uris.to_fs_path(uri)
+        if fs_path:
+            path = Path(fs_path).resolve()
+            server.uris[path] = uri
+            server.projects.set_buffer(path, server.workspace.get_text_document(uri).source)
+            server.projects.project_of(path)
+
+    @server.feature(T.TEXT_DOCUMENT_DID_OPEN)
+    def did_open(params: T.DidOpenTextDocumentParams):
+        _buffer_from_client(params.text_document.uri)
+        server.schedule_diagnostics(0)
+
+    @server.feature(T.TEXT_DOCUMENT_DID_CHANGE)
+    def did_change(params: T.DidChangeTextDocumentParams):
+        _buffer_from_client(params.text_document.uri)
+        server.schedule_diagnostics()
+
+    @server.feature(T.TEXT_DOCUMENT_DID_CLOSE)
+    def did_close(params: T.DidCloseTextDocumentParams):
+        fs_path = uris.to_fs_path(params.text_document.uri)
+        if fs_path:
+            server.projects.drop_buffer(Path(fs_path).resolve())
+            server.schedule_diagnostics(0)
+
+    @server.feature(T.WORKSPACE_DID_CHANGE_WATCHED_FILES)
+    def did_change_watched_files(params: T.DidChangeWatchedFilesParams):
+        for change in params.changes:
+            fs_path = uris.to_fs_path(change.uri)
+            if fs_path:
+                server.projects.changed_on_disk(Path(fs_path))
+        server.schedule_diagnostics(0)
+
+    # -- requests at a position ------------------------------------------------------------------
+
+    @server.feature(T.TEXT_DOCUMENT_COMPLETION, T.CompletionOptions(trigger_characters=["@", ".", "(", ","]))
+    @_guarded
+    def completion(params: T.CompletionParams):
+        path, analysis, offset = server.at(params.text_document.uri, params.position)
+        text = server.projects.text(path, analysis)
+        prefix_start = offset - len(_WORD_BEFORE.search(text[:offset]).group())
+        replace = server.positions(path, analysis).range(prefix_start, offset)
+        items = []
+        for c in analysis.completions_at(path, offset):
+            snippet = "${" in c.insert_text
+            items.append(T.CompletionItem(
+                label=c.label, kind=_COMPLETION_KINDS.get(c.kind, T.CompletionItemKind.Text), detail=c.detail,
+                text_edit=T.TextEdit(replace, _snippet(c.insert_text) if snippet else c.insert_text),
+                insert_text_format=T.InsertTextFormat.Snippet if snippet else T.InsertTextFormat.PlainText))
+        return T.CompletionList(is_incomplete=False, items=items)
+
+    @server.feature(T.TEXT_DOCUMENT_HOVER)
+    @_guarded
+    def hover(params: T.HoverParams):
+        path, analysis, offset = server.at(params.text_document.uri, params.position)
+        target = analysis.target_at(path, offset)
+        text = analysis.hover_at(path, offset)
+        if text is None:
+            return None
+        head, _, doc = text.partition("\n\n")
+        value = f"```xabsl\n{head}\n```" + (f"\n\n{doc}" if doc else "")
+        span = next((s for s in analysis.references_at(path, offset)
+                     if s.file == path and s.start <= offset <= s.end), target.name_span)
+        return T.Hover(T.MarkupContent(T.MarkupKind.Markdown, value),
+                       range=server.positions(path, analysis).span_range(span))
+
+    @server.feature(T.TEXT_DOCUMENT_SIGNATURE_HELP, T.SignatureHelpOptions(trigger_characters=["(", ","]))
+    @_guarded
+    def signature(params: T.SignatureHelpParams):
+        path, analysis, offset = server.at(params.text_document.uri, params.position)
+        return signature_help(analysis, server.projects.text(path, analysis), offset)
+
+    @server.feature(T.TEXT_DOCUMENT_DEFINITION)
+    @_guarded
+    def definition(params: T.DefinitionParams):
+        path, analysis, offset = server.at(params.text_document.uri, params.position)
+        span = analysis.definition_at(path, offset)
+        return server.location(span) if span is not None else None
+
+    @server.feature(T.TEXT_DOCUMENT_REFERENCES)
+    @_guarded
+    def references(params: T.ReferenceParams):
+        path, analysis, offset = server.at(params.text_document.uri, params.position)
+        spans = analysis.references_at(path, offset)
+        if spans and not params.context.include_declaration:
+            spans = spans[1:]
+        unique = {(s.file, s.start): s for s in spans}
+        return [server.location(s) for s in unique.values()]
+
+    @server.feature(T.TEXT_DOCUMENT_PREPARE_RENAME)
+    @_guarded
+    def prepare_rename(params: T.PrepareRenameParams):
+        path, analysis, offset = server.at(params.text_document.uri, params.position)
+        target = analysis.target_at(path, offset)
+        if target is None:
+            raise RenameRefused("nothing that can be renamed is named here")
+        span = next((s for s in analysis.references_at(path, offset)
+                     if s.file == path and s.start <= offset <= s.end), None)
+        if span is None:
+            return None
+        start, end = name_range(server.projects.text(path, analysis), span.start, span.end, target.name)
+        return T.PrepareRenamePlaceholder(server.positions(path, analysis).range(start, end), target.name)
+
+    @server.feature(T.TEXT_DOCUMENT_RENAME, T.RenameOptions(prepare_provider=True))
+    @_guarded
+    def rename(params: T.RenameParams):
+        path, analysis, offset = server.at(params.text_document.uri, params.position)
+        plan = plan_rename(analysis, path, offset, params.new_name, lambda p: server.projects.text(p, analysis))
+        if plan.file_rename is not None and not _can_rename_files(server):
+            raise RenameRefused("renaming an option renames its file, which this client cannot do")
+        by_file: dict[Path, list[T.TextEdit]] = {}
+        for edit in plan.edits:
+            positions = server.positions(edit.path, analysis)
+            by_file.setdefault(edit.path, []).append(T.TextEdit(positions.range(edit.start, edit.end), edit.new_text))
+        changes: list = []
+        for file, edits in by_file.items():
+            document = server.workspace.text_documents.get(server.uris.get(file, ""))
+            changes.append(T.TextDocumentEdit(
+                T.OptionalVersionedTextDocumentIdentifier(server.uri_of(file), document.version if document else None),
+                edits))
+        if plan.file_rename is not None:
+            old, new = plan.file_rename
+            changes.append(T.RenameFile(old_uri=server.uri_of(old), new_uri=uris.from_fs_path(str(new)),
+                                        options=T.RenameFileOptions(overwrite=False, ignore_if_exists=False)))
+        return T.WorkspaceEdit(document_changes=changes)
+
+    @server.feature(T.TEXT_DOCUMENT_CODE_ACTION,
+                    T.CodeActionOptions(code_action_kinds=[T.CodeActionKind.QuickFix]))
+    @_guarded
+    def code_action(params: T.CodeActionParams):
+        path, _, analysis = server.document(params.text_document.uri)
+        positions = server.positions(path, analysis)
+        start, end = positions.offset(params.range.start), positions.offset(params.range.end)
+        actions = []
+        for fix in quick_fixes(analysis, path, start, end, positions.text):
+            edit = T.TextEdit(positions.range(fix.start, fix.end), fix.new_text)
+            actions.append(T.CodeAction(
+                title=fix.title, kind=T.CodeActionKind.QuickFix, is_preferred=fix.preferred or None,
+                diagnostics=[to_lsp(fix.diagnostic, positions, [], server.positions, server.uri_of)],
+                edit=T.WorkspaceEdit(changes={server.uri_of(path): [edit]})))
+        return actions
+
+    # -- whole-document requests -------------------------------------------------------------------
+
+    @server.feature(T.TEXT_DOCUMENT_DOCUMENT_SYMBOL)
+    @_guarded
+    def document_symbol(params: T.DocumentSymbolParams):
+        path, _, analysis = server.document(params.text_document.uri)
+        return document_symbols(analysis, path, server.positions(path, analysis))
+
+    @server.feature(T.WORKSPACE_SYMBOL)
+    @_guarded
+    def workspace_symbol(params: T.WorkspaceSymbolParams):
+        found = []
+        for project in list(server.projects.projects.values()):
+            found += workspace_symbols(project.analysis(), params.query, server.location)
+        return found
+
+    @server.feature(T.TEXT_DOCUMENT_SEMANTIC_TOKENS_FULL, LEGEND)
+    @_guarded
+    def tokens(params: T.SemanticTokensParams):
+        path, _, analysis = server.document(params.text_document.uri)
+        return T.SemanticTokens(data=semantic_tokens(analysis, path, server.positions(path, analysis)))
+
+    @server.feature(T.TEXT_DOCUMENT_FOLDING_RANGE)
+    @_guarded
+    def folding(params: T.FoldingRangeParams):
+        path, _, analysis = server.document(params.text_document.uri)
+        return folding_ranges(analysis, path)
+
+    @server.feature(T.TEXT_DOCUMENT_FORMATTING)
+    @_guarded
+    def formatting(params: T.DocumentFormattingParams):
+        from ..format import format_source
+
+        path, _, analysis = server.document(params.text_document.uri)
+        positions = server.positions(path, analysis)
+        result = format_source(positions.text, path)
+        if result.text is None:
+            first = result.diagnostics[0] if result.diagnostics else None
+            raise JsonRpcException(code=T.LSPErrorCodes.RequestFailed, message=(
+                "not formatted: the file has syntax errors" + (f" ({first.message})" if first else "")))
+        if result.text == positions.text:
+            return []
+        return [T.TextEdit(positions.range(0, len(positions.text)), result.text)]
+
+    @server.feature(OPTION_GRAPH)
+    @_guarded
+    def graph(params):
+        """The option graph of the option at a position (the VS Code extension's webview)."""
+        if not isinstance(params, dict) or not isinstance(params.get("uri"), str):
+            raise JsonRpcException(code=T.ErrorCodes.InvalidParams, message=f"{OPTION_GRAPH} needs {{uri, position?}}")
+        path, _, analysis = server.document(params["uri"])
+        positions = server.positions(path, analysis)
+        position = params.get("position") or {}
+        try:
+            offset = positions.offset(T.Position(int(position.get("line", 0)), int(position.get("character", 0))))
+        except (TypeError, ValueError, AttributeError):
+            raise JsonRpcException(code=T.ErrorCodes.InvalidParams, message="position must be {line, character}") from None
+        target = analysis.target_at(path, offset)
+        name = target.name if isinstance(target, M.Option) else analysis.option_at(path)
+        return option_graph(analysis, name, path, offset,
+                            lambda span: server.positions(span.file, analysis).span_range(span), server.uri_of)
+
+    return server
+
+
+def _can_rename_files(server: XabslLanguageServer) -> bool:
+    edit = server.client_capabilities.workspace and server.client_capabilities.workspace.workspace_edit
+    return bool(edit and edit.document_changes and edit.resource_operations
+                and T.ResourceOperationKind.Rename in edit.resource_operations)
