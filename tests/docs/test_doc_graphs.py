@@ -27,7 +27,7 @@ def node_attrs(dot: str, node_id: str) -> str:
 
 def test_option_graph_node_ids_are_stable_names():
     dot = G.option_graph_dot(demo_model(), "demo")
-    assert nodes(dot) == ["state_idle", "state_run", "state_done", "behavior_walk", "option_sub"]
+    assert nodes(dot) == ["state_idle", "state_run", "state_done", "common_decision", "behavior_walk", "option_sub"]
     # the node name and the id attribute agree
     for name, node_id in (m.groups() for m in NODE.finditer(dot)):
         assert name == node_id
@@ -48,8 +48,18 @@ def test_initial_and_target_states_are_drawn_distinctly():
     assert 'shape="circle"' in node_attrs(dot, "state_run")
 
 
-def test_common_decision_edges_are_dashed_and_leave_every_other_state():
+def test_common_decision_is_one_node_with_one_edge_per_target():
     dot = G.option_graph_dot(demo_model(), "demo")
+    assert 'label="any state"' in node_attrs(dot, "common_decision")
+    cluster = dot[dot.index("subgraph cluster_states"):dot.index("\n  }")]
+    assert '"common_decision"' in cluster
+    dashed = [(s, d) for s, d, attrs in edges(dot) if 'style="dashed"' in attrs]
+    assert dashed == [("common_decision", "state_done")]
+
+
+def test_expanded_common_decision_edges_are_dashed_and_leave_every_other_state():
+    dot = G.option_graph_dot(demo_model(), "demo", expand_common=True)
+    assert "common_decision" not in dot
     dashed = [(s, d) for s, d, attrs in edges(dot) if 'style="dashed"' in attrs]
     assert dashed == [("state_idle", "state_done"), ("state_run", "state_done")]
     solid = [(s, d) for s, d, attrs in edges(dot) if 'style="dashed"' not in attrs and d.startswith("state_")]
@@ -150,6 +160,19 @@ def test_tiny_soccer_graphs_render(tiny_soccer):
     assert dashed_targets == {"state_finished", "state_wait"}
     assert len(G.render_svgs([G.agent_tree_dot(model, a.name) for a in model.agents])) == len(model.agents)
     assert play.initial_state.name == "wait"
+
+
+def test_common_decision_node_renders_with_one_edge_per_target(tiny_soccer):
+    model = tiny_soccer.model
+    collapsed = G.option_graph_dot(model, "play_soccer")
+    expanded = G.option_graph_dot(model, "play_soccer", expand_common=True)
+    common = [(s, d) for s, d, a in edges(collapsed) if "common" in a]
+    assert common == [("common_decision", "state_finished"), ("common_decision", "state_wait")]
+    states = len(model.options["play_soccer"].states)
+    assert len([1 for _s, _d, a in edges(expanded) if "common" in a]) == 2 * (states - 1)
+    svg = G.render_svg(collapsed, inline=True)
+    assert '<g id="common_decision" class="node">' in svg and ">any state</text>" in svg
+    assert len(re.findall(r'<g id="common_transition__[^"]+" class="edge transition common">', svg)) == 2
 
 
 def test_batch_rendering_equals_single_rendering(tiny_soccer):

@@ -8,7 +8,8 @@ Conventions (those of the XSL documentation and CABSL):
 * states are drawn inside the cluster `cluster_states`; the initial state is an `Mcircle`, a
   target state a `doublecircle`, other states a `circle`;
 * a transition edge goes from a state to every other state its decision tree can select;
-  transitions of the common decision tree are `dashed` and leave every state;
+  the common decision tree is one dashed node "any state" with a dashed edge to each state it
+  selects (or, expanded, dashed edges from every state, as the XSL documentation drew it);
 * called options (`box`) and basic behaviors (rounded box) are linked nodes.
 
 Stability: DOT is emitted in source order only (states, then callees in order of first call), and
@@ -27,7 +28,8 @@ from typing import Callable, Iterable, Iterator
 from . import model as M
 
 __all__ = [
-    "Links", "GraphvizMissing", "GraphvizError", "option_graph_dot", "decision_tree_dot", "agent_tree_dot",
+    "Links", "GraphvizMissing", "GraphvizError", "option_graph", "option_graph_dot", "OptionGraph", "GraphElement",
+    "COMMON_NODE_ID", "decision_tree_dot", "agent_tree_dot",
     "call_graph_dot", "reachable_options", "render_svg", "render_svgs", "expression_text", "dot_quote", "html_escape",
     "state_node_id", "option_node_id", "behavior_node_id", "agent_node_id",
 ]
@@ -259,76 +261,131 @@ def _state_attrs(option: M.Option, state: M.State, links: Links) -> dict[str, st
                 + "state " + state.name)
 
 
+COMMON_NODE_ID = "common_decision"
+"""The node id of the "any state" node that stands for the common decision in an option graph."""
+
+
+@dataclass
+class GraphElement:
+    """One node or edge statement of an option graph: `head` is `"a"` or `"a" -> "b"`."""
+    id: str
+    head: str
+    attrs: dict[str, str | None]
+    in_cluster: bool = False
+
+    @property
+    def is_edge(self) -> bool:
+        return " -> " in self.head
+
+
+@dataclass
+class OptionGraph:
+    """An option's state machine before it is written as DOT: elements in drawing order.
+
+    Tools that change the picture (the graph diff colours elements by id) work on this value;
+    `option_graph_dot` is `option_graph(...).dot()`."""
+    option: str
+    cluster_url: str | None
+    initial: str | None                       # node id of the initial state (the rank hint)
+    elements: list[GraphElement]
+
+    def dot(self) -> str:
+        name = self.option
+        out = [f"digraph {dot_quote('option_' + name)} {{",
+               f"  graph{_attrs(id='option_graph_' + name, rankdir='TB', nodesep='0.4', ranksep='0.5', fontname='Helvetica', fontsize='10', tooltip=name)};",
+               f"  node{_attrs(fontname='Helvetica', fontsize='10')};",
+               f"  edge{_attrs(fontname='Helvetica', fontsize='9')};",
+               "  subgraph cluster_states {",
+               f"    graph{_attrs(id='cluster_states', label=name, style='rounded', color='#888888', URL=self.cluster_url)};"]
+        out.extend(f"    {e.head}{_attrs(**e.attrs)};" for e in self.elements if e.in_cluster)
+        if self.initial is not None:
+            # rank hint (inside the cluster, so the state stays in it): the initial state on top
+            out.append(f"    {{ rank=min; {dot_quote(self.initial)}; }}")
+        out.append("  }")
+        out.extend(f"  {e.head}{_attrs(**e.attrs)};" for e in self.elements if not e.in_cluster)
+        out.append("}")
+        return "\n".join(out) + "\n"
+
+
 def option_graph_dot(model: M.Model, option_name: str, *, links: Links = NO_LINKS,
-                     edge_labels: bool = True, show_calls: bool = True) -> str:
-    """The state machine of an option as DOT.
+                     edge_labels: bool = True, show_calls: bool = True, expand_common: bool = False) -> str:
+    """The state machine of an option as DOT; see `option_graph` for what it shows."""
+    return option_graph(model, option_name, links=links, edge_labels=edge_labels, show_calls=show_calls,
+                        expand_common=expand_common).dot()
+
+
+def option_graph(model: M.Model, option_name: str, *, links: Links = NO_LINKS,
+                 edge_labels: bool = True, show_calls: bool = True, expand_common: bool = False) -> OptionGraph:
+    """The state machine of an option.
 
     States form the cluster `cluster_states` (node ids `state_<name>`); transitions come from the
-    state decision trees (solid) and the common decision tree (dashed, from every state); the
-    options and basic behaviors a state calls are linked nodes `option_<name>` and
-    `behavior_<name>` with edges from the calling states. Edge labels are the descriptions of the
-    conditions leading to the transition (or the conditions themselves) unless `edge_labels` is
-    False. Raises KeyError for an unknown option.
+    state decision trees (solid). The common decision tree is drawn once: a dashed node "any
+    state" (`common_decision`) inside the cluster with one dashed edge to each state it can select
+    (`common_transition__<target>`); with `expand_common` its transitions are drawn instead from
+    every state, as the XSL documentation did (`common_transition_<state>__<target>`). The options
+    and basic behaviors a state calls are linked nodes `option_<name>` and `behavior_<name>` with
+    edges from the calling states. Edge labels are the descriptions of the conditions leading to
+    the transition (or the conditions themselves) unless `edge_labels` is False. Raises KeyError
+    for an unknown option.
     """
     option = _require_option(model, option_name)
-    out = [f"digraph {dot_quote('option_' + option.name)} {{",
-           f"  graph{_attrs(id='option_graph_' + option.name, rankdir='TB', nodesep='0.4', ranksep='0.5', fontname='Helvetica', fontsize='10', tooltip=option.name)};",
-           f"  node{_attrs(fontname='Helvetica', fontsize='10')};",
-           f"  edge{_attrs(fontname='Helvetica', fontsize='9')};",
-           "  subgraph cluster_states {",
-           f"    graph{_attrs(id='cluster_states', label=option.name, style='rounded', color='#888888', URL=links.option_url(option.name))};"]
-    for state in option.states:
-        out.append(f"    {dot_quote(state_node_id(state.name))}{_attrs(**_state_attrs(option, state, links))};")
-    initial = option.initial_state
-    if initial is not None:
-        # rank hint (inside the cluster, so the state stays in it): the initial state on top
-        out.append(f"    {{ rank=min; {dot_quote(state_node_id(initial.name))}; }}")
-    out.append("  }")
+    elements = [GraphElement(state_node_id(s.name), dot_quote(state_node_id(s.name)),
+                             _state_attrs(option, s, links), in_cluster=True) for s in option.states]
 
     def label_of(labels: list[str]) -> str | None:
         if not edge_labels or not labels:
             return None
         return "\nor ".join(textwrap.fill(label, LABEL_WIDTH, break_long_words=False) for label in labels)
 
+    def edge(src: str, dst: str, edge_id: str, **attrs: str | None) -> GraphElement:
+        return GraphElement(edge_id, f"{dot_quote(src)} -> {dot_quote(dst)}", dict(id=edge_id, **attrs))
+
     common_edges = _transition_edges_common(option)
+    if common_edges and not expand_common:
+        elements.append(GraphElement(COMMON_NODE_ID, dot_quote(COMMON_NODE_ID), dict(
+            id=COMMON_NODE_ID, label="any state", shape="box", style="dashed,rounded", color="#666666",
+            tooltip="the common decision: tried first in every state"), in_cluster=True))
     for state in option.states:
         src = state_node_id(state.name)
         for target, labels in _transition_edges(state, state.decision):
-            dst = state_node_id(target)
-            out.append(f"  {dot_quote(src)} -> {dot_quote(dst)}"
-                       f"{_attrs(id=f'transition_{state.name}__{target}', label=label_of(labels), **{'class': 'transition'})};")
+            elements.append(edge(src, state_node_id(target), f"transition_{state.name}__{target}",
+                                 label=label_of(labels), **{"class": "transition"}))
+        if expand_common:
+            for target, labels in common_edges:
+                if target != state.name:
+                    elements.append(edge(src, state_node_id(target), f"common_transition_{state.name}__{target}",
+                                         style="dashed", label=label_of(labels), **{"class": "transition common"}))
+    if not expand_common:
         for target, labels in common_edges:
-            if target == state.name:
-                continue
-            dst = state_node_id(target)
-            out.append(f"  {dot_quote(src)} -> {dot_quote(dst)}"
-                       f"{_attrs(id=f'common_transition_{state.name}__{target}', style='dashed', label=label_of(labels), **{'class': 'transition common'})};")
+            elements.append(edge(COMMON_NODE_ID, state_node_id(target), f"common_transition__{target}",
+                                 style="dashed", label=label_of(labels), **{"class": "transition common"}))
 
     if show_calls:
-        seen: dict[str, str] = {}
-        call_edges: list[str] = []
+        callees: dict[str, GraphElement] = {}
+        call_edges: dict[str, GraphElement] = {}
         for state in option.states:
             for action in option.actions_of(state):
                 if isinstance(action, M.OptionCall):
-                    node = option_node_id(action.option.name)
-                    if node not in seen:
-                        seen[node] = (f"  {dot_quote(node)}"
-                                      f"{_attrs(id=node, label=action.option.name, shape='box', style='filled', fillcolor='#e8eef8', URL=links.option_url(action.option.name), tooltip='option ' + action.option.name)};")
+                    name = action.option.name
+                    node = option_node_id(name)
+                    attrs = dict(id=node, label=name, shape="box", style="filled", fillcolor="#e8eef8",
+                                 URL=links.option_url(name), tooltip="option " + name)
                 elif isinstance(action, M.BehaviorCall):
-                    node = behavior_node_id(action.behavior.name)
-                    if node not in seen:
-                        seen[node] = (f"  {dot_quote(node)}"
-                                      f"{_attrs(id=node, label=action.behavior.name, shape='box', style='rounded,filled', fillcolor='#f4eee0', URL=links.behavior_url(action.behavior.name), tooltip='basic behavior ' + action.behavior.name)};")
+                    name = action.behavior.name
+                    node = behavior_node_id(name)
+                    attrs = dict(id=node, label=name, shape="box", style="rounded,filled", fillcolor="#f4eee0",
+                                 URL=links.behavior_url(name), tooltip="basic behavior " + name)
                 else:
                     continue
-                edge = (f"  {dot_quote(state_node_id(state.name))} -> {dot_quote(node)}"
-                        f"{_attrs(id=f'call_{state.name}__{node}', color='#7a8aa8', arrowhead='vee', **{'class': 'call'})};")
-                if edge not in call_edges:
-                    call_edges.append(edge)
-        out.extend(seen.values())
-        out.extend(call_edges)
-    out.append("}")
-    return "\n".join(out) + "\n"
+                callees.setdefault(node, GraphElement(node, dot_quote(node), attrs))
+                edge_id = f"call_{state.name}__{node}"
+                call_edges.setdefault(edge_id, edge(state_node_id(state.name), node, edge_id, color="#7a8aa8",
+                                                    arrowhead="vee", **{"class": "call"}))
+        elements.extend(callees.values())
+        elements.extend(call_edges.values())
+    initial = option.initial_state
+    return OptionGraph(option.name, links.option_url(option.name),
+                       state_node_id(initial.name) if initial is not None else None, elements)
 
 
 def _transition_edges_common(option: M.Option) -> list[tuple[str, list[str]]]:
