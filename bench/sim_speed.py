@@ -53,13 +53,13 @@ def breakdown(sim: Simulation, seconds: float) -> dict[str, float]:
             run()
             spent[name] += time.perf_counter() - t
         module.run = timed
-    world_step = sim.world.step
+    world_advance = sim.world.advance
 
-    def physics(command):
+    def physics(motion, t0):
         t = time.perf_counter()
-        world_step(command)
+        world_advance(motion, t0)
         spent["physics (4 steps)"] += time.perf_counter() - t
-    sim.world.step = physics
+    sim.world.advance = physics
     frames = 0
     start = time.perf_counter()
     while frames * 32 < seconds * 1000:

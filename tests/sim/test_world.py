@@ -84,10 +84,9 @@ def test_a_grabbed_ball_is_pinned_in_front_of_the_robot_while_it_walks():
     world.place_ball(110.0, 0.0)
     world.grab(0, sim.time_ms)
     motion = sim.motion
-    for _ in range(60):
+    for frame in range(15):                      # 60 physics steps
         motion.target[0] = (200.0, 0.0, 0.5)     # walk forward while turning left
-        command = motion.step(sim.time_ms, 0.008)
-        world.step(command)
+        world.advance(motion, frame * sim.profile.timing.frame_ms)
     dx, dy = world.robot_frame(0, world.ball[0], world.ball[1])
     assert dx == pytest.approx(sim.profile.robot.grab_hold_distance, abs=5.0)
     assert dy == pytest.approx(0.0, abs=5.0)

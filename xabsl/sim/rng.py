@@ -34,8 +34,12 @@ class RandomStreams:
         return {f"{o}/{s}": g.bit_generator.state for (o, s), g in sorted(self._streams.items())}
 
     def set_state(self, state: dict[str, dict]) -> None:
-        """Streams not in `state` start afresh, as they would in a new process."""
-        self._streams = {}
+        """Streams not in `state` start afresh, as they would in a new process. Generators are
+        set in place, never replaced: the compiled kernels hold their addresses."""
+        for (owner, stream), g in self._streams.items():
+            key = f"{owner}/{stream}"
+            g.bit_generator.state = state[key] if key in state else \
+                np.random.PCG64(stream_seed(self.seed, owner, stream)).state
         for key, s in state.items():
             owner, stream = key.split("/", 1)
             self.get(owner, stream).bit_generator.state = s

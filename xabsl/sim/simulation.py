@@ -5,7 +5,7 @@ Each cognition frame (every `cognition_steps` physics steps):
  2. sensing: joint angles, odometry with noise, fall and grab flags (SensorData);
  3. the robots' modules in dependency order: perception, modeling, behavior control, motion;
  4. team messages are sent (delivered next frame);
- 5. physics steps, with the motion ramping speeds and firing kicks and grabs;
+ 5. physics steps, with the motion ramping speeds and firing kicks and grabs (World.advance);
  6. goals, ball out, penalties; the frame's log line and the rolling state hash.
 
 Everything random comes from named streams of one master seed; time is integer milliseconds.
@@ -22,6 +22,7 @@ from typing import Any, Callable
 import numpy as np
 
 from .framework import Blackboard, ModuleError, order_modules
+from .framework.native import columns, kernels, parameters, stream_addresses
 from .game_controller.game_controller import TEAMS, GameController
 from .profiles import get_profile
 from .representations import ALL as REPRESENTATIONS
@@ -35,7 +36,6 @@ from .robot.modeling.team_model import (M_ANGLE, M_BALL_AGE, M_BALL_VAR, M_BALL_
                                         M_ROLE, M_SENT, M_TARGET, M_TTB, M_X, M_Y, MESSAGE_FIELDS,
                                         TeamCommunication, TeamModel)
 from .robot.motion.motion import Motion
-from .robot.perception.camera import CameraView
 from .robot.perception.perceptors import BallPerceptor, LandmarkPerceptor, RobotPerceptor
 from .world import World
 
@@ -140,6 +140,9 @@ class Simulation:
             self.switch_solution(module, solution)
         self._initial_placement()
         self.motion = self.modules["motion"].instances["aibo"]
+        self._sense_cols = columns(self.board, kernels.SENSE_COLUMNS)
+        self._sense_params = parameters(self.profile, kernels.SENSE_PARAMS)
+        self._odometry_streams = stream_addresses(self, "odometry")
 
     # ---------------------------------------------------------------- set-up
     def _initial_placement(self) -> None:
@@ -180,12 +183,7 @@ class Simulation:
         for module in self.order:
             module.run()
         self._send_messages()
-        dt = p.timing.physics_step_ms / 1000.0
-        for k in range(p.timing.cognition_steps):
-            now = self.time_ms + k * p.timing.physics_step_ms
-            command = self.motion.step(now, dt)
-            world.step(command)
-            world.block_check()
+        world.advance(self.motion, self.time_ms)
         self.time_ms += p.timing.frame_ms
         self.frame += 1
         self._contacts_and_falls()
@@ -234,27 +232,10 @@ class Simulation:
         g.side[:] = [self.game.side(int(t)) for t in world.team]
 
     def _sense(self) -> None:
-        world, s, m = self.world, self.board["SensorData"], self.motion
-        pose, prev = world.pose, self.prev_pose
-        dx, dy = pose[:, 0] - prev[:, 0], pose[:, 1] - prev[:, 1]
-        c, sn = np.cos(prev[:, 2]), np.sin(prev[:, 2])
-        ox, oy = c * dx + sn * dy, -sn * dx + c * dy
-        orot = np.mod(pose[:, 2] - prev[:, 2] + np.pi, 2 * np.pi) - np.pi
-        teleported = np.hypot(dx, dy) > 300.0          # placed by the referee or the API
-        r = self.profile.robot
-        z = np.array([self.robot_stream(i, "odometry").standard_normal(3) for i in range(world.robots)])
-        s.odometry_x[:] = np.where(teleported, 0.0, ox * (1 + r.odometry_noise_translation * z[:, 0]))
-        s.odometry_y[:] = np.where(teleported, 0.0, oy * (1 + r.odometry_noise_translation * z[:, 1]))
-        s.odometry_rot[:] = np.where(teleported, 0.0, orot * (1 + r.odometry_noise_rotation * z[:, 2]))
-        self.prev_pose = pose.copy()
-        s.head_pan[:], s.head_tilt[:], s.head_nod[:] = m.head[:, 0], m.head[:, 1], m.head[:, 2]
-        s.head_speed[:] = m.head_speed
-        s.fallen[:] = world.fallen
-        s.ball_grabbed[:] = np.arange(world.robots) == world.holder
-        bx, by = world.ball_in_robot_frames()
-        s.in_grab_zone[:] = (np.hypot(bx, by) < r.grab_distance) & (np.abs(np.arctan2(by, bx)) < r.grab_angle)
-        self.view = CameraView(self.profile, world.pose, m.head[:, 0], m.head[:, 1], m.head[:, 2],
-                               ~world.removed)
+        """SensorData: odometry with noise, joints, fall and grab flags (sim_cpp/motion.cpp)."""
+        world, m = self.world, self.motion
+        kernels.sense(self.board.matrix, self._sense_cols, world.pose, self.prev_pose, m.head, m.head_speed,
+                      world.fallen, world.holder, world.ball, self._odometry_streams, self._sense_params)
 
     def _send_messages(self) -> None:
         n = self.world.robots

@@ -2,8 +2,9 @@
 
 Robots are dynamic discs (robot-robot contacts) carrying a torso box (ball contacts); the motion
 modules set their velocity every step and pymunk resolves the contacts. The ball rolls with a
-constant deceleration applied here (pymunk only has proportional damping). Body data moves between
-pymunk and numpy through pymunk's batch API: one call to read and one to write all bodies per step.
+constant deceleration (pymunk only has proportional damping). The steps themselves run in a
+compiled kernel on this pymunk space (`World.advance`); placing bodies from Python goes through
+pymunk's batch API, one call to read and one to write all bodies.
 
 pymunk keeps state of its own between steps (cached contacts, the spatial index), which a copy of
 the bodies' positions does not capture; `state()` therefore pickles the whole space, and
@@ -17,6 +18,10 @@ import pickle
 import numpy as np
 import pymunk
 import pymunk.batch as pb
+from pymunk import _chipmunk
+from pymunk._chipmunk import ffi
+
+from ..framework.native import kernels
 
 from ..profiles.profile import Profile
 from .field import Field
@@ -24,6 +29,7 @@ from .field import Field
 # Collision categories: robot discs collide with each other, posts and borders; the ball with
 # torsos, posts, goal bars and borders.
 CAT_DISC, CAT_TORSO, CAT_BALL, CAT_STATIC = 1, 2, 4, 8
+kernels.bind_chipmunk(_chipmunk.__file__)
 _FIELDS = pb.BodyFields.POSITION | pb.BodyFields.ANGLE | pb.BodyFields.VELOCITY | pb.BodyFields.ANGULAR_VELOCITY
 
 
@@ -111,6 +117,10 @@ class Physics:
         self._out = pb.Buffer()
         self._native = np.zeros((len(ids), self._stride))
         self._ours = np.ix_(self._rows, self._cols)
+        # For the compiled physics steps: the space, then our bodies in row order.
+        self.pointers = np.array([int(ffi.cast("uintptr_t", o)) for o in
+                                  [self.space._space] + [b._body for b in self.robot_bodies + [self.ball_body]]],
+                                 dtype=np.uint64)
         self.read()
 
     # ---------------------------------------------------------------- state in arrays
@@ -127,9 +137,6 @@ class Physics:
         native[self._ours] = rows
         self._out.set_float_buf(native.tobytes())
         pb.set_space_bodies(self.space, _FIELDS, self._out)
-
-    def step(self) -> None:
-        self.space.step(self.dt)
 
     def set_ball_collides_with(self, holder: int) -> None:
         """While robot `holder` holds the ball (or -1), the ball passes through that robot's torso."""

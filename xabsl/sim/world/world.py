@@ -10,9 +10,13 @@ import math
 
 import numpy as np
 
+from ..framework.native import kernels, parameters
 from ..profiles.profile import KickSpec, Profile
 from .field import Field
 from .physics import Physics
+
+
+_DONE, _CONTACT, _BLOCKED = 0, 1, 2     # why kernels.advance returned
 
 
 class World:
@@ -37,6 +41,7 @@ class World:
         self.contact_ms = np.zeros(n)         # time pushing into another robot
         self.blocking = np.zeros(n, dtype=bool)
         self.events: list[dict] = []          # of the current frame, drained by the simulation
+        self._advance_params = parameters(profile, kernels.PHYSICS_PARAMS)
 
     # ---------------------------------------------------------------- placing
     def place_robot(self, robot: int, x: float, y: float, angle: float) -> None:
@@ -130,66 +135,28 @@ class World:
         self.events.append({"kind": "kick", "robot": robot, "type": spec.kind, "speed": round(speed, 1)})
         return True
 
-    # ---------------------------------------------------------------- one physics step
-    def step(self, command: np.ndarray) -> None:
-        """Advances one physics step; `command` holds each robot's wanted world velocity (vx, vy, omega)."""
-        p = self.profile
-        dt = self.physics.dt
-        rows = self.physics.read()
-        n = self.robots
-        cmd = np.where(self.removed[:, None], 0.0, command)
-        rows[:n, 3] = cmd[:, 0]
-        rows[:n, 4] = cmd[:, 1]
-        rows[:n, 5] = cmd[:, 2]
-        ball = rows[n]
-        if self.holder >= 0:
-            h = self.holder
-            th = rows[h, 2] + cmd[h, 2] * dt
-            d = p.robot.grab_hold_distance
-            ball[0] = rows[h, 0] + math.cos(th) * d + cmd[h, 0] * dt
-            ball[1] = rows[h, 1] + math.sin(th) * d + cmd[h, 1] * dt
-            ball[3], ball[4] = cmd[h, 0], cmd[h, 1]
-        else:
-            vx, vy = ball[3], ball[4]
-            speed = math.hypot(vx, vy)
-            if speed > 0.0:
-                new = max(0.0, speed - p.ball.deceleration * dt - p.ball.damping * speed * dt)
-                new = min(new, p.ball.max_speed)
-                ball[3], ball[4] = vx * new / speed, vy * new / speed
-        self.physics.write(rows)
-        self.physics.step()
-        rows = self.physics.read()
-        before = self.ball[2:4].copy()
-        self.pose[:] = rows[:n, 0:3]
-        self.velocity[:] = rows[:n, 3:6]
-        self.ball[:] = (rows[n, 0], rows[n, 1], rows[n, 3], rows[n, 4])
-        if self.holder < 0:
-            self._touches(before)
-
-    def _touches(self, before: np.ndarray) -> None:
-        """Who touched the ball in this step: the nearest robot when its velocity jumped."""
-        dv = math.hypot(self.ball[2] - before[0], self.ball[3] - before[1])
-        if dv < 30.0:
-            return
-        d = np.hypot(self.pose[:, 0] - self.ball[0], self.pose[:, 1] - self.ball[1])
-        d[self.removed] = np.inf
-        r = int(np.argmin(d))
-        if d[r] < self.profile.robot.body_length:
-            self.last_touch = r
-
-    def block_check(self) -> None:
-        """A blocking robot stops a ball that reaches its widened footprint."""
-        if not self.blocking.any() or self.holder >= 0:
-            return
-        bx, by = self.ball_in_robot_frames()
-        hit = self.blocking & (bx > self.profile.robot.torso_rear) & (bx < 250.0) & \
-            (np.abs(by) < self.profile.block_half_width)
-        if hit.any() and math.hypot(self.ball[2], self.ball[3]) > 0.0:
-            r = int(np.flatnonzero(hit)[0])
-            self.ball[2:4] = 0.0
-            self.last_touch = r
-            self._push()
-            self.events.append({"kind": "block", "robot": r})
+    # ---------------------------------------------------------------- the physics steps of a frame
+    def advance(self, motion, t0_ms: int) -> None:
+        """The physics steps of the frame starting at `t0_ms`, in one compiled kernel
+        (sim_cpp/physics.cpp): walk speeds ramp within the acceleration limits, a held ball stays
+        pinned in front of its holder, a free ball slows, pymunk's space steps, touches are
+        found and a blocking robot stops the ball. The kernel stops when a special action reaches
+        its contact time (the motion fires it here, in Python: kicks and grabs change the world)
+        and when a block happens (recorded here), and goes on from there."""
+        first, ramped = 0, False
+        while True:
+            step, why, robot, self.last_touch = kernels.advance(
+                self.physics.pointers, motion.target, motion.speed, motion.contact_done, motion.contact_at,
+                self.pose, self.velocity, self.ball, self.removed, self.blocking, self.holder,
+                self.last_touch, t0_ms, first, ramped, self._advance_params)
+            if why == _DONE:
+                return
+            if why == _CONTACT:
+                motion.fire_contacts(t0_ms + step * self.profile.timing.physics_step_ms)
+                first, ramped = step, True
+            else:
+                self.events.append({"kind": "block", "robot": int(robot)})
+                first, ramped = step + 1, False
 
     # ---------------------------------------------------------------- snapshots
     def state(self) -> dict:

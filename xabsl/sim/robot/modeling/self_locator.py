@@ -5,30 +5,24 @@ from __future__ import annotations
 import numpy as np
 
 from ...framework import Module, Solution
-from ..perception.camera import wrap
-
-
-def to_own_frame(x, y, angle, side):
-    """World coordinates into the team's own frame (own goal at -x): a half turn for side -1."""
-    return side * x, side * y, wrap(angle + np.where(side > 0, 0.0, np.pi))
+from ...framework.native import columns, kernels, parameters, stream_addresses
 
 
 class NoisyOracle(Solution):
     name = "noisy_oracle"
     description = "true pose plus a correlated error (sd 80 mm, 4 deg by default)"
+    noisy = True
 
     def __init__(self, sim) -> None:
         super().__init__(sim)
         self.error = np.zeros((sim.world.robots, 3))
+        self.cols = columns(sim.board, kernels.POSE_COLUMNS)
+        self.params = parameters(sim.profile, kernels.POSE_PARAMS)
+        self.streams = stream_addresses(sim, "pose") if self.noisy else np.zeros(0, np.uint64)
 
     def run(self, robots: np.ndarray) -> None:
-        sim, n = self.sim, self.sim.profile.noise
-        rho = n.pose_correlation
-        k = np.sqrt(1 - rho * rho)
-        z = np.array([sim.robot_stream(int(r), "pose").standard_normal(3) for r in robots])
-        sd = np.array([n.pose_sd_xy, n.pose_sd_xy, n.pose_sd_angle])
-        self.error[robots] = rho * self.error[robots] + k * sd * z
-        _publish(sim, robots, self.error[robots])
+        kernels.self_locate(self.sim.board.matrix, self.cols, robots, self.sim.world.pose, self.error,
+                            self.streams, self.params)
 
     def reset(self, robots: np.ndarray) -> None:
         self.error[robots] = 0.0
@@ -40,24 +34,16 @@ class NoisyOracle(Solution):
         self.error[...] = state
 
 
-class PoseOracle(Solution):
+class PoseOracle(NoisyOracle):
     name = "oracle"
     description = "the true pose"
+    noisy = False
 
-    def run(self, robots: np.ndarray) -> None:
-        _publish(self.sim, robots, np.zeros((len(robots), 3)))
+    def state(self):
+        return None
 
-
-def _publish(sim, robots: np.ndarray, error: np.ndarray) -> None:
-    pose = sim.world.pose[robots]
-    side = sim.board["GameInfo"].side[robots]
-    x, y, a = to_own_frame(pose[:, 0], pose[:, 1], pose[:, 2], side)
-    out = sim.board["RobotPose"]
-    out.x[robots] = x + error[:, 0]
-    out.y[robots] = y + error[:, 1]
-    out.angle[robots] = wrap(a + error[:, 2])
-    n = sim.profile.noise
-    out.validity[robots] = np.exp(-0.5 * (np.hypot(error[:, 0], error[:, 1]) / (3 * n.pose_sd_xy)) ** 2)
+    def set_state(self, state) -> None:
+        pass
 
 
 class SelfLocator(Module):

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...framework import Module, Solution
-from ..perception.camera import wrap
+from ...framework.native import columns, kernels
 
 # Message layout (columns of a message row).
 M_SENT, M_X, M_Y, M_ANGLE, M_BALL_X, M_BALL_Y, M_BALL_AGE, M_BALL_VAR, M_ROLE, M_TTB, M_PASSING, \
@@ -32,6 +32,7 @@ class TeamCommunication:
         self.inbox[:, :, M_SENT] = NEVER
         self.coop_out: list[list] = []          # engine messages in flight, per frame
         self.coop_in: list[list] = [[] for _ in range(n)]   # delivered this frame: (sender, message)
+        self._arrived = np.zeros((n, n), dtype=bool)
 
     def send(self, messages: np.ndarray, coop: list) -> None:
         self.outbox.append(messages.copy())
@@ -45,13 +46,12 @@ class TeamCommunication:
             return
         sent = self.outbox.pop(0)
         coop = self.coop_out.pop(0)
-        arrive = self.mates & (rng.random((n, n)) >= self.loss)
-        arrive &= ~removed[None, :]               # a removed robot's radio is off
-        for i in range(n):
-            senders = np.flatnonzero(arrive[i])
-            self.inbox[i, senders] = sent[senders]
-            if coop:
-                self.coop_in[i] = [(int(j), coop[j]) for j in senders if coop[j] is not None]
+        kernels.deliver(self.inbox, sent, self.mates, removed, self.loss,
+                        rng.bit_generator.ctypes.bit_generator.value, self._arrived)
+        if any(m is not None for m in coop):
+            for i in range(n):
+                self.coop_in[i] = [(int(j), coop[j]) for j in np.flatnonzero(self._arrived[i])
+                                   if coop[j] is not None]
 
     def state(self) -> dict:
         return {"outbox": [m.copy() for m in self.outbox], "coop_out": list(self.coop_out),
@@ -69,52 +69,16 @@ class MessageTeamModel(Solution):
     description = ("team inputs from the mates' last messages: ball, time to ball, positions, pass "
                    "receiver (seen in the image when possible), incoming passes")
 
+    def __init__(self, sim) -> None:
+        super().__init__(sim)
+        self.cols = columns(sim.board, kernels.TEAM_COLUMNS)
+
     def run(self, robots: np.ndarray) -> None:
         sim = self.sim
-        comm = sim.comm
-        inbox = comm.inbox[robots]                              # (k, n, fields)
-        now = sim.time_ms
-        age = now - inbox[:, :, M_SENT]
-        mates = comm.mates[robots]
-        fresh = mates & (age < 2000)
-        numbers = sim.world.number
-        field_player = numbers[None, :] != 1
-        out = sim.board["TeamInfo"]
-        pose = sim.board["RobotPose"]
-        seeing = fresh & (inbox[:, :, M_BALL_AGE] < 1000)
-        out.mates_seeing_ball[robots] = seeing.sum(axis=1)
-        # Team ball: the mates' estimates weighted by the inverse of their variance.
-        w = np.where(seeing, 1.0 / np.maximum(inbox[:, :, M_BALL_VAR], 100.0), 0.0)
-        wsum = w.sum(axis=1)
-        own = sim.board["BallModel"]
-        has = wsum > 0
-        out.ball_x[robots] = np.where(has, (w * inbox[:, :, M_BALL_X]).sum(axis=1) / np.maximum(wsum, 1e-12),
-                                      own.field_x[robots])
-        out.ball_y[robots] = np.where(has, (w * inbox[:, :, M_BALL_Y]).sum(axis=1) / np.maximum(wsum, 1e-12),
-                                      own.field_y[robots])
-        ttb = np.where(fresh & field_player, inbox[:, :, M_TTB], np.inf).min(axis=1)
-        out.best_mate_time_to_ball[robots] = np.where(np.isfinite(ttb), ttb, 100000.0)
-        behind = fresh & field_player & (inbox[:, :, M_X] < pose.x[robots, None])
-        out.mates_behind_me[robots] = behind.sum(axis=1)
-        # Pass receiver: the nearest field-player mate by its communicated position.
-        dx = inbox[:, :, M_X] - pose.x[robots, None]
-        dy = inbox[:, :, M_Y] - pose.y[robots, None]
-        dist = np.where(fresh & field_player, np.hypot(dx, dy), np.inf)
-        k = np.arange(len(robots))
-        target = np.argmin(dist, axis=1)
-        nearest = dist[k, target]
-        known = np.isfinite(nearest)
-        angle = wrap(np.arctan2(dy[k, target], dx[k, target]) - pose.angle[robots])
-        # Seen in the image: the percept of that robot (with a team colour matching ours).
         rp = sim.board["RobotPercept"]
-        seen = known & (rp.seen[robots, target] > 0) & (rp.team[robots, target] == sim.world.team[robots])
-        out.pass_receiver_seen[robots] = seen
-        out.pass_receiver_angle[robots] = np.where(seen, rp.bearing[robots, target], np.where(known, angle, 0.0))
-        out.pass_receiver_distance[robots] = np.where(
-            seen, rp.distance[robots, target], np.where(known, nearest, 0.0))
-        sim.pass_target[robots] = np.where(known, target, -1)
-        incoming = fresh & (inbox[:, :, M_PASSING] > 0) & (inbox[:, :, M_TARGET] == robots[:, None])
-        out.pass_incoming[robots] = incoming.any(axis=1)
+        kernels.team_model(sim.board.matrix, self.cols, robots, sim.comm.inbox, sim.comm.mates, sim.world.number,
+                           sim.world.team, rp.seen, rp.distance, rp.bearing, rp.team, sim.pass_target,
+                           float(sim.time_ms))
 
 
 class TeamModel(Module):
