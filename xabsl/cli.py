@@ -22,6 +22,8 @@ SUBCOMMANDS = {
     "doc": "docs_gen.doc_command",
     "run": "xabsl.runtime.run_command",
     "sim": "xabsl.sim.sim_command",
+    "test": "xabsl.scenarios.test_command",
+    "tournament": "xabsl.tournament.tournament_command",
     "edit": "editor.server.edit_command",
     "lsp": "xabsl.lsp.lsp_command",
 }
