@@ -54,6 +54,7 @@ struct Collect : xabsl::ErrorHandler {
 nb::dict diagnosticDict(const xabsl::Diagnostic& d) {
   nb::dict r;
   r["severity"] = d.severity == xabsl::Diagnostic::Severity::Error ? "error" : "message";
+  r["origin"] = d.origin == xabsl::Diagnostic::Origin::Host ? "host" : "behavior";
   r["code"] = d.code;
   r["message"] = d.message;
   r["line"] = d.line;
@@ -385,10 +386,13 @@ class PyEngine {
   nb::object getInput(const std::string& name, SymbolType t) { return value(find("in", name, t), t); }
 
   // ---- loading and running
-  nb::tuple load(const std::string& ic) {
+  nb::tuple load(const std::string& ic, const std::vector<std::string>& agents, const std::string& sha256) {
     freeze();
     loadAttempted_ = true;
-    xabsl::LoadResult r = engine_->load(ic);
+    xabsl::LoadOptions options;
+    options.agents = agents;
+    options.expectedSha256 = sha256;
+    xabsl::LoadResult r = engine_->load(ic, options);
     nb::list diags;
     for (const auto& d : r.diagnostics) diags.append(diagnosticDict(d));
     return nb::make_tuple(r.ok, diags);
@@ -809,12 +813,14 @@ NB_MODULE(_engine, m) {
       .def("begin_tick", &PyEngine::beginTick, "tick"_a)
       .def("set_input", &PyEngine::setInput, "name"_a, "type"_a, "value"_a)
       .def("get_input", &PyEngine::getInput, "name"_a, "type"_a)
-      .def("load", &PyEngine::load, "ic"_a)
+      .def("load", &PyEngine::load, "ic"_a, "agents"_a, "sha256"_a)
       .def("is_loaded", [](PyEngine& e) { return e.engine().isLoaded(); })
       .def("execute", &PyEngine::execute, "now"_a)
       .def("take_diagnostics", &PyEngine::takeDiagnostics)
       .def("errors_occurred", [](PyEngine& e) { return e.engine().errorsOccurred(); })
       .def("clear_errors", [](PyEngine& e) { e.engine().clearErrors(); })
+      .def("host_errors_occurred", [](PyEngine& e) { return e.engine().hostErrorsOccurred(); })
+      .def("clear_host_errors", [](PyEngine& e) { e.engine().clearHostErrors(); })
       .def("runtime_error_count", [](PyEngine& e) { return e.engine().runtimeErrorCount(); })
       .def("reset", [](PyEngine& e) { e.engine().reset(); })
       .def("agents", &PyEngine::agents)

@@ -1134,6 +1134,9 @@ LoadResult Engine::Impl::load(std::string_view ic, const LoadOptions& opts) {
   }
   markRunnableOptions();
   indexEnumerationValues();
+  for (Option& o : options)  // the public OptionInfo says -1 for an enumeration the host did not register
+    for (ParameterInfo& p : o.info.parameters)
+      if (p.enumeration == kUnresolved) p.enumeration = -1;
   for (std::size_t s = 0; s < states.size(); ++s) {
     const StateInfo& si = options[states[s].option].info.states[s - options[states[s].option].firstState];
     if (si.coop == StateInfo::Coop::Normal) continue;

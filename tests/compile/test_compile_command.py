@@ -41,7 +41,7 @@ def test_writes_every_output(tmp_path, capsys):
     assert "kick_ball(foot = )" in (out / "b.kw").read_text().splitlines()
     assert captured.out == ""
     assert captured.err.strip().splitlines()[-1] == "checked 7 files: 0 errors, 0 warnings"
-    assert sorted(p.name for p in out.iterdir()) == ["b.ic", "b.json", "b.kw", "b.syms"]
+    assert sorted(p.name for p in out.iterdir()) == ["b.ic", "b.ic.sha256", "b.json", "b.kw", "b.syms"]
 
 
 def test_errors_write_nothing_and_keep_old_outputs(tmp_path, capsys):

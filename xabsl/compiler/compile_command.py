@@ -1,7 +1,10 @@
 """`xabsl compile`: check a behavior and write its intermediate code and companion files.
 
     xabsl compile AGENTS_FILE -o OUT.ic [--symbol-table F] [--model F] [--keywords F]
-                  [--format text|json]
+                  [--cpp-header F] [--format text|json]
+
+With -o, OUT.ic.sha256 (the SHA-256 of OUT.ic in `sha256sum` format) is written beside it; the
+engine's loader refuses code that does not match it.
 
 Diagnostics are printed as by `xabsl check` (text: one rendered block per diagnostic on stderr,
 then the summary line; json: the list of diagnostics on stdout). Nothing is written when there are
@@ -136,6 +139,8 @@ def _emit(args, model, diagnostics: list, progress: _Progress) -> list[tuple[Pat
         text = emit_ic(model, diagnostics)
         progress.phase(f"emitted intermediate code: {text.count(chr(10))} lines")
         artifacts.append((args.output, text))
+        from .backends.digest import digest_path_for, emit_ic_digest
+        artifacts.append((digest_path_for(args.output), emit_ic_digest(text, args.output.name)))
     if args.symbol_table:
         from .backends.symtab import emit_symtab
         text = emit_symtab(model)

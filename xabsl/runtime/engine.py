@@ -39,10 +39,13 @@ class Diagnostic:
     column: int
     context: str  # element being built, outermost first
     text: str  # the rendered one-line form
+    origin: str = "behavior"  # "host" for a host mistake (registration, API misuse), else "behavior"
 
     @staticmethod
     def _from(d: Mapping[str, Any]) -> "Diagnostic":
-        return Diagnostic(d["severity"], d["code"], d["message"], d["line"], d["column"], d["context"], d["text"])
+        return Diagnostic(
+            d["severity"], d["code"], d["message"], d["line"], d["column"], d["context"], d["text"], d["origin"]
+        )
 
 
 @dataclass(frozen=True)
@@ -298,9 +301,16 @@ class Engine:
         return Symbol(self, name, type_, True)
 
     # ---------------------------------------------------------------- loading and running
-    def load(self, ic: str) -> LoadResult:
-        """Loads intermediate code; never raises for bad input (see :class:`LoadResult`)."""
-        ok, diags = self._core.load(ic)
+    def load(self, ic: str, *, agents: Sequence[str] = (), sha256: str = "") -> LoadResult:
+        """Loads intermediate code; never raises for bad input (see :class:`LoadResult`).
+
+        Every missing binding is reported in the one result. ``agents``: only the
+        options these agents reach need their symbols registered (the first is
+        selected). ``sha256``: the expected hex digest of ``ic``'s UTF-8 bytes
+        (the ``.ic.sha256`` file ``xabsl compile`` writes); a mismatch is refused
+        with ``digest-mismatch``.
+        """
+        ok, diags = self._core.load(ic, list(agents), sha256)
         self._core.take_diagnostics()  # the same diagnostics are in the result
         return LoadResult(ok, tuple(Diagnostic._from(d) for d in diags))
 
@@ -356,7 +366,16 @@ class Engine:
 
     @property
     def errors_occurred(self) -> bool:
+        """Sticky: a failed load or a run-time error of the behavior (until :meth:`reset` or :meth:`clear_errors`)."""
         return self._core.errors_occurred()
+
+    @property
+    def host_errors_occurred(self) -> bool:
+        """Sticky: a host mistake (registration, unknown names, registering after load, a refused state blob)."""
+        return self._core.host_errors_occurred()
+
+    def clear_host_errors(self) -> None:
+        self._core.clear_host_errors()
 
     @property
     def runtime_error_count(self) -> int:

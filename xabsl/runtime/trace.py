@@ -138,6 +138,21 @@ class LoadedRun:
     load_ms: float
 
 
+def expected_digest(ic: str) -> str | None:
+    """The digest in ``IC.sha256`` beside the intermediate code (``sha256sum`` format, as
+    ``xabsl compile`` writes it); "" when there is no such file, None when it is malformed."""
+    try:
+        text = Path(ic + ".sha256").read_text(encoding="ascii")
+    except FileNotFoundError:
+        return ""
+    except (OSError, UnicodeDecodeError):
+        return None
+    words = text.split()
+    if not words or len(words[0]) != 64 or any(c not in "0123456789abcdefABCDEF" for c in words[0]):
+        return None
+    return words[0]
+
+
 def open_run(ic: str, syms: str | None, agent: str | None, seed: int, hold: int,
              err: TextIO) -> LoadedRun | ExitStatus:
     """Reads and loads ``ic`` against the random host of ``syms`` (default: beside ``ic``) and
@@ -157,8 +172,12 @@ def open_run(ic: str, syms: str | None, agent: str | None, seed: int, hold: int,
         return ExitStatus.BAD_ARGUMENTS
     for d in engine.diagnostics():
         print(d.text, file=err)
+    digest = expected_digest(ic)
+    if digest is None:
+        print(f"xabsl run: {ic}.sha256 is not a SHA-256 digest file", file=err)
+        return ExitStatus.BAD_ARGUMENTS
     t0 = time.perf_counter()
-    result = engine.load(ic_text)
+    result = engine.load(ic_text, sha256=digest)
     load_ms = (time.perf_counter() - t0) * 1000
     if not result.ok:
         for d in result.diagnostics:

@@ -474,8 +474,17 @@ int runDriver(const std::vector<std::string>& args, std::ostream& out, std::ostr
   Engine engine(&errors);
   RandomHost host(table, static_cast<std::uint64_t>(seed), static_cast<int>(hold));
   host.registerWith(engine);
+  LoadOptions options;
+  std::string digestText;
+  if (readFile(ic + ".sha256", digestText)) {  // written by `xabsl compile`, sha256sum format
+    options.expectedSha256 = digestText.substr(0, digestText.find_first_of(" \t\r\n"));
+    if (options.expectedSha256.size() != 64) {
+      err << "xabsl-run: " << ic << ".sha256 is not a SHA-256 digest file\n";
+      return 2;
+    }
+  }
   auto t0 = std::chrono::steady_clock::now();
-  LoadResult loaded = engine.load(icText);
+  LoadResult loaded = engine.load(icText, options);
   auto t1 = std::chrono::steady_clock::now();
   if (!loaded) {
     err << "xabsl-run: " << ic << " does not load\n";
