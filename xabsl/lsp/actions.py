@@ -62,9 +62,8 @@ def quick_fixes(analysis: Analysis, path: Path, start: int, end: int, text: str)
         if span is None or span.file != path or span.end < start or span.start > end:
             continue
         suggestions = _suggestions(diag)
-        for name in suggestions:
-            fixes.append(QuickFix(f"Change to `{name}`", diag, path, span.start, span.end, name,
-                                  preferred=len(suggestions) == 1))
+        for rank, name in enumerate(suggestions):   # the checker lists the closest match first
+            fixes.append(QuickFix(f"Change to `{name}`", diag, path, span.start, span.end, name, preferred=rank == 0))
         if diag.code == D.UNKNOWN_NAME:
             fix = _new_state(analysis, diag, text)
             if fix is not None:

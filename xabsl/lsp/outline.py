@@ -78,32 +78,26 @@ def _decision_nodes(tree) -> Iterator[M.IfNode]:
 
 def folding_ranges(analysis: Analysis, path: Path) -> list[T.FoldingRange]:
     """Options, states, their `if` branches, namespaces, enumerations and declarations with
-    parameter lists: each from its first line to the line before its closing brace."""
+    parameter lists: each from the line of its name to the line before its closing brace."""
     model = analysis.model
-    spans = []
+    blocks = []   # (first line, span), 1-based lines
     for option in model.options.values():
         if option.file != path:
             continue
-        spans.append(option.span)
-        for node in _decision_nodes(option.common_decision):
-            spans.append(node.span)
+        blocks.append((option.name_span.line, option.span))
+        trees = [option.common_decision]
         for state in option.states:
-            spans.append(state.span)
-            for node in _decision_nodes(state.decision):
-                spans.append(node.span)
+            blocks.append((state.name_span.line, state.span))
+            trees.append(state.decision)
+        blocks += [(node.span.line, node.span) for tree in trees for node in _decision_nodes(tree)]
     for namespace in model.namespaces:
         if namespace.file == path:
-            spans.append(namespace.span)
-            spans.extend(_children_spans(namespace))
+            blocks.append((namespace.name_span.line, namespace.span))
+            blocks += [(m.name_span.line, m.span) for m in namespace.members
+                       if isinstance(m, (M.Enumeration, M.BasicBehavior, M.InputSymbol))]
     ranges = {}
-    for span in spans:
+    for first, span in blocks:
         last = span.end_line - 2   # 0-based line before the one that closes the block
-        if span.file == path and last > span.line - 1:
-            ranges[(span.line - 1, last)] = T.FoldingRange(start_line=span.line - 1, end_line=last)
+        if span.file == path and last > first - 1:
+            ranges[(first - 1, last)] = T.FoldingRange(start_line=first - 1, end_line=last)
     return [ranges[k] for k in sorted(ranges)]
-
-
-def _children_spans(namespace: M.Namespace):
-    for member in namespace.members:
-        if isinstance(member, (M.Enumeration, M.BasicBehavior, M.InputSymbol)):
-            yield member.span

@@ -16,6 +16,7 @@ import logging
 import re
 from pathlib import Path
 
+import attrs
 import cattrs
 from lsprotocol import types as T
 from pygls import uris
@@ -51,6 +52,21 @@ _COMPLETION_KINDS = {
 _SNIPPET_FIELD = re.compile(r"\$\{([^}:]*)\}")
 
 
+@attrs.define
+class OptionGraphParams:
+    """`xabsl/optionGraph`: the document, and the position whose option is shown."""
+    uri: str
+    position: T.Position = attrs.field(factory=lambda: T.Position(0, 0))
+
+
+@attrs.define
+class OptionGraphRequest:
+    id: int | str
+    params: OptionGraphParams
+    method: str = OPTION_GRAPH
+    jsonrpc: str = "2.0"
+
+
 class _Unreadable:
     """A request whose parameters do not have the protocol's shape (answered with an error)."""
 
@@ -61,6 +77,9 @@ class _Unreadable:
 class _Protocol(LanguageServerProtocol):
     """pygls' protocol, plus an error response for requests it cannot structure (pygls only logs
     those, and the client would wait for an answer for ever)."""
+
+    def get_message_type(self, method: str):
+        return OptionGraphRequest if method == OPTION_GRAPH else super().get_message_type(method)
 
     def structure_message(self, data):
         try:
@@ -404,17 +423,10 @@ def create_server(agents_file: Path | None = None) -> XabslLanguageServer:
 
     @server.feature(OPTION_GRAPH)
     @_guarded
-    def graph(params):
+    def graph(params: OptionGraphParams):
         """The option graph of the option at a position (the VS Code extension's webview)."""
-        if not isinstance(params, dict) or not isinstance(params.get("uri"), str):
-            raise JsonRpcException(code=T.ErrorCodes.InvalidParams, message=f"{OPTION_GRAPH} needs {{uri, position?}}")
-        path, _, analysis = server.document(params["uri"])
-        positions = server.positions(path, analysis)
-        position = params.get("position") or {}
-        try:
-            offset = positions.offset(T.Position(int(position.get("line", 0)), int(position.get("character", 0))))
-        except (TypeError, ValueError, AttributeError):
-            raise JsonRpcException(code=T.ErrorCodes.InvalidParams, message="position must be {line, character}") from None
+        path, _, analysis = server.document(params.uri)
+        offset = server.positions(path, analysis).offset(params.position)
         target = analysis.target_at(path, offset)
         name = target.name if isinstance(target, M.Option) else analysis.option_at(path)
         return option_graph(analysis, name, path, offset,

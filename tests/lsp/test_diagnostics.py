@@ -1,0 +1,82 @@
+"""Diagnostics as you type: the codes, spans and hints of `xabsl check`, over a real stdio session."""
+from __future__ import annotations
+
+from lsp_client import position_of, text_at
+
+
+def test_open_publishes_nothing_for_a_clean_file(server, behavior):
+    uri = server.open(behavior / "Options/go_to_ball.xabsl")
+    assert server.diagnostics(uri, 1) == []
+
+
+def test_an_error_then_its_fix(server, behavior):
+    path = behavior / "Options/go_to_ball.xabsl"
+    text = path.read_text()
+    uri = server.open(path)
+    assert server.diagnostics(uri, 1) == []
+
+    broken = text.replace("goto arrived;", "goto arived;")
+    server.change(uri, 2, broken)
+    [diag] = server.diagnostics(uri, 2)
+    assert diag["code"] == "X5552"
+    assert diag["severity"] == 1
+    assert diag["source"] == "xabsl"
+    assert diag["range"]["start"] == position_of(broken, "arived")
+    assert text_at(broken, diag["range"]) == "arived"
+    assert "has no state `arived`" in diag["message"]
+    assert "did you mean `arrived`?" in diag["message"]
+
+    server.change(uri, 3, text)
+    assert server.diagnostics(uri, 3) == []
+
+
+def test_syntax_error_range_and_code(server, behavior):
+    path = behavior / "Options/kick_ball.xabsl"
+    text = path.read_text()
+    uri = server.open(path)
+    server.diagnostics(uri, 1)
+    broken = text.replace("goto shoot;", "goto shoot")
+    server.change(uri, 2, broken)
+    diags = server.diagnostics(uri, 2)
+    assert [d["code"] for d in diags] == ["X2537"]
+    assert diags[0]["range"]["start"]["line"] == position_of(broken, "else", nth=0)["line"]
+
+
+def test_unsaved_buffer_overrides_disk_for_other_files(server, behavior):
+    """Renaming a state in the open buffer breaks the `goto` in that buffer and nothing else;
+    removing a symbol from the open symbols file breaks its users in files that are not open."""
+    symbols = behavior / "Symbols/soccer_symbols.xabsl"
+    text = symbols.read_text()
+    uri = server.open(symbols)
+    server.diagnostics(uri, 1)
+    assert "ball.seen" in text
+    server.change(uri, 2, text.replace("ball.seen", "ball.visible"))
+    go_to_ball = (behavior / "Options/go_to_ball.xabsl").as_uri()
+    diags = server.diagnostics(go_to_ball)
+    assert {d["code"] for d in diags} == {"X5552"}
+    assert all("ball.seen" in d["message"] for d in diags)
+    assert (behavior / "Symbols/soccer_symbols.xabsl").read_text() == text   # nothing written
+
+
+def test_related_information_points_at_the_first_declaration(server, behavior):
+    path = behavior / "Options/go_to_ball.xabsl"
+    text = path.read_text()
+    uri = server.open(path)
+    server.diagnostics(uri, 1)
+    doubled = text.replace("  state approach {", "  state arrived {\n    action {\n    }\n  }\n\n  state approach {")
+    server.change(uri, 2, doubled)
+    diags = server.diagnostics(uri, 2)
+    duplicate = next(d for d in diags if d["code"] == "X5372")
+    [related] = duplicate["relatedInformation"]
+    assert related["location"]["uri"] == uri
+    assert text_at(doubled, related["location"]["range"]) == "arrived"
+    assert related["location"]["range"]["start"]["line"] < duplicate["range"]["start"]["line"]
+
+
+def test_closing_a_document_goes_back_to_the_disk(server, behavior):
+    path = behavior / "Options/go_to_ball.xabsl"
+    text = path.read_text()
+    uri = server.open(path, text.replace("goto arrived;", "goto arived;"))
+    assert [d["code"] for d in server.diagnostics(uri, 1)] == ["X5552"]
+    server.notify("textDocument/didClose", {"textDocument": {"uri": uri}})
+    assert server.diagnostics(uri) == []
