@@ -20,6 +20,8 @@ SUBCOMMANDS = {
     "check": "xabsl.check_command",
     "compile": "xabsl.compiler.compile_command",
     "doc": "docs_gen.doc_command",
+    "fmt": "xabsl.format.fmt_command",
+    "diff": "xabsl.diff.diff_command",
     "run": "xabsl.runtime.run_command",
     "sim": "xabsl.sim.sim_command",
     "test": "xabsl.scenarios.test_command",
