@@ -49,7 +49,7 @@ def _kind_of(element: G.GraphElement, changes: dict[str, ChangeKind]) -> ChangeK
 def _coloured(element: G.GraphElement, kind: ChangeKind) -> G.GraphElement:
     colour = COLOURS[kind]
     attrs = dict(element.attrs, color=colour, fontcolor=colour, penwidth="2.5")
-    attrs["class"] = " ".join(filter(None, [attrs.get("class"), f"diff-{kind.value}"]))
+    attrs["class"] = " ".join(filter(None, [attrs.get("class"), f"diff_{kind.value}"]))
     attrs["tooltip"] = f"{kind.value}: " + (attrs.get("tooltip") or element.id)
     return replace(element, attrs=attrs)
 
