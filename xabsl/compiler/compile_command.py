@@ -44,6 +44,9 @@ def register(subparsers) -> argparse.ArgumentParser:
                    help="write the JSON model (schema xabsl-model/1) to this file")
     p.add_argument("--keywords", metavar="FILE", type=Path,
                    help="write the keyword list for editors, merged with the file's old lines")
+    p.add_argument("--cpp-header", metavar="FILE", type=Path,
+                   help="write a C++17 header binding every symbol and basic behavior for a host "
+                        "program (namespace: the file's stem)")
     p.add_argument("--format", choices=("text", "json"), default="text",
                    help="how diagnostics are printed (default: text)")
     p.set_defaults(handler=run)
@@ -85,10 +88,10 @@ def run(args, stdout: TextIO | None = None, stderr: TextIO | None = None) -> int
 def _run(args, stdout: TextIO | None, stderr: TextIO | None) -> int:
     stdout = stdout or sys.stdout
     stderr = stderr or sys.stderr
-    outputs = [args.output, args.symbol_table, args.model, args.keywords]
+    outputs = [args.output, args.symbol_table, args.model, args.keywords, args.cpp_header]
     if not any(outputs):
         stderr.write("xabsl: error: give at least one output (-o, --symbol-table, "
-                     "--model or --keywords)\n")
+                     "--model, --keywords or --cpp-header)\n")
         return EXIT_USAGE
     from ..check_command import resolve_root, usable_root
     problem = usable_root(args.agents_file)
@@ -150,6 +153,10 @@ def _emit(args, model, diagnostics: list, progress: _Progress) -> list[tuple[Pat
         from .backends.model_json import emit_model_json
         artifacts.append((args.model, emit_model_json(model)))
         progress.phase("emitted JSON model")
+    if args.cpp_header:
+        from .backends.cpp_header import emit_cpp_header, namespace_for
+        artifacts.append((args.cpp_header, emit_cpp_header(model, namespace_for(args.cpp_header.name))))
+        progress.phase("emitted C++ header")
     if args.keywords:
         from .backends.keywords import emit_keywords
         try:
