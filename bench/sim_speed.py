@@ -2,7 +2,11 @@
 
     .venv/bin/python bench/sim_speed.py [--seconds S]
 
-P1: physics and percepts, 4 v 4, trivial numpy controllers (no engine).
+P1: physics and percepts only, 4 v 4, trivial controllers: per frame every robot's sensing, its
+    three perceptors and the world's physics steps, each robot walking a fixed circle (a constant
+    walk target); no referee, modeling or behavior.
+P1 full frame: the whole frame (referee, every module, messages, hash) with the trivial numpy
+    controller `walk_to_ball` instead of an engine, for comparison.
 P2: the full stack, 4 v 4: the soccer example against the ball chaser in the C++ engine, Kalman
     ball models.
 Then the milliseconds per frame by module for P2, and the size of a logged game (JSON Lines),
@@ -23,6 +27,23 @@ from xabsl.sim.log import LogWriter
 ROOT = Path(__file__).resolve().parents[1]
 SOCCER = ROOT / "examples" / "behaviors" / "soccer" / "agents.xabsl"
 CHASER = ROOT / "examples" / "behaviors" / "ball_chaser" / "agents.xabsl"
+
+
+def p1_world_and_percepts(seconds: float) -> float:
+    """P1 proper: sensing, the perceptors and the physics steps of every frame (see above)."""
+    sim = p1()
+    sim.run(seconds=2)
+    sim.motion.target[:] = (200.0, 0.0, 0.6)     # the trivial controller: walk a circle
+    perceptors = [m for m in sim.order if m.kind == "perception"]
+    frames = int(seconds * 1000 / sim.profile.timing.frame_ms)
+    start = time.process_time()
+    for _ in range(frames):
+        sim.sense()
+        for module in perceptors:
+            module.run()
+        sim.world.advance(sim.motion, sim.time_ms)
+        sim.time_ms += sim.profile.timing.frame_ms
+    return seconds / (time.process_time() - start)
 
 
 def p1() -> Simulation:
@@ -85,9 +106,10 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--seconds", type=float, default=60.0)
     args = ap.parse_args()
-    print(f"P1 physics + percepts, 4 v 4, numpy controllers: {speed(p1(), args.seconds):7.1f} x real time "
-          f"(target >= 2000)")
-    print(f"P2 full stack, 4 v 4, XABSL in the engine, Kalman: {speed(p2(), args.seconds):7.1f} x real time "
+    print(f"P1 physics + percepts, 4 v 4, trivial controllers: {p1_world_and_percepts(args.seconds):7.1f} x "
+          f"real time (target >= 2000)")
+    print(f"P1 full frame, 4 v 4, numpy controllers:           {speed(p1(), args.seconds):7.1f} x real time")
+    print(f"P2 full stack, 4 v 4, XABSL in the engine, Kalman:  {speed(p2(), args.seconds):7.1f} x real time "
           f"(target >= 100)")
     print("P2 milliseconds per frame (32 ms of simulated time):")
     for name, ms in breakdown(p2(), args.seconds / 2).items():

@@ -2,8 +2,9 @@
 // from numpy's own random generators.
 //
 // The kernels work on whole teams at once. Python keeps every array (the representations'
-// matrix, the world's truth, the filters' state); a kernel receives views of them and writes
-// in place. Random numbers come from the same numpy generators the Python code uses, through
+// matrix, the world's truth, the filters' state); a kernel object is made once with views of
+// them (so a call converts no arrays: `run(robots, ...)` takes only what changes per frame) and
+// writes in place. Python therefore never replaces those arrays, it only assigns into them. Random numbers come from the same numpy generators the Python code uses, through
 // numpy's public bitgen_t interface, so there is one set of random streams and a snapshot of
 // the generators' states covers the kernels' draws too.
 #pragma once
@@ -23,6 +24,7 @@ using F64 = nb::ndarray<double, nb::c_contig, nb::device::cpu>;
 using Matrix = nb::ndarray<double, nb::ndim<2>, nb::c_contig, nb::device::cpu>;
 using CF64 = nb::ndarray<const double, nb::c_contig, nb::device::cpu>;
 using CI64 = nb::ndarray<const std::int64_t, nb::c_contig, nb::device::cpu>;
+using I64 = nb::ndarray<std::int64_t, nb::c_contig, nb::device::cpu>;
 using CU64 = nb::ndarray<const std::uint64_t, nb::c_contig, nb::device::cpu>;
 using CBool = nb::ndarray<const bool, nb::c_contig, nb::device::cpu>;
 using Bool = nb::ndarray<bool, nb::c_contig, nb::device::cpu>;
@@ -53,17 +55,19 @@ class Stream {
  public:
   explicit Stream(std::uint64_t address) : g_(reinterpret_cast<BitGen*>(address)) {}
   double uniform() { return g_->next_double(g_->state); }          // [0, 1), as Generator.random()
-  // `count` standard normals by Box-Muller: a fixed number of draws per call.
+  // Two independent standard normals (Box-Muller: two uniforms).
+  void normal_pair(double& a, double& b) {
+    double u1 = 1.0 - uniform(), u2 = uniform();
+    double r = std::sqrt(-2.0 * std::log(u1));
+    a = r * std::cos(kTwoPi * u2);
+    b = r * std::sin(kTwoPi * u2);
+  }
+  // `count` standard normals: a fixed number of draws per call.
   void normals(double* out, std::size_t count) {
     for (std::size_t i = 0; i < count; i += 2) {
-      double u1 = 1.0 - uniform(), u2 = uniform();
-      double r = std::sqrt(-2.0 * std::log(u1));
-      out[i] = r * std::cos(kTwoPi * u2);
-      if (i + 1 < count) out[i + 1] = r * std::sin(kTwoPi * u2);
+      double second;
+      normal_pair(out[i], i + 1 < count ? out[i + 1] : second);
     }
-  }
-  void uniforms(double* out, std::size_t count) {
-    for (std::size_t i = 0; i < count; ++i) out[i] = uniform();
   }
 
  private:

@@ -256,7 +256,7 @@ const char* const kTeamColumnNames[] = {
 // receiver (the nearest field-player mate by its communicated position; seen and bearing from the
 // robot percept when the camera sees it in our colour) and incoming passes.
 void team_model(Matrix matrix, CI64 cols, CI64 robots, CF64 inbox, CBool mates, CI64 numbers,
-                CI64 team, CF64 seen, CF64 distance, CF64 bearing, CF64 colour, nb::ndarray<std::int64_t, nb::c_contig, nb::device::cpu> pass_target,
+                CI64 team, CF64 seen, CF64 distance, CF64 bearing, CF64 colour, I64 pass_target,
                 double now) {
   check_columns(cols, kTeamColumns, matrix);
   std::size_t n = numbers.size();
@@ -310,6 +310,23 @@ void team_model(Matrix matrix, CI64 cols, CI64 robots, CF64 inbox, CBool mates, 
   }
 }
 
+struct SelfLocator {
+  Matrix matrix; CI64 cols; CF64 pose; F64 error; CU64 streams; CF64 params;
+  void run(CI64 robots) { self_locate(matrix, cols, robots, pose, error, streams, params); }
+};
+struct KalmanBallModel {
+  Matrix matrix; CI64 cols; F64 mean, cov; CBool kicked; double dt; CF64 params;
+  void run(CI64 robots, double now) { kalman_ball_model(matrix, cols, robots, mean, cov, kicked, now, dt, params); }
+};
+struct TeamModel {
+  Matrix matrix; CI64 cols; CF64 inbox; CBool mates; CI64 numbers, team; CF64 seen, distance, bearing, colour;
+  I64 pass_target;
+  void run(CI64 robots, double now) {
+    team_model(matrix, cols, robots, inbox, mates, numbers, team, seen, distance, bearing, colour,
+               pass_target, now);
+  }
+};
+
 }  // namespace
 
 void bind_modeling(nb::module_& m) {
@@ -318,11 +335,17 @@ void bind_modeling(nb::module_& m) {
   m.attr("BALL_MODEL_COLUMNS") = names(kBallColumnNames);
   m.attr("BALL_MODEL_PARAMS") = names(kBallParamNames);
   m.attr("TEAM_COLUMNS") = names(kTeamColumnNames);
-  m.def("self_locate", &self_locate, "RobotPose rows of `robots`: truth in the own frame plus error");
+  nb::class_<SelfLocator>(m, "SelfLocator", "RobotPose rows: truth in the own frame plus error")
+      .def(nb::init<Matrix, CI64, CF64, F64, CU64, CF64>())
+      .def("run", &SelfLocator::run);
+  nb::class_<KalmanBallModel>(m, "KalmanBallModel", "a Kalman filter step per robot, then BallModel")
+      .def(nb::init<Matrix, CI64, F64, F64, CBool, double, CF64>())
+      .def("run", &KalmanBallModel::run);
+  nb::class_<TeamModel>(m, "TeamModel", "TeamInfo rows from the robots' inboxes")
+      .def(nb::init<Matrix, CI64, CF64, CBool, CI64, CI64, CF64, CF64, CF64, CF64, I64>())
+      .def("run", &TeamModel::run);
   m.def("ball_publish", &ball_publish, "BallModel rows from estimates (x, y, vx, vy, variance, mode)");
-  m.def("kalman_ball_model", &kalman_ball_model, "one Kalman filter step per robot, then BallModel");
   m.def("deliver", &deliver, "team messages of `latency` frames ago into the inbox, with loss");
-  m.def("team_model", &team_model, "TeamInfo rows of `robots` from their inboxes");
 }
 
 }  // namespace xabsl_sim

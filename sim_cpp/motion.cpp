@@ -134,10 +134,10 @@ void around(const Board& b, std::int64_t r, double out[3]) {
 // zero while an action runs, fallen, off the field or not walking), head joints towards the
 // request at the joint speed, and MotionInfo. `actions` rows: (special, duration ms, contact ms)
 // per motion code.
-void motion_frame(Matrix matrix, CI64 cols, CI64 robots, F64 target, nb::ndarray<std::int64_t, nb::c_contig, nb::device::cpu> action,
-                  nb::ndarray<std::int64_t, nb::c_contig, nb::device::cpu> start,
-                  nb::ndarray<std::int64_t, nb::c_contig, nb::device::cpu> end,
-                  nb::ndarray<std::int64_t, nb::c_contig, nb::device::cpu> contact_at, Bool contact_done,
+void motion_frame(Matrix matrix, CI64 cols, CI64 robots, F64 target, I64 action,
+                  I64 start,
+                  I64 end,
+                  I64 contact_at, Bool contact_done,
                   F64 last_request, F64 head, F64 head_speed, CF64 world_pose, CBool removed, Bool fallen,
                   Bool blocking, CF64 actions, CI64 codes, CF64 limits, CU64 streams, std::int64_t now,
                   CF64 params) {
@@ -211,6 +211,24 @@ void motion_frame(Matrix matrix, CI64 cols, CI64 robots, F64 target, nb::ndarray
   }
 }
 
+struct Sensing {
+  Matrix matrix; CI64 cols; CF64 pose; F64 prev; CF64 head, head_speed; CBool fallen; CF64 ball;
+  CU64 streams; CF64 params;
+  void run(std::int64_t holder) {
+    sense(matrix, cols, pose, prev, head, head_speed, fallen, holder, ball, streams, params);
+  }
+};
+struct MotionFrame {
+  Matrix matrix; CI64 cols; F64 target; I64 action, start, end, contact_at; Bool contact_done;
+  F64 last_request, head, head_speed; CF64 world_pose; CBool removed; Bool fallen, blocking;
+  CF64 actions; CI64 codes; CF64 limits; CU64 streams; CF64 params;
+  void run(CI64 robots, std::int64_t now) {
+    motion_frame(matrix, cols, robots, target, action, start, end, contact_at, contact_done,
+                 last_request, head, head_speed, world_pose, removed, fallen, blocking, actions, codes,
+                 limits, streams, now, params);
+  }
+};
+
 }  // namespace
 
 void bind_motion(nb::module_& m) {
@@ -219,8 +237,13 @@ void bind_motion(nb::module_& m) {
   m.attr("MOTION_COLUMNS") = names(kMotionColumnNames);
   m.attr("MOTION_PARAMS") = names(kMotionParamNames);
   m.attr("MOTION_CODES") = names(kCodeNames);
-  m.def("sense", &sense, "SensorData of every robot (odometry with noise, joints, flags)");
-  m.def("motion_frame", &motion_frame, "the motion's frame: special actions, walk targets, head");
+  nb::class_<Sensing>(m, "Sensing", "SensorData of every robot (odometry with noise, joints, flags)")
+      .def(nb::init<Matrix, CI64, CF64, F64, CF64, CF64, CBool, CF64, CU64, CF64>())
+      .def("run", &Sensing::run);
+  nb::class_<MotionFrame>(m, "MotionFrame", "the motion's frame: special actions, walk targets, head")
+      .def(nb::init<Matrix, CI64, F64, I64, I64, I64, I64, Bool, F64, F64, F64, CF64, CBool, Bool, Bool,
+                    CF64, CI64, CF64, CU64, CF64>())
+      .def("run", &MotionFrame::run);
 }
 
 }  // namespace xabsl_sim

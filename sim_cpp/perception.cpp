@@ -1,10 +1,8 @@
 // Perception kernels: the ball, landmarks and other robots in every robot's image, with the
 // camera model of the simulation design (section 4): window, occlusion by robots, distance and
 // bearing noise, missed detections, motion blur, false positives, jersey aspect. Each observer
-// draws a fixed number of values per frame from its own stream, so one robot's noise never
-// depends on what the others saw.
-#include <vector>
-
+// draws from its own stream, and only for what is in its view (a detection draw, then the noise
+// of what it detected), so one robot's noise never depends on what the others saw.
 #include "kernels.h"
 
 namespace xabsl_sim {
@@ -113,19 +111,19 @@ void ball_percepts(Matrix matrix, CI64 cols, CI64 robots, CF64 pose, CF64 head, 
     bool found, fp = false;
     double m_dist = dist, m_bear = bearing, sd_b = p[kBearingSd];
     if (noisy) {
-      double u[4], z[4];
       Stream s(streams.data()[ru]);
-      s.uniforms(u, 4);
-      s.normals(z, 4);
       visible = visible && !cam.occluded(ru, bx, by, dist, -1);
-      bool seen = visible && u[0] < cam.detection(dist, p[kBallMax], b(r, kHeadSpeed));
-      m_dist = std::max(dist + cam.distance_sd(dist) * z[0], 1.0);
-      m_bear = wrap(bearing + sd_b * z[1]);
-      // False positives: somewhere in view, when nothing real was seen.
-      fp = !seen && u[1] < p[kFalsePositive] && cam.active(ru);
-      if (fp) {
-        m_bear = wrap(cam.pan(ru) + (u[2] - 0.5) * p[kHfov]);
-        m_dist = 300.0 + u[3] * 2500.0;
+      bool seen = visible && s.uniform() < cam.detection(dist, p[kBallMax], b(r, kHeadSpeed));
+      if (seen) {
+        double z0, z1;
+        s.normal_pair(z0, z1);
+        m_dist = std::max(dist + cam.distance_sd(dist) * z0, 1.0);
+        m_bear = wrap(bearing + sd_b * z1);
+      } else if (cam.active(ru) && s.uniform() < p[kFalsePositive]) {
+        // A false positive: somewhere in view, when nothing real was seen.
+        fp = true;
+        m_bear = wrap(cam.pan(ru) + (s.uniform() - 0.5) * p[kHfov]);
+        m_dist = 300.0 + s.uniform() * 2500.0;
       }
       found = seen || fp;
     } else {
@@ -154,23 +152,22 @@ void landmark_percepts(CI64 robots, CF64 pose, CF64 head, CBool removed, CF64 la
       bearing.size() != cam.n * k || streams.size() != cam.n)
     throw nb::value_error("landmark_percepts: array shapes do not match");
   const double* p = cam.p;
-  std::vector<double> u(2 * k), z(2 * k);
   const double* lm = landmarks.data();
   for (std::size_t i = 0; i < robots.size(); ++i) {
     std::size_t r = static_cast<std::size_t>(robots.data()[i]);
     Stream s(streams.data()[r]);
-    s.uniforms(u.data(), 2 * k);
-    s.normals(z.data(), 2 * k);
     bool up = cam.pitch(r) - p[kVfov] / 2 < 10.0 * kPi / 180.0;
     for (std::size_t j = 0; j < k; ++j) {
       double d, a;
       cam.relative(r, lm[2 * j], lm[2 * j + 1], d, a);
       bool visible = up && cam.active(r) && d < p[kLandmarkMax] &&
                      std::fabs(wrap(a - cam.pan(r))) < p[kHfov] / 2;
-      bool ok = visible && u[j] < p[kPDetect];
+      bool ok = visible && s.uniform() < p[kPDetect];
+      double z0 = 0, z1 = 0;
+      if (ok) s.normal_pair(z0, z1);
       seen.data()[r * k + j] = ok;
-      distance.data()[r * k + j] = ok ? d * (1 + 0.05 * z[j]) : 0.0;
-      bearing.data()[r * k + j] = ok ? wrap(a + p[kBearingSd] * z[k + j]) : 0.0;
+      distance.data()[r * k + j] = ok ? d * (1 + 0.05 * z0) : 0.0;
+      bearing.data()[r * k + j] = ok ? wrap(a + p[kBearingSd] * z1) : 0.0;
     }
   }
 }
@@ -190,43 +187,70 @@ void robot_percepts(Matrix matrix, CI64 cols, CI64 robots, CF64 pose, CF64 head,
     throw nb::value_error("robot_percepts: array shapes do not match");
   Board b(matrix, cols);
   const double* p = cam.p;
-  std::vector<double> u(2 * n), z(2 * n);
   for (std::size_t i = 0; i < robots.size(); ++i) {
     std::int64_t ri = robots.data()[i];
     std::size_t r = static_cast<std::size_t>(ri);
     Stream s(streams.data()[r]);
-    s.uniforms(u.data(), 2 * n);
-    s.normals(z.data(), 2 * n);
     double head_speed = b(ri, 0);
     for (std::size_t j = 0; j < n; ++j) {
+      std::size_t o = r * n + j;
+      seen.data()[o] = 0.0, distance.data()[o] = 0.0, bearing.data()[o] = 0.0, colour.data()[o] = -1.0;
       double d, a;
       cam.relative(r, cam.x(j), cam.y(j), d, a);
-      bool visible = j != r && cam.active(j) && cam.in_window(r, d, a, 0.0, p[kRobotMax]) &&
-                     !cam.occluded(r, cam.x(j), cam.y(j), d, static_cast<std::int64_t>(j));
+      if (j == r || !cam.active(j) || !cam.in_window(r, d, a, 0.0, p[kRobotMax]) ||
+          cam.occluded(r, cam.x(j), cam.y(j), d, static_cast<std::int64_t>(j)))
+        continue;
       double sight = std::atan2(cam.y(r) - cam.y(j), cam.x(r) - cam.x(j));
       double aspect = std::fabs(std::sin(sight - cam.heading(j)));
       double w = p[kFlankWeight];
-      double pdet = cam.detection(d, p[kRobotMax], head_speed) * (1 - w + w * aspect);
-      bool ok = visible && u[j] < pdet;
-      double t = static_cast<double>(team.data()[j]);
-      std::size_t o = r * n + j;
-      seen.data()[o] = ok;
-      distance.data()[o] = ok ? std::max(d + cam.distance_sd(d) * z[j], 1.0) : 0.0;
-      bearing.data()[o] = ok ? wrap(a + p[kBearingSd] * z[n + j]) : 0.0;
-      colour.data()[o] = ok ? (u[n + j] < 0.02 ? 1.0 - t : t) : -1.0;
+      if (!(s.uniform() < cam.detection(d, p[kRobotMax], head_speed) * (1 - w + w * aspect))) continue;
+      double z0, z1, t = static_cast<double>(team.data()[j]);
+      s.normal_pair(z0, z1);
+      seen.data()[o] = 1.0;
+      distance.data()[o] = std::max(d + cam.distance_sd(d) * z0, 1.0);
+      bearing.data()[o] = wrap(a + p[kBearingSd] * z1);
+      colour.data()[o] = s.uniform() < 0.02 ? 1.0 - t : t;
     }
   }
 }
+
+struct BallPercepts {
+  Matrix matrix; CI64 cols; CF64 pose, head; CBool removed; CF64 ball; CU64 streams; CF64 params;
+  bool noisy;
+  void run(CI64 robots) {
+    ball_percepts(matrix, cols, robots, pose, head, removed, ball, streams, params, noisy);
+  }
+};
+struct LandmarkPercepts {
+  CF64 pose, head; CBool removed; CF64 landmarks; CU64 streams; CF64 params; F64 seen, distance, bearing;
+  void run(CI64 robots) {
+    landmark_percepts(robots, pose, head, removed, landmarks, streams, params, seen, distance, bearing);
+  }
+};
+struct RobotPercepts {
+  Matrix matrix; CI64 cols; CF64 pose, head; CBool removed; CI64 team; CU64 streams; CF64 params;
+  F64 seen, distance, bearing, colour;
+  void run(CI64 robots) {
+    robot_percepts(matrix, cols, robots, pose, head, removed, team, streams, params, seen, distance,
+                   bearing, colour);
+  }
+};
 
 }  // namespace
 
 void bind_perception(nb::module_& m) {
   m.attr("CAMERA_PARAMS") = names(kCameraParamNames);
   m.attr("BALL_PERCEPT_COLUMNS") = names(kBallColumnNames);
-  m.def("ball_percepts", &ball_percepts,
-        "BallPercept rows of `robots` (camera model when `noisy`, else every ball in view)");
-  m.def("landmark_percepts", &landmark_percepts, "LandmarkPercept rows of `robots`");
-  m.def("robot_percepts", &robot_percepts, "RobotPercept rows of `robots` (jersey aspect model)");
+  nb::class_<BallPercepts>(m, "BallPercepts",
+                           "BallPercept rows (camera model when `noisy`, else every ball in view)")
+      .def(nb::init<Matrix, CI64, CF64, CF64, CBool, CF64, CU64, CF64, bool>())
+      .def("run", &BallPercepts::run);
+  nb::class_<LandmarkPercepts>(m, "LandmarkPercepts", "LandmarkPercept rows")
+      .def(nb::init<CF64, CF64, CBool, CF64, CU64, CF64, F64, F64, F64>())
+      .def("run", &LandmarkPercepts::run);
+  nb::class_<RobotPercepts>(m, "RobotPercepts", "RobotPercept rows (jersey aspect model)")
+      .def(nb::init<Matrix, CI64, CF64, CF64, CBool, CI64, CU64, CF64, F64, F64, F64, F64>())
+      .def("run", &RobotPercepts::run);
 }
 
 }  // namespace xabsl_sim

@@ -71,7 +71,7 @@ enum Stop { kDone = 0, kContact = 1, kBlocked = 2 };
 // reaches its contact time at `step` (speeds already ramped: the caller fires the contact and
 // calls again with `first` = step and `ramped` true); 2 when a blocking robot stopped the ball in
 // `step` (the caller records the event and continues from step + 1).
-nb::tuple advance(CU64 bodies, CF64 target, F64 speed, CBool contact_done, nb::ndarray<const std::int64_t, nb::c_contig, nb::device::cpu> contact_at,
+nb::tuple advance(CU64 bodies, CF64 target, F64 speed, CBool contact_done, CI64 contact_at,
                   F64 pose, F64 velocity, F64 ball, CBool removed, CBool blocking, std::int64_t holder,
                   std::int64_t last_touch, std::int64_t t0, std::int64_t first, bool ramped, CF64 params) {
   if (!cp.space_step) throw nb::value_error("advance: bind_chipmunk() was not called");
@@ -166,12 +166,24 @@ nb::tuple advance(CU64 bodies, CF64 target, F64 speed, CBool contact_done, nb::n
   return nb::make_tuple(steps, int(kDone), -1, last_touch);
 }
 
+struct PhysicsSteps {
+  CU64 bodies; CF64 target; F64 speed; CBool contact_done; CI64 contact_at; F64 pose, velocity, ball;
+  CBool removed, blocking; CF64 params;
+  nb::tuple run(std::int64_t holder, std::int64_t last_touch, std::int64_t t0, std::int64_t first,
+                bool ramped) {
+    return advance(bodies, target, speed, contact_done, contact_at, pose, velocity, ball, removed,
+                   blocking, holder, last_touch, t0, first, ramped, params);
+  }
+};
+
 }  // namespace
 
 void bind_physics(nb::module_& m) {
   m.attr("PHYSICS_PARAMS") = names(kParamNames);
   m.def("bind_chipmunk", &bind_chipmunk, "binds Chipmunk's C API from pymunk's native library");
-  m.def("advance", &advance, "physics steps of one frame (see the source for the protocol)");
+  nb::class_<PhysicsSteps>(m, "PhysicsSteps", "the physics steps of a frame (see advance() in the source)")
+      .def(nb::init<CU64, CF64, F64, CBool, CI64, F64, F64, F64, CBool, CBool, CF64>())
+      .def("run", &PhysicsSteps::run);
 }
 
 }  // namespace xabsl_sim

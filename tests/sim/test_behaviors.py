@@ -72,7 +72,7 @@ def test_smoke_the_soccer_team_plays_the_ball_chaser_for_a_minute_and_touches_th
 
     sim.add_observer(watch)
     sim.run(seconds=60)
-    assert sim.game.state_name() == "playing"
+    assert sim.game.state_name() in ("playing", "ready", "set")    # after a goal: READY, SET
     assert not errors
     assert touches[0] > 0, "the soccer team touched the ball"
     paths = [sim.active_path(r) for r in range(4)]

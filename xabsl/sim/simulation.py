@@ -140,9 +140,14 @@ class Simulation:
             self.switch_solution(module, solution)
         self._initial_placement()
         self.motion = self.modules["motion"].instances["aibo"]
-        self._sense_cols = columns(self.board, kernels.SENSE_COLUMNS)
-        self._sense_params = parameters(self.profile, kernels.SENSE_PARAMS)
-        self._odometry_streams = stream_addresses(self, "odometry")
+        for module in self.modules.values():
+            for solution in module.instances.values():
+                solution.bind()
+        m = self.motion
+        self._sensing = kernels.Sensing(self.board.matrix, columns(self.board, kernels.SENSE_COLUMNS),
+                                        self.world.pose, self.prev_pose, m.head, m.head_speed, self.world.fallen,
+                                        self.world.ball, stream_addresses(self, "odometry"),
+                                        parameters(self.profile, kernels.SENSE_PARAMS))
 
     # ---------------------------------------------------------------- set-up
     def _initial_placement(self) -> None:
@@ -153,7 +158,7 @@ class Simulation:
             x = -side * (400.0 + 500.0 * (int(world.number[r]) - 1))
             world.place_robot(r, x, -f.half_width, math.pi / 2)
         world.place_ball(0.0, 0.0)
-        self.prev_pose = world.pose.copy()
+        self.prev_pose[:] = world.pose
         self._update_game_info()
 
     def robot_stream(self, robot: int, stream: str) -> np.random.Generator:
@@ -179,7 +184,7 @@ class Simulation:
         self.game.update()
         self.comm.deliver(self.streams.get("world", "comm"), world.removed)
         self._update_game_info()
-        self._sense()
+        self.sense()
         for module in self.order:
             module.run()
         self._send_messages()
@@ -231,11 +236,9 @@ class Simulation:
         g.player_number[:] = world.number
         g.side[:] = [self.game.side(int(t)) for t in world.team]
 
-    def _sense(self) -> None:
+    def sense(self) -> None:
         """SensorData: odometry with noise, joints, fall and grab flags (sim_cpp/motion.cpp)."""
-        world, m = self.world, self.motion
-        kernels.sense(self.board.matrix, self._sense_cols, world.pose, self.prev_pose, m.head, m.head_speed,
-                      world.fallen, world.holder, world.ball, self._odometry_streams, self._sense_params)
+        self._sensing.run(self.world.holder)
 
     def _send_messages(self) -> None:
         n = self.world.robots
@@ -315,7 +318,7 @@ class Simulation:
         for n, s in state["modules"].items():
             self.modules[n].set_state(s)
         self.streams.set_state(state["streams"])
-        self.prev_pose = state["prev_pose"].copy()
+        self.prev_pose[:] = state["prev_pose"]
         self.coop_outgoing = list(state["coop_outgoing"])
         self.pass_target[:] = state["pass_target"]
 
@@ -328,7 +331,7 @@ class Simulation:
         """World coordinates (mm, radians)."""
         self._check_xy(x, y)
         self.world.place_robot(self.robot_index(team, number), float(x), float(y), float(angle))
-        self.prev_pose = self.world.pose.copy()
+        self.prev_pose[:] = self.world.pose
 
     def place_ball(self, x: float, y: float, vx: float = 0.0, vy: float = 0.0) -> None:
         self._check_xy(x, y)

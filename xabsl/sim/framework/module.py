@@ -23,6 +23,10 @@ class Solution:
     def __init__(self, sim: Any) -> None:
         self.sim = sim
 
+    def bind(self) -> None:
+        """Called once, when every module of the simulation exists: solutions with compiled
+        kernels bind the arrays they work on here."""
+
     def run(self, robots: np.ndarray) -> None:
         raise NotImplementedError
 

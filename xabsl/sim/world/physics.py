@@ -117,10 +117,12 @@ class Physics:
         self._out = pb.Buffer()
         self._native = np.zeros((len(ids), self._stride))
         self._ours = np.ix_(self._rows, self._cols)
-        # For the compiled physics steps: the space, then our bodies in row order.
-        self.pointers = np.array([int(ffi.cast("uintptr_t", o)) for o in
-                                  [self.space._space] + [b._body for b in self.robot_bodies + [self.ball_body]]],
-                                 dtype=np.uint64)
+        # For the compiled physics steps: the space, then our bodies in row order. Filled in
+        # place: the kernel holds this array, and a restore brings a new space.
+        if not hasattr(self, "pointers"):
+            self.pointers = np.zeros(self.robots + 2, dtype=np.uint64)
+        self.pointers[:] = [int(ffi.cast("uintptr_t", o)) for o in
+                            [self.space._space] + [b._body for b in self.robot_bodies + [self.ball_body]]]
         self.read()
 
     # ---------------------------------------------------------------- state in arrays

@@ -42,6 +42,7 @@ class World:
         self.blocking = np.zeros(n, dtype=bool)
         self.events: list[dict] = []          # of the current frame, drained by the simulation
         self._advance_params = parameters(profile, kernels.PHYSICS_PARAMS)
+        self._steps = None            # (motion, its bound physics-steps kernel)
 
     # ---------------------------------------------------------------- placing
     def place_robot(self, robot: int, x: float, y: float, angle: float) -> None:
@@ -143,12 +144,14 @@ class World:
         found and a blocking robot stops the ball. The kernel stops when a special action reaches
         its contact time (the motion fires it here, in Python: kicks and grabs change the world)
         and when a block happens (recorded here), and goes on from there."""
+        if self._steps is None or self._steps[0] is not motion:
+            self._steps = (motion, kernels.PhysicsSteps(
+                self.physics.pointers, motion.target, motion.speed, motion.contact_done, motion.contact_at,
+                self.pose, self.velocity, self.ball, self.removed, self.blocking, self._advance_params))
+        steps = self._steps[1]
         first, ramped = 0, False
         while True:
-            step, why, robot, self.last_touch = kernels.advance(
-                self.physics.pointers, motion.target, motion.speed, motion.contact_done, motion.contact_at,
-                self.pose, self.velocity, self.ball, self.removed, self.blocking, self.holder,
-                self.last_touch, t0_ms, first, ramped, self._advance_params)
+            step, why, robot, self.last_touch = steps.run(self.holder, self.last_touch, t0_ms, first, ramped)
             if why == _DONE:
                 return
             if why == _CONTACT:

@@ -82,10 +82,13 @@ class KalmanBallModel(BallModelSolution):
         self.mean[...] = state["mean"]
         self.cov[...] = state["cov"]
 
-    def run(self, robots: np.ndarray) -> None:
+    def bind(self) -> None:
         sim = self.sim
-        kernels.kalman_ball_model(sim.board.matrix, self.cols, robots, self.mean, self.cov, sim.motion_kicked,
-                                  float(sim.time_ms), sim.profile.timing.frame_ms / 1000.0, self.params)
+        self.kernel = kernels.KalmanBallModel(sim.board.matrix, self.cols, self.mean, self.cov, sim.motion_kicked,
+                                              sim.profile.timing.frame_ms / 1000.0, self.params)
+
+    def run(self, robots: np.ndarray) -> None:
+        self.kernel.run(robots, float(self.sim.time_ms))
 
 
 # The filters in their own files subclass BallModelSolution, so they are imported after it.

@@ -20,9 +20,12 @@ class NoisyOracle(Solution):
         self.params = parameters(sim.profile, kernels.POSE_PARAMS)
         self.streams = stream_addresses(sim, "pose") if self.noisy else np.zeros(0, np.uint64)
 
+    def bind(self) -> None:
+        self.kernel = kernels.SelfLocator(self.sim.board.matrix, self.cols, self.sim.world.pose, self.error,
+                                          self.streams, self.params)
+
     def run(self, robots: np.ndarray) -> None:
-        kernels.self_locate(self.sim.board.matrix, self.cols, robots, self.sim.world.pose, self.error,
-                            self.streams, self.params)
+        self.kernel.run(robots)
 
     def reset(self, robots: np.ndarray) -> None:
         self.error[robots] = 0.0

@@ -73,12 +73,15 @@ class MessageTeamModel(Solution):
         super().__init__(sim)
         self.cols = columns(sim.board, kernels.TEAM_COLUMNS)
 
-    def run(self, robots: np.ndarray) -> None:
+    def bind(self) -> None:
         sim = self.sim
         rp = sim.board["RobotPercept"]
-        kernels.team_model(sim.board.matrix, self.cols, robots, sim.comm.inbox, sim.comm.mates, sim.world.number,
-                           sim.world.team, rp.seen, rp.distance, rp.bearing, rp.team, sim.pass_target,
-                           float(sim.time_ms))
+        self.kernel = kernels.TeamModel(sim.board.matrix, self.cols, sim.comm.inbox, sim.comm.mates,
+                                        sim.world.number, sim.world.team, rp.seen, rp.distance, rp.bearing,
+                                        rp.team, sim.pass_target)
+
+    def run(self, robots: np.ndarray) -> None:
+        self.kernel.run(robots, float(self.sim.time_ms))
 
 
 class TeamModel(Module):

@@ -68,13 +68,19 @@ class AiboMotion(Solution):
         self.action[robots] = -1
 
     # ---------------------------------------------------------------- per frame
+    def bind(self) -> None:
+        sim = self.sim
+        world = sim.world
+        self.kernel = kernels.MotionFrame(
+            sim.board.matrix, self.cols, self.target, self.action, self.action_start, self.action_end,
+            self.contact_at, self.contact_done, self.last_request, self.head, self.head_speed, world.pose,
+            world.removed, world.fallen, world.blocking, self.actions, self.codes, self.limits, self.streams,
+            self.params)
+
     def run(self, robots: np.ndarray) -> None:
         sim = self.sim
         world = sim.world
-        kernels.motion_frame(sim.board.matrix, self.cols, robots, self.target, self.action, self.action_start,
-                             self.action_end, self.contact_at, self.contact_done, self.last_request, self.head,
-                             self.head_speed, world.pose, world.removed, world.fallen, world.blocking,
-                             self.actions, self.codes, self.limits, self.streams, sim.time_ms, self.params)
+        self.kernel.run(robots, sim.time_ms)
         # A held ball is released when the head comes up.
         h = world.holder
         if h >= 0 and self.head[h, 1] > self.release_tilt and np.any(robots == h):

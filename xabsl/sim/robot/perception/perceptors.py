@@ -29,6 +29,9 @@ class _CameraSolution(Solution):
         sim = self.sim
         return sim.world.pose, sim.motion.head, sim.world.removed
 
+    def run(self, robots: np.ndarray) -> None:
+        self.kernel.run(robots)
+
 
 # ------------------------------------------------------------------------------------------ ball
 
@@ -42,10 +45,10 @@ class BallCamera(_CameraSolution):
         super().__init__(sim)
         self.cols = columns(sim.board, kernels.BALL_PERCEPT_COLUMNS)
 
-    def run(self, robots: np.ndarray) -> None:
+    def bind(self) -> None:
         sim = self.sim
-        kernels.ball_percepts(sim.board.matrix, self.cols, robots, *self.camera(), sim.world.ball,
-                              self.streams, self.params, self.noisy)
+        self.kernel = kernels.BallPercepts(sim.board.matrix, self.cols, *self.camera(), sim.world.ball,
+                                           self.streams, self.params, self.noisy)
 
 
 class BallPerfect(BallCamera):
@@ -70,11 +73,11 @@ class LandmarkCamera(_CameraSolution):
     description = "goals and beacons in the field of view, with distance and bearing noise"
     stream = "landmarks"
 
-    def run(self, robots: np.ndarray) -> None:
+    def bind(self) -> None:
         sim = self.sim
         out = sim.board["LandmarkPercept"]
-        kernels.landmark_percepts(robots, *self.camera(), sim.world.field.landmark_xy, self.streams,
-                                  self.params, out.seen, out.distance, out.bearing)
+        self.kernel = kernels.LandmarkPercepts(*self.camera(), sim.world.field.landmark_xy, self.streams,
+                                               self.params, out.seen, out.distance, out.bearing)
 
 
 class LandmarkPerceptor(Module):
@@ -97,11 +100,12 @@ class RobotCamera(_CameraSolution):
         super().__init__(sim)
         self.cols = columns(sim.board, ["SensorData.head_speed"])
 
-    def run(self, robots: np.ndarray) -> None:
+    def bind(self) -> None:
         sim = self.sim
         out = sim.board["RobotPercept"]
-        kernels.robot_percepts(sim.board.matrix, self.cols, robots, *self.camera(), sim.world.team,
-                               self.streams, self.params, out.seen, out.distance, out.bearing, out.team)
+        self.kernel = kernels.RobotPercepts(sim.board.matrix, self.cols, *self.camera(), sim.world.team,
+                                            self.streams, self.params, out.seen, out.distance, out.bearing,
+                                            out.team)
 
 
 class RobotPerceptor(Module):
