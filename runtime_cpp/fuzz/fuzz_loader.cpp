@@ -1,6 +1,9 @@
-// libFuzzer target for the IC loader: arbitrary bytes are loaded against the
-// tiny_soccer host (so mutated real IC resolves its symbols); whatever loads
-// is executed for a few ticks. Built only with XABSL_BUILD_FUZZ (clang++).
+// libFuzzer target for loading and executing intermediate code: arbitrary bytes are
+// loaded against the tiny_soccer host (so mutated real IC resolves its symbols); whatever
+// loads runs every agent for a dozen ticks of the trace format's random inputs, with the
+// seed and hold drawn from the input's hash, and must take its own saved run-time state
+// back. Built only with XABSL_BUILD_FUZZ (clang++). A finding is a sanitizer report, a
+// failed load without a diagnostic, or a refused restoreState() of the engine's own blob.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -51,11 +54,20 @@ const xabsl::trace::SymbolTable& table() {
   }();
   return t;
 }
+
+// FNV-1a over the input: the random inputs differ per input yet replay exactly.
+std::uint64_t inputHash(const std::uint8_t* data, std::size_t size) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (std::size_t i = 0; i < size; ++i) h = (h ^ data[i]) * 0x100000001b3ULL;
+  return h;
+}
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  constexpr int kTicks = 12;
+  const std::uint64_t h = inputHash(data, size);
   xabsl::Engine engine;
-  xabsl::trace::RandomHost host(table(), 1, 1);
+  xabsl::trace::RandomHost host(table(), h, 1 + static_cast<int>(h % 4));
   host.registerWith(engine);
   std::string ic(reinterpret_cast<const char*>(data), size);
   xabsl::LoadResult r = engine.load(ic);
@@ -63,14 +75,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (r.diagnostics.empty()) __builtin_trap();  // a failed load must say why
     return 0;
   }
+  std::int64_t tick = 0;
   for (int a = 0; a < engine.agentCount(); ++a) {
     engine.selectAgent(engine.agentName(a));
-    for (int t = 0; t < 4; ++t) {
-      host.beginTick(t);
+    for (int t = 0; t < kTicks; ++t, ++tick) {
+      host.beginTick(tick);
       engine.prepareIncomingMessages();
-      engine.execute(static_cast<xabsl::TimeMs>(33 * t));
-      (void)xabsl::trace::traceLine(engine, t);
+      engine.execute(static_cast<xabsl::TimeMs>(33 * tick));
+      (void)xabsl::trace::traceLine(engine, tick);
     }
+    const std::string state = engine.saveState();
+    if (!engine.restoreState(state)) __builtin_trap();  // its own state must come back
   }
   return 0;
 }

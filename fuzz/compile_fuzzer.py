@@ -1,0 +1,132 @@
+"""atheris target: `xabsl check`, `xabsl compile` and every back end on mutated behaviors.
+
+    .venv/bin/python fuzz/compile_fuzzer.py [libFuzzer options] CORPUS_DIR   (scripts/fuzz runs it)
+
+Each input replaces one source file of a seed behavior (see behavior_inputs.py). One execution:
+analysis through the Workspace, as `xabsl check` does, with every diagnostic rendered as text and
+JSON; the graphs the editor and the documentation draw, from whatever the parser recovered;
+then, when there is no error, the intermediate code, the symbol table, the JSON model and the
+keyword list, and the intermediate code loaded into the C++ engine against that symbol table.
+A finding is any exception, a diagnostic that does not render, or compiled output that the
+engine refuses. With `--seeds DIR` it writes the seed inputs into DIR and exits.
+"""
+from __future__ import annotations
+
+import gc
+import inspect
+import json
+import sys
+import tempfile
+from pathlib import Path
+
+import atheris
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from xabsl import diagnostics as D  # noqa: E402
+from xabsl.compiler import graphs  # noqa: E402
+from xabsl.compiler.backends.ic import emit_ic  # noqa: E402
+from xabsl.compiler.backends.keywords import emit_keywords  # noqa: E402
+from xabsl.compiler.backends.model_json import emit_model_json  # noqa: E402
+from xabsl.compiler.backends.symtab import emit_symtab  # noqa: E402
+from xabsl.compiler.project import ParseCache  # noqa: E402
+from xabsl.compiler.workspace import Workspace  # noqa: E402
+from behavior_inputs import Mutator, SeedBehaviors, seed_inputs  # noqa: E402
+from xabsl.runtime.engine import Engine  # noqa: E402  (C++: libFuzzer's own target covers it)
+
+
+ODD_SEEDS = Path(__file__).resolve().parent / "seeds"
+
+
+class CompiledOutputRefused(Exception):
+    """The engine does not load intermediate code the compiler emitted without errors."""
+
+
+class Target:
+    """One execution per input; parse results of unchanged files are shared (keyed by content)."""
+
+    def __init__(self, scratch: Path) -> None:
+        self.behaviors = SeedBehaviors(scratch)
+        self.cache = ParseCache()
+
+    def __call__(self, data: bytes) -> None:
+        self.run(data)
+
+    def run(self, data: bytes) -> str:
+        """One execution; returns how far it got: "errors", "no agent" or "loaded"."""
+        agents, changed = self.behaviors.apply(data)
+        workspace = Workspace(agents)
+        workspace.cache = self.cache
+        analysis = workspace.analyze()
+        result = analysis.result
+        for diagnostic in result.diagnostics:
+            D.render_text(diagnostic, result.sources.get, relative_to=agents.parent)
+        json.loads(D.render_json(result.diagnostics))
+        model = result.model
+        self.draw(model, changed)
+        if analysis.has_errors:
+            return "errors"
+        if not model.agents:
+            # Known finding, reported: a compilation without an agent compiles without an error
+            # (the language spec requires one agents file for output); skipped so the campaign
+            # looks for new ones.
+            return "no agent"
+        ic, symbols = emit_ic(model), emit_symtab(model)
+        emit_model_json(model)
+        emit_keywords(model)
+        engine = Engine()
+        engine.use_random_host(symbols, 1, 1)
+        loaded = engine.load(ic)
+        if not loaded.ok:
+            raise CompiledOutputRefused(loaded.text())
+        return "loaded"
+
+    @staticmethod
+    def draw(model, changed: Path) -> None:
+        """The graphs of the options in the changed file (all of them would be slow), the agents'
+        trees and the call graph."""
+        for option in model.options.values():
+            if option.file != changed:
+                continue
+            graphs.option_graph_dot(model, option.name)
+            for state in option.states:
+                graphs.decision_tree_dot(model, option.name, state.name)
+        for agent in model.agents:
+            graphs.agent_tree_dot(model, agent.name)
+        graphs.call_graph_dot(model)
+
+
+def instrument_xabsl() -> None:
+    """Coverage for the project's own functions only (instrumenting the standard library too
+    makes every execution ten times slower). The editable install imports xabsl through its own
+    loader, which atheris's import hook skips, so the loaded functions are instrumented."""
+    for obj in gc.get_objects():
+        if inspect.isfunction(obj) and (obj.__module__ or "").startswith("xabsl"):
+            atheris.instrument_func(obj)
+
+
+def write_seeds(directory: Path) -> None:
+    """The seed corpus: every file of the seed behaviors, and the odd inputs of fuzz/seeds/."""
+    directory.mkdir(parents=True, exist_ok=True)
+    for number, data in enumerate(seed_inputs()):
+        (directory / f"seed-{number:03d}").write_bytes(data)
+    for odd in sorted(ODD_SEEDS.iterdir()):
+        (directory / f"odd-{odd.name}").write_bytes(odd.read_bytes())
+
+
+def main(argv: list[str]) -> None:
+    if len(argv) == 3 and argv[1] == "--seeds":
+        write_seeds(Path(argv[2]))
+        return
+    scratch = tempfile.TemporaryDirectory(prefix="xabsl-fuzz-")
+    target = Target(Path(scratch.name))
+    # atheris.Mutate is looked up per call: Setup() rebinds it to the fuzzing core's.
+    mutator = Mutator(target.behaviors.originals, lambda data, max_size: atheris.Mutate(data, max_size))
+    instrument_xabsl()
+    atheris.Setup(argv, target, custom_mutator=mutator)
+    atheris.Fuzz()
+
+
+if __name__ == "__main__":
+    main(sys.argv)

@@ -1,0 +1,92 @@
+"""The compile fuzzer (fuzz/): its input format, its structure-aware mutations, its oracle on the
+seeds and the odd inputs, and a short smoke run of the real atheris fuzzer (CI keeps this one;
+scripts/fuzz runs the long campaigns)."""
+from __future__ import annotations
+
+import random
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO / "fuzz"))
+
+import behavior_inputs as B  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def target(tmp_path_factory):
+    import compile_fuzzer
+
+    return compile_fuzzer.Target(tmp_path_factory.mktemp("scratch"))
+
+
+def test_inputs_name_a_seed_file_or_replace_the_agents_file():
+    files = B.seed_files()
+    assert "tiny_soccer/Options/go_to_ball.xabsl" in files
+    assert any(key.startswith("soccer/Options/") for key in files)
+    assert B.split(B.join("tiny_soccer/Options/go_to_ball.xabsl", b"x\ny"), files) == (
+        "tiny_soccer/Options/go_to_ball.xabsl", b"x\ny")
+    # Not a known key (a path out of the scratch directory among them): the agents file, whole.
+    assert B.split(b"../../etc/passwd\nx", files) == (B.DEFAULT_KEY, b"../../etc/passwd\nx")
+    assert B.split(b"\xff\x00", files) == (B.DEFAULT_KEY, b"\xff\x00")
+
+
+def test_structure_aware_mutations():
+    files = B.seed_files()
+    key = "tiny_soccer/Options/go_to_ball.xabsl"
+    body = files[key]
+    mutator = B.Mutator(files, lambda data, size: data[::-1])
+    rng = random.Random(5)
+    lines = body.split(b"\n")
+    swapped = B.Mutator._swap_lines(mutator, body, rng).split(b"\n")
+    assert sorted(swapped) == sorted(lines)
+    assert len(B.Mutator._duplicate_line(mutator, body, rng).split(b"\n")) == len(lines) + 1
+    assert len(B.Mutator._delete_line(mutator, body, rng).split(b"\n")) == len(lines) - 1
+    tokens = len(B._TOKEN.findall(body))
+    assert len(B._TOKEN.findall(B.Mutator._insert_token(mutator, body, rng))) > tokens
+    assert len(B._TOKEN.findall(B.Mutator._delete_token(mutator, body, rng))) == tokens - 1
+    mutants = [mutator(B.join(key, body), 4096, seed) for seed in range(200)]
+    assert all(len(m) <= 4096 for m in mutants)
+    assert all(B.split(m, files)[0] in files for m in mutants)
+    assert len(set(mutants)) > 150
+    assert any(m.startswith(key.encode()) and B.split(m, files)[1] == body[::-1] for m in mutants)  # bytes
+    assert any(not m.startswith(key.encode() + b"\n") for m in mutants)  # another file
+    assert set(B._vocabulary(files)) >= {b"goto", b"ball.seen", b";", b'include "a\x00b";'}
+
+
+def test_seeds_compile_and_load_and_odd_inputs_give_diagnostics(target):
+    import compile_fuzzer
+
+    assert {target.run(data) for data in B.seed_inputs()} == {"loaded"}
+    odd = sorted(compile_fuzzer.ODD_SEEDS.iterdir())
+    assert len(odd) >= 4
+    assert {target.run(path.read_bytes()) for path in odd} == {"errors"}
+    # The scratch copy is put back: the next input sees the original behavior again.
+    assert target.run(B.join(B.DEFAULT_KEY, B.seed_files()[B.DEFAULT_KEY])) == "loaded"
+
+
+def test_a_compiler_exception_is_a_finding(target, monkeypatch):
+    import compile_fuzzer
+
+    def broken(model, diagnostics=None):
+        raise RuntimeError("planted")
+
+    monkeypatch.setattr(compile_fuzzer, "emit_ic", broken)
+    with pytest.raises(RuntimeError, match="planted"):
+        target(B.seed_inputs()[0])
+
+
+def test_smoke_run_of_the_fuzzer(tmp_path):
+    corpus, findings = tmp_path / "corpus", tmp_path / "findings"
+    findings.mkdir()
+    fuzzer = [sys.executable, str(REPO / "fuzz" / "compile_fuzzer.py")]
+    subprocess.run([*fuzzer, "--seeds", str(corpus)], check=True)
+    run = subprocess.run([*fuzzer, "-runs=300", "-seed=1", "-max_len=16384", "-print_final_stats=1",
+                          f"-artifact_prefix={findings}/", str(corpus)],
+                         capture_output=True, text=True, timeout=600)
+    assert run.returncode == 0, run.stderr[-3000:]
+    assert "stat::number_of_executed_units: 300" in run.stderr
+    assert not list(findings.iterdir())
