@@ -50,7 +50,20 @@ void Engine::Impl::execute(TimeMs t) {
   graph.now = t;
   for (int o : setOutputs) outputs[o].activeValueWasSet = false;  // values are not reset (§7)
   setOutputs.clear();
-  for (const RootAction& r : rootActions) runAction(r.kind, r.target, r.code, rootCode, 0, -1);
+  {
+    // A host callback may throw: the exception leaves execute(), and the
+    // bookkeeping still runs as it passes, so the next tick continues normally
+    // (what ran before the throw counts as having run).
+    struct EndOfTick {
+      Impl& e;
+      ~EndOfTick() { e.endTick(); }
+    } end{*this};
+    for (const RootAction& r : rootActions) runAction(r.kind, r.target, r.code, rootCode, 0, -1);
+  }
+  if (observer) observer->onTick(graph);
+}
+
+void Engine::Impl::endTick() noexcept {
   // wasActive = isActive; isActive = false -- for everything that ran now or last tick.
   for (int o : prevOptions) options[o].wasActive = false;
   for (int o : ranOptions) {
@@ -66,7 +79,6 @@ void Engine::Impl::execute(TimeMs t) {
   }
   prevBehaviors.swap(ranBehaviors);
   ranBehaviors.clear();
-  if (observer) observer->onTick(graph);
 }
 
 void Engine::Impl::runAction(ActionKind kind, int target, std::uint32_t pc,

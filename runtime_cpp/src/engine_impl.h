@@ -312,6 +312,8 @@ struct Engine::Impl {
 
   // engine.cpp
   void execute(TimeMs now);
+  /// End-of-tick activity bookkeeping; also runs when a host callback throws.
+  void endTick() noexcept;
   void runAction(ActionKind kind, int target, std::uint32_t pc, const std::vector<Instr>& program,
                  int depth, int parentNode);
   void executeOption(int option, int depth, int parentNode);

@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(Threads REQUIRED)
 include(GoogleTest)
 
 set(XABSL_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
@@ -19,7 +20,7 @@ add_executable(engine_tests
   test_state.cpp
   test_embedding.cpp
 )
-target_link_libraries(engine_tests PRIVATE xabsl_trace GTest::gtest_main)
+target_link_libraries(engine_tests PRIVATE xabsl_trace GTest::gtest_main Threads::Threads)
 target_compile_definitions(engine_tests PRIVATE XABSL_TEST_DATA="${XABSL_TEST_DATA}"
   XABSL_TINY_SOCCER="${XABSL_TINY_SOCCER}")
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 30)

@@ -1,7 +1,11 @@
 // What a robot program meets when it embeds the engine: every missing binding
 // reported by one load, loading for the selected agents only, the digest check,
 // enumerated inputs out of range, and host mistakes kept apart from behavior errors.
+#include <stdexcept>
+#include <thread>
+
 #include "test_support.h"
+#include "xabsl/trace.h"
 
 namespace xabsl::test {
 namespace {
@@ -258,6 +262,68 @@ TEST(ErrorState, ExecuteBeforeLoadIsAHostMistake) {
   EXPECT_TRUE(r.engine.hostErrorsOccurred());
   EXPECT_FALSE(r.engine.errorsOccurred());
   EXPECT_TRUE(r.rec.hasError("not-loaded"));
+}
+
+TEST(HostCallbacks, AThrowingCallbackLeavesExecuteAndTheNextTickContinues) {
+  // root calls `child`, whose state runs basic behavior `step`; `count` counts the ticks.
+  Rig r;
+  r.decimalOutput("count");
+  bool fail = false;
+  int steps = 0;
+  r.engine.registerBasicBehavior("step", [&] {
+    ++steps;
+    if (fail) throw std::runtime_error("sensor gone");
+  });
+  r.load("0 0 2 root 0 child 0 "
+         "2 a n b n a 0 1 o child 0 i > t v 150 t b t a 0 1 o child 0 t b "
+         "1 s n s 0 2 d count + o count v 1 a step 0 t s "
+         "1 ag root");
+  r.engine.execute(0);
+  r.engine.execute(100);
+  fail = true;
+  EXPECT_THROW(r.engine.execute(200), std::runtime_error);
+  fail = false;
+  r.engine.execute(300);
+  r.engine.execute(400);
+  EXPECT_EQ(steps, 5);
+  EXPECT_EQ(r.dv("count"), 5);  // the assignment before the throw took effect
+  EXPECT_FALSE(r.engine.errorsOccurred()) << (r.rec.errors.empty() ? "" : r.rec.errors[0].toString());
+  EXPECT_FALSE(r.rec.hasError("option-executed-twice"));
+  // The options whose subtree threw count as not having run at 200: root started over at 300
+  // (option_time 100 at 400, not yet past 150).
+  EXPECT_EQ(r.tree(), "root:a child:s @step");
+  r.engine.execute(500);
+  EXPECT_EQ(r.tree(), "root:b child:s @step");
+}
+
+// One engine per thread, nothing shared but the (read-only) intermediate code text:
+// two threads give the traces one thread gives.
+TEST(Threads, EnginesOnTwoThreadsAreIndependent) {
+  const std::string ic = readFile(std::string(XABSL_TINY_SOCCER) + "/tiny_soccer.ic");
+  trace::SymbolTable table;
+  std::string why;
+  ASSERT_TRUE(table.parse(readFile(std::string(XABSL_TINY_SOCCER) + "/tiny_soccer.syms"), why)) << why;
+  auto run = [&](std::uint64_t seed, std::string& out) {
+    trace::RandomHost host(table, seed, 1);  // outlives the engine
+    Engine engine;
+    host.registerWith(engine);
+    if (!engine.load(ic)) return;
+    for (int t = 0; t < 2000; ++t) {
+      host.beginTick(t);
+      engine.execute(static_cast<TimeMs>(33 * t));
+      out += trace::traceLine(engine, t);
+    }
+  };
+  std::string alone1, alone2, threaded1, threaded2;
+  run(1, alone1);
+  run(2, alone2);
+  std::thread a([&] { run(1, threaded1); });
+  std::thread b([&] { run(2, threaded2); });
+  a.join();
+  b.join();
+  ASSERT_FALSE(alone1.empty());
+  EXPECT_EQ(threaded1, alone1);
+  EXPECT_EQ(threaded2, alone2);
 }
 
 }  // namespace
