@@ -16,7 +16,9 @@ from pathlib import Path
 from typing import Any
 
 from xabsl.atomic import write_atomic
+from xabsl.format import format_source
 
+from .changes import HeadComparison
 from .positions import OffsetMap
 from .project import Project, ProjectError, decode
 
@@ -65,6 +67,11 @@ class AnalysisSession:
         self.view = "agents"
         self.agent: str | None = None
         self.state: str | None = None
+        # Option graph options: the common decision expanded into edges from every state, and
+        # the graph of HEAD and the current text merged ("changes since HEAD", changes.py).
+        self.expand_common = False
+        self.changes = False
+        self._head: HeadComparison | None = None
         self._texts: dict[Path, _Text] = {}
 
     @property
@@ -208,7 +215,8 @@ class AnalysisSession:
         """The state machine of the option defined in `path`, plus the agent call graph.
 
         `ok` is false while the file has errors (or the graph cannot be built): the browser then
-        keeps the last good graph, dimmed.
+        keeps the last good graph, dimmed. When the parser recovered the option despite the
+        errors, its graph comes too, with `recovered` set: drawn when there is no good one.
         """
         message: dict[str, Any] = {"type": "graph", "path": self.project.relative(path),
                                    "version": self.versions.get(path), "ok": False}
@@ -233,15 +241,16 @@ class AnalysisSession:
         if option is None:
             message["error"] = "the file has errors" if self._file_has_errors(path) else "no option is defined in this file"
             return message
-        if self._file_has_errors(path):
-            message["error"] = "the file has errors"
-            return message
         definition = model.options.get(option) if model is not None else None
         if definition is None:
-            message["error"] = f"option {option} is not in the model"
+            message["error"] = "the file has errors" if self._file_has_errors(path) else f"option {option} is not in the model"
             return message
+        recovered = self._file_has_errors(path)
         try:
-            message["dot"] = option_graph(model, option)
+            message["dot"] = option_graph(model, option, expand_common=self.expand_common)
+            if self.changes:
+                self._head = self._head or HeadComparison(self.project.agents_file)
+                message.update(self._head.option_changes(model, option, self.expand_common))
         except Exception as exc:
             message["error"] = f"{type(exc).__name__}: {exc}"
             return message
@@ -250,7 +259,11 @@ class AnalysisSession:
              "initial": bool(s.is_initial), "target": bool(s.is_target)}
             for s in definition.states
         ]
-        message["ok"] = True
+        if recovered:
+            message["error"] = "the file has errors"
+            message["recovered"] = True
+        else:
+            message["ok"] = True
         if self.view == "decision" and self.state and any(s.name == self.state for s in definition.states):
             decision_graph = _optional("xabsl.compiler.graphs", "decision_tree_dot")
             if decision_graph is not None:
@@ -260,6 +273,11 @@ class AnalysisSession:
                 except Exception as exc:
                     message["decision_error"] = f"{type(exc).__name__}: {exc}"
         return message
+
+    def format(self, path: Path, text: str) -> dict:
+        """The text of `path` in the canonical layout (`text` None when it does not parse)."""
+        result = format_source(text, path)
+        return {"text": result.text, "diagnostics": self.diagnostics_json(result.diagnostics)}
 
     # -- requests at a position ---------------------------------------------------------------
 

@@ -162,14 +162,17 @@ class EditorSocket:
     Browser to server (JSON objects with a `type`):
       open/change {path, text, version}   set the unsaved buffer of a file
       close {path}                        drop it (the disk content counts again)
-      focus {path, view, agent?, state?}  the file whose option graph is shown; the call graph
-                                          (of `agent`) only while view == "agents", the decision
-                                          tree of `state` only while view == "decision"
+      focus {path, view, agent?, state?, expand_common?, changes?}  the file whose option graph is
+                                          shown; the call graph (of `agent`) only while view ==
+                                          "agents", the decision tree of `state` only while view ==
+                                          "decision"; the common decision expanded, HEAD merged in
+      format {id, path, text}             the text in the canonical layout: {text|null, diagnostics}
       complete|hover|definition|references|state {id, path, offset}
       search {id, query, regex, case}; compile {id}; doc {id, option}; agents {id}
     Server to browser:
       analysis {versions, diagnostics, files, options}
-      graph {path, version, option, ok, error, dot, states, call_dot?, decision_dot?}
+      graph {path, version, option, ok, error, dot, states, call_dot?, decision_dot?, changes?,
+             changes_error?}
       reply {id, result} or {id, error, status}; disk {path, deleted, sha256}
     Messages are handled in order by one worker; edits that arrive while an analysis runs are
     coalesced, so the next analysis sees the newest text of every buffer.
@@ -291,6 +294,8 @@ class EditorSocket:
             session.view = fields["view"]
             session.agent = fields["agent"]
             session.state = fields["state"]
+            session.expand_common = fields["expand_common"]
+            session.changes = fields["changes"]
             if session.stale:
                 await self._publish()  # sends the graph of the new focus too
             else:
@@ -320,6 +325,8 @@ class EditorSocket:
             if session.stale:
                 await self._publish()
             return session.agents()
+        if kind == "format":
+            return await anyio.to_thread.run_sync(session.format, self._path(fields), fields["text"])
         if kind == "ping":
             return "pong"
         raise payloads.BadRequest(f"unknown message type {kind!r}")  # in MESSAGES but not here

@@ -13,6 +13,8 @@ import { renderProblems, renderLocations, renderOutput, renderDiff } from "./pro
 import { lineDiff, hunks } from "./diff.js";
 import { h } from "./dom.js";
 import { KEYWORDS } from "./xabsl-language.js";
+import { installFormatCommand } from "./format-command.js";
+import { GraphOptions } from "./graph-options.js";
 
 // When buffers go to the analysis: the first keystroke after a pause of IDLE_MS at once, later
 // ones of a burst after EDIT_DEBOUNCE_MS without typing. Short on purpose: the server analyses
@@ -54,6 +56,7 @@ const channel = new Channel({
       }
     } else if (message.type === "graph") {
       if (message.path === store.getState().active) store.dispatch({ ...message, type: "graph" });
+      graphOptions.showChanges(message);
     } else if (message.type === "disk") {
       onDiskChange(message);
     } else if (message.type === "error") {
@@ -94,6 +97,7 @@ const pane = new EditorPane($("editor"), {
 const optionGraph = new GraphView($("option-graph"), $("graph-banner"), { onNode: (id, title) => onStateNode(id, title) });
 const callGraph = new GraphView($("call-graph"), $("call-banner"), { onNode: (id, title) => onOptionNode(id, title) });
 const decisionGraph = new GraphView($("decision-graph"), $("decision-banner"), { onNode: (id, title, node) => onDecisionNode(node) });
+const graphOptions = new GraphOptions($("labels"), () => sendFocus());
 /** @type {number|undefined} */
 let focusTimer;
 
@@ -103,7 +107,8 @@ function sendFocus() {
   const state = store.getState();
   if (!state.active) return;
   const cursor = state.cursorState?.startsWith("state_") ? state.cursorState.slice("state_".length) : null;
-  channel.send({ type: "focus", path: state.active, view: state.graphView, agent: state.graphAgent, state: cursor });
+  channel.send({ type: "focus", path: state.active, view: state.graphView, agent: state.graphAgent, state: cursor,
+    ...graphOptions.fields() });
 }
 
 /** Send the buffer of `path` now (cancelling its debounce). @param {string} path */
@@ -594,6 +599,8 @@ function bindChrome() {
     const count = shownGraph().find(text);
     store.dispatch({ type: "notice", text: text ? `${count} node(s) match "${text}"` : "" });
   });
+  installFormatCommand($("compile"), { pane, request: (type, payload) => channel.request(type, payload),
+    notice: (text) => store.dispatch({ type: "notice", text }) });
   $("export-svg").addEventListener("click", () => exportGraph("svg"));
   $("export-dot").addEventListener("click", () => exportGraph("dot"));
   $("agent-filter").addEventListener("change", (event) => {
