@@ -16,6 +16,7 @@ Prints figures; asserts nothing.
 from __future__ import annotations
 
 import argparse
+import gzip
 import io
 import time
 from collections import defaultdict
@@ -93,13 +94,15 @@ def breakdown(sim: Simulation, seconds: float) -> dict[str, float]:
     return out
 
 
-def log_size(seconds: float) -> float:
+def log_size(seconds: float) -> tuple[float, float]:
+    """Bytes of a full game's log (plain and gzip-compressed), scaled from a logged stretch."""
     sim = p2()
     stream = io.StringIO()
     sim.add_observer(LogWriter(stream, sim))
     sim.run(seconds=seconds)
-    per_second = len(stream.getvalue().encode()) / seconds
-    return per_second * (2 * 600 + 2 * 40)
+    raw = stream.getvalue().encode()
+    scale = (2 * 600 + 2 * 40) / seconds
+    return len(raw) * scale, len(gzip.compress(raw, 6)) * scale
 
 
 def main() -> None:
@@ -114,8 +117,9 @@ def main() -> None:
     print("P2 milliseconds per frame (32 ms of simulated time):")
     for name, ms in breakdown(p2(), args.seconds / 2).items():
         print(f"  {name:42s} {ms:7.3f}")
-    size = log_size(min(args.seconds, 30.0))
-    print(f"log of a full game, every frame: about {size / 1e6:.0f} MB ({size / 1e6 / 20:.1f} MB with --log-every 20)")
+    size, compressed = log_size(min(args.seconds, 30.0))
+    print(f"log of a full game, every frame: about {size / 1e6:.0f} MB ({size / 1e6 / 20:.1f} MB with --log-every 20); "
+          f"{compressed / 1e6:.1f} MB as .jsonl.gz")
 
 
 if __name__ == "__main__":

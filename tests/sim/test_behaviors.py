@@ -1,6 +1,7 @@
 """Behaviors in the simulation: the profile's symbol binding, errors at start, a smoke game, the CLI."""
 from __future__ import annotations
 
+import gzip
 import json
 import shutil
 
@@ -111,6 +112,15 @@ def test_cli_text_result_and_log(tmp_path, capsys):
     assert len(frames) == pytest.approx(3000 / 32 / 2, abs=2)
     robot = frames[-1]["robots"][0]
     assert set(robot) >= {"team", "number", "x", "y", "angle", "penalized", "ball_estimate", "active", "motion"}
+
+
+def test_cli_writes_a_compressed_log_when_the_name_ends_in_gz(tmp_path, capsys):
+    log = tmp_path / "game.jsonl.gz"
+    assert main(["sim", str(SOCCER), "--seconds", "1", "--log", str(log)]) == 0
+    with gzip.open(log, "rt", encoding="utf-8") as f:
+        lines = [json.loads(line) for line in f]
+    assert lines[0]["type"] == "header"
+    assert sum(x["type"] == "frame" for x in lines) == pytest.approx(1000 / 32, abs=1)
 
 
 def test_cli_errors(tmp_path, capsys):

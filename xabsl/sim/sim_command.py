@@ -13,6 +13,7 @@ has errors (printed as `xabsl check` prints them), 2 for usage errors.
 from __future__ import annotations
 
 import argparse
+import gzip
 import json
 import sys
 import time
@@ -41,7 +42,8 @@ def register(subparsers) -> argparse.ArgumentParser:
     p.add_argument("--solution", action="append", default=[], metavar="MODULE=NAME",
                    help="module solution for every robot, e.g. ball_model=oracle (repeatable)")
     p.add_argument("--players", type=int, default=4, help="players per team (default 4)")
-    p.add_argument("--log", type=Path, help="write the JSON Lines log (docs/sim-log.md) to this file")
+    p.add_argument("--log", type=Path, help="write the JSON Lines log (docs/sim-log.md) to this file "
+                                            "(gzip-compressed when it ends in .gz)")
     p.add_argument("--log-every", type=int, default=1, metavar="K", help="log every K-th frame (default 1)")
     p.add_argument("--log-particles", action="store_true", help="log the ball models' particles, if any")
     p.add_argument("--json", action="store_true", help="print one JSON object with the result")
@@ -114,7 +116,9 @@ def run(args, stdout=None, stderr=None) -> int:
     if args.log:
         from .log import LogWriter
         try:
-            log_stream = open(args.log, "w", encoding="utf-8")
+            # A name ending in .gz is written compressed (a full game shrinks about 15-fold).
+            opener = gzip.open if args.log.suffix == ".gz" else open
+            log_stream = opener(args.log, "wt", encoding="utf-8")
         except OSError as e:
             stderr.write(f"xabsl: error: cannot write {args.log}: {e.strerror or e}\n")
             return EXIT_USAGE
