@@ -65,6 +65,13 @@ class TeamInfo(Representation):
               "pass_receiver_distance", "pass_incoming", "home_x", "home_y")
 
 
+class TeamBall(Representation):
+    """The ball fused from the team mates' messages (team frame; see modeling/team_ball.py)."""
+    FIELDS = ("x", "y", "distance", "angle", "age", "sd", "mates", "valid")
+    DOC = {"age": "ms since the fused reports' ball was seen (weighted like the reports)",
+           "sd": "standard deviation per axis, mm", "mates": "reports fused"}
+
+
 class MotionRequest(Representation):
     """What the behavior asks the motion modules to do."""
     FIELDS = ("type", "walk_x", "walk_y", "walk_rot", "pan", "tilt", "nod", "target_x", "target_y",
@@ -84,4 +91,4 @@ class MotionInfo(Representation):
 
 
 ALL = (GameInfo, SensorData, BallPercept, LandmarkPercept, RobotPercept, RobotPose, BallModel,
-       TeamInfo, MotionRequest, BehaviorOutput, MotionInfo)
+       TeamInfo, TeamBall, MotionRequest, BehaviorOutput, MotionInfo)

@@ -32,6 +32,7 @@ from .robot.behavior_control.behavior_control import BehaviorControl, XabslBehav
 from .robot.behavior_control.compiled_behavior import CompiledBehavior, compile_behavior
 from .robot.modeling.ball_model import BallModelModule
 from .robot.modeling.self_locator import SelfLocator
+from .robot.modeling.team_ball import TeamBallModule
 from .robot.modeling.team_model import (M_ANGLE, M_BALL_AGE, M_BALL_VAR, M_BALL_X, M_BALL_Y, M_PASSING,
                                         M_ROLE, M_SENT, M_TARGET, M_TTB, M_X, M_Y, MESSAGE_FIELDS,
                                         TeamCommunication, TeamModel)
@@ -40,7 +41,7 @@ from .robot.perception.perceptors import BallPerceptor, LandmarkPerceptor, Robot
 from .world import World
 
 MODULES = (BallPerceptor, LandmarkPerceptor, RobotPerceptor, SelfLocator, BallModelModule, TeamModel,
-           BehaviorControl, Motion)
+           TeamBallModule, BehaviorControl, Motion)
 EXTERNAL = ("GameInfo", "SensorData")
 SNAPSHOT_FORMAT = "xabsl-sim-snapshot/1"
 
