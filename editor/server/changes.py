@@ -9,7 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from xabsl.compiler import model as M
-from xabsl.diff import ChangeKind, diff_models
+from xabsl.diff import ChangeKind, diff_option
 from xabsl.diff.graph_merge import merged_option_graph
 from xabsl.diff.render import change_line
 from xabsl.diff.revisions import Behavior, GitError
@@ -39,7 +39,7 @@ class HeadComparison:
             head = self._head_model()
         except GitError as exc:
             return {"changes_error": str(exc)}
-        diff = diff_models(head, current)
+        diff = diff_option(head, current, option)
         kind = diff.options().get(option)
         lines = [f"option {option} {kind.value}"] if kind in (ChangeKind.ADDED, ChangeKind.REMOVED) else []
         lines += [f"{c.kind.value}: {change_line(c)}" for c in diff.of_option(option)]

@@ -67,20 +67,20 @@ def diff_models(before: M.Model, after: M.Model) -> ModelDiff:
     """The changes that turn `before` into `after`."""
     diff = ModelDiff()
     _compare(diff, None, "agent", _by_name(before.agents), _by_name(after.agents), _agent)
-    names = list(after.options) + [n for n in before.options if n not in after.options]
-    for name in names:
-        old, new = before.options.get(name), after.options.get(name)
-        if old is None or new is None:
-            diff.changes.append(Change(ChangeKind.ADDED if old is None else ChangeKind.REMOVED, name,
-                                       f"option {name}", None if old is None else _option(old),
-                                       None if new is None else _option(new)))
-        else:
-            _option_changes(diff, old, new)
+    for name in list(after.options) + [n for n in before.options if n not in after.options]:
+        _option_changes(diff, before.options.get(name), after.options.get(name))
     _compare(diff, None, "basic behavior", before.basic_behaviors, after.basic_behaviors, _behavior)
     _compare(diff, None, "enumeration", before.enumerations, after.enumerations, _enumeration)
     _compare(diff, None, "input symbol", _by_name(before.input_symbols), _by_name(after.input_symbols), _input)
     _compare(diff, None, "output symbol", _by_name(before.output_symbols), _by_name(after.output_symbols), _output)
     _compare(diff, None, "constant", before.constants, after.constants, _constant)
+    return diff
+
+
+def diff_option(before: M.Model, after: M.Model, name: str) -> ModelDiff:
+    """The changes of one option only (what the IDE shows for the option being edited)."""
+    diff = ModelDiff()
+    _option_changes(diff, before.options.get(name), after.options.get(name))
     return diff
 
 
@@ -104,7 +104,14 @@ def _compare(diff: ModelDiff, option: str | None, noun: str, old: dict, new: dic
 
 # ---- options ------------------------------------------------------------------------------------
 
-def _option_changes(diff: ModelDiff, old: M.Option, new: M.Option) -> None:
+def _option_changes(diff: ModelDiff, old: M.Option | None, new: M.Option | None) -> None:
+    if old is None or new is None:
+        if old is not None or new is not None:
+            name = (old or new).name
+            diff.changes.append(Change(ChangeKind.ADDED if old is None else ChangeKind.REMOVED, name,
+                                       f"option {name}", None if old is None else _option(old),
+                                       None if new is None else _option(new)))
+        return
     name = new.name
     _compare(diff, name, "parameter", _by_name(old.params), _by_name(new.params), _parameter)
     _compare(diff, name, "state", _by_name(old.states), _by_name(new.states), _state)
