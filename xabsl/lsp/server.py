@@ -27,6 +27,7 @@ from pygls.protocol import LanguageServerProtocol
 from .. import __version__
 from ..compiler import model as M
 from ..compiler.workspace import Analysis
+from ..format import LayoutMismatch, format_source
 from .actions import quick_fixes
 from .diagnostics import to_lsp
 from .graph import option_graph
@@ -408,16 +409,20 @@ def create_server(agents_file: Path | None = None) -> XabslLanguageServer:
     @server.feature(T.TEXT_DOCUMENT_FORMATTING)
     @_guarded
     def formatting(params: T.DocumentFormattingParams):
-        from ..format import format_source
-
+        """The canonical layout of `xabsl fmt`, as one edit of the whole document."""
         path, _, analysis = server.document(params.text_document.uri)
         positions = server.positions(path, analysis)
-        result = format_source(positions.text, path)
+        try:
+            result = format_source(positions.text, path)
+        except LayoutMismatch:
+            raise JsonRpcInternalError(message="xabsl: the formatter lost track of this file; "
+                                               "nothing was changed (please report)") from None
         if result.text is None:
-            first = result.diagnostics[0] if result.diagnostics else None
-            raise JsonRpcException(code=T.LSPErrorCodes.RequestFailed, message=(
-                "not formatted: the file has syntax errors" + (f" ({first.message})" if first else "")))
-        if result.text == positions.text:
+            first = result.diagnostics[0]
+            where = f"{path.name}:{first.span.line}:{first.span.col}: " if first.span else ""
+            raise JsonRpcException(code=T.LSPErrorCodes.RequestFailed,
+                                   message=f"not formatted, the file does not parse: {where}{first.message}")
+        if not result.changed:
             return []
         return [T.TextEdit(positions.range(0, len(positions.text)), result.text)]
 
