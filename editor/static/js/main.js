@@ -487,16 +487,19 @@ function renderGraphs(state, prev) {
   const g = state.graph;
   $("graph-title").textContent = g.option ? `option ${g.option}` : "";
   if (view === "option") {
-    const message = g.ok || !g.dot ? (g.ok ? "" : g.error ?? "") : `${g.error ?? "errors"}: showing the last good graph`;
-    optionGraph.show(g.dot, { stale: !g.ok && !!g.dot, message: g.dot || !g.error ? message : g.error,
+    const message = g.ok || !g.dot ? (g.ok ? "" : g.error ?? "")
+      : g.recovered ? `${g.error ?? "errors"}: drawn from what the parser recovered`
+        : `${g.error ?? "errors"}: showing the last good graph`;
+    optionGraph.show(g.dot, { stale: !g.ok && !!g.dot && !g.recovered, message: g.dot || !g.error ? message : g.error,
       states: g.states.length, labels: state.graphLabels });
     $("labels").classList.toggle("active", state.graphLabels);
   } else if (view === "agents") {
     callGraph.show(g.callDot, { message: g.callDot ? "" : "no call graph yet" });
   } else if (view === "decision") {
-    const message = g.decisionDot ? (g.ok ? "" : `${g.error ?? "errors"}: showing the last good tree`)
-      : g.ok ? "Put the cursor into a state to see its decision tree." : g.error ?? "";
-    decisionGraph.show(g.decisionDot, { stale: !g.ok && !!g.decisionDot, message, labels: true });
+    const message = g.decisionDot ? (g.ok ? "" : g.recovered ? `${g.error ?? "errors"}: drawn from what the parser recovered`
+      : `${g.error ?? "errors"}: showing the last good tree`)
+      : g.ok || g.recovered ? "Put the cursor into a state to see its decision tree." : g.error ?? "";
+    decisionGraph.show(g.decisionDot, { stale: !g.ok && !!g.decisionDot && !g.recovered, message, labels: true });
     $("graph-title").textContent = g.decisionState ? `option ${g.option}, state ${g.decisionState}` : $("graph-title").textContent;
   } else if (view === "doc" && (prev.graphView !== "doc" || g.option !== prev.graph.option || (g.ok && g.version !== prev.graph.version))) {
     refreshDoc();

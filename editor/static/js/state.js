@@ -11,7 +11,7 @@
  * @typedef {{code: string, severity: "error"|"warning", message: string, hints: string[],
  *            span: SpanJson|null, path: string|null}} DiagnosticJson
  * @typedef {{name: string, id: string, span: SpanJson|null, initial: boolean, target: boolean}} GraphState
- * @typedef {{path: string|null, option: string|null, dot: string|null, ok: boolean,
+ * @typedef {{path: string|null, option: string|null, dot: string|null, ok: boolean, recovered: boolean,
  *            error: string|null, states: GraphState[], callDot: string|null, version: number|null,
  *            decisionDot: string|null, decisionState: string|null}} GraphInfo
  * @typedef {{path: string, line: number, col: number, from: number, to: number, text: string}} Match
@@ -49,8 +49,8 @@ export const initialState = Object.freeze({
   versions: {},
   options: {},
   nodes: {},
-  graph: { path: null, option: null, dot: null, ok: false, error: null, states: [], callDot: null, version: null,
-    decisionDot: null, decisionState: null },
+  graph: { path: null, option: null, dot: null, ok: false, recovered: false, error: null, states: [], callDot: null,
+    version: null, decisionDot: null, decisionState: null },
   cursorState: null,
   graphView: "option",
   graphLabels: true,
@@ -125,14 +125,18 @@ export function reduce(state, action) {
       const previous = state.graph;
       // While the file does not parse, the analysis may not know its option any more (null).
       const samePlace = previous.path === action.path && (action.option == null || previous.option === action.option);
-      // A failed graph keeps the last good DOT of the same option (shown dimmed).
-      const dot = action.ok ? action.dot : samePlace ? previous.dot : null;
-      const states = action.ok ? action.states : samePlace ? previous.states : [];
+      // A failed graph keeps the last good DOT of the same option (shown dimmed); without one,
+      // the graph of what the parser recovered from the erroneous text is drawn (`recovered`).
+      const keep = !action.ok && samePlace && !!previous.dot && (!previous.recovered || !action.dot);
+      const recovered = !action.ok && !keep && !!action.dot;
+      const dot = action.ok || recovered ? action.dot : keep ? previous.dot : null;
+      const states = action.ok || recovered ? action.states ?? [] : keep ? previous.states : [];
+      const decisionDot = action.decision_dot ?? (keep ? previous.decisionDot : null);
       return { ...state, graph: { path: action.path, option: action.option ?? (samePlace ? previous.option : null), dot, ok: !!action.ok,
+        recovered: recovered || (keep && previous.recovered),
         error: action.ok ? null : action.error ?? "no graph", states, callDot: action.call_dot ?? previous.callDot,
-        version: action.version ?? null,
-        decisionDot: action.decision_dot ?? (samePlace && !action.ok ? previous.decisionDot : null),
-        decisionState: action.decision_state ?? (samePlace && !action.ok ? previous.decisionState : null) } };
+        version: action.version ?? null, decisionDot,
+        decisionState: action.decision_state ?? (keep ? previous.decisionState : null) } };
     }
     case "cursor-state":
       return state.cursorState === action.name ? state : { ...state, cursorState: action.name };

@@ -20,6 +20,24 @@ test("a failed graph keeps the last good DOT of the same option", () => {
   assert.equal(state.graph.dot, null);
 });
 
+test("without a good graph the recovered graph of an erroneous file is drawn", () => {
+  const recovered = { type: "graph", path: "a.xabsl", option: "a", ok: false, recovered: true, error: "the file has errors",
+    dot: "digraph{r}", states: [{ id: "state_s" }, { id: "state_t" }], decision_dot: "digraph{d}", decision_state: "s" };
+  let state = reduce(initialState, recovered);
+  assert.equal(state.graph.dot, "digraph{r}");
+  assert.equal(state.graph.recovered, true);
+  assert.equal(state.graph.states.length, 2);
+  assert.equal(state.graph.decisionDot, "digraph{d}");
+  // a newer recovered graph replaces the older one
+  state = reduce(state, { ...recovered, dot: "digraph{r2}", states: [{ id: "state_s" }] });
+  assert.equal(state.graph.dot, "digraph{r2}");
+  // once good, a later error keeps the good graph (dimmed), not the recovered one
+  state = reduce(state, { type: "graph", path: "a.xabsl", option: "a", ok: true, dot: "digraph{g}", states: [{ id: "state_s" }] });
+  state = reduce(state, recovered);
+  assert.equal(state.graph.dot, "digraph{g}");
+  assert.equal(state.graph.recovered, false);
+});
+
 test("tabs: open, edit, save, conflict, keep mine, close", () => {
   let state = reduce(initialState, { type: "tab-opened", path: "a.xabsl", sha: "1" });
   state = reduce(state, { type: "tab-opened", path: "b.xabsl", sha: "2" });
