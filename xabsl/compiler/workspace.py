@@ -114,6 +114,9 @@ class Workspace:
         sources = {f.path: f.source for f in project.files}
         result = CompileResult(semantic.model, sorted_diagnostics(_dedupe(diags)), sources, semantic.references)
         self._last = Analysis(result, semantic.changed_options)
+        # Include strings and the files they name, for tools that move files (the IDE's rename).
+        self._last.includes = [(inc.path.span, self.cache.resolved.get((f.path.parent, inc.path.value)))
+                               for f in project.files for inc in f.ast.includes]
         self._last_texts = texts
         return self._last
 
@@ -139,6 +142,7 @@ class Analysis:
         self.diagnostics = result.diagnostics
         self.files = list(result.model.files)
         self.sources = result.sources
+        self.includes: list[tuple[Span, Path | None]] = []   # (include string, the file it names)
         self._index: tuple[dict, dict] | None = None
 
     def _indexes(self) -> tuple[dict[Path, list[Reference]], dict[Path, list[tuple[Span, object]]]]:
@@ -182,6 +186,11 @@ class Analysis:
         for refs in self._indexes()[0].values():
             spans.extend(r.span for r in refs if r.target is target)
         return spans
+
+    def includes_of(self, path: Path) -> list[Span]:
+        """The include strings (quotes included) that name the file `path`."""
+        path = normalise(path)
+        return [span for span, target in self.includes if target == path]
 
     def hover_at(self, path: Path, offset: int) -> str | None:
         target = self.target_at(path, offset)
