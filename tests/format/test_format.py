@@ -316,3 +316,36 @@ def test_format_source_reports_syntax_errors_without_text():
 def test_missing_path_is_a_usage_error(tmp_path, capsys):
     assert main(["fmt", str(tmp_path / "nothere")]) == 2
     assert "no such file or directory" in capsys.readouterr().err
+
+
+# ---- comments anywhere (property) ----------------------------------------------------------------
+
+from hypothesis import given, settings, strategies as st  # noqa: E402
+
+_SAMPLES = [p for p in sources(REPO / "examples" / "behaviors") + sources(REPO / "tests" / "golden")
+            if p.name != "agents.xabsl"][:12]
+# each with a space first: `*` followed by `//` would lex as `*/`
+_COMMENTS = [" // note\n", " /* note */", "\n/* two\n   lines */\n", "\n// own line\n", " /** doc? */ "]
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.sampled_from(_SAMPLES), st.lists(st.tuples(st.integers(0, 10_000), st.sampled_from(_COMMENTS)),
+                                           min_size=1, max_size=6))
+def test_comments_anywhere_survive_and_change_no_token(path, insertions):
+    """Comments put between any two tokens: the file still formats (or, where a doc comment is not
+    allowed, fails to parse before and after alike), keeps every comment and every token, and
+    formatting it again changes nothing."""
+    text = path.read_text()
+    layout = parse_layout(SourceFile(path, text))
+    gaps = [t.span.end for t in layout.tokens]
+    for at, comment in sorted(((gaps[i % len(gaps)], c) for i, c in insertions), reverse=True):
+        text = text[:at] + comment + text[at:]
+    result = format_source(text)
+    if result.text is None:
+        assert any("doc" in c for _i, c in insertions)   # only a misplaced doc comment may break it
+        return
+    out = result.text
+    assert comments_of(out) == comments_of(text)
+    tokens = lambda t: [(k.type, str(k)) for k in parse_layout(SourceFile(path, t)).tokens if k.type != "COMMA"]
+    assert tokens(out) == tokens(text)
+    assert fmt(out) == out
