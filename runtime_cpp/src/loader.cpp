@@ -1,4 +1,4 @@
-// Intermediate-code loader (spec intermediate-code.md §1-§10, engine.md §3).
+// Intermediate-code loader (docs/intermediate-code.md §1-§10, docs/engine.md §3).
 //
 // Reads the 2024 IC token by token and builds the index-based program of
 // engine_impl.h. Every check of engine.md §11.2 and IC §10 is a load error with

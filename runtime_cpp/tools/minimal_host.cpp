@@ -1,5 +1,6 @@
 // minimal_host: the smallest complete host of the xabsl engine, and the
-// tutorial of runtime_cpp/README.md. It runs the worked example of the IC spec
+// first example of docs/engine-host-api.md. It runs the worked example of
+// docs/intermediate-code.md §13
 // (two options, an enumerated output, a parameterized input, a basic behavior)
 // for a few ticks and prints what the engine did.
 //

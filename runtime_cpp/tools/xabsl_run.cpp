@@ -1,4 +1,4 @@
-// xabsl-run: the trace driver of spec trace-format.md.
+// xabsl-run: the trace driver of docs/engine-trace.md.
 #include <iostream>
 #include <string>
 #include <vector>

@@ -1,5 +1,6 @@
-// xabsl::Engine: loads XABSL intermediate code (2024 format, spec
-// intermediate-code.md) and executes it (spec engine.md).
+// xabsl::Engine: loads XABSL intermediate code (2024 format,
+// docs/intermediate-code.md) and executes it (docs/engine.md); the host API
+// with a tutorial is docs/engine-host-api.md.
 //
 // Use in three phases:
 //   1. register enumerations, input/output symbols and basic behaviors;
@@ -8,7 +9,7 @@
 //      processIncomingMessage(m)...], execute(now), read outputs,
 //      [team: generateOutgoingMessage(m)].
 //
-// Semantics in brief (engine.md §4-§9): execute() walks the root actions
+// Semantics in brief (docs/engine.md §4-§9): execute() walks the root actions
 // depth-first; each option evaluates its decision tree once per tick (the
 // initial state's tree in the activation tick too), makes at most one
 // transition, then runs the active state's actions in order. Output symbol
@@ -92,7 +93,10 @@ class Engine {
 
   /// Binds parameter `parameter` ("symbol.param") of an input symbol of any
   /// type to a host variable that the engine writes before each read. The
-  /// symbol must be registered first. Declaration order = registration order.
+  /// symbol must be registered first. Call sites in the intermediate code
+  /// name their parameters, so they are matched by name; the registration
+  /// order is only the order of InputSymbolInfo::parameters (and of the
+  /// values in the activation tree).
   bool registerInputSymbolDecimalParameter(std::string_view symbol, std::string_view parameter,
                                            double* variable);
   bool registerInputSymbolBooleanParameter(std::string_view symbol, std::string_view parameter,

@@ -1,5 +1,5 @@
 // The symbol-table file, the pseudo-random input model and the trace format of
-// spec trace-format.md, shared by the xabsl-run driver and the Python binding.
+// docs/engine-trace.md, shared by the xabsl-run driver and the Python binding.
 #pragma once
 
 #include <cstdint>

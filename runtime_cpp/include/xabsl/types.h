@@ -1,5 +1,5 @@
 // Basic value types of the xabsl engine API: time, symbol kinds, diagnostics,
-// the error handler interface and the team message (spec engine.md §2.1, §2.9, §11).
+// the error handler interface and the team message (docs/engine.md §2.1, §2.9, §11).
 #pragma once
 
 #include <cstddef>

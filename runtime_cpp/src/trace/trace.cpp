@@ -1,4 +1,4 @@
-// Symbol table, input model, trace and summary of spec trace-format.md.
+// Symbol table, input model, trace and summary of docs/engine-trace.md.
 #include "xabsl/trace.h"
 
 #include <algorithm>
