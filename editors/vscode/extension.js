@@ -84,8 +84,9 @@ class GraphPanel {
   async update(editor) {
     if (!client) return;
     try {
+      const { line, character } = editor.selection.active;
       const graph = await client.sendRequest(OPTION_GRAPH, {
-        uri: editor.document.uri.toString(), position: editor.selection.active });
+        uri: client.code2ProtocolConverter.asUri(editor.document.uri), position: { line, character } });
       this.panel.title = graph.option ? `Option graph: ${graph.option}` : "Option graph";
       this.panel.webview.postMessage({ type: "graph", graph });
     } catch (error) {

@@ -80,3 +80,48 @@ def test_closing_a_document_goes_back_to_the_disk(server, behavior):
     assert [d["code"] for d in server.diagnostics(uri, 1)] == ["X5552"]
     server.notify("textDocument/didClose", {"textDocument": {"uri": uri}})
     assert server.diagnostics(uri) == []
+
+
+def test_incremental_changes_as_vs_code_sends_them(server, behavior):
+    path = behavior / "Options/go_to_ball.xabsl"
+    text = path.read_text()
+    uri = server.open(path)
+    server.diagnostics(uri, 1)
+    start = position_of(text, "goto arrived", len("goto ar"))
+    server.notify("textDocument/didChange", {
+        "textDocument": {"uri": uri, "version": 2},
+        "contentChanges": [{"range": {"start": start, "end": {**start, "character": start["character"] + 1}},
+                            "text": ""}]})
+    [diag] = server.diagnostics(uri, 2)
+    assert diag["code"] == "X5552" and "`arived`" in diag["message"]
+
+
+def test_columns_count_utf16_code_units(server, behavior):
+    """A character outside the BMP before the error counts two UTF-16 units (the default encoding)."""
+    path = behavior / "Options/go_to_ball.xabsl"
+    text = path.read_text().replace("goto arrived;", "/* \U0001F916 */ goto arived;")
+    uri = server.open(path, text)
+    [diag] = server.diagnostics(uri, 1)
+    line = text.split("\n")[diag["range"]["start"]["line"]]
+    prefix = line[:line.index("arived")]
+    assert diag["range"]["start"]["character"] == len(prefix.encode("utf-16-le")) // 2 == len(prefix) + 1
+    assert diag["range"]["end"]["character"] - diag["range"]["start"]["character"] == len("arived")
+
+
+def test_utf8_positions_when_the_client_asks_for_them(behavior):
+    from lsp_client import LspClient
+
+    client = LspClient()
+    try:
+        result = client.request("initialize", {"processId": None, "rootUri": behavior.as_uri(),
+                                               "capabilities": {"general": {"positionEncodings": ["utf-8"]}}})
+        assert result["capabilities"]["positionEncoding"] == "utf-8"
+        client.notify("initialized", {})
+        path = behavior / "Options/go_to_ball.xabsl"
+        text = path.read_text().replace("goto arrived;", "/* \u00e9\U0001F916 */ goto arived;")
+        uri = client.open(path, text)
+        [diag] = client.diagnostics(uri, 1)
+        line = text.split("\n")[diag["range"]["start"]["line"]]
+        assert diag["range"]["start"]["character"] == len(line[:line.index("arived")].encode("utf-8"))
+    finally:
+        assert client.close() == 0
