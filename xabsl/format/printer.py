@@ -131,8 +131,8 @@ class LayoutPrinter:
         self._measure()
         w.token("SEMI")
 
-    def _type(self) -> bool:
-        """`float`, `bool` or `enum NAME` if written; whether it was."""
+    def _type(self) -> None:
+        """`float`, `bool` or `enum NAME`, if written."""
         w = self.w
         if w.peek() in _TYPE_KEYWORDS:
             w.token(*_TYPE_KEYWORDS)
@@ -141,9 +141,8 @@ class LayoutPrinter:
             w.space()
             w.token("IDENTIFIER")
         else:
-            return False
+            return
         w.space()
-        return True
 
     def _measure(self) -> None:
         """The optional range and measure after a declared name."""
@@ -168,7 +167,7 @@ class LayoutPrinter:
             w.token("LPAR")
             if multiline:
                 w.indent += 1
-                for param in decl.params:
+                for _ in decl.params:
                     w.newline(blank_ok=True)
                     self.param_decl()
                 self._close_paren()

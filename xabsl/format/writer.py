@@ -44,8 +44,7 @@ class LayoutWriter:
         self.indent = 0
         self._pending = _NONE          # separator requested before the next token
         self._blank_ok = False         # may the next line be preceded by a blank line
-        self._break = False            # a line comment ended the line: the next token starts a new one
-        self._continued = False        # the current line continues a statement
+        self._break = False            # a comment ended the line: the next token starts a new one
         self._source_end = 0           # source offset after the last token or comment written
 
     # ---- what the layout rules call ---------------------------------------------------------
@@ -73,7 +72,12 @@ class LayoutWriter:
         if "\n" in self._text[opener.span.end:tokens[i + 1].span.start]:
             return True
         end = tokens[j].span.start
-        return any(opener.span.end <= c.start < end for c in self._comments[self._next_comment:])
+        for comment in self._comments[self._next_comment:]:   # in source order
+            if comment.start >= end:
+                return False
+            if comment.start >= opener.span.end:
+                return True
+        return False
 
     def space(self) -> None:
         self._pending = max(self._pending, _SPACE)
@@ -110,14 +114,11 @@ class LayoutWriter:
 
     def comments_before_next(self) -> None:
         """Write the comments before the next token now, at the current indentation."""
-        tok = self._tokens[self._next_token] if self._next_token < len(self._tokens) else None
-        self._comments_before(tok.span.start if tok is not None else len(self._text))
+        self._comments_before(self._next_start())
 
     def has_comment_before_next(self) -> bool:
-        if self._next_comment >= len(self._comments):
-            return False
-        nxt = self._tokens[self._next_token].span.start if self._next_token < len(self._tokens) else len(self._text)
-        return self._comments[self._next_comment].start < nxt
+        return (self._next_comment < len(self._comments)
+                and self._comments[self._next_comment].start < self._next_start())
 
     def finish(self, line_end: str = "\n") -> str:
         """The formatted text: everything after the last token too, one line end at the end."""
@@ -131,6 +132,12 @@ class LayoutWriter:
         return text.replace("\n", line_end) if line_end != "\n" else text
 
     # ---- inside -------------------------------------------------------------------------------
+
+    def _next_start(self) -> int:
+        """Where the next token starts (the end of the text after the last one)."""
+        if self._next_token < len(self._tokens):
+            return self._tokens[self._next_token].span.start
+        return len(self._text)
 
     def _take(self, kinds):
         if self._next_token >= len(self._tokens):
@@ -150,7 +157,6 @@ class LayoutWriter:
         levels = self.indent + (CONTINUATION if continued else 0)
         self._out.append(INDENT * levels)
         self._column = len(INDENT) * levels
-        self._continued = continued
 
     def _separate(self, start: int) -> None:
         """Write the separator before the token starting at source offset `start`."""
