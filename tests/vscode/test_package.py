@@ -43,7 +43,9 @@ def test_package_builds_a_vsix_with_everything_the_extension_loads(tmp_path):
     assert resolved.returncode == 0, resolved.stderr
 
 
-def test_extension_script_parses():
-    result = subprocess.run([shutil.which("node") or "node", "--check", "extension.js"], cwd=EXTENSION,
-                            capture_output=True, text=True, timeout=60)
-    assert result.returncode == 0, result.stderr
+def test_extension_type_checks_against_the_vscode_api():
+    """extension.js and the webview script, checked by TypeScript against @types/vscode of the
+    lowest VS Code the manifest allows and the language client's own declarations."""
+    result = subprocess.run([str(npm_tool("tsc")), "-p", "jsconfig.json"], cwd=EXTENSION,
+                            capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stdout + result.stderr
