@@ -5,7 +5,9 @@ Routes:
   GET  /api/files            the project tree (agents file, its includes, other sources)
   GET  /api/file?path=P      {path, text, encoding, sha256, mtime_ns}
   PUT  /api/file?path=P      body {text, encoding?, base_sha256?}; atomic save, 409 on conflict
+  DELETE /api/file?path=P    removes the file (not the agents file)
   WS   /ws                   the editor protocol (see `EditorSocket`)
+  WS   /ws/run               the run view's simulation channel (see `run_socket.RunSocket`)
   /                          the static front end (editor/static)
 
 Every path is relative to the project root and checked by `Project.resolve` (403 outside it).
@@ -34,8 +36,20 @@ from starlette.websockets import WebSocket, WebSocketDisconnect
 from . import payloads
 from .analysis import AnalysisSession, analysis_available
 from .project import Project, ProjectError, SOURCE_SUFFIXES, digest
+from .refactor import Plans
+from .run_socket import RunSocket
 
 STATIC_DIR = Path(__file__).resolve().parent.parent / "static"
+
+# Refactoring requests of the protocol -> their plans (refactor.Plans), given the socket and fields.
+REFACTORINGS = {
+    "rename": lambda s, f: s.plans.rename(s._path(f), f["offset"], f["name"]),
+    "add_state": lambda s, f: s.plans.add_state(s._path(f), f["name"]),
+    "add_transition": lambda s, f: s.plans.add_transition(s._path(f), f["source"], f["target"]),
+    "move_file": lambda s, f: s.plans.move_file(f["path"], f["to"]),
+    "delete_file": lambda s, f: s.plans.delete_file(f["path"]),
+    "new_option": lambda s, f: s.plans.new_option(f["name"], f["directory"]),
+}
 LOCAL_HOSTS = ["127.0.0.1", "localhost", "::1", "[::1]"]
 log = logging.getLogger("xabsl.edit")
 
@@ -134,21 +148,42 @@ def create_app(project: Project, *, out_dir: Path | None = None, watch: bool = T
         return JSONResponse({"path": rel, "sha256": content.sha256, "mtime_ns": content.mtime_ns,
                              "encoding": content.encoding})
 
-    async def socket(websocket: WebSocket) -> None:
+    async def file_delete(request: Request) -> Response:
+        rel = request.query_params.get("path", "")
+        try:
+            project.delete(rel)
+        except ProjectError as exc:
+            return JSONResponse({"error": str(exc)}, status_code=exc.status)
+        return JSONResponse({"path": rel, "deleted": True})
+
+    def same_origin(websocket: WebSocket) -> bool:
+        """A page of another origin may not drive the IDE."""
         origin = websocket.headers.get("origin")
         host = websocket.headers.get("host", "")
-        if origin is not None and origin not in (f"http://{host}", f"https://{host}"):
-            await websocket.close(code=1008)  # a page of another origin may not drive the IDE
+        return origin is None or origin in (f"http://{host}", f"https://{host}")
+
+    async def socket(websocket: WebSocket) -> None:
+        if not same_origin(websocket):
+            await websocket.close(code=1008)
             return
         await websocket.accept()
         await EditorSocket(websocket, project, events, out_dir).run()
+
+    async def run_socket(websocket: WebSocket) -> None:
+        if not same_origin(websocket):
+            await websocket.close(code=1008)
+            return
+        await websocket.accept()
+        await RunSocket(websocket, project).run()
 
     routes = [
         Route("/api/project", project_info),
         Route("/api/files", files),
         Route("/api/file", file_get, methods=["GET"]),
         Route("/api/file", file_put, methods=["PUT"]),
+        Route("/api/file", file_delete, methods=["DELETE"]),
         WebSocketRoute("/ws", socket),
+        WebSocketRoute("/ws/run", run_socket),
         Mount("/", StaticFiles(directory=STATIC_DIR, html=True, check_dir=False), name="static"),
     ]
     hosts = allowed_hosts if allowed_hosts is not None else LOCAL_HOSTS
@@ -184,6 +219,7 @@ class EditorSocket:
         self.project = project
         self.events = events
         self.session = AnalysisSession(project, out_dir)
+        self.plans = Plans(self.session)
         self.focus: Path | None = None
         self.inbox: asyncio.Queue = events.subscribe()
         self._failure: str | None = None  # the last analysis crash, not yet reported
@@ -327,6 +363,10 @@ class EditorSocket:
             return session.agents()
         if kind == "format":
             return await anyio.to_thread.run_sync(session.format, self._path(fields), fields["text"])
+        if kind in REFACTORINGS:
+            if session.stale:
+                await self._publish()
+            return await anyio.to_thread.run_sync(lambda: REFACTORINGS[kind](self, fields))
         if kind == "ping":
             return "pong"
         raise payloads.BadRequest(f"unknown message type {kind!r}")  # in MESSAGES but not here

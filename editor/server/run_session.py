@@ -1,0 +1,313 @@
+"""One browser's simulation run, driven off the event loop by a worker thread.
+
+The worker thread owns the `Simulation`: every command of the run view (play, step, seek, place
+the ball, ...) is handed to it through a queue and answered with a future, so nothing else ever
+touches the simulation and the server's event loop never waits for a frame. While playing, the
+thread paces frames to the chosen speed (0.1x to 10x, or as fast as it can), records them on the
+timeline (`run_timeline.Timeline`) and publishes them; at most one frame per `PUBLISH_S` of wall
+time goes out, the newest, which is enough for a page that draws 60 times a second.
+"""
+from __future__ import annotations
+
+import concurrent.futures
+import logging
+import queue
+import threading
+import time
+from pathlib import Path
+from typing import Any, Callable
+
+from xabsl.sim.game_controller.game_controller import TEAMS
+from xabsl.sim.representations import GAME_STATES
+from xabsl.sim.robot.behavior_control.compiled_behavior import BehaviorError
+from xabsl.sim.simulation import SimConfig, SimError, Simulation, TeamSetup
+
+from . import run_frames
+from .run_timeline import Timeline
+
+log = logging.getLogger("xabsl.edit.run")
+
+BALL_CHASER = Path(__file__).resolve().parents[2] / "examples" / "behaviors" / "ball_chaser" / "agents.xabsl"
+OPPONENTS = ("ball_chaser", "self", "walk_to_ball", "stand")
+MAX_SPEED = 10.0
+MIN_SPEED = 0.1
+PUBLISH_S = 1 / 60          # the fastest frames go out (wall time)
+MAX_BURST_FRAMES = 64       # a paced run that falls this far behind drops the backlog
+FAST_SLICE_S = 0.02         # "as fast as possible": simulate this long between commands
+
+
+class RunError(Exception):
+    """A run command that cannot be carried out; `status` is the reply's (400 or 422)."""
+
+    def __init__(self, message: str, status: int = 400, diagnostics: str | None = None) -> None:
+        super().__init__(message)
+        self.status = status
+        self.diagnostics = diagnostics
+
+
+class RunSession:
+    """The run of one page. `call(name, fields)` runs command `name` in the worker thread and
+    returns a concurrent future of its result; `publish(message)` is called from the worker
+    thread with every message for the page (frames, pauses); `close()` ends the thread."""
+
+    def __init__(self, project_root: Path, agents_file: Path, publish: Callable[[dict], None]) -> None:
+        self.root = project_root
+        self.agents_file = agents_file
+        self._publish = publish
+        self.sim: Simulation | None = None
+        self.timeline: Timeline | None = None
+        self.table: dict | None = None
+        self.playing = False
+        self.speed = 1.0                     # 0: as fast as possible
+        self.detail: dict[int, dict] = {}    # selected robot -> what its frames add
+        self._base_wall = 0.0                # pacing: wall time and frame when playing began
+        self._base_frame = 0
+        self._last_publish = 0.0
+        self._queue: queue.Queue = queue.Queue()
+        self._closed = False
+        self._thread = threading.Thread(target=self._loop, name="xabsl-run", daemon=True)
+        self._thread.start()
+
+    # ------------------------------------------------------------------ the thread
+    def call(self, name: str, fields: dict) -> concurrent.futures.Future:
+        future: concurrent.futures.Future = concurrent.futures.Future()
+        handler = getattr(self, f"_cmd_{name}", None)
+        if handler is None:
+            future.set_exception(RunError(f"unknown run command {name!r}"))
+            return future
+        self._queue.put((handler, fields, future))
+        return future
+
+    def close(self) -> None:
+        self._closed = True
+        self._queue.put(None)
+        self._thread.join(timeout=5)
+
+    def _loop(self) -> None:
+        while not self._closed:
+            try:
+                item = self._queue.get(timeout=self._wait())
+            except queue.Empty:
+                item = False
+            if item is None:
+                return
+            if item:
+                handler, fields, future = item
+                try:
+                    future.set_result(handler(**fields))
+                except (RunError, SimError) as exc:
+                    future.set_exception(exc if isinstance(exc, RunError) else RunError(str(exc)))
+                except Exception as exc:  # a bug: report it, keep the run
+                    log.exception("run command failed")
+                    future.set_exception(exc)
+                continue   # commands first, then frames
+            if self.playing:
+                try:
+                    self._advance()
+                except Exception as exc:
+                    log.exception("simulation frame failed")
+                    self._pause("error", error=f"{type(exc).__name__}: {exc}")
+
+    def _wait(self) -> float | None:
+        if not self.playing or self.sim is None:
+            return None
+        if self.speed == 0:
+            return 0
+        frame_s = self.sim.profile.timing.frame_ms / 1000 / self.speed
+        due = self._base_wall + (self.sim.frame - self._base_frame + 1) * frame_s
+        return max(0.0, due - time.monotonic())
+
+    def _advance(self) -> None:
+        sim = self.sim
+        assert sim is not None
+        start = time.monotonic()
+        if self.speed == 0:
+            while time.monotonic() - start < FAST_SLICE_S and self.playing:
+                self._live_step()
+        else:
+            frame_s = sim.profile.timing.frame_ms / 1000 / self.speed
+            due = int((start - self._base_wall) / frame_s) - (sim.frame - self._base_frame)
+            if due > MAX_BURST_FRAMES:  # far behind (a slow machine): go on from now
+                self._rebase()
+                due = 1
+            for _ in range(due):
+                if not self.playing:
+                    break
+                self._live_step()
+        if time.monotonic() - self._last_publish >= PUBLISH_S or not self.playing:
+            self._send_frame()
+
+    def _live_step(self) -> None:
+        sim, timeline = self.sim, self.timeline
+        assert sim is not None and timeline is not None
+        if sim.game.finished:
+            self._pause("finished")
+            return
+        sim.step()
+        timeline.recorded(sim)
+
+    def _rebase(self) -> None:
+        assert self.sim is not None
+        self._base_wall = time.monotonic()
+        self._base_frame = self.sim.frame
+
+    def _pause(self, reason: str, **extra: Any) -> None:
+        self.playing = False
+        self._publish({"type": "paused", "reason": reason, **extra})
+
+    def _send_frame(self) -> None:
+        self._last_publish = time.monotonic()
+        self._publish(self.frame())
+
+    def frame(self) -> dict:
+        """The current frame message (with the timeline's extent and the controls' state)."""
+        sim, timeline = self._need()
+        message = run_frames.frame_message(sim, self.table["hash"], self.detail)
+        message.update(first=timeline.first, last=timeline.last, playing=self.playing, speed=self.speed)
+        return message
+
+    def _need(self) -> tuple[Simulation, Timeline]:
+        if self.sim is None or self.timeline is None:
+            raise RunError("no run yet: start one first", 409)
+        return self.sim, self.timeline
+
+    def _intervene(self) -> Simulation:
+        """Pause and make the current frame the end of the timeline, before changing the game."""
+        sim, timeline = self._need()
+        self.playing = False
+        if sim.frame < timeline.last:
+            timeline.truncate(sim.frame)
+        return sim
+
+    def _intervened(self) -> dict:
+        sim, timeline = self._need()
+        timeline.mark(sim)
+        frame = self.frame()
+        self._publish(frame)
+        return {"frame": sim.frame}
+
+    def _robot(self, robot: int) -> int:
+        sim, _ = self._need()
+        if not 0 <= robot < sim.world.robots:
+            raise RunError(f"no robot {robot} (robots 0 to {sim.world.robots - 1})")
+        return robot
+
+    # ------------------------------------------------------------------ commands
+    def _cmd_start(self, agent: str | None, opponent: str, opponent_agent: str | None, seed: int,
+                   players: int) -> dict:
+        """A new run, paused at its first frame; the behavior table and that frame go out."""
+        if opponent not in OPPONENTS:
+            raise RunError(f"opponent must be one of {', '.join(OPPONENTS)}")
+        blue = TeamSetup(self.agents_file, agent, players)
+        if opponent == "ball_chaser":
+            red = TeamSetup(BALL_CHASER, opponent_agent, players)
+        elif opponent == "self":
+            red = TeamSetup(self.agents_file, opponent_agent or agent, players)
+        else:
+            red = TeamSetup(None, None, players, controller=opponent)
+        try:
+            sim = Simulation(SimConfig(blue=blue, red=red, seed=seed))
+        except BehaviorError as exc:
+            raise RunError("the behavior has errors", 422, exc.render(self.root)) from None
+        except (OSError, RuntimeError) as exc:
+            raise RunError(str(exc), 422) from None
+        self.sim, self.playing = sim, False
+        self.timeline = Timeline(sim)
+        self.table = run_frames.behavior_table(sim, self.root)
+        self.detail = {r: d for r, d in self.detail.items() if r < sim.world.robots}
+        self._publish(self.table)
+        self._publish(self.frame())
+        return {"hash": self.table["hash"], "agents": sim.behaviors[0].agents if 0 in sim.behaviors else []}
+
+    def _cmd_play(self) -> dict:
+        sim, _ = self._need()
+        if sim.game.finished:
+            raise RunError("the game is over: start a new run or go back on the timeline")
+        self.playing = True
+        self._rebase()
+        return {"frame": sim.frame}
+
+    def _cmd_pause(self) -> dict:
+        sim, _ = self._need()
+        self.playing = False
+        self._send_frame()
+        return {"frame": sim.frame}
+
+    def _cmd_step(self, frames: int) -> dict:
+        sim, _ = self._need()
+        self.playing = False
+        for _ in range(frames):
+            if sim.game.finished:
+                break
+            self._live_step()
+        self._send_frame()
+        return {"frame": sim.frame}
+
+    def _cmd_speed(self, speed: float) -> dict:
+        if speed != 0 and not MIN_SPEED <= speed <= MAX_SPEED:
+            raise RunError(f"speed must be from {MIN_SPEED:g} to {MAX_SPEED:g}, or 0 for as fast as possible")
+        self.speed = speed
+        if self.sim is not None:
+            self._rebase()
+        return {"speed": speed}
+
+    def _cmd_seek(self, frame: int) -> dict:
+        sim, timeline = self._need()
+        self.playing = False
+        timeline.seek(sim, frame)
+        self._send_frame()
+        return {"frame": sim.frame}
+
+    def _cmd_select(self, robots: list[int], inputs: list[str], outputs: list[str], reps: bool) -> dict:
+        for r in robots:
+            self._robot(r)
+        self.detail = {r: {"watch": (tuple(inputs), tuple(outputs)), "reps": reps} for r in robots}
+        if not self.playing:
+            self._send_frame()
+        return {"robots": robots}
+
+    def _cmd_place_ball(self, x: float, y: float) -> dict:
+        self._intervene().place_ball(x, y)
+        return self._intervened()
+
+    def _cmd_place_robot(self, robot: int, x: float, y: float, angle: float | None) -> dict:
+        sim = self._intervene()
+        r = self._robot(robot)
+        heading = float(sim.world.pose[r, 2]) if angle is None else angle
+        sim.place_robot(TEAMS[int(sim.world.team[r])], int(sim.world.number[r]), x, y, heading)
+        return self._intervened()
+
+    def _cmd_game_state(self, state: str, kickoff: str | None) -> dict:
+        names = [s.lstrip("_") for s in GAME_STATES]
+        if state not in names:
+            raise RunError(f"game state must be one of {', '.join(names)}")
+        if kickoff is not None and kickoff not in TEAMS:
+            raise RunError("kick-off must be blue or red")
+        sim = self._intervene()
+        sim.game.set_state(state, None if kickoff is None else TEAMS.index(kickoff))
+        return self._intervened()
+
+    def _cmd_penalize(self, robot: int, penalized: bool) -> dict:
+        sim = self._intervene()
+        r = self._robot(robot)
+        if penalized:
+            sim.game.penalize(r)
+        elif sim.game.penalty_end[r] > 0:
+            sim.game.unpenalize(r)
+        return self._intervened()
+
+    def _cmd_solution(self, robot: int, module: str, solution: str) -> dict:
+        sim = self._intervene()
+        sim.switch_solution(module, solution, [self._robot(robot)])
+        return self._intervened()
+
+    def _cmd_override(self, robot: int, kind: str, symbol: str, value: float | None) -> dict:
+        sim = self._intervene()
+        r = self._robot(robot)
+        if kind == "input":
+            sim.set_input(r, symbol, value)
+        elif kind == "output":
+            sim.set_output(r, symbol, value)
+        else:
+            raise RunError("an override's kind is input or output")
+        return self._intervened()

@@ -1,0 +1,228 @@
+"""The run view's simulation channel (`/ws/run`) over a real server and a real simulation: runs,
+frames, the timeline, interventions, and hostile messages (an error reply, never a crash)."""
+from __future__ import annotations
+
+import json
+import shutil
+import time
+from pathlib import Path
+
+import pytest
+from starlette.testclient import TestClient
+
+from editor.server.app import create_app
+from editor.server.project import Project
+from editor.server.run_payloads import MAX_RUN_MESSAGE_BYTES
+
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "behaviors" / "soccer"
+
+
+@pytest.fixture
+def behavior(tmp_path) -> Path:
+    root = tmp_path / "soccer"
+    shutil.copytree(EXAMPLE, root, ignore=shutil.ignore_patterns("expected", "build"))
+    return root
+
+
+@pytest.fixture
+def client(behavior):
+    app = create_app(Project.open(behavior), watch=False, allowed_hosts=["testserver"])
+    with TestClient(app) as test_client:
+        yield test_client
+
+
+class Run:
+    """A run channel: requests with ids, and the pushed messages seen while waiting."""
+
+    def __init__(self, ws):
+        self.ws = ws
+        self.next_id = 1
+        self.pushed: list[dict] = []
+        self.table: dict | None = None   # the newest behavior table
+
+    def request(self, type_: str, **fields) -> dict:
+        rid = self.next_id
+        self.next_id += 1
+        self.ws.send_text(json.dumps({"type": type_, "id": rid, **fields}))
+        return self.reply(rid)
+
+    def reply(self, rid) -> dict:
+        while True:
+            message = self.ws.receive_json()
+            if message.get("type") == "reply" and message.get("id") == rid:
+                return message
+            if message.get("type") == "run":
+                self.table = message
+            self.pushed.append(message)
+
+    def last(self, kind: str) -> dict:
+        return [m for m in self.pushed if m["type"] == kind][-1]
+
+    def frame_after(self, request: str, **fields) -> dict:
+        self.pushed.clear()
+        reply = self.request(request, **fields)
+        assert "error" not in reply, reply
+        return self.last("frame")
+
+
+@pytest.fixture
+def run(client):
+    with client.websocket_connect("/ws/run") as ws:
+        channel = Run(ws)
+        reply = channel.request("start", agent="soccer", seed=3)
+        assert reply["result"]["agents"] == ["soccer", "passing_challenge"]
+        yield channel
+
+
+def test_start_sends_the_behavior_table_and_a_first_frame_tagged_with_its_hash(run):
+    table, frame = run.table, run.last("frame")
+    assert [t["team"] for t in table["teams"]] == ["blue", "red"]
+    assert table["teams"][0]["behavior"] == "agents.xabsl" and table["teams"][0]["agent"] == "soccer"
+    assert "play_soccer" in table["teams"][0]["options"]
+    assert len(table["robots"]) == 8 and table["field"]["length"] == 5400
+    assert frame["hash"] == table["hash"] and frame["frame"] == 0 and len(frame["robots"]) == 8
+
+
+def test_steps_advance_time_and_every_frame_carries_each_robots_active_path(run):
+    frame = run.frame_after("step", frames=40)
+    assert frame["frame"] == 40 and frame["t_ms"] == 40 * 32 and frame["last"] == 40
+    table = run.table["teams"][0]
+    options = [table["options"][o] for o in frame["active"][0][0::2]]
+    assert options[0] == "play_soccer"
+    state = table["states"][frame["active"][0][0]][frame["active"][0][1]]
+    assert state in table["states"][table["options"].index("play_soccer")]
+
+
+def test_play_paces_frames_to_the_speed_and_pause_stops(run):
+    run.request("speed", speed=2)
+    run.request("play")
+    time.sleep(1.0)
+    frame = run.frame_after("pause")
+    # 1 s at 2x is about 62 frames of 32 ms; allow a slow machine its slack.
+    assert 35 <= frame["frame"] <= 75, frame["frame"]
+    assert frame["playing"] is False
+    time.sleep(0.3)
+    assert run.frame_after("select", robots=[])["frame"] == frame["frame"]
+
+
+def test_seek_shows_a_past_frame_exactly_as_it_was(run):
+    first = run.frame_after("step", frames=70)
+    later = run.frame_after("step", frames=30)
+    assert later["frame"] == 100
+    again = run.frame_after("seek", frame=70)
+    assert again["frame"] == 70 and again["robots"] == first["robots"] and again["active"] == first["active"]
+    assert again["last"] == 100   # the future is kept until something changes the game
+    forward = run.frame_after("step", frames=30)
+    assert forward["robots"] == later["robots"]
+
+
+def test_placing_the_ball_in_the_past_starts_another_future(run):
+    run.frame_after("step", frames=100)
+    run.frame_after("seek", frame=50)
+    placed = run.frame_after("place_ball", x=1000.0, y=-500.0)
+    assert placed["ball"][:2] == [1000.0, -500.0] and placed["last"] == 50
+    assert run.frame_after("step", frames=5)["last"] == 55
+    # the placement is part of the timeline: going back to frame 50 shows it
+    run.frame_after("seek", frame=52)
+    assert run.frame_after("seek", frame=50)["ball"][:2] == [1000.0, -500.0]
+
+
+def test_stepping_through_an_intervention_of_the_timeline_replays_it(run):
+    run.frame_after("step", frames=64)
+    run.frame_after("place_ball", x=-1200.0, y=300.0)     # at frame 64, a snapshot frame
+    run.frame_after("step", frames=20)
+    run.frame_after("seek", frame=10)
+    replayed = run.frame_after("step", frames=54)
+    assert replayed["frame"] == 64 and replayed["ball"][:2] == [-1200.0, 300.0]
+    assert run.frame_after("step", frames=20)["last"] == 84
+
+
+def test_selected_robot_frames_carry_its_tree_watches_and_overrides(run):
+    run.request("select", robots=[1], inputs=["ball.distance"], outputs=["motion.type"], reps=True)
+    frame = run.frame_after("step", frames=3)
+    detail = frame["detail"]["1"]
+    assert detail["tree"][0][:2] == ["o", "play_soccer"]
+    assert set(detail["watch"]) == {"in:ball.distance", "out:motion.type"}
+    assert "BallModel" in detail["representations"]
+    forced = run.frame_after("override", robot=1, kind="input", symbol="ball.distance", value=123.0)
+    assert forced["detail"]["1"]["overrides"]["inputs"] == {"ball.distance": 123.0}
+    assert run.frame_after("step")["detail"]["1"]["watch"]["in:ball.distance"] == 123.0
+    removed = run.frame_after("override", robot=1, kind="input", symbol="ball.distance", value=None)
+    assert removed["detail"]["1"]["overrides"]["inputs"] == {}
+
+
+def test_game_controller_buttons_change_the_game(run):
+    frame = run.frame_after("game_state", state="playing", kickoff="red")
+    assert frame["game"]["state"] == "playing" and frame["game"]["kickoff"] == "red"
+    penalized = run.frame_after("penalize", robot=5, penalized=True)
+    assert penalized["robots"][5][4] & 1
+    back = run.frame_after("penalize", robot=5, penalized=False)
+    assert not back["robots"][5][4] & 1
+
+
+def test_a_module_solution_switches_for_one_robot(run):
+    run.request("select", robots=[2])
+    frame = run.frame_after("solution", robot=2, module="ball_model", solution="oracle")
+    assert frame["detail"]["2"]["solutions"]["ball_model"] == "oracle"
+
+
+def test_a_behavior_with_errors_is_refused_with_its_diagnostics(client, behavior):
+    options = behavior / "Options"
+    path = next(p for p in sorted(options.glob("*.xabsl")))
+    path.write_text(path.read_text() + "\noption broken {")
+    with client.websocket_connect("/ws/run") as ws:
+        reply = Run(ws).request("start")
+        assert reply["status"] == 422
+        assert f"Options/{path.name}:" in reply["diagnostics"]
+
+
+@pytest.mark.parametrize("message, error", [
+    ({"type": "place_robot", "robot": 63, "x": 0, "y": 0}, "no robot 63"),
+    ({"type": "penalize", "robot": -1}, "'robot' must be a whole number"),
+    ({"type": "speed", "speed": 1e9}, "'speed' must be a number from 0 to 10"),
+    ({"type": "speed", "speed": 0.01}, "speed must be from 0.1"),
+    ({"type": "speed", "speed": "fast"}, "'speed' must be a number"),
+    ({"type": "place_ball", "x": 1e30, "y": 0}, "'x' must be a number"),
+    ({"type": "place_ball", "x": 4000, "y": 0}, "not on the carpet"),
+    ({"type": "seek"}, "'frame' is required"),
+    ({"type": "select", "robots": list(range(100))}, "at most 64 items"),
+    ({"type": "override", "robot": 0, "kind": "input", "symbol": "no.such", "value": 1}, "no input symbol"),
+    ({"type": "solution", "robot": 0, "module": "ball_model", "solution": "magic"}, "magic"),
+    ({"type": "game_state", "state": "halftime"}, "game state must be one of"),
+    ({"type": "start", "opponent": "nobody"}, "opponent must be one of"),
+    ({"type": "explode"}, "unknown message type"),
+    ({"type": "step", "frames": True}, "'frames' must be a whole number"),
+])
+def test_hostile_messages_get_an_error_reply_and_the_run_goes_on(run, message, error):
+    reply = run.request(message.pop("type"), **message)
+    assert error in reply["error"], reply
+    assert reply["status"] in (400, 413, 422)
+    assert run.frame_after("step")["frame"] >= 1
+
+
+def test_junk_and_huge_messages_are_refused_without_ending_the_channel(run):
+    run.ws.send_text("{not json")
+    assert run.ws.receive_json() == {"type": "error", "id": None, "error": "the message must be JSON",
+                                     "status": 400, "request": None}
+    run.ws.send_text(json.dumps({"type": "select", "inputs": ["x" * 100] * 20000}))
+    huge = run.ws.receive_json()
+    assert huge["status"] == 413
+    run.ws.send_bytes(b"\xff\xfe")
+    assert run.ws.receive_json()["status"] == 400
+    run.ws.send_text(json.dumps([1, 2, 3]))
+    assert run.ws.receive_json()["error"] == "a message must be a JSON object"
+    assert run.frame_after("step")["frame"] == 1
+    assert MAX_RUN_MESSAGE_BYTES < 16 * 1024 * 1024
+
+
+def test_commands_before_a_run_are_refused(client):
+    with client.websocket_connect("/ws/run") as ws:
+        reply = Run(ws).request("play")
+        assert reply["status"] == 409 and "start one first" in reply["error"]
+
+
+def test_another_origin_may_not_open_the_run_channel(client):
+    from starlette.websockets import WebSocketDisconnect
+    with pytest.raises(WebSocketDisconnect):
+        with client.websocket_connect("/ws/run", headers={"origin": "http://evil.example"}) as ws:
+            ws.receive_json()
