@@ -131,6 +131,13 @@ MESSAGES: dict[str, dict[str, Field]] = {
     "doc": {"option": (_string, "")},
     "agents": {},
     "ping": {},
+    # refactorings (refactor.Plans): each answers with edits for the browser to apply
+    "rename": {**_POSITION, "name": (_string, REQUIRED)},
+    "add_state": {"path": (_string, REQUIRED), "name": (_string, REQUIRED)},
+    "add_transition": {"path": (_string, REQUIRED), "source": (_string, REQUIRED), "target": (_string, REQUIRED)},
+    "move_file": {"path": (_string, REQUIRED), "to": (_string, REQUIRED)},
+    "delete_file": {"path": (_string, REQUIRED)},
+    "new_option": {"name": (_string, REQUIRED), "directory": (_string, "Options")},
 }
 
 _FILE_BODY: dict[str, Field] = {"text": (_string, REQUIRED), "encoding": (_encoding, "utf-8"),

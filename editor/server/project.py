@@ -207,6 +207,17 @@ class Project:
         self.known[path] = sha
         return FileContent(text, encoding, path.stat().st_mtime_ns, sha)
 
+    def delete(self, rel: str) -> None:
+        """Remove a source file of the project (never the agents file)."""
+        path = self.resolve(rel)
+        if path == self.agents_file:
+            raise ProjectError("the agents file cannot be deleted")
+        try:
+            path.unlink()
+        except OSError as exc:
+            raise _refusal(rel, exc) from None
+        self.known.pop(path, None)
+
     # -- the project tree --------------------------------------------------------------------
 
     def tree(self, compilation: list[Path] | None = None) -> dict:

@@ -1,0 +1,278 @@
+"""Refactorings the IDE offers, computed from the analysis and sent to the browser as edit lists.
+
+Nothing here writes a file: a plan lists text edits (protocol spans plus the new text, with the
+line before and after for a preview) and, for an option kept in a file of its own name, the file
+to rename. The browser applies the edits to its buffers (reviewable, undoable) and asks the file
+API for the rename. The text stays the single source of truth: the graph follows from it.
+"""
+from __future__ import annotations
+
+import os
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+from xabsl.compiler import model as M
+from xabsl.parser.lexer import KEYWORDS
+
+from .project import ProjectError
+
+NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_.]*\Z")
+
+
+class RefactorError(ProjectError):
+    """A refactoring that cannot be done (a clash, a bad name), with the reason the user is shown."""
+
+    status = 409
+
+
+@dataclass(frozen=True)
+class _Edit:
+    path: Path
+    start: int   # code-point offsets into the analysed text
+    end: int
+    text: str
+
+
+def check_name(name: str) -> None:
+    if not NAME.match(name) or name.endswith("."):
+        raise RefactorError(f"`{name}` is not a valid name")
+    if name in KEYWORDS:
+        raise RefactorError(f"`{name}` is a keyword")
+
+
+def _kind(target) -> str:
+    return {M.Option: "option", M.State: "state", M.Parameter: "parameter", M.Agent: "agent",
+            M.InputSymbol: "input symbol", M.OutputSymbol: "output symbol", M.Constant: "constant",
+            M.BasicBehavior: "basic behavior", M.Enumeration: "enumeration", M.EnumElement: "enum element",
+            M.Namespace: "namespace"}.get(type(target), "name")
+
+
+def _siblings(model: M.Model, target) -> list:
+    """The declarations whose name the target's new name must not take."""
+    if isinstance(target, M.State):
+        return next((o.states for o in model.options.values() if any(s is target for s in o.states)), [])
+    if isinstance(target, M.Parameter):
+        owners = [*model.options.values(), *model.basic_behaviors.values(), *model.input_symbols]
+        return next((o.params for o in owners if any(p is target for p in o.params)), [])
+    if isinstance(target, M.EnumElement):
+        return target.enumeration.elements
+    if isinstance(target, (M.Option, M.BasicBehavior)):
+        return [*model.options.values(), *model.basic_behaviors.values()]
+    if isinstance(target, M.Agent):
+        return model.agents
+    if isinstance(target, M.Enumeration):
+        return list(model.enumerations.values())
+    if isinstance(target, M.Namespace):
+        return model.namespaces
+    return [*model.input_symbols, *model.output_symbols, *model.constants.values()]
+
+
+def _replacement(written: str, old: str, new: str) -> str | None:
+    """How one place that names the target is rewritten: `@old`, `owner.old` keep their prefix."""
+    if written == old:
+        return new
+    if written == f"@{old}":
+        return f"@{new}"
+    if written.endswith(f".{old}"):
+        return written[: -len(old)] + new
+    return None
+
+
+class Plans:
+    """Refactoring plans over one analysis session (editor.server.analysis.AnalysisSession)."""
+
+    def __init__(self, session) -> None:
+        self.session = session
+
+    def _text(self, path: Path) -> str:
+        return self.session._text(path).text
+
+    def _edit_json(self, edits: list[_Edit]) -> list[dict]:
+        """Protocol edits, each with the line it is on before and after every edit of that line."""
+        by_line: dict[tuple[Path, int], list[_Edit]] = {}
+        for edit in edits:
+            text = self._text(edit.path)
+            line_start = text.rfind("\n", 0, edit.start) + 1
+            by_line.setdefault((edit.path, line_start), []).append(edit)
+        result = []
+        for (path, line_start), line_edits in by_line.items():
+            text = self._text(path)
+            line_end = text.find("\n", line_start)
+            line_end = len(text) if line_end < 0 else line_end
+            after = text[line_start:line_end]
+            for edit in sorted(line_edits, key=lambda e: e.start, reverse=True):
+                after = after[: edit.start - line_start] + edit.text + after[edit.end - line_start:]
+            offsets = self.session._text(path).offsets
+            for edit in line_edits:
+                result.append({"path": self.session.project.relative(path), "from": offsets.to_utf16(edit.start),
+                               "to": offsets.to_utf16(edit.end), "text": edit.text,
+                               "line": text.count("\n", 0, edit.start) + 1,
+                               "before": text[line_start:line_end].strip(), "after": after.strip()})
+        return result
+
+    def rename(self, path: Path, utf16_offset: int, new_name: str) -> dict:
+        """The plan to rename what is named at the position: every edit, and the file rename of
+        an option that lives in `<name>.xabsl` (with the includes that name that file)."""
+        analysis = self.session.analysis
+        if analysis is None:
+            raise RefactorError("no analysis yet")
+        offset = self.session.offset_in(path, utf16_offset)
+        target = analysis.target_at(path, offset)
+        if target is None:
+            raise RefactorError("nothing to rename here")
+        old = getattr(target, "name", "")
+        kind = _kind(target)
+        check_name(new_name)
+        if new_name == old:
+            raise RefactorError(f"the {kind} is already called `{new_name}`")
+        clash = next((d for d in _siblings(analysis.model, target) if d is not target and d.name == new_name), None)
+        if clash is not None:
+            raise RefactorError(f"there is already a{'n' if _kind(clash)[0] in 'aeiou' else ''} {_kind(clash)} "
+                                f"called `{new_name}`")
+        edits: list[_Edit] = []
+        for span in analysis.references_at(path, offset):
+            written = self._text(Path(span.file))[span.start:span.end]
+            replaced = _replacement(written, old, new_name)
+            if replaced is not None:
+                edits.append(_Edit(Path(span.file), span.start, span.end, replaced))
+        plan = {"kind": kind, "old": old, "new": new_name, "edits": [], "file": None}
+        if isinstance(target, M.Option) and target.file.stem == old:
+            new_file = target.file.with_name(new_name + target.file.suffix)
+            if new_file.exists():
+                raise RefactorError(f"{self.session.project.relative(new_file)} exists already")
+            plan["file"] = {"from": self.session.project.relative(target.file),
+                            "to": self.session.project.relative(new_file)}
+            edits += self._include_edits(target.file, new_file)
+        plan["edits"] = self._edit_json(sorted(edits, key=lambda e: (str(e.path), e.start)))
+        return plan
+
+    # -- graph editing ----------------------------------------------------------------------------
+
+    def _option(self, path: Path) -> M.Option:
+        analysis = self.session.analysis
+        name = analysis.option_at(path) if analysis is not None else None
+        if name is None:
+            raise RefactorError("no option is defined in this file")
+        return analysis.model.options[name]
+
+    def _indents(self, option: M.Option) -> tuple[str, str]:
+        """(the indentation of a state line, one more level) as the file writes them."""
+        text = self._text(option.file)
+        if option.states:
+            start = option.states[0].span.start
+            line = text[text.rfind("\n", 0, start) + 1:start]
+            indent = line[: len(line) - len(line.lstrip())]
+            body = re.search(r"\n([ \t]+)\S", text[start:option.states[0].span.end])
+            step = body.group(1)[len(indent):] if body and len(body.group(1)) > len(indent) else "  "
+            return indent, step
+        return "  ", "  "
+
+    def add_state(self, path: Path, name: str) -> dict:
+        """A new state (stay, empty action) at the end of the option in `path`."""
+        option = self._option(path)
+        check_name(name)
+        if option.state(name) is not None:
+            raise RefactorError(f"option `{option.name}` has a state `{name}` already")
+        text = self._text(option.file)
+        close = text.rfind("}", option.span.start, option.span.end)
+        if close < 0:
+            raise RefactorError(f"the end of option `{option.name}` is not found")
+        indent, step = self._indents(option)
+        inner = indent + step
+        block = (f"\n{indent}state {name} {{\n{inner}decision {{\n{inner}{step}stay;\n{inner}}}\n"
+                 f"{inner}action {{\n{inner}}}\n{indent}}}\n")
+        line_start = text.rfind("\n", 0, close) + 1
+        at = line_start if not text[line_start:close].strip() else close
+        previous = text[:at].rstrip()  # the new state follows the last one after a blank line
+        edit = _Edit(option.file, len(previous), at, "\n" + block)
+        return {"edits": self._edit_json([edit]), "state": name}
+
+    def add_transition(self, path: Path, source: str, target: str) -> dict:
+        """A transition from state `source` to state `target` whose condition is still to be
+        written: `if (false) goto target; else` in front of the source's decision, so the
+        behavior does not change until the condition is."""
+        option = self._option(path)
+        state, goal = option.state(source), option.state(target)
+        if state is None or goal is None:
+            raise RefactorError(f"option `{option.name}` has no state `{source if state is None else target}`")
+        text = self._text(option.file)
+        indent, step = self._indents(option)
+        inner = indent + step
+        comment = f"/** to {target}: the condition is still to be written */"
+        if state.decision is None:
+            brace = text.index("{", state.name_span.end)
+            block = f"\n{inner}decision {{\n{inner}{step}{comment}\n{inner}{step}if (false)\n{inner}{step * 2}goto {target};\n" \
+                    f"{inner}{step}else\n{inner}{step * 2}stay;\n{inner}}}"
+            edit = _Edit(option.file, brace + 1, brace + 1, block)
+        else:
+            at = state.decision.span.start
+            described = re.search(r"/\*\*(?:(?!\*/).)*\*/\s*\Z", text[max(0, at - 2000):at], re.S)
+            if described:
+                at -= len(described.group(0))
+            line = text[text.rfind("\n", 0, at) + 1:at]
+            lead = line if not line.strip() else inner + step
+            edit = _Edit(option.file, at, at, f"{comment}\n{lead}if (false)\n{lead}{step}goto {target};\n{lead}else ")
+        return {"edits": self._edit_json([edit])}
+
+    # -- files ------------------------------------------------------------------------------------
+
+    def _include_edits(self, path: Path, to: Path | None) -> list[_Edit]:
+        """The includes naming `path`, pointed at `to` (relative to each including file), or
+        removed with their line when `to` is None."""
+        analysis = self.session.analysis
+        edits = []
+        for span in analysis.includes_of(path) if analysis is not None else []:
+            including = Path(span.file)
+            text = self._text(including)
+            if to is None:
+                start = text.rfind("\n", 0, span.start) + 1
+                end = text.find("\n", span.end)
+                edits.append(_Edit(including, start, len(text) if end < 0 else end + 1, ""))
+            else:
+                new = Path(os.path.relpath(to, including.parent)).as_posix()
+                edits.append(_Edit(including, span.start, span.end, '"' + new + '"'))
+        return edits
+
+    def _new_path(self, rel: str) -> Path:
+        path = self.session.project.resolve(rel, must_exist=False)
+        if path.exists():
+            raise RefactorError(f"{rel} exists already")
+        return path
+
+    def move_file(self, rel: str, to_rel: str) -> dict:
+        """The include edits for moving a file (the browser writes the new file, deletes the old)."""
+        path = self.session.project.resolve(rel)
+        target = self._new_path(to_rel)
+        if not target.parent.is_dir():
+            raise RefactorError(f"the directory of {to_rel} does not exist")
+        return {"from": rel, "to": to_rel, "edits": self._edit_json(self._include_edits(path, target))}
+
+    def delete_file(self, rel: str) -> dict:
+        """The include lines to remove when a file is deleted."""
+        path = self.session.project.resolve(rel)
+        if path == self.session.project.agents_file:
+            raise RefactorError("the agents file cannot be deleted")
+        return {"path": rel, "edits": self._edit_json(self._include_edits(path, None))}
+
+    def new_option(self, name: str, directory: str) -> dict:
+        """A new option file `DIRECTORY/NAME.xabsl` (one initial state) and its include, after
+        the last include of the agents file."""
+        check_name(name)
+        model = self.session.analysis.model if self.session.analysis is not None else None
+        if model is not None and (name in model.options or name in model.basic_behaviors):
+            raise RefactorError(f"there is already an option or basic behavior called `{name}`")
+        rel = f"{directory.strip('/')}/{name}.xabsl" if directory.strip("/") else f"{name}.xabsl"
+        path = self._new_path(rel)
+        if not path.parent.is_dir():
+            raise RefactorError(f"the directory {directory} does not exist")
+        text = (f"/** (what {name} does) */\noption {name} {{\n  initial state start {{\n    decision {{\n"
+                f"      stay;\n    }}\n    action {{\n    }}\n  }}\n}}\n")
+        agents = self.session.project.agents_file
+        agents_text = self._text(agents)
+        includes = [span for span, _ in (self.session.analysis.includes if self.session.analysis else [])
+                    if Path(span.file) == agents]
+        at = agents_text.find("\n", includes[-1].end) + 1 if includes else 0
+        at = at or len(agents_text)
+        include = f'include "{Path(os.path.relpath(path, agents.parent)).as_posix()}";\n'
+        return {"path": rel, "text": text, "edits": self._edit_json([_Edit(agents, at, at, include)])}
