@@ -26,7 +26,8 @@ class Project:
         for path, text in buffers.items():
             self.workspace.set_buffer(path, text)
         self._analysis: Analysis | None = None
-        self.published: set[Path] = set()   # files this project sent diagnostics for
+        # what was last published per file: (document version, LSP diagnostics)
+        self.published: dict[Path, tuple[int | None, list]] = {}
 
     def analysis(self) -> Analysis:
         """The analysis of the current buffers and disk (cheap when nothing changed)."""
@@ -45,6 +46,7 @@ class Projects:
         self.folders = [normalise(f) for f in folders or []]
         self.buffers: dict[Path, str] = {}
         self.projects: dict[Path, Project] = {}
+        self._positions: dict[Path, TextPositions] = {}   # line tables, rebuilt when a text changes
 
     # -- buffers ---------------------------------------------------------------------------------
 
@@ -112,4 +114,8 @@ class Projects:
         return content[0] if content is not None else ""
 
     def positions(self, path: Path, encoding: str, analysis: Analysis | None = None) -> TextPositions:
-        return TextPositions(self.text(path, analysis), encoding)
+        text = self.text(path, analysis)
+        cached = self._positions.get(path)
+        if cached is None or cached.encoding != encoding or cached.text != text:
+            cached = self._positions[path] = TextPositions(text, encoding)
+        return cached

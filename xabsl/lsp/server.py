@@ -3,26 +3,21 @@
 Every answer comes from `Workspace.analyze()` of the document's compilation (projects.py) and the
 queries of its `Analysis`, the same ones the IDE uses; this module only converts positions and
 values to the protocol. Diagnostics are published for every file of a compilation after each
-change (debounced while typing). A request the server cannot read gets an error response, and an
-unexpected failure in a handler an internal-error response without a traceback; either way the
-server keeps running.
+change (debounced while typing). How malformed requests and failing handlers are answered is
+protocol.py's business.
 """
 from __future__ import annotations
 
 import asyncio
-import functools
 import json
 import logging
 import re
 from pathlib import Path
 
-import attrs
-import cattrs
 from lsprotocol import types as T
 from pygls import uris
 from pygls.exceptions import JsonRpcException, JsonRpcInternalError
 from pygls.lsp.server import LanguageServer
-from pygls.protocol import LanguageServerProtocol
 
 from .. import __version__
 from ..compiler import model as M
@@ -34,6 +29,7 @@ from .graph import option_graph
 from .outline import document_symbols, folding_ranges, workspace_symbols
 from .positions import TextPositions
 from .projects import Project, Projects
+from .protocol import OPTION_GRAPH, OptionGraphParams, Protocol, guarded
 from .rename import RenameRefused, name_range, plan_rename
 from .signatures import signature_help
 from .tokens import LEGEND, semantic_tokens
@@ -41,7 +37,6 @@ from .tokens import LEGEND, semantic_tokens
 logger = logging.getLogger(__name__)
 
 DEBOUNCE_S = 0.05           # quiet time after a change before diagnostics are recomputed
-OPTION_GRAPH = "xabsl/optionGraph"
 _WORD_BEFORE = re.compile(r"[@A-Za-z0-9_.]*$")
 _COMPLETION_KINDS = {
     "option": T.CompletionItemKind.Function, "behavior": T.CompletionItemKind.Method,
@@ -53,62 +48,11 @@ _COMPLETION_KINDS = {
 _SNIPPET_FIELD = re.compile(r"\$\{([^}:]*)\}")
 
 
-@attrs.define
-class OptionGraphParams:
-    """`xabsl/optionGraph`: the document, and the position whose option is shown."""
-    uri: str
-    position: T.Position = attrs.field(factory=lambda: T.Position(0, 0))
-
-
-@attrs.define
-class OptionGraphRequest:
-    id: int | str
-    params: OptionGraphParams
-    method: str = OPTION_GRAPH
-    jsonrpc: str = "2.0"
-
-
-class _Unreadable:
-    """A request whose parameters do not have the protocol's shape (answered with an error)."""
-
-    def __init__(self, msg_id, method: str, reason: str):
-        self.id, self.method, self.reason = msg_id, method, reason
-
-
-class _Protocol(LanguageServerProtocol):
-    """pygls' protocol, plus an error response for requests it cannot structure (pygls only logs
-    those, and the client would wait for an answer for ever)."""
-
-    def get_message_type(self, method: str):
-        return OptionGraphRequest if method == OPTION_GRAPH else super().get_message_type(method)
-
-    def structure_message(self, data):
-        try:
-            return super().structure_message(data)
-        except JsonRpcException as exc:
-            if isinstance(data, dict) and "jsonrpc" in data and "id" in data and "method" in data:
-                cause = exc.__cause__
-                if isinstance(cause, cattrs.ClassValidationError):
-                    reason = "; ".join(cattrs.transform_error(cause, path="params")[:3])
-                else:
-                    reason = str(cause or exc)
-                return _Unreadable(data["id"], str(data["method"]), reason)
-            raise
-
-    def handle_message(self, message):
-        if isinstance(message, _Unreadable):
-            self._send_response(message.id, None, T.ResponseError(
-                code=T.ErrorCodes.InvalidParams,
-                message=f"invalid parameters for {message.method}: {message.reason}"))
-            return
-        super().handle_message(message)
-
-
 class XabslLanguageServer(LanguageServer):
     """The server state: the compilations of the open documents."""
 
     def __init__(self, agents_file: Path | None = None):
-        super().__init__("xabsl", __version__, protocol_cls=_Protocol,
+        super().__init__("xabsl", __version__, protocol_cls=Protocol,
                          text_document_sync_kind=T.TextDocumentSyncKind.Incremental)
         self.projects = Projects(agents_file)
         self.uris: dict[Path, str] = {}        # the URI the client uses for each open document
@@ -132,9 +76,9 @@ class XabslLanguageServer(LanguageServer):
     def uri_of(self, path: Path) -> str:
         return self.uris.get(path) or uris.from_fs_path(str(path))
 
-    def location(self, decl_or_span) -> T.Location:
+    def location(self, decl_or_span, analysis: Analysis) -> T.Location:
         span = getattr(decl_or_span, "name_span", decl_or_span)
-        return T.Location(self.uri_of(span.file), self.positions(span.file).span_range(span))
+        return T.Location(self.uri_of(span.file), self.positions(span.file, analysis).span_range(span))
 
     def positions(self, path: Path, analysis: Analysis | None = None) -> TextPositions:
         return self.projects.positions(path, self.encoding, analysis)
@@ -177,37 +121,22 @@ class XabslLanguageServer(LanguageServer):
             if path is not None:
                 by_file.setdefault(Path(path), []).append(diag)
         files = list(analysis.sources)
-        cache: dict[Path, TextPositions] = {}
 
         def positions_of(path: Path) -> TextPositions:
-            if path not in cache:
-                cache[path] = self.positions(path, analysis)
-            return cache[path]
+            return self.positions(path, analysis)
 
         open_here = {p for p in self.projects.buffers if p in analysis.sources}
-        for path in project.published | set(by_file) | open_here:
+        sent = {}
+        for path in set(project.published) | set(by_file) | open_here:
             lsp = [to_lsp(d, positions_of(path), files, positions_of, self.uri_of) for d in by_file.get(path, [])]
             document = self.workspace.text_documents.get(self.uris.get(path, ""))
-            self.text_document_publish_diagnostics(T.PublishDiagnosticsParams(
-                uri=self.uri_of(path), diagnostics=lsp, version=document.version if document else None))
-        project.published = set(by_file)
-
-
-def _guarded(handler):
-    """Turn an unexpected exception into an internal-error response without a traceback."""
-    @functools.wraps(handler)
-    def run(params):
-        try:
-            return handler(params)
-        except RenameRefused as exc:
-            raise JsonRpcException(code=T.LSPErrorCodes.RequestFailed, message=str(exc)) from None
-        except JsonRpcException:
-            raise
-        except Exception as exc:
-            logger.exception("%s failed", handler.__name__)
-            raise JsonRpcInternalError(message=f"xabsl: internal error in {handler.__name__}: "
-                                               f"{type(exc).__name__}: {exc} (please report)") from None
-    return run
+            version = document.version if document else None
+            if project.published.get(path) != (version, lsp):   # unchanged files are not sent again
+                self.text_document_publish_diagnostics(T.PublishDiagnosticsParams(
+                    uri=self.uri_of(path), diagnostics=lsp, version=version))
+            if lsp or document:
+                sent[path] = (version, lsp)
+        project.published = sent
 
 
 def _snippet(text: str) -> str:
@@ -272,7 +201,7 @@ def create_server(agents_file: Path | None = None) -> XabslLanguageServer:
     # -- requests at a position ------------------------------------------------------------------
 
     @server.feature(T.TEXT_DOCUMENT_COMPLETION, T.CompletionOptions(trigger_characters=["@", ".", "(", ","]))
-    @_guarded
+    @guarded
     def completion(params: T.CompletionParams):
         path, analysis, offset = server.at(params.text_document.uri, params.position)
         text = server.projects.text(path, analysis)
@@ -288,7 +217,7 @@ def create_server(agents_file: Path | None = None) -> XabslLanguageServer:
         return T.CompletionList(is_incomplete=False, items=items)
 
     @server.feature(T.TEXT_DOCUMENT_HOVER)
-    @_guarded
+    @guarded
     def hover(params: T.HoverParams):
         path, analysis, offset = server.at(params.text_document.uri, params.position)
         target = analysis.target_at(path, offset)
@@ -303,30 +232,30 @@ def create_server(agents_file: Path | None = None) -> XabslLanguageServer:
                        range=server.positions(path, analysis).span_range(span))
 
     @server.feature(T.TEXT_DOCUMENT_SIGNATURE_HELP, T.SignatureHelpOptions(trigger_characters=["(", ","]))
-    @_guarded
+    @guarded
     def signature(params: T.SignatureHelpParams):
         path, analysis, offset = server.at(params.text_document.uri, params.position)
         return signature_help(analysis, server.projects.text(path, analysis), offset)
 
     @server.feature(T.TEXT_DOCUMENT_DEFINITION)
-    @_guarded
+    @guarded
     def definition(params: T.DefinitionParams):
         path, analysis, offset = server.at(params.text_document.uri, params.position)
         span = analysis.definition_at(path, offset)
-        return server.location(span) if span is not None else None
+        return server.location(span, analysis) if span is not None else None
 
     @server.feature(T.TEXT_DOCUMENT_REFERENCES)
-    @_guarded
+    @guarded
     def references(params: T.ReferenceParams):
         path, analysis, offset = server.at(params.text_document.uri, params.position)
         spans = analysis.references_at(path, offset)
         if spans and not params.context.include_declaration:
             spans = spans[1:]
         unique = {(s.file, s.start): s for s in spans}
-        return [server.location(s) for s in unique.values()]
+        return [server.location(s, analysis) for s in unique.values()]
 
     @server.feature(T.TEXT_DOCUMENT_PREPARE_RENAME)
-    @_guarded
+    @guarded
     def prepare_rename(params: T.PrepareRenameParams):
         path, analysis, offset = server.at(params.text_document.uri, params.position)
         target = analysis.target_at(path, offset)
@@ -340,7 +269,7 @@ def create_server(agents_file: Path | None = None) -> XabslLanguageServer:
         return T.PrepareRenamePlaceholder(server.positions(path, analysis).range(start, end), target.name)
 
     @server.feature(T.TEXT_DOCUMENT_RENAME, T.RenameOptions(prepare_provider=True))
-    @_guarded
+    @guarded
     def rename(params: T.RenameParams):
         path, analysis, offset = server.at(params.text_document.uri, params.position)
         plan = plan_rename(analysis, path, offset, params.new_name, lambda p: server.projects.text(p, analysis))
@@ -364,7 +293,7 @@ def create_server(agents_file: Path | None = None) -> XabslLanguageServer:
 
     @server.feature(T.TEXT_DOCUMENT_CODE_ACTION,
                     T.CodeActionOptions(code_action_kinds=[T.CodeActionKind.QuickFix]))
-    @_guarded
+    @guarded
     def code_action(params: T.CodeActionParams):
         path, _, analysis = server.document(params.text_document.uri)
         positions = server.positions(path, analysis)
@@ -381,33 +310,34 @@ def create_server(agents_file: Path | None = None) -> XabslLanguageServer:
     # -- whole-document requests -------------------------------------------------------------------
 
     @server.feature(T.TEXT_DOCUMENT_DOCUMENT_SYMBOL)
-    @_guarded
+    @guarded
     def document_symbol(params: T.DocumentSymbolParams):
         path, _, analysis = server.document(params.text_document.uri)
         return document_symbols(analysis, path, server.positions(path, analysis))
 
     @server.feature(T.WORKSPACE_SYMBOL)
-    @_guarded
+    @guarded
     def workspace_symbol(params: T.WorkspaceSymbolParams):
         found = []
         for project in list(server.projects.projects.values()):
-            found += workspace_symbols(project.analysis(), params.query, server.location)
+            analysis = project.analysis()
+            found += workspace_symbols(analysis, params.query, lambda decl: server.location(decl, analysis))
         return found
 
     @server.feature(T.TEXT_DOCUMENT_SEMANTIC_TOKENS_FULL, LEGEND)
-    @_guarded
+    @guarded
     def tokens(params: T.SemanticTokensParams):
         path, _, analysis = server.document(params.text_document.uri)
         return T.SemanticTokens(data=semantic_tokens(analysis, path, server.positions(path, analysis)))
 
     @server.feature(T.TEXT_DOCUMENT_FOLDING_RANGE)
-    @_guarded
+    @guarded
     def folding(params: T.FoldingRangeParams):
         path, _, analysis = server.document(params.text_document.uri)
         return folding_ranges(analysis, path)
 
     @server.feature(T.TEXT_DOCUMENT_FORMATTING)
-    @_guarded
+    @guarded
     def formatting(params: T.DocumentFormattingParams):
         """The canonical layout of `xabsl fmt`, as one edit of the whole document."""
         path, _, analysis = server.document(params.text_document.uri)
@@ -427,7 +357,7 @@ def create_server(agents_file: Path | None = None) -> XabslLanguageServer:
         return [T.TextEdit(positions.range(0, len(positions.text)), result.text)]
 
     @server.feature(OPTION_GRAPH)
-    @_guarded
+    @guarded
     def graph(params: OptionGraphParams):
         """The option graph of the option at a position (the VS Code extension's webview)."""
         path, _, analysis = server.document(params.uri)
