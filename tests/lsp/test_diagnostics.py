@@ -125,3 +125,26 @@ def test_utf8_positions_when_the_client_asks_for_them(behavior):
         assert diag["range"]["start"]["character"] == len(line[:line.index("arived")].encode("utf-8"))
     finally:
         assert client.close() == 0
+
+
+def test_a_file_changed_on_disk_is_read_again(server, behavior):
+    """A file that is not open changes on disk; the client's file watcher says so."""
+    path = behavior / "Options/go_to_ball.xabsl"
+    uri = server.open(path)
+    assert server.diagnostics(uri, 1) == []
+    symbols = behavior / "Symbols/soccer_symbols.xabsl"
+    symbols.write_text(symbols.read_text().replace("ball.seen", "ball.visible"))
+    server.notify("workspace/didChangeWatchedFiles", {"changes": [{"uri": symbols.as_uri(), "type": 2}]})
+    diags = server.diagnostics(uri)
+    assert {d["code"] for d in diags} == {"X5552"} and all("ball.seen" in d["message"] for d in diags)
+
+
+def test_an_unreachable_state_is_a_warning_drawn_faded(server, behavior):
+    path = behavior / "Options/go_to_ball.xabsl"
+    text = path.read_text()
+    lonely = text.replace("  target state arrived {", "  state lonely {\n    action {\n    }\n  }\n\n  target state arrived {")
+    uri = server.open(path, lonely)
+    [diag] = server.diagnostics(uri, 1)
+    assert diag["code"] == "XB204" and diag["severity"] == 2   # warning
+    assert diag["tags"] == [1]                                  # Unnecessary
+    assert text_at(lonely, diag["range"]) == "lonely"

@@ -119,3 +119,12 @@ def test_nothing_to_rename_is_an_error(server, behavior):
     with pytest.raises(ResponseError) as refused:
         _rename(server, behavior / "Options/go_to_ball.xabsl", "decision", 2, "x")
     assert "nothing that can be renamed" in refused.value.message
+
+
+def test_rename_a_namespace_renames_its_file_too(server, behavior):
+    edit = _rename(server, behavior / "Symbols/soccer_symbols.xabsl", "namespace soccer_symbols", 12, "match_symbols")
+    assert edit["documentChanges"][-1]["newUri"] == (behavior / "Symbols/match_symbols.xabsl").as_uri()
+    apply_workspace_edit(edit)
+    assert 'include "Symbols/match_symbols.xabsl";' in (behavior / "agents.xabsl").read_text()
+    result = check(behavior)
+    assert result.returncode == 0, result.stdout

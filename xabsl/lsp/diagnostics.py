@@ -13,10 +13,13 @@ from typing import Callable
 
 from lsprotocol import types as T
 
+from .. import diagnostics as D
 from ..diagnostics import Diagnostic, Severity
 from .positions import TextPositions
 
 SOURCE = "xabsl"
+# Code that can never run: editors draw it faded.
+_UNNECESSARY = {D.UNREACHABLE_STATE, D.UNREACHABLE_OPTION, D.DEAD_BRANCH}
 _LOCATION = re.compile(r"([^\s`'\"]+\.[xy]absl):(\d+):(\d+)")
 
 
@@ -51,5 +54,6 @@ def to_lsp(diag: Diagnostic, positions: TextPositions, files: list[Path],
         code=diag.code,
         source=SOURCE,
         related_information=_related(diag, files, positions_of, uri_of) or None,
+        tags=[T.DiagnosticTag.Unnecessary] if diag.code in _UNNECESSARY else None,
         data={"name": diag.name, "hints": list(diag.hints)},
     )
