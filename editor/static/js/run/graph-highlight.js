@@ -1,0 +1,51 @@
+// @ts-check
+// The running game on the IDE's graphs: the class `sim-active` on the node of the active state in
+// the option graph (when the shown option is on the selected robot's active path) and on every
+// option of that path in the call graph. Only classes change, so a graph is never laid out again
+// to highlight; a graph drawn anew (another option, an edit) is highlighted again by itself.
+// With `follow` on, the pane scrolls the active node into view when it changes.
+
+export class GraphHighlight {
+  /** @param {HTMLElement} optionGraph @param {HTMLElement} callGraph */
+  constructor(optionGraph, callGraph) {
+    this.optionGraph = optionGraph;
+    this.callGraph = callGraph;
+    /** @type {[string, string][]} [option, state] in pre-order */
+    this.path = [];
+    this.follow = false;
+    this._key = "";
+    const again = () => { this._key = ""; this._apply(); };
+    for (const el of [optionGraph, callGraph]) new MutationObserver(again).observe(el, { childList: true });
+  }
+
+  /** @param {[string, string][]} path */
+  set(path) {
+    this.path = path;
+    this._apply();
+  }
+
+  /** The option the option graph shows (Graphviz writes the graph's id on its top group). */
+  shownOption() {
+    const id = this.optionGraph.querySelector("svg g.graph")?.id ?? "";
+    return id.startsWith("option_graph_") ? id.slice("option_graph_".length) : null;
+  }
+
+  _apply() {
+    const shown = this.shownOption();
+    const state = this.path.find(([option]) => option === shown)?.[1] ?? null;
+    const key = `${shown}|${state}|${this.path.map(([o]) => o).join(",")}`;
+    if (key === this._key) return;
+    this._key = key;
+    for (const el of [this.optionGraph, this.callGraph]) {
+      el.querySelectorAll(".sim-active").forEach((n) => n.classList.remove("sim-active"));
+    }
+    if (state !== null) {
+      const node = this.optionGraph.querySelector(`g.node[id="${CSS.escape(`state_${state}`)}"]`);
+      node?.classList.add("sim-active");
+      if (node && this.follow) node.scrollIntoView({ block: "nearest", inline: "nearest" });
+    }
+    for (const [option] of this.path) {
+      this.callGraph.querySelector(`g.node[id="${CSS.escape(`option_${option}`)}"]`)?.classList.add("sim-active");
+    }
+  }
+}

@@ -1,0 +1,280 @@
+// @ts-check
+// The run view: the project's behavior playing in the simulation, in the bottom panel's
+// Simulation tab. It owns the simulation channel and wires the field, the controls, the
+// inspector, the timeline and the graph highlighting; it shows only what the newest frame says
+// (every frame is a full snapshot tagged with the behavior's hash, and a frame of another hash
+// than the table's is not drawn).
+import { h } from "../dom.js";
+import { RunChannel } from "./run-channel.js";
+import { FieldView } from "./field-view.js";
+import { GraphHighlight } from "./graph-highlight.js";
+import { clock, renderTeam, renderTree, Watches } from "./inspector.js";
+
+/** @type {[string, string][]} */
+const SPEEDS = [["0.1", "0.1\u00d7"], ["0.25", "0.25\u00d7"], ["0.5", "0.5\u00d7"], ["1", "1\u00d7"], ["2", "2\u00d7"],
+  ["5", "5\u00d7"], ["10", "10\u00d7"], ["0", "max"]];
+/** @type {[string, string][]} */
+const OPPONENTS = [["ball_chaser", "ball chaser"], ["self", "this behavior"], ["walk_to_ball", "walk to ball"], ["stand", "standing"]];
+const GAME_STATES = ["initial", "ready", "set", "playing", "finished"];
+
+/** @param {string} id */
+const $ = (id) => /** @type {HTMLElement} */ (document.getElementById(id));
+
+/** @param {string} tag @param {string} testid @param {Record<string, any>} props @param {...any} children */
+const hook = (tag, testid, props, ...children) => h(tag, { ...props, "data-testid": testid }, ...children);
+
+/** @param {[string, string][]} items @param {Record<string, any>} props */
+function select(items, props) {
+  return /** @type {HTMLSelectElement} */ (h("select", props, ...items.map(([value, label]) => h("option", { value }, label))));
+}
+
+class RunView {
+  /** @param {HTMLElement} panel */
+  constructor(panel) {
+    /** @type {any} the behavior table of the run */
+    this.table = null;
+    /** @type {any} the newest frame */
+    this.frame = null;
+    /** @type {number|null} */
+    this.robot = null;
+    this.showReps = false;
+    this.agent = select([["", "agent"]], { title: "the agent of team blue (this behavior)", "data-testid": "sim-agent" });
+    this.opponent = select(OPPONENTS, { title: "team red", "data-testid": "sim-opponent" });
+    this.seed = /** @type {HTMLInputElement} */ (h("input", { type: "number", value: "1", min: "0", class: "run-seed", title: "seed" }));
+    this.play = hook("button", "sim-play", { title: "play / pause (the game runs at the chosen speed)", onclick: () => this.toggle() }, "Play");
+    this.speed = select(SPEEDS, { title: "speed", "data-testid": "sim-speed" });
+    this.speed.value = "1";
+    this.speed.addEventListener("change", () => this.command("speed", { speed: Number(this.speed.value) }));
+    this.time = hook("span", "sim-time", { class: "run-time", title: "simulated time" }, "0:00");
+    this.score = hook("span", "sim-score", { class: "run-score" }, "0 : 0");
+    this.gameState = hook("span", "sim-state", { class: "run-game-state" }, "");
+    this.kickoff = select([["blue", "kick-off blue"], ["red", "kick-off red"]], { title: "the team that kicks off" });
+    this.penalize = hook("button", "sim-penalize", { title: "penalise the selected robot (or bring it back)", disabled: true,
+      onclick: () => this._penalize() }, "Penalise");
+    this.message = h("span", { class: "run-message", role: "status" }, "");
+    const toolbar = h("div", { class: "run-toolbar" },
+      this.agent, h("span", {}, "vs"), this.opponent, this.seed,
+      hook("button", "sim-start", { title: "a new run with these teams", onclick: () => this.start() }, "New run"),
+      h("span", { class: "run-sep" }),
+      this.play,
+      hook("button", "sim-step", { title: "one frame (32 ms)", onclick: () => this.command("step", { frames: 1 }) }, "Step"),
+      this.speed, this.time, this.score, this.gameState,
+      h("span", { class: "run-sep" }),
+      ...GAME_STATES.map((s) => hook("button", `sim-gc-${s}`, { class: "gc", title: `game controller: ${s}`,
+        onclick: () => this.command("game_state", { state: s, kickoff: this.kickoff.value }) }, s)),
+      this.kickoff, this.penalize, this.message);
+    this.canvas = /** @type {HTMLCanvasElement} */ (hook("canvas", "sim-field", { class: "run-field" }));
+    this.field = new FieldView(this.canvas, {
+      onSelect: (robot) => this.selectRobot(robot),
+      onDragStart: () => { if (this.frame?.playing) this.command("pause"); },
+      onPlace: (target, at) => {
+        const where = { x: Math.round(at.x), y: Math.round(at.y) };
+        if (target.kind === "ball") this.command("place_ball", where);
+        else this.command("place_robot", { robot: target.robot, ...where });
+      },
+    });
+    this.robotTitle = h("div", { class: "run-robot-title" }, "no robot selected");
+    this.tree = hook("div", "activation-tree", { class: "activation-tree" });
+    this.team = hook("div", "sim-team", { class: "run-team" });
+    this.watchList = h("div", { class: "watch-list" });
+    this.watches = new Watches(this.watchList, {
+      onChange: () => this._sendSelection(),
+      onOverride: (kind, symbol, value) => {
+        if (this.robot !== null) this.command("override", { robot: this.robot, kind, symbol, value });
+      },
+    });
+    this.watchInput = /** @type {HTMLInputElement} */ (h("input", { type: "text", list: "run-symbols", class: "watch-add",
+      placeholder: "watch a symbol", "aria-label": "watch a symbol", "data-testid": "sim-watch-add" }));
+    this.watchInput.addEventListener("keydown", (e) => { if (e.key === "Enter") this._addWatch(); });
+    this.symbols = h("datalist", { id: "run-symbols" });
+    this.solutions = h("div", { class: "run-solutions" });
+    this.reps = h("pre", { class: "run-reps" });
+    const repsBox = h("details", { class: "run-reps-box" }, h("summary", {}, "Representations"), this.reps);
+    repsBox.addEventListener("toggle", () => { this.showReps = /** @type {HTMLDetailsElement} */ (repsBox).open; this._sendSelection(); });
+    this.follow = /** @type {HTMLInputElement} */ (h("input", { type: "checkbox" }));
+    this.follow.addEventListener("change", () => { this.highlight.follow = this.follow.checked; });
+    const inspector = h("div", { class: "run-inspector" },
+      h("div", { class: "run-inspector-head" }, this.robotTitle,
+        h("label", { title: "graphs scroll to the active node" }, this.follow, " follow")),
+      this.tree, h("div", { class: "pane-title" }, "Team"), this.team,
+      h("div", { class: "pane-title" }, "Watches"), h("div", { class: "watch-bar" }, this.watchInput, this.symbols), this.watchList,
+      h("div", { class: "pane-title" }, "Solutions"), this.solutions, repsBox);
+    this.timeline = /** @type {HTMLInputElement} */ (hook("input", "sim-timeline", { type: "range", min: "0", max: "0", value: "0",
+      class: "run-timeline-range", "aria-label": "timeline" }));
+    this.timeline.addEventListener("input", () => this._seek());
+    this.frameLabel = h("span", { class: "run-frame-label" }, "");
+    panel.replaceChildren(h("div", { class: "run-view" }, toolbar,
+      h("div", { class: "run-body" }, this.canvas, inspector),
+      h("div", { class: "run-timeline" }, this.timeline, this.frameLabel)));
+    this.highlight = new GraphHighlight($("option-graph"), $("call-graph"));
+    this.channel = new RunChannel({
+      onOpen: () => this.start(),
+      onClose: () => this._status("disconnected"),
+      onMessage: (m) => this._onMessage(m),
+    });
+    // the bandwidth benchmark reads the bytes received
+    /** @type {any} */ (window).xabslRun = this;
+  }
+
+  // -- commands ---------------------------------------------------------------------------------
+  /** @param {string} type @param {object} [fields] */
+  async command(type, fields = {}) {
+    try {
+      const result = await this.channel.request(type, fields);
+      this._status("");
+      return result;
+    } catch (error) {
+      const e = /** @type {any} */ (error);
+      this._status(`${type}: ${e.message}`, e.diagnostics);
+      return null;
+    }
+  }
+
+  async start() {
+    const result = await this.command("start", { agent: this.agent.value || null, opponent: this.opponent.value,
+      seed: Number(this.seed.value) || 0 });
+    if (!result) return;
+    const chosen = this.agent.value;
+    this.agent.replaceChildren(...result.agents.map((/** @type {string} */ a) => h("option", { value: a }, a)));
+    this.agent.value = chosen && result.agents.includes(chosen) ? chosen : result.agents[0] ?? "";
+    await this.command("speed", { speed: Number(this.speed.value) });
+    this._sendSelection();
+  }
+
+  toggle() {
+    this.command(this.frame?.playing ? "pause" : "play");
+  }
+
+  /** @param {number|null} robot */
+  selectRobot(robot) {
+    this.robot = robot;
+    this.field.selected = robot;
+    this.watches.clear();
+    this._sendSelection();
+    this._renderInspector();
+  }
+
+  _sendSelection() {
+    if (!this.channel.isOpen || !this.table) return;
+    this.command("select", { robots: this.robot === null ? [] : [this.robot], inputs: this.watches.inputs(),
+      outputs: this.watches.outputs(), reps: this.showReps });
+  }
+
+  _addWatch() {
+    const text = this.watchInput.value.trim();
+    const team = this._teamTable();
+    if (!team || !text) return;
+    const kind = team.inputs.includes(text) ? "input" : team.outputs.includes(text) ? "output" : null;
+    if (!kind) { this._status(`no input or output symbol ${text} in this behavior`); return; }
+    this.watches.add(kind, text);
+    this.watchInput.value = "";
+  }
+
+  _penalize() {
+    if (this.robot === null || !this.frame) return;
+    const penalized = !!(this.frame.robots[this.robot][4] & 1);
+    this.command("penalize", { robot: this.robot, penalized: !penalized });
+  }
+
+  _seek() {
+    this.command("seek", { frame: Number(this.timeline.value) });
+  }
+
+  /** @param {string} text @param {string} [diagnostics] */
+  _status(text, diagnostics) {
+    this.message.textContent = text;
+    this.message.title = diagnostics ?? "";
+    this.message.classList.toggle("error", !!text);
+  }
+
+  // -- messages ---------------------------------------------------------------------------------
+  /** @param {any} message */
+  _onMessage(message) {
+    if (message.type === "run") {
+      this.table = message;
+      this.field.setTable(message);
+      this.frame = null;
+      this.watches.clear();
+      if (this.robot !== null && this.robot >= message.robots.length) this.selectRobot(null);
+      this.symbols.replaceChildren(...message.teams.flatMap((/** @type {any} */ t) => [...t.inputs, ...t.outputs])
+        .filter((/** @type {string} */ s, /** @type {number} */ i, /** @type {string[]} */ all) => all.indexOf(s) === i)
+        .map((/** @type {string} */ s) => h("option", { value: s })));
+    } else if (message.type === "frame") {
+      if (!this.table || message.hash !== this.table.hash) return;   // a frame of another behavior
+      this.frame = message;
+      this.field.setFrame(message, message.playing);
+      this._renderFrame();
+    } else if (message.type === "paused") {
+      if (message.reason === "error") this._status(`the simulation stopped: ${message.error}`);
+    } else if (message.type === "error") {
+      this._status(message.error);
+    }
+  }
+
+  _teamTable() {
+    if (!this.table) return null;
+    const robot = this.robot ?? 0;
+    return this.table.teams.find((/** @type {any} */ t) => t.team === this.table.robots[robot].team);
+  }
+
+  _renderFrame() {
+    const f = this.frame;
+    this.time.textContent = clock(f.t_ms);
+    this.score.textContent = `${f.game.score[0]} : ${f.game.score[1]}`;
+    this.gameState.textContent = `${f.game.state}${f.game.state === "playing" ? "" : ` (kick-off ${f.game.kickoff})`}, half ${f.game.half}`;
+    this.play.textContent = f.playing ? "Pause" : "Play";
+    this.play.classList.toggle("active", f.playing);
+    this.timeline.min = String(f.first);
+    this.timeline.max = String(f.last);
+    if (document.activeElement !== this.timeline) this.timeline.value = String(f.frame);
+    this.frameLabel.textContent = `frame ${f.frame} of ${f.last}`;
+    this._renderInspector();
+  }
+
+  _renderInspector() {
+    const f = this.frame, table = this.table, robot = this.robot;
+    this.penalize.toggleAttribute("disabled", robot === null);
+    if (!f || !table || robot === null) {
+      this.robotTitle.textContent = "no robot selected";
+      renderTree(this.tree, undefined, { onOption: () => {} });
+      this.team.replaceChildren();
+      this.highlight.set([]);
+      return;
+    }
+    const info = table.robots[robot];
+    const penalized = f.robots[robot][4] & 1;
+    this.robotTitle.textContent = `${info.team} ${info.number}${penalized ? " (penalised)" : ""}`;
+    this.penalize.textContent = penalized ? "Unpenalise" : "Penalise";
+    const detail = f.detail?.[String(robot)];
+    renderTree(this.tree, detail?.tree, { onOption: () => {} });
+    renderTeam(this.team, table, f, robot, (r) => this.selectRobot(r));
+    this.watches.update(f.frame, detail?.watch, detail?.overrides);
+    this._renderSolutions(detail?.solutions);
+    this.reps.textContent = detail?.representations ? JSON.stringify(detail.representations, null, 1) : "";
+    const team = this._teamTable();
+    const path = f.active[robot] ?? [];
+    /** @type {[string, string][]} */
+    const named = [];
+    for (let i = 0; i + 1 < path.length; i += 2) named.push([team.options[path[i]], team.states[path[i]][path[i + 1]]]);
+    this.highlight.set(named);
+  }
+
+  /** @param {Record<string, string>|undefined} active */
+  _renderSolutions(active) {
+    if (!active || !this.table) { this.solutions.replaceChildren(); return; }
+    const key = JSON.stringify(active);
+    if (this.solutions.dataset.key === key) return;
+    this.solutions.dataset.key = key;
+    this.solutions.replaceChildren(...Object.entries(this.table.modules)
+      .filter(([, names]) => /** @type {string[]} */ (names).length > 1)
+      .map(([module, names]) => {
+        const choice = select(/** @type {string[]} */ (names).map((n) => [n, n]), { "aria-label": module, dataset: { module } });
+        choice.value = active[module];
+        choice.addEventListener("change", () => this.command("solution", { robot: this.robot, module, solution: choice.value }));
+        return h("label", { class: "solution" }, h("span", {}, module), choice);
+      }));
+  }
+}
+
+const panel = document.getElementById("panel-simulation");
+if (panel) new RunView(panel);

@@ -1,0 +1,213 @@
+"""The run view in real Chromium against a real `xabsl edit` and simulation: play, step, speed,
+the field, drag to place, game-controller buttons, inspection, graph highlighting, watches,
+overrides, solutions and the timeline."""
+from __future__ import annotations
+
+import re
+
+import pytest
+
+pytestmark = pytest.mark.browser
+
+
+def open_run_view(page):
+    page.click("button[data-panel=simulation]")
+    page.wait_for_selector("[data-testid=sim-field]")
+    # the first run starts by itself; its first frame shows the time
+    page.wait_for_function("() => window.xabslRun && window.xabslRun.frame !== null", timeout=20000)
+
+
+def frame(page) -> dict:
+    return page.evaluate("() => window.xabslRun.frame")
+
+
+def field_point(page, x_mm: float, y_mm: float) -> tuple[float, float]:
+    """Page coordinates of a field position (the canvas fits the carpet, y up)."""
+    return tuple(page.evaluate("""([x, y]) => {
+        const view = window.xabslRun.field, c = view._scale();
+        return [c.rect.left + c.cx + x * c.s, c.rect.top + c.cy - y * c.s];
+    }""", [x_mm, y_mm]))
+
+
+def robot_xy(page, robot: int) -> tuple[float, float]:
+    r = frame(page)["robots"][robot]
+    return r[0], r[1]
+
+
+def test_play_runs_the_clock_and_pause_stops_it(ide_page):
+    page = ide_page
+    open_run_view(page)
+    assert page.text_content("[data-testid=sim-time]") == "0:00"
+    page.click("[data-testid=sim-play]")
+    page.wait_for_function("() => document.querySelector('[data-testid=sim-time]').textContent >= '0:02'",
+                           timeout=15000)
+    assert page.text_content("[data-testid=sim-play]") == "Pause"
+    page.click("[data-testid=sim-play]")
+    page.wait_for_function("() => !window.xabslRun.frame.playing")
+    stopped = frame(page)["frame"]
+    page.wait_for_timeout(400)
+    assert frame(page)["frame"] == stopped
+    assert re.fullmatch(r"\d+:\d\d", page.text_content("[data-testid=sim-time]"))
+    # the field is drawn on every animation frame
+    draws = page.evaluate("() => window.xabslRun.field.draws")
+    page.wait_for_timeout(300)
+    assert page.evaluate("() => window.xabslRun.field.draws") > draws + 5
+
+
+def test_step_advances_one_frame_and_speed_changes_the_pace(ide_page):
+    page = ide_page
+    open_run_view(page)
+    page.click("[data-testid=sim-step]")
+    page.wait_for_function("() => window.xabslRun.frame.frame === 1")
+    page.click("[data-testid=sim-step]")
+    page.wait_for_function("() => window.xabslRun.frame.frame === 2")
+    page.select_option("[data-testid=sim-speed]", "5")
+    page.wait_for_function("() => window.xabslRun.frame.speed === 5 || true")
+    page.click("[data-testid=sim-play]")
+    page.wait_for_timeout(1000)
+    page.click("[data-testid=sim-play]")
+    page.wait_for_function("() => !window.xabslRun.frame.playing")
+    # 1 s at 5x is about 156 frames; well above what 1x would give (31)
+    assert frame(page)["frame"] > 80, frame(page)["frame"]
+
+
+def test_dragging_the_ball_and_a_robot_places_them(ide_page):
+    page = ide_page
+    open_run_view(page)
+    bx, by = field_point(page, 0, 0)
+    tx, ty = field_point(page, 1500, 800)
+    page.mouse.move(bx, by)
+    page.mouse.down()
+    page.mouse.move((bx + tx) / 2, (by + ty) / 2, steps=4)
+    page.mouse.move(tx, ty, steps=4)
+    page.mouse.up()
+    page.wait_for_function("() => Math.abs(window.xabslRun.frame.ball[0] - 1500) < 40")
+    ball = frame(page)["ball"]
+    assert abs(ball[1] - 800) < 40
+    rx, ry = robot_xy(page, 0)
+    sx, sy = field_point(page, rx, ry)
+    dx, dy = field_point(page, -1000, -300)
+    page.mouse.move(sx, sy)
+    page.mouse.down()
+    page.mouse.move(dx, dy, steps=6)
+    page.mouse.up()
+    page.wait_for_function("() => Math.abs(window.xabslRun.frame.robots[0][0] + 1000) < 40")
+    assert abs(robot_xy(page, 0)[1] + 300) < 40
+    assert frame(page)["playing"] is False
+
+
+def test_game_controller_buttons_and_penalising_the_selected_robot(ide_page):
+    page = ide_page
+    open_run_view(page)
+    page.select_option(".run-toolbar select[title='the team that kicks off']", "red")
+    page.click("[data-testid=sim-gc-playing]")
+    page.wait_for_function("() => window.xabslRun.frame.game.state === 'playing'")
+    assert page.text_content("[data-testid=sim-state]").startswith("playing")
+    assert frame(page)["game"]["kickoff"] == "red"
+    rx, ry = robot_xy(page, 5)
+    page.mouse.click(*field_point(page, rx, ry))
+    page.wait_for_function("() => window.xabslRun.robot === 5")
+    page.click("[data-testid=sim-penalize]")
+    page.wait_for_function("() => (window.xabslRun.frame.robots[5][4] & 1) === 1")
+    assert "penalised" in page.text_content(".run-robot-title")
+
+
+def test_clicking_a_robot_shows_its_activation_tree_team_and_lights_the_graphs(ide_page):
+    page = ide_page
+    open_run_view(page)
+    page.click("[data-testid=sim-gc-playing]")
+    page.click("[data-testid=sim-step]")
+    rx, ry = robot_xy(page, 1)
+    page.mouse.click(*field_point(page, rx, ry))
+    page.wait_for_function("() => window.xabslRun.robot === 1")
+    tree = page.locator("[data-testid=activation-tree] .tree-node")
+    tree.first.wait_for()
+    assert tree.first.get_attribute("data-name") == "play_soccer"
+    root_state = tree.first.get_attribute("data-state")
+    assert root_state
+    # all robots of team blue, side by side
+    assert page.locator("[data-testid=sim-team] .team-robot").count() == 4
+    # open the root option's file: its graph lights the active state, and nothing else
+    page.click(".tree li.file >> text=play_soccer.xabsl")
+    page.wait_for_selector("#option-graph svg g.node")
+    active = page.locator("#option-graph g.node.sim-active")
+    active.wait_for()
+    assert active.count() == 1 and active.get_attribute("id") == f"state_{root_state}"
+    renders = page.get_attribute("#option-graph", "data-renders")
+    for _ in range(5):
+        page.click("[data-testid=sim-step]")
+    page.wait_for_function("() => window.xabslRun.frame.frame >= 6")
+    assert page.get_attribute("#option-graph", "data-renders") == renders   # never laid out again
+    # the call graph lights the whole active path
+    page.click(".graph-toolbar button[data-view=agents]")
+    page.wait_for_selector("#call-graph g.node.sim-active")
+    lit = {el.get_attribute("id") for el in page.locator("#call-graph g.node.sim-active").all()}
+    path = {f"option_{n.get_attribute('data-name')}" for n in tree.all()
+            if "option" in (n.get_attribute("class") or "")}
+    assert lit == path
+
+
+def test_watches_show_values_with_sparklines_and_an_override_forces_a_symbol(ide_page):
+    page = ide_page
+    open_run_view(page)
+    page.click("[data-testid=sim-gc-playing]")
+    rx, ry = robot_xy(page, 1)
+    page.mouse.click(*field_point(page, rx, ry))
+    page.wait_for_function("() => window.xabslRun.robot === 1")
+    page.fill("[data-testid=sim-watch-add]", "ball.distance")
+    page.press("[data-testid=sim-watch-add]", "Enter")
+    page.fill("[data-testid=sim-watch-add]", "head.control_mode")
+    page.press("[data-testid=sim-watch-add]", "Enter")
+    for _ in range(4):
+        page.click("[data-testid=sim-step]")
+    row = page.locator(".watch[data-key='in:ball.distance']")
+    page.wait_for_function("() => window.xabslRun.watches.history.get('in:ball.distance')?.length >= 3")
+    assert row.locator(".watch-value").text_content() not in ("", "\u2014")
+    row.locator(".watch-force").fill("77")
+    row.locator(".watch-force").press("Enter")
+    page.wait_for_function("() => window.xabslRun.frame.detail['1'].overrides.inputs['ball.distance'] === 77")
+    page.click("[data-testid=sim-step]")
+    page.wait_for_function("() => window.xabslRun.frame.detail['1'].watch['in:ball.distance'] === 77")
+    assert row.locator(".override-badge").is_visible()
+    assert "overridden" in row.get_attribute("class")
+    row.locator(".override-badge").click()
+    page.wait_for_function("() => Object.keys(window.xabslRun.frame.detail['1'].overrides.inputs).length === 0")
+    assert not row.locator(".override-badge").is_visible()
+
+
+def test_switching_a_robots_ball_model_at_run_time(ide_page):
+    page = ide_page
+    open_run_view(page)
+    rx, ry = robot_xy(page, 2)
+    page.mouse.click(*field_point(page, rx, ry))
+    page.wait_for_function("() => window.xabslRun.frame.detail && window.xabslRun.frame.detail['2']")
+    page.select_option(".run-solutions select[data-module=ball_model]", "oracle")
+    page.wait_for_function("() => window.xabslRun.frame.detail['2'].solutions.ball_model === 'oracle'")
+    page.click(".run-reps-box summary")
+    page.wait_for_function("() => document.querySelector('.run-reps').textContent.includes('BallModel')")
+
+
+def test_scrubbing_the_timeline_shows_a_past_frame_and_play_continues_from_it(ide_page):
+    page = ide_page
+    open_run_view(page)
+    page.click("[data-testid=sim-gc-playing]")
+    page.select_option("[data-testid=sim-speed]", "0")
+    page.click("[data-testid=sim-play]")
+    page.wait_for_function("() => window.xabslRun.frame.last > 300", timeout=20000)
+    page.click("[data-testid=sim-play]")
+    page.wait_for_function("() => !window.xabslRun.frame.playing")
+    last = frame(page)["last"]
+    page.evaluate("""() => { const t = document.querySelector('[data-testid=sim-timeline]');
+        t.value = '100'; t.dispatchEvent(new Event('input')); }""")
+    page.wait_for_function("() => window.xabslRun.frame.frame === 100")
+    at_100 = frame(page)
+    assert at_100["last"] == last and page.text_content("[data-testid=sim-time]") == "0:03"
+    page.evaluate("""() => { const t = document.querySelector('[data-testid=sim-timeline]');
+        t.value = '250'; t.dispatchEvent(new Event('input')); }""")
+    page.wait_for_function("() => window.xabslRun.frame.frame === 250")
+    page.evaluate("""() => { const t = document.querySelector('[data-testid=sim-timeline]');
+        t.value = '100'; t.dispatchEvent(new Event('input')); }""")
+    page.wait_for_function("() => window.xabslRun.frame.frame === 100")
+    assert frame(page)["robots"] == at_100["robots"] and frame(page)["active"] == at_100["active"]
+    page.click("[data-testid=sim-step]")
+    page.wait_for_function("() => window.xabslRun.frame.frame === 101")
