@@ -18,6 +18,7 @@ def _still_serving(server, behavior):
     hover = server.request("textDocument/hover", {"textDocument": {"uri": path.as_uri()},
                                                   "position": position_of(text, "goto arrived", 6)})
     assert "target state arrived" in hover["contents"]["value"]
+    assert "Traceback" not in "".join(server.stderr_lines)   # answered, not logged as a crash
 
 
 def test_initialize_announces_the_features(behavior):

@@ -113,6 +113,7 @@ def test_rename_refused(server, behavior, needle, inside, new_name, reason):
     # the server keeps serving
     assert server.request("textDocument/hover", {"textDocument": {"uri": path.as_uri()},
                                                  "position": position_of(before, needle, inside)}) is not None
+    assert "Traceback" not in "".join(server.stderr_lines)
 
 
 def test_nothing_to_rename_is_an_error(server, behavior):

@@ -21,12 +21,15 @@ def register(subparsers) -> None:
 
 def run(args) -> int:
     from ..cli import EXIT_ERRORS, EXIT_OK, EXIT_USAGE
+    from .protocol import AnsweredErrors
     from .server import create_server
 
     if args.agents is not None and not args.agents.is_file():
         print(f"xabsl lsp: error: {args.agents}: no such file", file=sys.stderr)
         return EXIT_USAGE
     logging.basicConfig(stream=sys.stderr, level=args.log_level.upper(), format="xabsl lsp: %(levelname)s: %(message)s")
+    for handler in logging.getLogger().handlers:
+        handler.addFilter(AnsweredErrors())
     server = create_server(args.agents)
     server.start_io()
     if sys.stdout.closed:   # the protocol closes stdout at `exit`; the CLI flushes it at the end

@@ -8,6 +8,7 @@ rename with the reason. Either way the server keeps running.
 from __future__ import annotations
 
 import functools
+import json
 import logging
 
 import attrs
@@ -59,7 +60,7 @@ class Protocol(LanguageServerProtocol):
             if isinstance(data, dict) and "jsonrpc" in data and "id" in data and "method" in data:
                 cause = exc.__cause__
                 if isinstance(cause, cattrs.ClassValidationError):
-                    reason = "; ".join(cattrs.transform_error(cause, path="params")[:3])
+                    reason = "; ".join(cattrs.transform_error(cause, path="message")[:3])
                 else:
                     reason = str(cause or exc)
                 return _Unreadable(data["id"], str(data["method"]), reason)
@@ -89,3 +90,18 @@ def guarded(handler):
             raise JsonRpcInternalError(message=f"xabsl: internal error in {handler.__name__}: "
                                                f"{type(exc).__name__}: {exc} (please report)") from None
     return run
+
+
+class AnsweredErrors(logging.Filter):
+    """Drops pygls' log records (with their tracebacks) for the errors answered above: a request
+    that cannot be read, a body that is not JSON, a refusal. Internal errors stay in the log, once,
+    from `guarded`."""
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        if not record.name.startswith("pygls"):
+            return True
+        if isinstance(record.msg, str) and record.msg.startswith("Unable to deserialize message"):
+            return False
+        error = record.exc_info[1] if record.exc_info else None
+        return not isinstance(error, (JsonRpcException, json.JSONDecodeError))
+
