@@ -129,3 +129,25 @@ def test_rename_a_namespace_renames_its_file_too(server, behavior):
     assert 'include "Symbols/match_symbols.xabsl";' in (behavior / "agents.xabsl").read_text()
     result = check(behavior)
     assert result.returncode == 0, result.stdout
+
+
+def test_a_client_without_file_operations(behavior):
+    """Plain `changes` for a client that takes no document changes; an option rename, which
+    needs a file rename, is refused."""
+    from lsp_client import LspClient
+
+    client = LspClient()
+    try:
+        client.request("initialize", {"processId": None, "rootUri": behavior.as_uri(), "capabilities": {}})
+        client.notify("initialized", {})
+        path = behavior / "Options/go_to_ball.xabsl"
+        edit = _rename(client, path, "state approach", len("state "), "closing_in")
+        assert list(edit) == ["changes"]
+        assert len(edit["changes"][path.as_uri()]) == 3
+        with pytest.raises(ResponseError) as refused:
+            client.request("textDocument/rename", {"textDocument": {"uri": path.as_uri()},
+                                                   "position": position_of(path.read_text(), "option go_to_ball", 8),
+                                                   "newName": "walk_to_ball"})
+        assert "renames its file, which this editor cannot do" in refused.value.message
+    finally:
+        assert client.close() == 0

@@ -273,12 +273,17 @@ def create_server(agents_file: Path | None = None) -> XabslLanguageServer:
     def rename(params: T.RenameParams):
         path, analysis, offset = server.at(params.text_document.uri, params.position)
         plan = plan_rename(analysis, path, offset, params.new_name, lambda p: server.projects.text(p, analysis))
-        if plan.file_rename is not None and not _can_rename_files(server):
-            raise RenameRefused("renaming an option renames its file, which this client cannot do")
+        capabilities = _workspace_edit_capabilities(server)
+        can_rename_files = bool(capabilities and capabilities.document_changes and capabilities.resource_operations
+                                and T.ResourceOperationKind.Rename in capabilities.resource_operations)
+        if plan.file_rename is not None and not can_rename_files:
+            raise RenameRefused("renaming an option or namespace renames its file, which this editor cannot do")
         by_file: dict[Path, list[T.TextEdit]] = {}
         for edit in plan.edits:
             positions = server.positions(edit.path, analysis)
             by_file.setdefault(edit.path, []).append(T.TextEdit(positions.range(edit.start, edit.end), edit.new_text))
+        if not (capabilities and capabilities.document_changes):   # the plain form every client takes
+            return T.WorkspaceEdit(changes={server.uri_of(file): edits for file, edits in by_file.items()})
         changes: list = []
         for file, edits in by_file.items():
             document = server.workspace.text_documents.get(server.uris.get(file, ""))
@@ -370,7 +375,6 @@ def create_server(agents_file: Path | None = None) -> XabslLanguageServer:
     return server
 
 
-def _can_rename_files(server: XabslLanguageServer) -> bool:
-    edit = server.client_capabilities.workspace and server.client_capabilities.workspace.workspace_edit
-    return bool(edit and edit.document_changes and edit.resource_operations
-                and T.ResourceOperationKind.Rename in edit.resource_operations)
+def _workspace_edit_capabilities(server: XabslLanguageServer) -> T.WorkspaceEditClientCapabilities | None:
+    workspace = server.client_capabilities.workspace
+    return workspace.workspace_edit if workspace else None
