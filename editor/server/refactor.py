@@ -104,11 +104,15 @@ class Plans:
             for edit in sorted(line_edits, key=lambda e: e.start, reverse=True):
                 after = after[: edit.start - line_start] + edit.text + after[edit.end - line_start:]
             offsets = self.session._text(path).offsets
+            line = text.count("\n", 0, edit.start) + 1
             for edit in line_edits:
-                result.append({"path": self.session.project.relative(path), "from": offsets.to_utf16(edit.start),
-                               "to": offsets.to_utf16(edit.end), "text": edit.text,
-                               "line": text.count("\n", 0, edit.start) + 1,
-                               "before": text[line_start:line_end].strip(), "after": after.strip()})
+                start, end = offsets.to_utf16(edit.start), offsets.to_utf16(edit.end)
+                # line, col (from 1) and length in UTF-16 units as well: a buffer opened from a
+                # CR LF file holds LF line ends, so only lines and columns match it exactly
+                result.append({"path": self.session.project.relative(path), "from": start, "to": end,
+                               "text": edit.text, "line": line, "col": start - offsets.to_utf16(line_start) + 1,
+                               "length": end - start, "before": text[line_start:line_end].strip(),
+                               "after": after.strip()})
         return result
 
     def rename(self, path: Path, utf16_offset: int, new_name: str) -> dict:

@@ -5,7 +5,7 @@ import re
 
 import pytest
 
-from test_e2e import OPTION_FILE, editor_text, open_file, set_cursor, states_of, wait_for_graph
+from test_e2e import OPTION_FILE, cursor_line, editor_text, open_file, select, set_cursor, states_of, wait_for_graph
 
 pytestmark = pytest.mark.browser
 
@@ -58,3 +58,142 @@ def test_an_unsaved_erroneous_draft_after_a_reload_shows_its_graph(ide_page):
     page.wait_for_function("p => window.xabslIde.pane.path === p", arg=OPTION_FILE)
     assert re.search(r"motion\.walk_speed\.y = ;", editor_text(page))
     expect_recovered_views(page, states)
+
+
+def type_in_box(page, text: str) -> None:
+    box = page.locator(".inline-box .box-input")
+    box.wait_for(timeout=5000)
+    box.fill(text)
+
+
+def test_rename_refuses_a_clash_then_previews_and_applies(ide_page):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    text = editor_text(page)
+    first, second = states_of(text)[:2]
+    wait_for_graph(page, first)
+    set_cursor(page, text.index(f"state {first}") + len("state ") + 1)
+    page.keyboard.press("F2")
+    type_in_box(page, second)
+    refused = page.locator(".inline-box .box-message.refused", has_text=f"there is already a state called `{second}`")
+    refused.wait_for(timeout=5000)
+    assert page.locator(".inline-box .box-apply").is_disabled()
+    type_in_box(page, "walking_up")
+    page.wait_for_function("() => document.querySelectorAll('.inline-box .box-edit').length > 0")
+    uses = len(re.findall(rf"\b(?:state|goto)\s+{first}\b", text))
+    assert page.locator(".inline-box .box-edit").count() == uses
+    assert "walking_up" in page.locator(".inline-box .box-edit .after").first.inner_text()
+    page.keyboard.press("Enter")
+    page.wait_for_selector(".inline-box", state="detached")
+    renamed = editor_text(page)
+    assert f"state {first}" not in renamed and "state walking_up" in renamed
+    assert len(re.findall(r"\b(?:state|goto)\s+walking_up\b", renamed)) == uses
+    wait_for_graph(page, "walking_up")
+    assert page.evaluate("() => window.prompt.toString()").find("native") >= 0  # no prompt replaced, none used
+
+
+def test_an_option_rename_moves_the_file_and_changes_the_include(ide_page):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    text = editor_text(page)
+    wait_for_graph(page, states_of(text)[0])
+    set_cursor(page, text.index("option go_to_ball") + len("option go_"))
+    page.keyboard.press("F2")
+    type_in_box(page, "walk_to_ball")
+    page.wait_for_selector(".inline-box .box-edit.file")
+    page.keyboard.press("Enter")
+    new_file = "Options/walk_to_ball.xabsl"
+    page.wait_for_selector(f'.tab.active[data-path="{new_file}"]', timeout=10000)
+    assert page.locator(f'.tab[data-path="{OPTION_FILE}"]').count() == 0
+    page.wait_for_selector(f'li.file[data-path="{new_file}"]')
+    assert page.locator(f'li.file[data-path="{OPTION_FILE}"]').count() == 0
+    assert editor_text(page).startswith(text[:text.index("option go_to_ball")] + "option walk_to_ball")
+    agents = page.evaluate("() => window.xabslIde.pane.text('agents.xabsl')")
+    assert 'include "Options/walk_to_ball.xabsl";' in agents and "go_to_ball.xabsl" not in agents
+    striker = page.evaluate("() => window.xabslIde.pane.text('Options/playing_striker.xabsl')")
+    assert "walk_to_ball(distance = 200" in striker
+    # everything analyses cleanly with the unsaved buffers
+    page.wait_for_function("() => !document.querySelector('#panel-problems li.problem.error')")
+
+
+def test_clicking_a_called_option_in_the_option_graph_opens_it(ide_page):
+    page = ide_page
+    open_file(page, "Options/playing_striker.xabsl")
+    page.wait_for_selector('#option-graph g.node[id="option_go_to_ball"]', timeout=10000)
+    page.click('#option-graph g.node[id="option_go_to_ball"]')
+    page.wait_for_selector(f'.tab.active[data-path="{OPTION_FILE}"]', timeout=10000)
+    assert cursor_line(page) == 2  # the option's declaration
+
+
+def test_quick_fixes_from_the_problem_and_from_the_squiggle(ide_page):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    text = editor_text(page)
+    wait_for_graph(page, "arrived")
+    at = text.index("goto arrived;") + len("goto ")
+    select(page, at, at + len("arrived"))
+    page.keyboard.type("arived")
+    problem = page.locator("#panel-problems li.problem.error", has_text="has no state `arived`")
+    problem.wait_for(timeout=10000)
+    assert problem.locator(".hint").inner_text() == "did you mean `arrived`?"
+    problem.locator("button.quick-fix", has_text="Change to arrived").click()
+    page.wait_for_function("() => window.xabslIde.pane.view.state.doc.toString().includes('goto arrived;')")
+    page.wait_for_function("() => !document.querySelector('#panel-problems li.problem.error')")
+    # the squiggle offers the same: here, create the state the goto names
+    at = editor_text(page).index("goto arrived;") + len("goto ")
+    select(page, at, at + len("arrived"))
+    page.keyboard.type("kicking")
+    page.wait_for_selector(".cm-lintRange-error", timeout=10000)
+    page.hover(".cm-lintRange-error")
+    page.locator(".cm-diagnosticAction", has_text="Create state kicking").click()
+    page.wait_for_function("() => /\\bstate kicking \\{/.test(window.xabslIde.pane.view.state.doc.toString())")
+    wait_for_graph(page, "kicking")
+    page.wait_for_function("() => !document.querySelector('#panel-problems li.problem.error')")
+
+
+def test_a_state_and_a_transition_are_added_from_the_graph(ide_page):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    first = states_of(editor_text(page))[0]
+    wait_for_graph(page, first)
+    page.click("#add-state")
+    type_in_box(page, "waiting")
+    page.wait_for_function("() => document.querySelectorAll('.inline-box .box-edit').length === 1")
+    page.keyboard.press("Enter")
+    wait_for_graph(page, "waiting")
+    assert "state waiting {" in editor_text(page)
+    page.click("#add-transition")
+    page.click(f'#option-graph g.node[id="state_{first}"]')
+    assert "now click its target" in page.locator("#graph-banner").inner_text()
+    page.click('#option-graph g.node[id="state_waiting"]')
+    page.wait_for_selector(f'#option-graph g.edge[id="transition_{first}__waiting"]', timeout=10000)
+    assert "goto waiting;" in editor_text(page)
+
+
+def test_project_tree_new_option_rename_and_delete_file(ide_page):
+    page = ide_page
+    page.click("#new-option")
+    type_in_box(page, "dribble")
+    page.wait_for_selector(".inline-box .box-edit")
+    page.keyboard.press("Enter")
+    page.wait_for_selector('.tab.active[data-path="Options/dribble.xabsl"]', timeout=10000)
+    assert "option dribble" in editor_text(page)
+    page.wait_for_selector('li.file[data-path="Options/dribble.xabsl"]:not(.outside)', timeout=10000)
+    assert 'include "Options/dribble.xabsl";' in page.evaluate("() => window.xabslIde.pane.text('agents.xabsl')")
+    item = page.locator('li.file[data-path="Options/dribble.xabsl"]')
+    item.hover()
+    item.locator("button.file-rename").click()
+    type_in_box(page, "Options/dribbling.xabsl")
+    page.wait_for_selector(".inline-box .box-edit")
+    page.keyboard.press("Enter")
+    page.wait_for_selector('.tab.active[data-path="Options/dribbling.xabsl"]', timeout=10000)
+    assert 'include "Options/dribbling.xabsl";' in page.evaluate("() => window.xabslIde.pane.text('agents.xabsl')")
+    item = page.locator('li.file[data-path="Options/dribbling.xabsl"]')
+    item.hover()
+    item.locator("button.file-delete").click()
+    page.wait_for_selector(".inline-box .box-edit")
+    page.click(".inline-box .box-apply")
+    page.wait_for_selector('li.file[data-path="Options/dribbling.xabsl"]', state="detached", timeout=10000)
+    assert page.locator('.tab[data-path="Options/dribbling.xabsl"]').count() == 0
+    assert "dribbling" not in page.evaluate("() => window.xabslIde.pane.text('agents.xabsl')")
+    page.wait_for_function("() => !document.querySelector('#panel-problems li.problem.error')")

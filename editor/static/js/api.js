@@ -26,6 +26,8 @@ export const http = {
     headers: { "content-type": "application/json" },
     body: JSON.stringify({ text, encoding: opts.encoding, base_sha256: opts.baseSha ?? undefined }),
   }),
+  /** @param {string} path */
+  remove: (path) => fetchJson(`/api/file?path=${encodeURIComponent(path)}`, { method: "DELETE" }),
 };
 
 /**

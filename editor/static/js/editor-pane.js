@@ -115,26 +115,18 @@ export class EditorPane {
   }
 
   /**
-   * Replace ranges of a document given by 1-based line/column and length (positions that survive
-   * CR LF normalisation) by `replace(old text)`; a null replacement skips the range. Returns how
-   * many ranges were replaced.
-   * @param {string} path @param {{line: number, col: number, length: number}[]} edits
-   * @param {(text: string) => string|null} replace
+   * Text edits at line, column (from 1) and length, all UTF-16, as refactoring plans give them;
+   * an edit may reach over line ends (a removed line). Returns how many were applied.
+   * @param {string} path @param {{line: number, col: number, length: number, text: string}[]} edits
    */
-  applyEdits(path, edits, replace) {
+  applyPlanEdits(path, edits) {
     const state = this._state(path);
     if (!state) return 0;
     const doc = state.doc;
-    const changes = [];
-    for (const edit of edits) {
-      if (edit.line < 1 || edit.line > doc.lines) continue;
-      const line = doc.line(edit.line);
-      const from = line.from + edit.col - 1;
-      const to = from + edit.length;
-      const insert = to <= line.to ? replace(doc.sliceString(from, to)) : null;
-      if (insert === null) continue;
-      changes.push({ from, to, insert });
-    }
+    const changes = edits.filter((e) => e.line >= 1 && e.line <= doc.lines).map((e) => {
+      const from = Math.min(doc.line(e.line).from + e.col - 1, doc.length);
+      return { from, to: Math.min(from + e.length, doc.length), insert: e.text };
+    });
     if (!changes.length) return 0;
     if (path === this.path) {
       this.view.dispatch({ changes });
@@ -157,7 +149,7 @@ export class EditorPane {
       const own = JSON.stringify(diagnostics.filter((d) => d.path === path));
       if (this._shown.get(path) === own) continue; // unchanged: no transaction (keeps tooltips open)
       this._shown.set(path, own);
-      const spec = diagnosticsFor(state, path, diagnostics);
+      const spec = diagnosticsFor(state, path, diagnostics, this._handlers.services.quickFix);
       if (path === this.path) this.view.dispatch(spec);
       else this._states.set(path, state.update(spec).state);
     }

@@ -13,6 +13,7 @@ import { inCommentOrString } from "./xabsl-language.js";
  *   request: (type: string, payload: object) => Promise<any>,
  *   goTo: (span: import("./state.js").SpanJson) => void,
  *   showReferences: (spans: import("./state.js").SpanJson[]) => void,
+ *   quickFix: import("./lint.js").FixHandler,
  * }} Services
  */
 

@@ -12,9 +12,9 @@ import { renderTabs } from "./tabs.js";
 import { renderProblems, renderLocations, renderOutput, renderDiff } from "./problems.js";
 import { lineDiff, hunks } from "./diff.js";
 import { h } from "./dom.js";
-import { KEYWORDS } from "./xabsl-language.js";
 import { installFormatCommand } from "./format-command.js";
 import { GraphOptions } from "./graph-options.js";
+import { InlineBox, Refactorings } from "./refactor-ui.js";
 
 // When buffers go to the analysis: the first keystroke after a pause of IDLE_MS at once, later
 // ones of a burst after EDIT_DEBOUNCE_MS without typing. Short on purpose: the server analyses
@@ -49,7 +49,7 @@ const channel = new Channel({
     performance.mark(`xabsl:${message.type}-received`);
     if (message.type === "analysis") {
       store.dispatch({ type: "analysis", diagnostics: message.diagnostics, versions: message.versions,
-        options: message.options, nodes: message.nodes, available: message.available });
+        options: message.options, nodes: message.nodes, files: message.files, available: message.available });
       pane.setDiagnostics(message.diagnostics, message.versions, versions);
       if (!store.getState().agents.length) {
         channel.request("agents").then((agents) => store.dispatch({ type: "agents", agents })).catch(() => {});
@@ -72,6 +72,7 @@ const services = {
   request: (type, payload) => channel.request(type, payload),
   goTo: (span) => jump({ path: span.path, from: span.from, line: span.line, col: span.col }),
   showReferences: (spans) => store.dispatch({ type: "references", references: spans }),
+  quickFix: (diag, fix) => applyQuickFix(diag, fix),
 };
 
 const pane = new EditorPane($("editor"), {
@@ -295,6 +296,20 @@ async function navigate(direction) {
 function onStateNode(id, title) {
   const { graph } = store.getState();
   if (!graph.path) return;
+  if (id.startsWith("option_") || id.startsWith("behavior_")) { onOptionNode(id, title); return; }
+  if (pickingTransition && id.startsWith("state_")) {
+    const name = id.slice("state_".length);
+    if (!pickingTransition.source) {
+      pickingTransition.source = name;
+      transitionBanner(`transition from ${name}: now click its target state (Esc cancels)`);
+      return;
+    }
+    const source = pickingTransition.source;
+    pickingTransition = null;
+    transitionBanner(null);
+    refactorings.addTransition(graph.path, source, name);
+    return;
+  }
   const state = graph.states.find((s) => s.id === id) ?? graph.states.find((s) => s.name === title);
   if (state?.span) { jump(state.span); return; }
   const name = id.startsWith("state_") ? id.slice("state_".length) : title;
@@ -317,54 +332,69 @@ function onOptionNode(id, title) {
   if (span) jump(span);
 }
 
-// -- rename -------------------------------------------------------------------------------------
+// -- refactoring ----------------------------------------------------------------------------------
 
-const NAME = /^[A-Za-z_][A-Za-z0-9_.]*$/;
+const refactorings = new Refactorings({
+  request: (type, payload) => channel.request(type, payload),
+  flush: () => { for (const path of [...sendTimers.keys()]) flushChange(path); },
+  openFile,
+  discardTab,
+  applyEdits: (path, edits) => pane.applyPlanEdits(path, edits),
+  text: (path) => pane.text(path),
+  writeFile: async (path, text) => { await http.write(path, text); },
+  deleteFile: async (path) => { await http.remove(path); },
+  refreshFiles: async () => store.dispatch({ type: "files", files: (await http.files()).files }),
+  notice: (text) => store.dispatch({ type: "notice", text }),
+}, new InlineBox(document.body));
 
-/**
- * F2: rename the option, state, symbol, parameter ... under the cursor everywhere it is named.
- * Files that are not open are opened; nothing is saved, so every change can be reviewed.
- */
-async function rename() {
+/** F2: rename the option, state, symbol, parameter ... under the cursor everywhere it is named. */
+function rename() {
   const path = pane.path;
   if (!path) return;
-  services.flush();
   const offset = pane.cursor;
-  const doc = pane.view.state.doc;
-  const line = doc.lineAt(offset);
+  const line = pane.view.state.doc.lineAt(offset);
   let start = offset - line.from, end = start;
   while (start > 0 && /[\w.@]/.test(line.text[start - 1])) start--;
   while (end < line.text.length && /[\w.]/.test(line.text[end])) end++;
-  const oldName = line.text.slice(start, end).replace(/^@/, "");
-  if (!oldName) return;
-  /** @type {import("./state.js").SpanJson[]} */
-  const spans = await channel.request("references", { path, offset }).catch(() => []);
-  if (!spans.length) { store.dispatch({ type: "notice", text: `nothing to rename at ${oldName}` }); return; }
-  const newName = prompt(`Rename ${oldName} to`, oldName);
-  if (!newName || newName === oldName) return;
-  if (!NAME.test(newName) || KEYWORDS.includes(newName)) {
-    store.dispatch({ type: "notice", text: `${newName} is not a valid name` });
-    return;
-  }
-  /** @type {Map<string, {line: number, col: number, length: number}[]>} */
-  const byPath = new Map();
-  for (const span of spans) {
-    if (!span.path || span.line !== span.end_line) continue;
-    const list = byPath.get(span.path) ?? [];
-    list.push({ line: span.line, col: span.col, length: span.end_col - span.col });
-    byPath.set(span.path, list);
-  }
-  // A span may be "@name" (an option parameter) or "owner.name" (a qualified name): keep the prefix.
-  /** @param {string} text */
-  const replace = (text) => text === oldName ? newName : text === `@${oldName}` ? `@${newName}`
-    : text.endsWith(`.${oldName}`) ? text.slice(0, -oldName.length) + newName : null;
-  let applied = 0;
-  for (const [file, edits] of byPath) {
-    await openFile(file, false);
-    applied += pane.applyEdits(file, edits, replace);
-  }
-  store.dispatch({ type: "notice", text: `renamed ${oldName} to ${newName}: ${applied} place(s) in ${byPath.size} file(s), not saved yet` });
-  activate(path);
+  const word = line.text.slice(start, end).replace(/^@/, "");
+  if (!word) return;
+  const coords = pane.view.coordsAtPos(offset);
+  refactorings.rename(path, offset, word, coords ? { left: coords.left, top: coords.bottom + 4 } : undefined);
+}
+
+/**
+ * A quick fix from the Problems list or the squiggle: write the suggested name, or create the
+ * missing state. @type {import("./lint.js").FixHandler}
+ */
+function applyQuickFix(diag, fix) {
+  const span = diag.span;
+  if (!span?.path) return;
+  if (fix.kind === "create-state") { refactorings.addState(span.path, fix.name); return; }
+  refactorings.applyEdits([{ path: span.path, line: span.line, col: span.col, length: span.to - span.from, text: fix.text,
+    from: span.from, to: span.to, before: "", after: "" }]).then(() => jump(span));
+}
+
+/** Closes a tab without asking (its text went elsewhere, or its file is gone). @param {string} path */
+function discardTab(path) {
+  if (!pane.has(path)) return;
+  drafts.clear(path);
+  pane.close(path);
+  channel.send({ type: "close", path });
+  store.dispatch({ type: "tab-closed", path });
+  const active = store.getState().active;
+  if (active) activate(active);
+  saveLayout();
+}
+
+/** "+ Transition": the next two clicks on states of the option graph pick source and target. */
+let pickingTransition = /** @type {null|{source: string|null}} */ (null);
+
+/** @param {string|null} text */
+function transitionBanner(text) {
+  const banner = $("graph-banner");
+  banner.hidden = !text;
+  banner.textContent = text ?? "";
+  $("add-transition").classList.toggle("active", !!text);
 }
 
 // -- compile, documentation, search ------------------------------------------------------------
@@ -420,8 +450,10 @@ async function search(query, regex, caseSensitive) {
 function render(state, prev) {
   // Tabs change with every keystroke (their version); the views only care about these fields.
   const tabsChanged = tabsKey(state.tabs) !== tabsKey(prev.tabs);
-  if (state.files !== prev.files || state.diagnostics !== prev.diagnostics || state.active !== prev.active || tabsChanged) {
-    renderTree($("tree"), state, { open: openFile });
+  if (state.files !== prev.files || state.diagnostics !== prev.diagnostics || state.active !== prev.active || tabsChanged
+    || state.compilation !== prev.compilation) {
+    renderTree($("tree"), state, { open: openFile, rename: (path) => refactorings.moveFile(path),
+      remove: (path) => refactorings.deleteFile(path) });
   }
   if (tabsChanged || state.active !== prev.active) {
     renderTabs($("tabs"), state, { activate, close: closeTab });
@@ -429,7 +461,7 @@ function render(state, prev) {
     document.title = `${state.tabs.some((t) => t.dirty) ? "\u25cf " : ""}${state.project?.name ?? "xabsl"} \u2014 xabsl`;
   }
   if (state.diagnostics !== prev.diagnostics || state.analysisAvailable !== prev.analysisAvailable) {
-    renderProblems($("panel-problems"), state, { jump });
+    renderProblems($("panel-problems"), state, { jump, fix: applyQuickFix });
     const errors = state.diagnostics.filter((d) => d.severity === "error").length;
     $("problem-count").textContent = `${errors} \u2716 ${state.diagnostics.length - errors} \u26a0`;
   }
@@ -604,6 +636,12 @@ function bindChrome() {
   });
   installFormatCommand($("compile"), { pane, request: (type, payload) => channel.request(type, payload),
     notice: (text) => store.dispatch({ type: "notice", text }) });
+  $("add-state").addEventListener("click", () => { const a = store.getState().active; if (a) refactorings.addState(a); });
+  $("add-transition").addEventListener("click", () => {
+    pickingTransition = pickingTransition ? null : { source: null };
+    transitionBanner(pickingTransition ? "new transition: click its source state, then its target (Esc cancels)" : null);
+  });
+  $("new-option").addEventListener("click", () => refactorings.newOption());
   $("export-svg").addEventListener("click", () => exportGraph("svg"));
   $("export-dot").addEventListener("click", () => exportGraph("dot"));
   $("agent-filter").addEventListener("change", (event) => {
@@ -641,6 +679,7 @@ function bindChrome() {
     else if (mod && event.key.toLowerCase() === "b") { event.preventDefault(); compile(); }
     else if (mod && event.shiftKey && event.key.toLowerCase() === "f") { event.preventDefault(); $("search-query").focus(); }
     else if (event.key === "F2" && pane.view.hasFocus) { event.preventDefault(); rename(); }
+    else if (event.key === "Escape" && pickingTransition) { pickingTransition = null; transitionBanner(null); }
     else if (event.altKey && event.key === "ArrowLeft" && store.getState().nav.back.length) {
       event.preventDefault(); event.stopPropagation(); navigate("back");
     } else if (event.altKey && event.key === "ArrowRight" && store.getState().nav.forward.length) {

@@ -2,12 +2,13 @@
 // The bottom panel: problems (all diagnostics of the compilation), compiler output, references
 // and project-search results. Every entry jumps to its source.
 import { h } from "./dom.js";
+import { quickFixes } from "./quick-fixes.js";
 
 /** @typedef {{path: string|null, from?: number|null, line?: number, col?: number}} Location */
 
 /**
  * @param {HTMLElement} root @param {import("./state.js").AppState} state
- * @param {{jump: (loc: Location) => void}} handlers
+ * @param {{jump: (loc: Location) => void, fix: import("./lint.js").FixHandler}} handlers
  */
 export function renderProblems(root, state, handlers) {
   const diags = [...state.diagnostics].sort((a, b) =>
@@ -23,7 +24,9 @@ export function renderProblems(root, state, handlers) {
   h("span", { class: "severity" }, d.severity === "error" ? "\u2716" : "\u26a0"),
   h("span", { class: "message" }, d.message),
   h("span", { class: "code" }, d.code),
-  h("span", { class: "where" }, d.path ? `${d.path}${d.span ? `:${d.span.line}:${d.span.col}` : ""}` : "")))));
+  h("span", { class: "where" }, d.path ? `${d.path}${d.span ? `:${d.span.line}:${d.span.col}` : ""}` : ""),
+  d.hints?.length ? h("ul", { class: "hints" }, ...d.hints.map((hint) => h("li", { class: "hint" }, hint))) : null,
+  ...quickFixes(d).map((fix) => h("button", { class: "quick-fix", onclick: (/** @type {Event} */ e) => { e.stopPropagation(); handlers.fix(d, fix); } }, fix.label))))));
 }
 
 /**

@@ -5,7 +5,7 @@ import { h } from "./dom.js";
 
 /**
  * @param {HTMLElement} root @param {import("./state.js").AppState} state
- * @param {{open: (path: string) => void}} handlers
+ * @param {{open: (path: string) => void, rename: (path: string) => void, remove: (path: string) => void}} handlers
  */
 export function renderTree(root, state, handlers) {
   /** @type {Map<string, {errors: number, warnings: number}>} */
@@ -17,21 +17,28 @@ export function renderTree(root, state, handlers) {
     counts.set(d.path, c);
   }
   const dirty = new Set(state.tabs.filter((t) => t.dirty).map((t) => t.path));
+  // What the analysis compiles (with unsaved buffers, so a new include counts at once), else the disk's includes.
+  const compiled = new Set(state.compilation);
+  /** @param {typeof state.files[number]} file */
+  const isIncluded = (file) => compiled.size ? compiled.has(file.path) : file.included;
   /** @param {typeof state.files[number]} file */
   const item = (file) => {
     const name = file.path.split("/").pop() ?? file.path;
     const c = counts.get(file.path);
     return h("li", {
-      class: ["file", file.agents ? "agents" : "", file.included ? "" : "outside", state.active === file.path ? "active" : "",
+      class: ["file", file.agents ? "agents" : "", isIncluded(file) ? "" : "outside", state.active === file.path ? "active" : "",
         file.exists ? "" : "missing"].filter(Boolean).join(" "),
-      title: file.included ? file.path : `${file.path} (not included from the agents file)`,
+      title: isIncluded(file) ? file.path : `${file.path} (not included from the agents file)`,
       dataset: { path: file.path },
       onclick: () => file.exists && handlers.open(file.path),
     },
     h("span", { class: "name" }, name),
     dirty.has(file.path) ? h("span", { class: "dirty-dot", title: "unsaved changes" }, "\u25cf") : null,
     c && c.errors ? h("span", { class: "count errors" }, String(c.errors)) : null,
-    c && c.warnings ? h("span", { class: "count warnings" }, String(c.warnings)) : null);
+    c && c.warnings ? h("span", { class: "count warnings" }, String(c.warnings)) : null,
+    file.exists ? h("span", { class: "file-actions" },
+      h("button", { class: "file-rename", title: `rename ${file.path}`, onclick: (/** @type {Event} */ e) => { e.stopPropagation(); handlers.rename(file.path); } }, "\u270e"),
+      file.agents ? null : h("button", { class: "file-delete", title: `delete ${file.path}`, onclick: (/** @type {Event} */ e) => { e.stopPropagation(); handlers.remove(file.path); } }, "\u2715")) : null);
   };
   /** @param {typeof state.files} files */
   const grouped = (files) => {
@@ -50,8 +57,8 @@ export function renderTree(root, state, handlers) {
     return out.flat();
   };
   const agents = state.files.filter((f) => f.agents);
-  const included = state.files.filter((f) => f.included && !f.agents);
-  const others = state.files.filter((f) => !f.included);
+  const included = state.files.filter((f) => isIncluded(f) && !f.agents);
+  const others = state.files.filter((f) => !isIncluded(f) && !f.agents);
   const sections = [h("ul", { class: "tree" }, ...agents.map(item), ...grouped(included))];
   if (others.length) sections.push(h("div", { class: "tree-heading" }, "Not included"), h("ul", { class: "tree" }, ...grouped(others)));
   root.replaceChildren(...sections);

@@ -18,6 +18,7 @@
  * @typedef {{
  *   project: null|{name: string, agents: string, key: string, analysis: boolean},
  *   files: {path: string, included: boolean, exists: boolean, agents: boolean}[],
+ *   compilation: string[],
  *   tabs: Tab[], active: string|null,
  *   connection: "connecting"|"open"|"closed",
  *   analysisAvailable: boolean,
@@ -41,6 +42,7 @@
 export const initialState = Object.freeze({
   project: null,
   files: [],
+  compilation: [],
   tabs: [],
   active: null,
   connection: "connecting",
@@ -119,7 +121,7 @@ export function reduce(state, action) {
       return { ...state, tabs: updateTab(state.tabs, action.path, (t) => ({ ...t, baseSha: t.conflict?.sha ?? null, conflict: null })) };
     case "analysis":
       return { ...state, diagnostics: action.diagnostics, versions: action.versions, options: action.options ?? state.options,
-        nodes: action.nodes ?? state.nodes,
+        nodes: action.nodes ?? state.nodes, compilation: action.files ?? state.compilation,
         analysisAvailable: action.available };
     case "graph": {
       const previous = state.graph;
