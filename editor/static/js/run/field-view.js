@@ -40,6 +40,9 @@ export class FieldView {
     /** @type {{target: Target, at: Point, moved: boolean}|null} */
     this._drag = null;
     this.draws = 0;
+    /** @type {HTMLCanvasElement|null} the field without robots and ball, and the size it is for */
+    this._background = null;
+    this._backgroundKey = "";
     canvas.addEventListener("pointerdown", (e) => this._down(e));
     canvas.addEventListener("pointermove", (e) => this._move(e));
     canvas.addEventListener("pointerup", (e) => this._up(e));
@@ -50,6 +53,7 @@ export class FieldView {
   /** @param {Table} table */
   setTable(table) {
     this.table = table;
+    this._background = null;
     this.frame = null;
     this._previous = null;
   }
@@ -138,14 +142,26 @@ export class FieldView {
     const dpr = window.devicePixelRatio || 1;
     const { s, cx, cy, rect } = this._scale();
     const w = Math.round(rect.width * dpr), h = Math.round(rect.height * dpr);
+    if (w === 0 || h === 0) return;   // the panel is hidden
     if (canvas.width !== w || canvas.height !== h) { canvas.width = w; canvas.height = h; }
     const ctx = /** @type {CanvasRenderingContext2D} */ (canvas.getContext("2d"));
-    ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-    ctx.clearRect(0, 0, rect.width, rect.height);
+    ctx.setTransform(1, 0, 0, 1, 0, 0);
+    ctx.clearRect(0, 0, w, h);
     if (!this.table) return;
+    // The field itself is drawn once per size into a canvas of its own, then copied.
+    const key = `${w}x${h}`;
+    if (this._backgroundKey !== key || !this._background) {
+      this._background = document.createElement("canvas");
+      this._background.width = w;
+      this._background.height = h;
+      const bg = /** @type {CanvasRenderingContext2D} */ (this._background.getContext("2d"));
+      bg.setTransform(dpr * s, 0, 0, -dpr * s, dpr * cx, dpr * cy);
+      this._drawField(bg, s);
+      this._backgroundKey = key;
+    }
+    ctx.drawImage(this._background, 0, 0);
     // World mm -> CSS pixels, y up.
     ctx.setTransform(dpr * s, 0, 0, -dpr * s, dpr * cx, dpr * cy);
-    this._drawField(ctx, s);
     const frame = this.frame;
     if (frame) this._drawFrame(ctx, frame, s);
     this.draws++;

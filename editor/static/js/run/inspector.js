@@ -150,23 +150,34 @@ export class Watches {
   }
 
   /**
-   * Take the values of a frame (detail.watch, keys "in:NAME"/"out:NAME") and redraw.
-   * @param {number} frame @param {Record<string, number>|undefined} values @param {any} overrides
+   * Keep the values of a frame (detail.watch, keys "in:NAME"/"out:NAME"); after a seek back, the
+   * history is the run up to the shown frame.
+   * @param {number} frame @param {Record<string, number>|undefined} values
    */
-  update(frame, values, overrides) {
+  record(frame, values) {
     for (const w of this.list) {
       const key = keyOf(w);
-      const rows = this._rows.get(key);
-      if (!rows) continue;
       let series = this.history.get(key) ?? [];
-      // After a seek back, the history shows the run up to the shown frame.
       if (series.length && series[series.length - 1][0] >= frame) series = series.filter(([f]) => f < frame);
       const v = values?.[key];
       if (v !== undefined) series.push([frame, v]);
       if (series.length > HISTORY) series = series.slice(series.length - HISTORY);
       this.history.set(key, series);
+    }
+  }
+
+  /**
+   * Show the newest values, sparklines and overrides.
+   * @param {Record<string, number>|undefined} values @param {any} overrides
+   */
+  update(values, overrides) {
+    for (const w of this.list) {
+      const key = keyOf(w);
+      const rows = this._rows.get(key);
+      if (!rows) continue;
+      const v = values?.[key];
       rows.value.textContent = v === undefined ? "\u2014" : show(v);
-      sparkline(rows.canvas, series.map(([, x]) => x));
+      sparkline(rows.canvas, (this.history.get(key) ?? []).map(([, x]) => x));
       const forced = (w.kind === "input" ? overrides?.inputs : overrides?.outputs)?.[w.symbol];
       rows.badge.hidden = forced === undefined;
       rows.row.classList.toggle("overridden", forced !== undefined);

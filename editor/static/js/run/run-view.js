@@ -16,6 +16,7 @@ const SPEEDS = [["0.1", "0.1\u00d7"], ["0.25", "0.25\u00d7"], ["0.5", "0.5\u00d7
 /** @type {[string, string][]} */
 const OPPONENTS = [["ball_chaser", "ball chaser"], ["self", "this behavior"], ["walk_to_ball", "walk to ball"], ["stand", "standing"]];
 const GAME_STATES = ["initial", "ready", "set", "playing", "finished"];
+const INSPECTOR_MS = 100;   // how often the inspector is redrawn while the game runs
 
 /** @param {string} id */
 const $ = (id) => /** @type {HTMLElement} */ (document.getElementById(id));
@@ -38,6 +39,7 @@ class RunView {
     /** @type {number|null} */
     this.robot = null;
     this.showReps = false;
+    this._inspected = 0;
     this.agent = select([["", "agent"]], { title: "the agent of team blue (this behavior)", "data-testid": "sim-agent" });
     this.opponent = select(OPPONENTS, { title: "team red", "data-testid": "sim-opponent" });
     this.seed = /** @type {HTMLInputElement} */ (h("input", { type: "number", value: "1", min: "0", class: "run-seed", title: "seed" }));
@@ -228,7 +230,14 @@ class RunView {
     this.timeline.max = String(f.last);
     if (document.activeElement !== this.timeline) this.timeline.value = String(f.frame);
     this.frameLabel.textContent = `frame ${f.frame} of ${f.last}`;
-    this._renderInspector();
+    const detail = this.robot === null ? undefined : f.detail?.[String(this.robot)];
+    this.watches.record(f.frame, detail?.watch);
+    // While the game runs, the inspector follows at INSPECTOR_MS; the field draws every frame.
+    const now = performance.now();
+    if (!f.playing || now - this._inspected >= INSPECTOR_MS) {
+      this._inspected = now;
+      this._renderInspector();
+    }
   }
 
   _renderInspector() {
@@ -248,7 +257,7 @@ class RunView {
     const detail = f.detail?.[String(robot)];
     renderTree(this.tree, detail?.tree, { onOption: () => {} });
     renderTeam(this.team, table, f, robot, (r) => this.selectRobot(r));
-    this.watches.update(f.frame, detail?.watch, detail?.overrides);
+    this.watches.update(detail?.watch, detail?.overrides);
     this._renderSolutions(detail?.solutions);
     this.reps.textContent = detail?.representations ? JSON.stringify(detail.representations, null, 1) : "";
     const team = this._teamTable();
