@@ -2,7 +2,7 @@
 // The XABSL extension: the language client that starts `xabsl lsp` (everything language-related
 // comes from the server) and the "Show option graph" webview, which shows the live option graph of
 // the option under the cursor (DOT from the server's `xabsl/optionGraph` request, the graph builder
-// of the IDE, laid out in the webview by @viz-js/viz).
+// of the IDE, laid out in the webview by @viz-js/viz). scripts/build.mjs bundles it into dist/.
 "use strict";
 
 const fs = require("fs");
@@ -33,8 +33,7 @@ class GraphPanel {
   /** @param {vscode.ExtensionContext} context */
   constructor(context) {
     this.context = context;
-    const roots = [vscode.Uri.joinPath(context.extensionUri, "media"),
-      vscode.Uri.joinPath(context.extensionUri, "node_modules", "@viz-js", "viz", "dist")];
+    const roots = [vscode.Uri.joinPath(context.extensionUri, "media"), vscode.Uri.joinPath(context.extensionUri, "dist")];
     this.panel = vscode.window.createWebviewPanel("xabsl.optionGraph", "Option graph",
       { viewColumn: vscode.ViewColumn.Beside, preserveFocus: true },
       { enableScripts: true, localResourceRoots: roots, retainContextWhenHidden: true });
@@ -67,8 +66,7 @@ class GraphPanel {
         + `script-src ${webview.cspSource} 'wasm-unsafe-eval';`,
       style: webview.asWebviewUri(vscode.Uri.joinPath(media, "graph-view.css")).toString(),
       script: webview.asWebviewUri(vscode.Uri.joinPath(media, "graph-view.js")).toString(),
-      viz: webview.asWebviewUri(vscode.Uri.joinPath(this.context.extensionUri, "node_modules", "@viz-js", "viz",
-        "dist", "viz.js")).toString(),
+      viz: webview.asWebviewUri(vscode.Uri.joinPath(this.context.extensionUri, "dist", "viz.js")).toString(),
     };
     return template.replace(/\{\{(\w+)\}\}/g, (_, key) => values[/** @type {keyof values} */ (key)]);
   }
