@@ -30,7 +30,9 @@ def test_one_load_names_every_symbol_and_basic_behavior_the_example_needs(tmp_pa
     result = Engine().load(ic.read_text())
     assert not result.ok
     named = " ".join(d.message for d in result.diagnostics)
-    needed = [(kind, name) for kind, name, _, _ in read_declarations(syms.read_text()) if kind != "enum"]
+    used = set(ic.read_text().split())  # declared symbols the code never uses need no binding
+    needed = [(kind, name) for kind, name, _, _ in read_declarations(syms.read_text())
+              if kind != "enum" and name in used]
     assert len(needed) > 50
     missing = [(kind, name) for kind, name in needed if f"'{name}'" not in named]
     assert missing == []

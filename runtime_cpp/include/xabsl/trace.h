@@ -32,8 +32,13 @@ struct SymbolTable {
   bool parse(const std::string& text, std::string& error);
 };
 
-/// splitmix64 finalizer and FNV-1a 64 (trace-format.md "Input model").
-std::uint64_t mix(std::uint64_t x);
+/// splitmix64 finalizer and FNV-1a 64 (docs/engine-trace.md "Input model").
+/// mix() is inline: the input model and the checksum call it per symbol and tick.
+inline std::uint64_t mix(std::uint64_t z) {
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
 std::uint64_t fnv1a64(const std::string& s);
 
 /// The host of the input model: plain variables for outputs and basic-behavior
@@ -63,8 +68,21 @@ std::string formatNumber(double v);
 /// The trace line "TICK | TREE | BB | OUT" of the engine's last tick.
 std::string traceLine(const Engine& engine, std::int64_t tick);
 
-/// Folds the last tick into a summary checksum (start with 0xC0FFEE).
-std::uint64_t foldChecksum(const Engine& engine, std::uint64_t c);
+/// The summary checksum of docs/engine-trace.md. Built once after load (it
+/// hashes every name and sorts the outputs then), so folding a tick does no
+/// string work.
+class SummaryChecksum {
+ public:
+  explicit SummaryChecksum(const Engine& loaded);
+  /// Folds the engine's last tick into `c` (start with 0xC0FFEE).
+  [[nodiscard]] std::uint64_t fold(const Engine& engine, std::uint64_t c) const;
+
+ private:
+  std::vector<std::uint64_t> optionHash_, stateHash_, behaviorHash_;  // behaviors: ^ 0x5bd1e995 included
+  std::vector<std::uint32_t> firstState_;  // per option: its first entry in stateHash_
+  std::vector<int> outputs_;               // sorted by name
+  std::vector<SymbolType> outputTypes_;
+};
 
 /// The whole xabsl-run program: parses `args` (without the program name),
 /// writes the trace to `out` and errors to `err`, returns the exit status

@@ -12,12 +12,6 @@
 
 namespace xabsl::trace {
 
-std::uint64_t mix(std::uint64_t z) {
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-
 std::uint64_t fnv1a64(const std::string& s) {
   std::uint64_t h = 0xcbf29ce484222325ULL;
   for (unsigned char c : s) {
@@ -128,11 +122,14 @@ struct InputState {
   std::vector<Value> params;
   Value current;  // value of a symbol without parameters, updated at each draw
 
+  // Only the value of the symbol's own type: it is the one registered.
   void draw() {
     if (!params.empty()) return;
-    current.d = decimal(this);
-    current.b = boolean(this);
-    current.i = enumerated(this);
+    switch (kind) {
+      case SymbolDecl::Kind::DecimalInput: current.d = decimal(this); break;
+      case SymbolDecl::Kind::BooleanInput: current.b = boolean(this); break;
+      default: current.i = enumerated(this); break;
+    }
   }
 
   std::uint64_t hash() const {
@@ -321,6 +318,7 @@ void formatNode(const Engine& e, const ActivationGraph& g, const Tree& t, int i,
   }
 }
 
+/// Output symbols sorted by name (byte order), the OUT order of the trace.
 std::vector<int> sortedOutputs(const Engine& e) {
   std::vector<int> idx(e.outputSymbolCount());
   for (int i = 0; i < e.outputSymbolCount(); ++i) idx[i] = i;
@@ -362,22 +360,33 @@ std::string traceLine(const Engine& e, std::int64_t tick) {
   return out;
 }
 
-std::uint64_t foldChecksum(const Engine& e, std::uint64_t c) {
-  const ActivationGraph& g = e.activationGraph();
-  // Pre-order node order equals the recursive fold order of the spec.
-  for (const ActivationNode& n : g.nodes) {
+SummaryChecksum::SummaryChecksum(const Engine& e) {
+  for (int o = 0; o < e.optionCount(); ++o) {
+    const OptionInfo& info = e.optionInfo(o);
+    optionHash_.push_back(fnv1a64(info.name));
+    firstState_.push_back(static_cast<std::uint32_t>(stateHash_.size()));
+    for (const StateInfo& st : info.states) stateHash_.push_back(fnv1a64(st.name));
+  }
+  for (int b = 0; b < e.basicBehaviorCount(); ++b)
+    behaviorHash_.push_back(fnv1a64(e.basicBehaviorInfo(b).name) ^ 0x5bd1e995ULL);
+  outputs_ = sortedOutputs(e);
+  for (int s : outputs_) outputTypes_.push_back(e.outputSymbolInfo(s).type);
+}
+
+std::uint64_t SummaryChecksum::fold(const Engine& e, std::uint64_t c) const {
+  // Pre-order node order equals the recursive fold order of docs/engine-trace.md.
+  for (const ActivationNode& n : e.activationGraph().nodes) {
     if (n.kind == ActivationNode::Kind::Option) {
-      const OptionInfo& o = e.optionInfo(n.index);
-      c = mix(c ^ fnv1a64(o.name));
-      if (n.activeState >= 0) c = mix(c ^ fnv1a64(o.states[n.activeState].name));
+      c = mix(c ^ optionHash_[n.index]);
+      if (n.activeState >= 0) c = mix(c ^ stateHash_[firstState_[n.index] + n.activeState]);
     } else {
-      c = mix(c ^ fnv1a64(e.basicBehaviorInfo(n.index).name) ^ 0x5bd1e995ULL);
+      c = mix(c ^ behaviorHash_[n.index]);
     }
   }
-  for (int s : sortedOutputs(e)) {
-    double v = e.outputSymbolValue(s);
+  for (std::size_t i = 0; i < outputs_.size(); ++i) {
+    double v = e.outputSymbolValue(outputs_[i]);
     std::uint64_t x = 0;
-    switch (e.outputSymbolInfo(s).type) {
+    switch (outputTypes_[i]) {
       case SymbolType::Decimal: std::memcpy(&x, &v, sizeof x); break;
       case SymbolType::Boolean: x = v != 0 ? 1 : 0; break;
       case SymbolType::Enumerated: x = static_cast<std::uint64_t>(static_cast<std::int64_t>(v)); break;
@@ -500,6 +509,7 @@ int runDriver(const std::vector<std::string>& args, std::ostream& out, std::ostr
     out << "# xabsl-run ic=" << ic << " syms=" << syms << " agent=" << engine.selectedAgent()
         << " ticks=" << ticks << " seed=" << seed << " hold=" << hold << "\n";
   std::uint64_t checksum = 0xC0FFEE;
+  const SummaryChecksum folder(engine);  // names hashed and outputs sorted once, not per tick
   TeamMessage message;
   auto r0 = std::chrono::steady_clock::now();
   for (long long t = 0; t < ticks; ++t) {
@@ -507,7 +517,7 @@ int runDriver(const std::vector<std::string>& args, std::ostream& out, std::ostr
     engine.prepareIncomingMessages();
     engine.execute(static_cast<TimeMs>(33 * t));
     engine.generateOutgoingMessage(message);
-    if (summary) checksum = foldChecksum(engine, checksum);
+    if (summary) checksum = folder.fold(engine, checksum);
     else out << traceLine(engine, t) << "\n";
   }
   auto r1 = std::chrono::steady_clock::now();
