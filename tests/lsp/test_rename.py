@@ -97,6 +97,7 @@ def test_rename_an_option_renames_its_file_and_the_include(server, behavior):
     ("state approach", 6, "arrived", "state `arrived` already exists"),
     ("state approach", 6, "2fast", "`2fast` is not an identifier"),
     ("state approach", 6, "a-b", "`a-b` is not an identifier"),
+    ("state approach", 6, "close.", "`close.` is not an identifier"),
     ("state approach", 6, "stay", "`stay` is a keyword"),
     ("option go_to_ball", 7, "kick_ball", "option `kick_ball` already exists"),
     ("option go_to_ball", 7, "walk", "basic behavior `walk` already exists"),

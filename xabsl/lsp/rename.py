@@ -2,8 +2,8 @@
 
 The places come from the analysis' reference index (`Analysis.references_at`). A name is written
 either as declared (`arrived`), with the option-parameter `@`, or qualified (`owner.name`); only the
-declared part changes. Options and namespaces must be named like their files (X7235), so renaming
-one also renames its file and rewrites the include lines that name that file.
+declared part changes. Options and namespaces are named like their files (X7235), so renaming one
+kept in a file of its name also renames the file and rewrites the include lines that name it.
 """
 from __future__ import annotations
 
@@ -13,13 +13,10 @@ from pathlib import Path
 from typing import Callable
 
 from ..compiler import model as M
-from ..compiler.project import include_target
 from ..compiler.workspace import Analysis
 from ..parser.lexer import KEYWORDS
 
 IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_.]*\Z")
-_INCLUDE = re.compile(r'\binclude\s+"([^"\n]*)"')
-_COMMENT = re.compile(r"/\*.*?(?:\*/|\Z)|//[^\n]*", re.S)
 
 
 class RenameRefused(Exception):
@@ -85,7 +82,7 @@ def check_new_name(analysis: Analysis, target, new: str) -> str:
     """The new name as it will be declared, or RenameRefused."""
     if isinstance(target, M.Parameter) and new.startswith("@"):
         new = new[1:]
-    if not IDENTIFIER.match(new):
+    if not IDENTIFIER.match(new) or new.endswith("."):
         raise RenameRefused(f"`{new}` is not an identifier: a letter or `_`, then letters, digits, `_` or `.`")
     if new in KEYWORDS:
         raise RenameRefused(f"`{new}` is a keyword")
@@ -98,16 +95,14 @@ def check_new_name(analysis: Analysis, target, new: str) -> str:
 
 
 def _include_edits(analysis: Analysis, text_of: Callable[[Path], str], old: Path, new: Path) -> list[TextEdit]:
-    """Rewrite the include strings that name `old` so that they name `new`."""
+    """Rewrite the include strings that name `old` so that they name `new`: only the file name
+    at the end changes, the directory part stays as the author wrote it."""
     edits = []
-    for path in analysis.sources:
-        text = text_of(path)
-        code = _COMMENT.sub(lambda m: re.sub(r"[^\n]", " ", m.group()), text)   # offsets kept
-        for match in _INCLUDE.finditer(code):
-            raw = match.group(1)
-            if raw.endswith(old.name) and include_target(path.parent, raw) == old:
-                start = match.end(1) - len(old.name)
-                edits.append(TextEdit(path, start, match.end(1), new.name))
+    for span in analysis.includes_of(old):
+        closing_quote = span.end - 1
+        raw = text_of(span.file)[span.start + 1:closing_quote]
+        if raw.endswith(old.name):
+            edits.append(TextEdit(span.file, closing_quote - len(old.name), closing_quote, new.name))
     return edits
 
 
@@ -128,7 +123,7 @@ def plan_rename(analysis: Analysis, path: Path, offset: int, new_name: str,
         seen.add((span.file, span.start))
         start, end = name_range(text_of(span.file), span.start, span.end, target.name)
         plan.edits.append(TextEdit(span.file, start, end, new))
-    if isinstance(target, (M.Option, M.Namespace)):
+    if isinstance(target, (M.Option, M.Namespace)) and target.file.stem == target.name:
         old_file = target.file
         new_file = old_file.with_name(new + old_file.suffix)
         if new_file.exists() and new_file != old_file:
