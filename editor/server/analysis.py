@@ -302,7 +302,16 @@ class AnalysisSession:
         if self.analysis is None:
             return []
         spans = self.analysis.references_at(path, self.offset_in(path, offset))
-        return [s for s in (self.span_json(span) for span in spans) if s and s["path"]]
+        found = []
+        for span in spans:
+            item = self.span_json(span)
+            if item and item["path"]:
+                text = self._text(Path(span.file)).text  # the line of code, for the References panel
+                start = text.rfind("\n", 0, span.start) + 1
+                end = text.find("\n", span.start)
+                item["text"] = text[start:end if end >= 0 else None].strip()[:200]
+                found.append(item)
+        return found
 
     def state_at(self, path: Path, offset: int) -> str | None:
         if self.analysis is None:

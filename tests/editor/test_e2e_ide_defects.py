@@ -197,3 +197,96 @@ def test_project_tree_new_option_rename_and_delete_file(ide_page):
     assert page.locator('.tab[data-path="Options/dribbling.xabsl"]').count() == 0
     assert "dribbling" not in page.evaluate("() => window.xabslIde.pane.text('agents.xabsl')")
     page.wait_for_function("() => !document.querySelector('#panel-problems li.problem.error')")
+
+
+def test_the_diff_panel_lists_removed_lines_before_added_ones(ide_page, behavior_copy):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    text = editor_text(page)
+    at = text.index("goto arrived;")
+    select(page, at, at + len("goto arrived;"))
+    page.keyboard.type("goto approach;")
+    page.wait_for_selector(f'.tab.dirty[data-path="{OPTION_FILE}"]')
+    target = behavior_copy / OPTION_FILE
+    target.write_text(target.read_text().replace("math.abs(value = ball.angle) < 15", "math.abs(value = ball.angle) < 20"))
+    bar = page.locator("#conflict-bar")
+    bar.wait_for(state="visible", timeout=10000)
+    bar.locator("button.diff").click()
+    page.wait_for_selector("#panel-diff pre.diff")
+    ops = page.eval_on_selector_all("#panel-diff pre.diff span", "els => els.map(e => e.className)")
+    changed = [op for op in ops if op in ("add", "del")]
+    assert changed == ["del", "del", "add", "add"], changed  # two neighbouring lines: one change
+
+
+def test_references_panel_shows_each_line_of_code(ide_page):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    text = editor_text(page)
+    wait_for_graph(page, "arrived")
+    set_cursor(page, text.index("state arrived") + len("state ar"))
+    page.keyboard.press("Shift+F12")
+    locations = page.locator("#panel-references li.location")
+    locations.first.wait_for(timeout=10000)
+    lines = locations.locator(".text").all_inner_texts()
+    assert lines[0] == "target state arrived {"
+    assert "goto arrived;" in lines
+
+
+def test_else_dedents_to_its_if(ide_page):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    text = editor_text(page)
+    end = text.index("goto arrived;") + len("goto arrived;")
+    set_cursor(page, end)
+    page.keyboard.press("End")
+    page.keyboard.press("Enter")
+    page.keyboard.type("else")
+    typed = editor_text(page)
+    line = typed[typed.rindex("\n", 0, typed.index("else", end)) + 1:typed.index("else", end) + 4]
+    if_line = text[text.rindex("\n", 0, text.index("if (ball.distance < @distance")) + 1:]
+    assert line == " " * (len(if_line) - len(if_line.lstrip())) + "else"
+    page.keyboard.press("Enter")
+    page.keyboard.type("stay;")
+    typed = editor_text(page)
+    stay = typed[typed.rindex("\n", 0, typed.index("stay;", end)) + 1:typed.index("stay;", end)]
+    assert len(stay) == len(line) - len("else") + 2  # the statement of the else: one level more
+
+
+def test_offline_marker_while_the_server_is_gone(ide_page, ide):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    assert page.locator("#connection").inner_text() == ""
+    ide.stop()
+    page.wait_for_selector("body.offline", timeout=10000)
+    assert "offline" in page.locator("#connection.offline").inner_text()
+
+
+def test_graph_title_is_whole_at_1600_px(chromium, ide):
+    context = chromium.new_context(viewport={"width": 1600, "height": 900})
+    page = context.new_page()
+    try:
+        page.goto(ide.url)
+        page.wait_for_selector("body[data-ready=true]", timeout=15000)
+        open_file(page, "Options/playing_supporter.xabsl")
+        page.wait_for_function("() => document.querySelector('#graph-title').textContent.startsWith('option ')")
+        for view in ("option", "decision"):
+            page.click(f'.graph-toolbar button[data-view="{view}"]')
+            assert page.eval_on_selector("#graph-title", "e => e.scrollWidth <= e.clientWidth && e.clientWidth > 0")
+    finally:
+        context.close()
+
+
+def test_doc_preview_legend_names_shapes_and_long_lines_wrap(ide_page):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    wait_for_graph(page, "arrived")
+    page.click('.graph-toolbar button[data-view="doc"]')
+    frame = page.frame_locator("#doc-frame")
+    legend = frame.locator(".state-machine .legend")
+    legend.wait_for(timeout=15000)
+    assert "Mcircle" not in legend.inner_text() and "circle" in legend.inner_text()
+    blocks = frame.locator("pre.pseudocode")
+    blocks.first.wait_for()
+    longest = max(len(line) for line in editor_text(page).splitlines())
+    assert longest > 100  # the option has an action line longer than the preview is wide
+    assert blocks.evaluate_all("els => els.every(e => e.scrollWidth <= e.clientWidth)")

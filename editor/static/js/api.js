@@ -36,7 +36,7 @@ export const http = {
  * after every (re)connection so the caller can send its buffers again.
  */
 export class Channel {
-  /** @param {{onMessage: (m: any) => void, onOpen: () => void, onStatus: (s: "connecting"|"open"|"closed") => void}} handlers */
+  /** @param {{onMessage: (m: any) => void, onOpen: () => void, onStatus: (s: "connecting"|"open"|"offline") => void}} handlers */
   constructor(handlers) {
     this._handlers = handlers;
     /** @type {WebSocket|null} */
@@ -45,16 +45,18 @@ export class Channel {
     /** @type {Map<number, {resolve: (v: any) => void, reject: (e: Error) => void, timer: number}>} */
     this._pending = new Map();
     this._retry = 250;
+    this._wasOpen = false; // once connected, every later moment without a connection is "offline"
     this._connect();
   }
 
   _connect() {
-    this._handlers.onStatus("connecting");
+    this._handlers.onStatus(this._wasOpen ? "offline" : "connecting");
     const scheme = location.protocol === "https:" ? "wss" : "ws";
     const socket = new WebSocket(`${scheme}://${location.host}/ws`);
     this._socket = socket;
     socket.onopen = () => {
       this._retry = 250;
+      this._wasOpen = true;
       this._handlers.onStatus("open");
       this._handlers.onOpen();
     };
@@ -72,7 +74,7 @@ export class Channel {
       this._handlers.onMessage(message);
     };
     socket.onclose = () => {
-      this._handlers.onStatus("closed");
+      this._handlers.onStatus("offline");
       for (const pending of this._pending.values()) pending.reject(new Error("connection closed"));
       this._pending.clear();
       setTimeout(() => this._connect(), this._retry);

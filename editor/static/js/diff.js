@@ -31,8 +31,9 @@ export function lineDiff(before, after) {
   let i = 0, j = 0;
   while (i < n || j < m) {
     if (i < n && j < m && a[start + i] === b[start + j]) { out.push({ op: " ", text: a[start + i] }); i++; j++; }
-    else if (j < m && (i === n || lcs[i][j + 1] >= lcs[i + 1][j])) { out.push({ op: "+", text: b[start + j] }); j++; }
-    else { out.push({ op: "-", text: a[start + i] }); i++; }
+    // removed lines before added ones, as diff tools print a change
+    else if (i < n && (j === m || lcs[i + 1][j] >= lcs[i][j + 1])) { out.push({ op: "-", text: a[start + i] }); i++; }
+    else { out.push({ op: "+", text: b[start + j] }); j++; }
   }
   for (const text of a.slice(endA)) out.push({ op: " ", text });
   return out;

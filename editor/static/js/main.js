@@ -493,8 +493,10 @@ function render(state, prev) {
   if (state.agents !== prev.agents || state.graphAgent !== prev.graphAgent) renderAgentFilter(state);
   if (state.doc !== prev.doc) renderDoc(state);
   if (state.connection !== prev.connection || state.notice !== prev.notice || state.analysisAvailable !== prev.analysisAvailable) {
-    $("connection").textContent = state.connection === "open" ? "" : state.connection === "connecting" ? "connecting\u2026" : "disconnected";
+    $("connection").textContent = state.connection === "open" ? "" : state.connection === "connecting" ? "connecting\u2026"
+      : "offline: reconnecting\u2026 (edits are kept here)";
     $("connection").className = `connection ${state.connection}`;
+    document.body.classList.toggle("offline", state.connection === "offline");
     $("notice").textContent = state.analysisAvailable ? state.notice : "the analysis service is not available: editing only";
   }
 }
@@ -695,7 +697,7 @@ function bindChrome() {
 async function start() {
   store.subscribe(render);
   bindChrome();
-  render(store.getState(), { ...initialState, files: [], tabs: [], diagnostics: [], bottom: "output", graph: { ...initialState.graph }, doc: { ...initialState.doc }, connection: "closed" });
+  render(store.getState(), { ...initialState, files: [], tabs: [], diagnostics: [], bottom: "output", graph: { ...initialState.graph }, doc: { ...initialState.doc }, connection: "offline" });
   const project = await http.project();
   store.dispatch({ type: "project", project });
   $("project-name").textContent = project.name;

@@ -20,7 +20,7 @@
  *   files: {path: string, included: boolean, exists: boolean, agents: boolean}[],
  *   compilation: string[],
  *   tabs: Tab[], active: string|null,
- *   connection: "connecting"|"open"|"closed",
+ *   connection: "connecting"|"open"|"offline",
  *   analysisAvailable: boolean,
  *   diagnostics: DiagnosticJson[], versions: Record<string, number>,
  *   options: Record<string, SpanJson|null>, nodes: Record<string, SpanJson|null>,

@@ -42,13 +42,17 @@ export function inCommentOrString(text, pos) {
 }
 
 /**
- * @typedef {{comment: null|"doc"|"block", string: null|"string"|"range", after: null|"goto"|"define"}} LexState
+ * The lexer state, with what indentation needs: `depth` open braces, `parens` open parentheses,
+ * `header` inside the condition of an `if`, `dangling` an `if (...)` or `else` still waiting for
+ * its statement (which is indented one level more).
+ * @typedef {{comment: null|"doc"|"block", string: null|"string"|"range", after: null|"goto"|"define",
+ *            depth: number, parens: number, header: boolean, dangling: boolean}} LexState
  */
 
 /** @type {import("@codemirror/language").StreamParser<LexState>} */
 const parser = {
   name: "xabsl",
-  startState: () => ({ comment: null, string: null, after: null }),
+  startState: () => ({ comment: null, string: null, after: null, depth: 0, parens: 0, header: false, dangling: false }),
   copyState: (s) => ({ ...s }),
   token(stream, state) {
     if (state.comment) {
@@ -80,6 +84,8 @@ const parser = {
       if (KEYWORDS.includes(run)) {
         stream.pos += run.length;
         state.after = run === "goto" ? "goto" : DEFINES.has(run) ? "define" : state.after === "define" ? "define" : null;
+        if (run === "if") { state.header = true; state.parens = 0; }
+        else if (run === "else") state.dangling = true;
         if (CONTROL.has(run)) return "controlKeyword";
         if (TYPES.has(run)) return "typeName";
         if (ATOMS.has(run)) return "bool";
@@ -110,6 +116,11 @@ const parser = {
     }
     if (stream.match(/^(<=|>=|==|!=|&&|\|\||[%!<>+\-*/=?:|])/)) { state.after = null; return "operator"; }
     const ch = stream.next();
+    if (ch === "(") state.parens++;
+    else if (ch === ")" && --state.parens <= 0 && state.header) { state.header = false; state.dangling = true; state.parens = 0; }
+    else if (ch === "{") { state.depth++; state.dangling = false; }
+    else if (ch === "}") { state.depth = Math.max(0, state.depth - 1); state.dangling = false; }
+    else if (ch === ";") state.dangling = false;
     if (ch === "(" || ch === ")" || ch === "{" || ch === "}") return "bracket";
     if (ch === ";" || ch === ",") return "punctuation";
     return "invalid";
@@ -117,7 +128,7 @@ const parser = {
   languageData: {
     commentTokens: { line: "//", block: { open: "/*", close: "*/" } },
     closeBrackets: { brackets: ["(", "{", '"'] },
-    indentOnInput: /^\s*\}$/,
+    indentOnInput: /^\s*(\}|else)$/,
   },
   tokenTable: {
     docComment: tags.docComment,
@@ -133,8 +144,13 @@ const parser = {
     range: tags.special(tags.string),
     invalid: tags.invalid,
   },
+  // Braces indent by one unit, so does the statement of an `if (...)` or `else` without braces;
+  // a line starting with `}` or `else` goes back to the level of its block or `if`.
   indent(state, textAfter, context) {
-    return null;
+    if (state.comment || state.string) return null;
+    const closing = /^\s*\}/.test(textAfter);
+    const level = closing ? state.depth - 1 : state.depth + (state.dangling && !/^\s*else\b/.test(textAfter) ? 1 : 0);
+    return Math.max(0, level) * context.unit;
   },
 };
 

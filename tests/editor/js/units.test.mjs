@@ -74,7 +74,7 @@ test("the store tells subscribers only about changes", () => {
 
 test("line diff", () => {
   const diff = lineDiff("a\nb\nc\nd", "a\nB\nc\nd\ne");
-  assert.deepEqual(diff.map((l) => l.op + l.text), [" a", "+B", "-b", " c", " d", "+e"]);
+  assert.deepEqual(diff.map((l) => l.op + l.text), [" a", "-b", "+B", " c", " d", "+e"]);
   assert.deepEqual(lineDiff("x", "x").map((l) => l.op), [" "]);
   const many = Array.from({ length: 40 }, (_, i) => `line ${i}`);
   const changed = [...many]; changed[20] = "changed";
@@ -82,4 +82,9 @@ test("line diff", () => {
   assert.equal(shown[0], null);
   assert.equal(shown.filter((l) => l && l.op !== " ").length, 2);
   assert.equal(shown.length, 2 + 2 + 2 + 2); // skip, 2 context, -/+, 2 context, skip
+});
+
+test("a changed line is listed as removed, then added", () => {
+  const lines = lineDiff("a\nb\nc", "a\nx\nc");
+  assert.deepEqual(lines?.map((l) => `${l.op}${l.text}`), [" a", "-b", "+x", " c"]);
 });
