@@ -1,21 +1,26 @@
-"""Engine speed: ticks per second of the C++ engine on tiny_soccer and on a synthetic 120-option behavior.
+"""Engine speed: the C++ engine on tiny_soccer, a synthetic 120-option behavior and a behavior shaped like a real one.
 
 Runs the `engine_bench` binary (built by scripts/cpp-build into build/cpp) which times
 Engine::execute() alone in thread CPU time, best of 5, with the trace input model as host
-(input functions are evaluated inside execute(), as on a robot). Also times the Python binding.
-Records, never asserts. Target: >= 2x the reference engine, i.e. <= 1.5 us per tick for a
-100-option behavior (reference: about 3 us).
+(input functions are evaluated inside execute(), as on a robot). Also times the trace driver's
+summary mode (`xabsl-run --summary`, wall clock) and the Python binding, and with `--callgrind`
+counts instructions per tick with valgrind (stable on a busy machine): the whole driver, and
+Engine::execute(), the input model and the summary checksum inside it. Records, never asserts.
 
 The synthetic behavior comes from bench/synthetic.py compiled with `xabsl compile`; if either
-is missing, an equivalent 120-option intermediate code is generated directly.
+is missing, an equivalent 120-option intermediate code is generated directly. The realistic one
+(102 options, 26 agents, the symbol mix of a real team's behavior) from bench/realistic_behavior.py.
 
-    python bench/engine_speed.py [--ticks N] [--options N]
+    python bench/engine_speed.py [--ticks N] [--options N] [--callgrind]
 """
 from __future__ import annotations
 
 import argparse
 import os
 import random
+import re
+import resource
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -24,8 +29,14 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 BENCH = REPO / "build" / "cpp" / "engine_bench"
-TINY = REPO / "runtime_cpp" / "tests" / "data" / "tiny_soccer" / "tiny_soccer.ic"
+DRIVER = REPO / "build" / "cpp" / "xabsl-run"
+TINY = REPO / "tests" / "fixtures" / "tiny_soccer" / "expected" / "tiny_soccer.ic"
 REFERENCE_US_PER_TICK = 3.0
+CALLGRIND_TICKS = 20000
+# Functions whose inclusive instruction counts are reported, by the label printed.
+CALLGRIND_FUNCTIONS = {"execute()": "xabsl::Engine::execute(unsigned int)",
+                       "input model": "xabsl::trace::RandomHost::beginTick(long)",
+                       "checksum": "xabsl::trace::SummaryChecksum::fold("}
 
 
 def _ensure_bench() -> Path:
@@ -109,11 +120,47 @@ def _python_binding_rate(ic: Path, ticks: int) -> float | None:
     return ticks / (time.process_time() - start)
 
 
+def _driver_rate(ic: Path, ticks: int, hold: int) -> tuple[float, float]:
+    """ticks/s of `xabsl-run --summary`: its own wall-clock figure of the tick loop, and ticks per
+    second of the process's CPU time (load included), which a busy machine disturbs far less."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    out = subprocess.run([str(DRIVER), "--ic", str(ic), "--ticks", str(ticks), "--hold", str(hold), "--summary"],
+                         check=True, capture_output=True, text=True).stdout
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return float(re.search(r"ticks_per_s=([0-9.]+)", out).group(1)), ticks / max(cpu, 1e-9)
+
+
+def _callgrind_per_tick(ic: Path, hold: int, work: Path) -> dict[str, float] | None:
+    """Instructions per tick of the summary driver and of the functions in CALLGRIND_FUNCTIONS."""
+    if not shutil.which("valgrind") or not shutil.which("callgrind_annotate"):
+        return None
+    profile = work / f"callgrind.{ic.stem}.{hold}"
+    subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={profile}", str(DRIVER), "--ic", str(ic),
+                    "--ticks", str(CALLGRIND_TICKS), "--hold", str(hold), "--summary"],
+                   check=True, capture_output=True)
+    report = subprocess.run(["callgrind_annotate", "--inclusive=yes", str(profile)], check=True,
+                            capture_output=True, text=True).stdout
+    counts: dict[str, float] = {}
+    for line in report.splitlines():
+        match = re.match(r"\s*([0-9,]+)\s+\(", line)
+        if not match:
+            continue
+        n = int(match.group(1).replace(",", ""))
+        if "PROGRAM TOTALS" in line:
+            counts["driver total"] = n
+        for label, function in CALLGRIND_FUNCTIONS.items():
+            if function in line and label not in counts:
+                counts[label] = n
+    return {k: v / CALLGRIND_TICKS for k, v in counts.items()}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--ticks", type=int, default=50000)
     parser.add_argument("--options", type=int, default=120)
     parser.add_argument("--generated", action="store_true", help="use the directly generated IC, not the compiler")
+    parser.add_argument("--callgrind", action="store_true", help="also count instructions per tick with valgrind")
     args = parser.parse_args()
     bench = _ensure_bench()
     with tempfile.TemporaryDirectory() as tmp:
@@ -122,8 +169,12 @@ def main() -> None:
         source = "bench/synthetic.py + xabsl compile"
         if synthetic is None:
             synthetic, source = _generated_synthetic(work, args.options), "IC generated by bench/engine_speed.py"
+        sys.path.insert(0, str(REPO / "bench"))
+        from realistic_behavior import write_realistic_behavior
+        realistic, _ = write_realistic_behavior(work / "realistic")
         cases = [("tiny_soccer soccer", TINY, "soccer"), ("tiny_soccer striker_test", TINY, "striker_test"),
-                 (f"synthetic {args.options} options", synthetic[0], None)]
+                 (f"synthetic {args.options} options", synthetic[0], None),
+                 ("realistic 102 options", realistic, None)]
         print(f"engine_speed: execute() only, thread CPU time, best of 5 x {args.ticks} ticks")
         print(f"  synthetic behavior: {source}")
         for label, ic, agent in cases:
@@ -135,6 +186,20 @@ def main() -> None:
                       f"{float(norec['ticks_per_s']):,.0f} ticks/s without the activation tree)"
                       + (f"  vs reference ~{REFERENCE_US_PER_TICK} us: {REFERENCE_US_PER_TICK / us:.1f}x"
                          if agent is None else ""))
+        print("trace driver, summary mode (xabsl-run --summary, 200,000 ticks):")
+        for hold in (1, 30):
+            wall, cpu = _driver_rate(realistic, 200000, hold)
+            print(f"  realistic 102 options hold={hold:<3d} {wall:>10,.0f} ticks/s wall clock, "
+                  f"{cpu:,.0f} ticks per CPU second (load included)")
+        if args.callgrind:
+            print(f"instructions per tick (callgrind, {CALLGRIND_TICKS} ticks of xabsl-run --summary):")
+            for hold in (1, 30):
+                counts = _callgrind_per_tick(realistic, hold, work)
+                if counts is None:
+                    print("  valgrind is not installed")
+                    break
+                print(f"  realistic 102 options hold={hold:<3d} " + ", ".join(
+                    f"{label} {counts.get(label, 0):,.0f}" for label in ("driver total", *CALLGRIND_FUNCTIONS)))
         for label, ic in (("tiny_soccer", TINY), (f"synthetic {args.options} options", synthetic[0])):
             rate = _python_binding_rate(ic, min(args.ticks, 20000))
             if rate is not None:
