@@ -40,6 +40,9 @@ class GraphPanel {
     this.panel.webview.html = this.html();
     /** @type {NodeJS.Timeout | undefined} */
     this.timer = undefined;
+    this.expandCommon = false;
+    /** @type {vscode.TextEditor | undefined} the editor whose option is shown */
+    this.editor = undefined;
     this.panel.webview.onDidReceiveMessage((message) => this.onMessage(message));
     this.subscriptions = [
       vscode.window.onDidChangeTextEditorSelection((e) => this.schedule(e.textEditor)),
@@ -81,10 +84,12 @@ class GraphPanel {
   /** @param {vscode.TextEditor} editor */
   async update(editor) {
     if (!client) return;
+    this.editor = editor;
     try {
       const { line, character } = editor.selection.active;
       const graph = await client.sendRequest(OPTION_GRAPH, {
-        uri: client.code2ProtocolConverter.asUri(editor.document.uri), position: { line, character } });
+        uri: client.code2ProtocolConverter.asUri(editor.document.uri), position: { line, character },
+        expandCommon: this.expandCommon });
       this.panel.title = graph.option ? `Option graph: ${graph.option}` : "Option graph";
       this.panel.webview.postMessage({ type: "graph", graph });
     } catch (error) {
@@ -92,8 +97,17 @@ class GraphPanel {
     }
   }
 
-  /** A click on a state node: show its declaration. @param {{type: string, uri: string, range: any}} message */
+  /**
+   * From the webview: a click on a state node (show its declaration), or the "expand the common
+   * decision" switch (draw the graph again).
+   * @param {{type: string, uri: string, range: any, value: boolean}} message
+   */
   async onMessage(message) {
+    if (message.type === "expandCommon") {
+      this.expandCommon = message.value;
+      if (this.editor) this.update(this.editor);
+      return;
+    }
     if (message.type !== "reveal") return;
     const { start, end } = message.range;
     const range = new vscode.Range(start.line, start.character, end.line, end.character);

@@ -93,11 +93,27 @@ def test_option_graph_of_the_option_under_the_cursor(server, behavior):
     graph = server.request("xabsl/optionGraph", {"uri": agents.as_uri(),
                                                  "position": position_of(agents_text, "play_striker);", 2)})
     assert graph["option"] == "play_striker" and graph["ok"]
-    # while the file has errors the graph is not ok (the view keeps the last good one)
+    # while the file has errors the graph is not ok (the view keeps the last good one); the
+    # option the parser recovered still comes, marked, for a view that has no good graph yet
     server.change(uri, 2, text.replace("goto arrived;", "goto nowhere;"))
     server.diagnostics(uri, 2)
     graph = server.request("xabsl/optionGraph", {"uri": uri, "position": {"line": 0, "character": 0}})
-    assert graph["ok"] is False and "error" in graph["error"]
+    assert graph["ok"] is False and graph["recovered"] is True
+    assert graph["error"] == "go_to_ball.xabsl has 1 error(s)" and "state_approach" in graph["dot"]
+    # a file that declares no option
+    symbols = behavior / "Symbols/soccer_symbols.xabsl"
+    graph = server.request("xabsl/optionGraph", {"uri": symbols.as_uri()})
+    assert graph == {"ok": False, "option": None, "error": "no option is defined here"}
+
+
+def test_option_graph_draws_the_common_decision_once_unless_expanded(server, behavior):
+    path = behavior / "Options/play_soccer.xabsl"
+    uri = server.open(path)
+    server.diagnostics(uri, 1)
+    once = server.request("xabsl/optionGraph", {"uri": uri})["dot"]
+    expanded = server.request("xabsl/optionGraph", {"uri": uri, "expandCommon": True})["dot"]
+    assert '"common_decision" -> "state_finished"' in once
+    assert "common_decision" not in expanded and '"state_attack" -> "state_finished"' in expanded
 
 
 def test_exit_without_shutdown_is_status_1(behavior):

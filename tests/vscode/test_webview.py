@@ -79,15 +79,45 @@ def test_graph_follows_the_server_and_reports_clicks(chromium, webview_url, tmp_
         arrived = next(s for s in graph["states"] if s["name"] == "arrived")
         assert posted == {"type": "reveal", "uri": uri, "range": arrived["range"]}
 
-        # an error in the option: the banner says so and the last graph stays, dimmed
-        client.change(uri, 2, text.replace("goto arrived;", "goto nowhere;"))
+        # an error in the option: the banner says so and the last good graph stays, dimmed
+        # (not replaced by the recovered one)
+        client.change(uri, 2, text.replace("goto arrived;", "goto nowhere;\n  }\n  state extra {\n    action {\n    }"))
         client.diagnostics(uri, 2)
         broken = client.request("xabsl/optionGraph", {"uri": uri, "position": {"line": 0, "character": 0}})
+        assert broken["recovered"] and "state_extra" in broken["dot"]
         page.evaluate("graph => window.postMessage({type: 'graph', graph}, '*')", broken)
         page.wait_for_selector("#graph.stale svg", timeout=5000)
-        assert "error" in page.text_content("#banner")
-        assert page.is_visible("#banner")
+        assert "error" in page.text_content("#banner") and page.is_visible("#banner")
+        assert page.query_selector("#graph g#state_extra") is None
+
+        # the expand switch asks the extension for the other drawing
+        page.check("#expand-common")
+        assert page.evaluate("window.__posted")[-1] == {"type": "expandCommon", "value": True}
         assert not errors, errors
+    finally:
+        context.close()
+        assert client.close() == 0
+
+
+def test_a_view_without_a_good_graph_draws_the_recovered_one(chromium, webview_url, tmp_path):
+    behavior = tmp_path / "tiny_soccer"
+    shutil.copytree(TINY_SOCCER, behavior, ignore=shutil.ignore_patterns("expected"))
+    path = behavior / "Options/go_to_ball.xabsl"
+    client = LspClient()
+    context = chromium.new_context()
+    try:
+        client.initialize(behavior)
+        uri = client.open(path, path.read_text().replace("goto arrived;", "goto nowhere;"))
+        client.diagnostics(uri, 1)
+        graph = client.request("xabsl/optionGraph", {"uri": uri})
+        assert graph["ok"] is False and graph["recovered"]
+        page = context.new_page()
+        page.add_init_script(HOST_API)
+        page.goto(webview_url)
+        page.evaluate("graph => window.postMessage({type: 'graph', graph}, '*')", graph)
+        page.wait_for_selector("#graph svg g#state_arrived", timeout=15000)
+        assert "(the graph of what could be read)" in page.text_content("#banner")
+        assert page.query_selector("#graph.stale") is None
     finally:
         context.close()
         assert client.close() == 0

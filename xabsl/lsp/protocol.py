@@ -26,9 +26,11 @@ OPTION_GRAPH = "xabsl/optionGraph"
 
 @attrs.define
 class OptionGraphParams:
-    """`xabsl/optionGraph`: the document, and the position whose option is shown."""
+    """`xabsl/optionGraph`: the document, the position whose option is shown, and whether the
+    common decision is drawn from every state instead of once."""
     uri: str
     position: T.Position = attrs.field(factory=lambda: T.Position(0, 0))
+    expand_common: bool = attrs.field(default=False, alias="expandCommon")
 
 
 @attrs.define

@@ -370,7 +370,8 @@ def create_server(agents_file: Path | None = None) -> XabslLanguageServer:
         target = analysis.target_at(path, offset)
         name = target.name if isinstance(target, M.Option) else analysis.option_at(path)
         return option_graph(analysis, name, path, offset,
-                            lambda span: server.positions(span.file, analysis).span_range(span), server.uri_of)
+                            lambda span: server.positions(span.file, analysis).span_range(span), server.uri_of,
+                            expand_common=params.expand_common)
 
     return server
 
