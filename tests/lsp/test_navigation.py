@@ -99,3 +99,14 @@ def test_references_of_a_state_and_of_a_symbol(server, behavior):
     found = server.request("textDocument/references", symbol)
     files = {loc["uri"].rsplit("/", 1)[1] for loc in found}
     assert {"soccer_symbols.xabsl", "go_to_ball.xabsl", "play_soccer.xabsl"} <= files
+
+
+def test_document_highlights_mark_the_declaration_and_its_uses_in_the_file(server, behavior):
+    path = behavior / "Options/go_to_ball.xabsl"
+    text = path.read_text()
+    uri = server.open(path)
+    server.diagnostics(uri, 1)
+    found = server.request("textDocument/documentHighlight", _doc(uri, position_of(text, "goto approach", 6)))
+    assert [text_at(text, h["range"]) for h in found] == ["approach"] * 3
+    assert [h["kind"] for h in found] == [3, 2, 2]   # Write (the declaration), then Read
+    assert server.request("textDocument/documentHighlight", _doc(uri, position_of(text, "decision", 1))) == []

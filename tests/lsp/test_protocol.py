@@ -28,6 +28,7 @@ def test_initialize_announces_the_features(behavior):
         caps = result["capabilities"]
         assert result["serverInfo"]["name"] == "xabsl"
         for feature in ("completionProvider", "hoverProvider", "signatureHelpProvider", "definitionProvider",
+                        "documentHighlightProvider",
                         "referencesProvider", "renameProvider", "documentSymbolProvider", "workspaceSymbolProvider",
                         "semanticTokensProvider", "foldingRangeProvider", "codeActionProvider",
                         "documentFormattingProvider"):

@@ -254,6 +254,18 @@ def create_server(agents_file: Path | None = None) -> XabslLanguageServer:
         unique = {(s.file, s.start): s for s in spans}
         return [server.location(s, analysis) for s in unique.values()]
 
+    @server.feature(T.TEXT_DOCUMENT_DOCUMENT_HIGHLIGHT)
+    @guarded
+    def highlight(params: T.DocumentHighlightParams):
+        """The places in this file that name what the cursor is on; the declaration as a write."""
+        path, analysis, offset = server.at(params.text_document.uri, params.position)
+        target = analysis.target_at(path, offset)
+        positions = server.positions(path, analysis)
+        unique = {s.start: s for s in analysis.references_at(path, offset) if s.file == path}
+        return [T.DocumentHighlight(positions.span_range(s), T.DocumentHighlightKind.Write
+                                    if s == target.name_span else T.DocumentHighlightKind.Read)
+                for s in unique.values()]
+
     @server.feature(T.TEXT_DOCUMENT_PREPARE_RENAME)
     @guarded
     def prepare_rename(params: T.PrepareRenameParams):
