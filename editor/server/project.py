@@ -142,8 +142,9 @@ class Project:
 
     # -- paths -------------------------------------------------------------------------------
 
-    def resolve(self, rel: str, *, must_exist: bool = True) -> Path:
-        """The absolute, symlink-free path of a project-relative path, or `Forbidden`."""
+    def resolve(self, rel: str, *, must_exist: bool = True, suffixes: tuple[str, ...] = SOURCE_SUFFIXES) -> Path:
+        """The absolute, symlink-free path of a project-relative path with one of `suffixes`
+        (the behavior sources unless told), or `Forbidden`."""
         if not rel or "\x00" in rel or "\\" in rel:
             raise Forbidden("invalid path")
         pure = PurePosixPath(rel)
@@ -154,8 +155,8 @@ class Project:
         path = (self.root / pure).resolve()
         if not path.is_relative_to(self.root):
             raise Forbidden("the path resolves outside the project")
-        if path.suffix not in SOURCE_SUFFIXES:
-            raise Forbidden("only .xabsl and .yabsl files can be opened")
+        if path.suffix not in suffixes:
+            raise Forbidden(f"only {' and '.join(suffixes)} files can be opened")
         try:
             is_dir = path.is_dir()
         except OSError as exc:  # a name too long, for one: is_dir raises for that

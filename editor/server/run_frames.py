@@ -6,7 +6,7 @@ behavior table. The table (option and state names, symbols) is sent once per com
 named by `behavior_hash`; every frame carries that hash, so the page can never draw a path with
 the names of another behavior. Selected robots add their activation tree, watched symbols,
 overrides and (on request) their representations. Numbers are rounded to what a drawing needs
-(0.1 mm, 1e-3 rad), which keeps a 4 v 4 frame near 1.5 kB of JSON.
+(0.1 mm, 1e-4 rad, as the log), which keeps a 4 v 4 frame near 1.5 kB of JSON.
 """
 from __future__ import annotations
 
@@ -138,7 +138,7 @@ def frame_message(sim: Simulation, table_hash: str, detail: dict[int, dict]) -> 
     for r in range(w.robots):
         est = sim.ball_estimate(r)
         flags = int(g.penalty_end[r] > 0) | int(bool(w.fallen[r])) << 1 | int(bool(seen[r])) << 2
-        robots.append([_r(w.pose[r, 0]), _r(w.pose[r, 1]), _r(w.pose[r, 2], 3), _r(head[r, 0], 3), flags,
+        robots.append([_r(w.pose[r, 0]), _r(w.pose[r, 1]), _r(w.pose[r, 2], 4), _r(head[r, 0], 3), flags,
                        None if est is None else [_r(est["x"]), _r(est["y"]), _r(est["sd"])]])
         if control.active[r] == "xabsl":
             active.append(control.instances["xabsl"].engine(r).active_states().ravel().tolist())

@@ -90,6 +90,8 @@ MESSAGES: dict[str, dict[str, Field]] = {
     "solution": {"robot": (_ROBOT, REQUIRED), "module": (_name, REQUIRED), "solution": (_name, REQUIRED)},
     "override": {"robot": (_ROBOT, REQUIRED), "kind": (_name, REQUIRED), "symbol": (_name, REQUIRED),
                  "value": (_nullable_number(-1e12, 1e12), None)},
+    "save_log": {"path": (_name, REQUIRED)},
+    "load_log": {"path": (_name, REQUIRED)},
 }
 
 

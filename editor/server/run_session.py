@@ -23,6 +23,8 @@ from xabsl.sim.robot.behavior_control.compiled_behavior import BehaviorError
 from xabsl.sim.simulation import SimConfig, SimError, Simulation, TeamSetup
 
 from . import run_frames
+from .project import Project, ProjectError
+from .run_log import LogError, LogPlayback, save_log
 from .run_timeline import Timeline
 
 log = logging.getLogger("xabsl.edit.run")
@@ -50,11 +52,13 @@ class RunSession:
     returns a concurrent future of its result; `publish(message)` is called from the worker
     thread with every message for the page (frames, pauses); `close()` ends the thread."""
 
-    def __init__(self, project_root: Path, agents_file: Path, publish: Callable[[dict], None]) -> None:
-        self.root = project_root
-        self.agents_file = agents_file
+    def __init__(self, project: Project, publish: Callable[[dict], None]) -> None:
+        self.project = project
+        self.root = project.root
+        self.agents_file = project.agents_file
         self._publish = publish
         self.sim: Simulation | None = None
+        self.playback: LogPlayback | None = None   # a loaded log instead of a simulation
         self.timeline: Timeline | None = None
         self.table: dict | None = None
         self.playing = False
@@ -82,6 +86,7 @@ class RunSession:
         self._closed = True
         self._queue.put(None)
         self._thread.join(timeout=5)
+        self._close_playback()
 
     def _loop(self) -> None:
         while not self._closed:
@@ -95,8 +100,10 @@ class RunSession:
                 handler, fields, future = item
                 try:
                     future.set_result(handler(**fields))
-                except (RunError, SimError) as exc:
-                    future.set_exception(exc if isinstance(exc, RunError) else RunError(str(exc)))
+                except (RunError, ProjectError) as exc:
+                    future.set_exception(exc)
+                except SimError as exc:
+                    future.set_exception(RunError(str(exc)))
                 except Exception as exc:  # a bug: report it, keep the run
                     log.exception("run command failed")
                     future.set_exception(exc)
@@ -108,25 +115,33 @@ class RunSession:
                     log.exception("simulation frame failed")
                     self._pause("error", error=f"{type(exc).__name__}: {exc}")
 
+    @property
+    def _position(self) -> int:
+        """The frame shown: of the simulation, or of the replayed log."""
+        if self.playback is not None:
+            return self.playback.position
+        return self.sim.frame if self.sim is not None else 0
+
+    @property
+    def _frame_s(self) -> float:
+        frame_ms = self.table["frame_ms"] if self.table else 32
+        return frame_ms / 1000 / self.speed
+
     def _wait(self) -> float | None:
-        if not self.playing or self.sim is None:
+        if not self.playing or self.table is None:
             return None
         if self.speed == 0:
             return 0
-        frame_s = self.sim.profile.timing.frame_ms / 1000 / self.speed
-        due = self._base_wall + (self.sim.frame - self._base_frame + 1) * frame_s
+        due = self._base_wall + (self._position - self._base_frame + 1) * self._frame_s
         return max(0.0, due - time.monotonic())
 
     def _advance(self) -> None:
-        sim = self.sim
-        assert sim is not None
         start = time.monotonic()
         if self.speed == 0:
             while time.monotonic() - start < FAST_SLICE_S and self.playing:
                 self._live_step()
         else:
-            frame_s = sim.profile.timing.frame_ms / 1000 / self.speed
-            due = int((start - self._base_wall) / frame_s) - (sim.frame - self._base_frame)
+            due = int((start - self._base_wall) / self._frame_s) - (self._position - self._base_frame)
             if due > MAX_BURST_FRAMES:  # far behind (a slow machine): go on from now
                 self._rebase()
                 due = 1
@@ -138,6 +153,13 @@ class RunSession:
             self._send_frame()
 
     def _live_step(self) -> None:
+        playback = self.playback
+        if playback is not None:
+            if playback.position >= len(playback.offsets) - 1:
+                self._pause("finished")
+            else:
+                playback.position += 1
+            return
         sim, timeline = self.sim, self.timeline
         assert sim is not None and timeline is not None
         if sim.game.finished:
@@ -147,9 +169,8 @@ class RunSession:
         timeline.recorded(sim)
 
     def _rebase(self) -> None:
-        assert self.sim is not None
         self._base_wall = time.monotonic()
-        self._base_frame = self.sim.frame
+        self._base_frame = self._position
 
     def _pause(self, reason: str, **extra: Any) -> None:
         self.playing = False
@@ -161,15 +182,27 @@ class RunSession:
 
     def frame(self) -> dict:
         """The current frame message (with the timeline's extent and the controls' state)."""
-        sim, timeline = self._need()
-        message = run_frames.frame_message(sim, self.table["hash"], self.detail)
-        message.update(first=timeline.first, last=timeline.last, playing=self.playing, speed=self.speed)
+        if self.playback is not None:
+            message = self.playback.frame()
+        else:
+            sim, timeline = self._need()
+            message = run_frames.frame_message(sim, self.table["hash"], self.detail)
+            message.update(first=timeline.first, last=timeline.last)
+        message.update(playing=self.playing, speed=self.speed)
         return message
 
     def _need(self) -> tuple[Simulation, Timeline]:
+        if self.playback is not None:
+            raise RunError(f"{self.playback.display} is a replayed log, which cannot be changed: "
+                           "start a new run to change the game", 409)
         if self.sim is None or self.timeline is None:
             raise RunError("no run yet: start one first", 409)
         return self.sim, self.timeline
+
+    def _need_any(self) -> None:
+        """A run or a replayed log (commands that only move in time)."""
+        if self.playback is None:
+            self._need()
 
     def _intervene(self) -> Simulation:
         """Pause and make the current frame the end of the timeline, before changing the game."""
@@ -187,9 +220,10 @@ class RunSession:
         return {"frame": sim.frame}
 
     def _robot(self, robot: int) -> int:
-        sim, _ = self._need()
-        if not 0 <= robot < sim.world.robots:
-            raise RunError(f"no robot {robot} (robots 0 to {sim.world.robots - 1})")
+        count = len(self.table["robots"]) if self.table else 0
+        if not 0 <= robot < count:
+            raise RunError(f"no robot {robot} (robots 0 to {count - 1})" if count else "no run yet: start one first",
+                           400 if count else 409)
         return robot
 
     # ------------------------------------------------------------------ commands
@@ -211,6 +245,7 @@ class RunSession:
             raise RunError("the behavior has errors", 422, exc.render(self.root)) from None
         except (OSError, RuntimeError) as exc:
             raise RunError(str(exc), 422) from None
+        self._close_playback()
         self.sim, self.playing = sim, False
         self.timeline = Timeline(sim)
         self.table = run_frames.behavior_table(sim, self.root)
@@ -220,28 +255,29 @@ class RunSession:
         return {"hash": self.table["hash"], "agents": sim.behaviors[0].agents if 0 in sim.behaviors else []}
 
     def _cmd_play(self) -> dict:
-        sim, _ = self._need()
-        if sim.game.finished:
+        self._need_any()
+        if self.sim is not None and self.playback is None and self.sim.game.finished:
             raise RunError("the game is over: start a new run or go back on the timeline")
         self.playing = True
         self._rebase()
-        return {"frame": sim.frame}
+        return {"frame": self._position}
 
     def _cmd_pause(self) -> dict:
-        sim, _ = self._need()
+        self._need_any()
         self.playing = False
         self._send_frame()
-        return {"frame": sim.frame}
+        return {"frame": self._position}
 
     def _cmd_step(self, frames: int) -> dict:
-        sim, _ = self._need()
-        self.playing = False
+        self._need_any()
+        self.playing = True   # _live_step pauses at the end of the game or of the log
         for _ in range(frames):
-            if sim.game.finished:
+            if not self.playing:
                 break
             self._live_step()
+        self.playing = False
         self._send_frame()
-        return {"frame": sim.frame}
+        return {"frame": self._position}
 
     def _cmd_speed(self, speed: float) -> dict:
         if speed != 0 and not MIN_SPEED <= speed <= MAX_SPEED:
@@ -252,11 +288,51 @@ class RunSession:
         return {"speed": speed}
 
     def _cmd_seek(self, frame: int) -> dict:
-        sim, timeline = self._need()
+        self._need_any()
         self.playing = False
-        timeline.seek(sim, frame)
+        if self.playback is not None:
+            self.playback.position = min(frame, len(self.playback.offsets) - 1)
+        else:
+            sim, timeline = self._need()
+            timeline.seek(sim, frame)
         self._send_frame()
-        return {"frame": sim.frame}
+        return {"frame": self._position}
+
+    def _cmd_save_log(self, path: str) -> dict:
+        sim, timeline = self._need()
+        target = self._log_path(path)
+        self.playing = False
+        try:
+            frames = save_log(sim, timeline, target)
+        except LogError as exc:
+            raise RunError(str(exc), 422) from None
+        return {"path": self.project.relative(target), "frames": frames}
+
+    def _cmd_load_log(self, path: str) -> dict:
+        target = self._log_path(path, must_exist=True)
+        try:
+            playback = LogPlayback(target, self.project.relative(target) or target.name)
+        except LogError as exc:
+            raise RunError(str(exc), 422) from None
+        self._close_playback()
+        self.playback, self.playing = playback, False
+        self.table = playback.table()
+        self._publish(self.table)
+        self._send_frame()
+        return {"frames": len(playback.offsets)}
+
+    def _log_path(self, rel: str, must_exist: bool = False) -> Path:
+        if not rel.endswith(".jsonl"):
+            raise RunError("a run log is a .jsonl file")
+        target = self.project.resolve(rel, must_exist=must_exist, suffixes=(".jsonl",))   # 403 / 404
+        if not must_exist:
+            target.parent.mkdir(parents=True, exist_ok=True)
+        return target
+
+    def _close_playback(self) -> None:
+        if self.playback is not None:
+            self.playback.close()
+            self.playback = None
 
     def _cmd_select(self, robots: list[int], inputs: list[str], outputs: list[str], reps: bool) -> dict:
         for r in robots:

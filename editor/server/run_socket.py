@@ -2,7 +2,7 @@
 
 Browser to server (JSON objects with a `type` and an optional request `id`; fields in
 `run_payloads.MESSAGES`): start, play, pause, step, speed, seek, select, place_ball, place_robot,
-game_state, penalize, solution, override.
+game_state, penalize, solution, override, save_log, load_log.
 Server to browser:
   run {hash, frame_ms, field, teams, robots, camera, modules}   the behavior table of a new run
   frame {hash, frame, t_ms, game, ball, robots, active, detail?, first, last, playing, speed}
@@ -41,8 +41,7 @@ class RunSocket:
 
     async def run(self) -> None:
         loop = asyncio.get_running_loop()
-        self.session = RunSession(self.project.root, self.project.agents_file,
-                                  lambda message: loop.call_soon_threadsafe(self._post, message))
+        self.session = RunSession(self.project, lambda message: loop.call_soon_threadsafe(self._post, message))
         sender = asyncio.create_task(self._send_all())
         try:
             await self._read_all()

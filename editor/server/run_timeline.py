@@ -66,16 +66,22 @@ class Timeline:
     def restore(self, sim: Simulation, frame: int) -> None:
         sim.restore(zlib.decompress(self._blobs[frame]))
 
-    def seek(self, sim: Simulation, target: int, each: Callable[[Simulation], None] | None = None) -> None:
-        """Bring `sim` to frame `target` (clamped to the timeline). Simulates forward from where
-        it is when that is on the way, else from the nearest snapshot; `each(sim)` after every
-        frame passed (log writing)."""
+    def seek(self, sim: Simulation, target: int) -> None:
+        """Bring `sim` to frame `target` (clamped to the timeline): simulating forward from where
+        it is when that is on the way, else from the nearest snapshot before it."""
         target = min(max(target, self.first), self.last)
         base = self._frames[bisect.bisect_right(self._frames, target) - 1]
-        if each is not None or not (base <= sim.frame <= target):
+        if not base <= sim.frame <= target:
             self.restore(sim, base)
-            if each is not None:
-                each(sim)
+        self._forward(sim, target)
+
+    def replay(self, sim: Simulation, each: Callable[[Simulation], None]) -> None:
+        """Every frame of the timeline again, first to last, with `each(sim)` at each one."""
+        self.restore(sim, self.first)
+        each(sim)
+        self._forward(sim, self.last, each)
+
+    def _forward(self, sim: Simulation, target: int, each: Callable[[Simulation], None] | None = None) -> None:
         while sim.frame < target:
             sim.step()
             self.recorded(sim)

@@ -226,3 +226,50 @@ def test_another_origin_may_not_open_the_run_channel(client):
     with pytest.raises(WebSocketDisconnect):
         with client.websocket_connect("/ws/run", headers={"origin": "http://evil.example"}) as ws:
             ws.receive_json()
+
+
+def test_a_saved_run_is_a_simulation_log_that_loads_for_replay(run, behavior):
+    run.frame_after("step", frames=70)
+    run.frame_after("place_ball", x=500.0, y=500.0)
+    end = run.frame_after("step", frames=30)
+    reply = run.request("save_log", path="runs/game.jsonl")
+    assert "result" in reply, reply
+    assert reply["result"] == {"path": "runs/game.jsonl", "frames": 101}
+    lines = [json.loads(line) for line in (behavior / "runs" / "game.jsonl").read_text().splitlines()]
+    assert lines[0]["type"] == "header" and lines[0]["schema"] == "xabsl-sim-log/1"
+    frames = [line for line in lines if line["type"] == "frame"]
+    assert [f["t_ms"] for f in frames] == [32 * k for k in range(101)]
+    assert frames[70]["ball"]["x"] == 500.0
+    assert frames[-1]["robots"][0]["x"] == end["robots"][0][0]
+    assert run.frame_after("select", robots=[])["frame"] == 100   # the run is where it was
+    # replay: the same frames, read from the file
+    run.pushed.clear()
+    assert run.request("load_log", path="runs/game.jsonl")["result"] == {"frames": 101}
+    assert run.table["log"] == "runs/game.jsonl"
+    replay = run.frame_after("seek", frame=100)
+    assert replay["robots"] == end["robots"] and replay["last"] == 100
+    names = run.table["teams"][0]
+    path = [[names["options"][o], names["states"][o][s]] for o, s in zip(replay["active"][0][0::2], replay["active"][0][1::2])]
+    assert path == frames[-1]["robots"][0]["active"]
+    assert run.frame_after("seek", frame=70)["ball"][:2] == [500.0, 500.0]
+    assert run.frame_after("step", frames=3)["frame"] == 73
+    refused = run.request("place_ball", x=0.0, y=0.0)
+    assert refused["status"] == 409 and "replayed log" in refused["error"]
+    run.request("start")
+    assert run.frame_after("step")["frame"] == 1
+
+
+@pytest.mark.parametrize("path, status, error", [
+    ("../outside.jsonl", 403, "not allowed"),
+    ("runs/none.jsonl", 404, ""),
+    ("agents.xabsl", 400, "a .jsonl file"),
+])
+def test_logs_are_confined_to_the_project(run, path, status, error):
+    reply = run.request("load_log", path=path)
+    assert reply["status"] == status and error in reply["error"]
+
+
+def test_a_file_that_is_no_log_is_refused_with_its_line(run, behavior):
+    (behavior / "bad.jsonl").write_text('{"type": "header", "schema": "xabsl-sim-log/1", "teams": []}\nnot json\n')
+    reply = run.request("load_log", path="bad.jsonl")
+    assert reply["status"] == 422 and reply["error"] == "bad.jsonl:2: not a JSON line"

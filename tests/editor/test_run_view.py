@@ -211,3 +211,26 @@ def test_scrubbing_the_timeline_shows_a_past_frame_and_play_continues_from_it(id
     assert frame(page)["robots"] == at_100["robots"] and frame(page)["active"] == at_100["active"]
     page.click("[data-testid=sim-step]")
     page.wait_for_function("() => window.xabslRun.frame.frame === 101")
+
+
+def test_a_run_saved_as_a_log_replays_in_the_view(ide_page, behavior_copy):
+    page = ide_page
+    open_run_view(page)
+    page.click("[data-testid=sim-gc-playing]")
+    for _ in range(3):
+        page.click("[data-testid=sim-step]")
+    page.wait_for_function("() => window.xabslRun.frame.frame === 3")
+    page.fill("[data-testid=sim-log-path]", "runs/three.jsonl")
+    page.click("[data-testid=sim-save-log]")
+    page.wait_for_function("() => document.querySelector('.run-message').textContent.includes('saved 4 frames')")
+    assert (behavior_copy / "runs" / "three.jsonl").is_file()
+    at_3 = frame(page)
+    page.click("[data-testid=sim-open-log]")
+    page.wait_for_function("() => window.xabslRun.table.log === 'runs/three.jsonl'")
+    page.wait_for_function("() => window.xabslRun.frame.last === 3")
+    page.evaluate("""() => { const t = document.querySelector('[data-testid=sim-timeline]');
+        t.value = '3'; t.dispatchEvent(new Event('input')); }""")
+    page.wait_for_function("() => window.xabslRun.frame.frame === 3")
+    assert frame(page)["robots"] == at_3["robots"] and frame(page)["ball"] == at_3["ball"]
+    page.click("[data-testid=sim-gc-set]")
+    page.wait_for_function("() => document.querySelector('.run-message').textContent.includes('replayed log')")

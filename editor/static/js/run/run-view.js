@@ -54,6 +54,8 @@ class RunView {
     this.penalize = hook("button", "sim-penalize", { title: "penalise the selected robot (or bring it back)", disabled: true,
       onclick: () => this._penalize() }, "Penalise");
     this.message = h("span", { class: "run-message", role: "status" }, "");
+    this.logPath = /** @type {HTMLInputElement} */ (hook("input", "sim-log-path", { type: "text", value: "runs/run.jsonl",
+      class: "run-log-path", title: "the log file, relative to the project", "aria-label": "log file" }));
     const toolbar = h("div", { class: "run-toolbar" },
       this.agent, h("span", {}, "vs"), this.opponent, this.seed,
       hook("button", "sim-start", { title: "a new run with these teams", onclick: () => this.start() }, "New run"),
@@ -64,7 +66,11 @@ class RunView {
       h("span", { class: "run-sep" }),
       ...GAME_STATES.map((s) => hook("button", `sim-gc-${s}`, { class: "gc", title: `game controller: ${s}`,
         onclick: () => this.command("game_state", { state: s, kickoff: this.kickoff.value }) }, s)),
-      this.kickoff, this.penalize, this.message);
+      this.kickoff, this.penalize,
+      h("span", { class: "run-sep" }), this.logPath,
+      hook("button", "sim-save-log", { title: "save the run as a simulation log (docs/sim-log.md)", onclick: () => this._saveLog() }, "Save log"),
+      hook("button", "sim-open-log", { title: "replay a simulation log of the project", onclick: () => this._openLog() }, "Open log"),
+      this.message);
     this.canvas = /** @type {HTMLCanvasElement} */ (hook("canvas", "sim-field", { class: "run-field" }));
     this.field = new FieldView(this.canvas, {
       onSelect: (robot) => this.selectRobot(robot),
@@ -176,6 +182,16 @@ class RunView {
     if (this.robot === null || !this.frame) return;
     const penalized = !!(this.frame.robots[this.robot][4] & 1);
     this.command("penalize", { robot: this.robot, penalized: !penalized });
+  }
+
+  async _saveLog() {
+    const result = await this.command("save_log", { path: this.logPath.value.trim() });
+    if (result) this._status(`saved ${result.frames} frames to ${result.path}`);
+  }
+
+  async _openLog() {
+    const result = await this.command("load_log", { path: this.logPath.value.trim() });
+    if (result) this._status(`replaying ${this.logPath.value.trim()} (${result.frames} frames)`);
   }
 
   _seek() {
