@@ -4,8 +4,9 @@ Generates a behavior whose option `big` has 100 states (each with a described tr
 serves it with `xabsl edit` on a free 127.0.0.1 port, opens it in headless Debian chromium and
 types one character at a time into a transition's description (which changes the edge label, so
 every keystroke yields a new graph). For each keystroke it measures, in the page, the time from
-the keydown event to the moment the new SVG, showing the typed text, is in the DOM; the same
-for bursts of four keys 60 ms apart, from the last key. It also times the server's share
+the keydown event to the moment the graph shows the typed text (a label-only change is written
+into the shown SVG at once) and to the moment its new layout is in the DOM; the same for bursts
+of four keys 60 ms apart, from the last key. It also times the server's share
 (analysis + DOT) in-process. Prints figures; asserts nothing (budget: median <= 150 ms).
 
     python bench/editor_latency.py [--states 100] [--keys 30] [--bursts 15]
@@ -140,15 +141,17 @@ def browser_latency(root: Path, keys: int, bursts: int) -> dict:
                 window.__bench = {keydown: 0, expect: null, results: []};
                 document.addEventListener('keydown', () => { window.__bench.keydown = performance.now(); }, true);
                 const graph = document.getElementById('option-graph');
-                new MutationObserver(() => {
+                new MutationObserver((mutations) => {
                     const b = window.__bench;
                     // (long labels are wrapped into lines by the graph builder: compare without spaces)
                     if (!b.expect || !graph.textContent.replace(/\s+/g, '').includes(b.expect.replace(/\s+/g, ''))) return;
                     const marks = {};
                     for (const m of performance.getEntriesByType('mark')) if (m.startTime >= b.keydown) marks[m.name] ??= m.startTime - b.keydown;
-                    b.results.push([performance.now() - b.keydown, window.xabslIde.optionGraph.lastRenderMs, marks]);
+                    const laidOut = mutations.some(m => m.type === 'childList' && m.target === graph);
+                    b.results.push([performance.now() - b.keydown, window.xabslIde.optionGraph.lastRenderMs, marks,
+                                    laidOut ? performance.now() - b.keydown : null, window.xabslIde.optionGraph.renders]);
                     b.expect = null;
-                }).observe(graph, {childList: true});
+                }).observe(graph, {childList: true, subtree: true, characterData: true});
             }""")
             text = page.evaluate("() => window.xabslIde.pane.view.state.doc.toString()")
             offset = text.index("selector says 1 */") + len("selector says 1")
@@ -162,6 +165,13 @@ def browser_latency(root: Path, keys: int, bursts: int) -> dict:
                 before = page.evaluate("e => { window.__bench.expect = e; return window.__bench.results.length; }", label)
                 page.keyboard.type(keys_typed, delay=delay_ms)
                 page.wait_for_function("n => window.__bench.results.length > n", arg=before, timeout=10000)
+                # ... and, when the text was written into the shown graph, until its new layout is in
+                page.wait_for_function("""() => { const b = window.__bench, r = b.results[b.results.length - 1];
+                    if (r[3] === null && window.xabslIde.optionGraph.renders > r[4]) {
+                        const shown = performance.getEntriesByName('xabsl:graph-shown');
+                        r[3] = shown[shown.length - 1].startTime - b.keydown;
+                    }
+                    return r[3] !== null; }""", timeout=10000)
                 time.sleep(0.3)
 
             for _ in range(keys + 2):  # isolated keystrokes; the first two warm up
@@ -181,7 +191,8 @@ def browser_latency(root: Path, keys: int, bursts: int) -> dict:
         for name, at in r[2].items():
             stages.setdefault(name, []).append(at)
     return {"total": [r[0] for r in isolated], "render": [r[1] for r in isolated], "nodes": nodes,
-            "stages": stages, "burst": [r[0] for r in burst]}
+            "stages": stages, "burst": [r[0] for r in burst], "laid_out": [r[3] for r in isolated],
+            "burst_laid_out": [r[3] for r in burst]}
 
 
 def describe(values: list[float]) -> str:
@@ -203,14 +214,16 @@ def main() -> int:
         browser = browser_latency(root, args.keys, args.bursts)
     EDIT_DEBOUNCE_MS = debounce_ms()
     print(f"option with {args.states} states ({browser['nodes']} graph nodes), {args.keys} keystrokes")
-    print(f"keystroke -> updated graph (browser, isolated keystrokes): {describe(browser['total'])}")
+    print(f"keystroke -> graph shows the text (isolated keystrokes): {describe(browser['total'])}")
+    print(f"keystroke -> graph laid out again (isolated keystrokes): {describe(browser['laid_out'])}")
     print(f"  of which Graphviz (viz.js) layout + SVG:           {describe(browser['render'])}")
     print(f"server share (analysis of the edited buffer + DOT):   {describe(server)}")
     print("stages, time after the keydown (median):")
     for name, values in sorted(browser["stages"].items(), key=lambda kv: statistics.median(kv[1])):
         print(f"  {name:28s} {statistics.median(values):6.1f} ms")
     burst = browser["burst"]
-    print(f"last keystroke of a 4-key burst -> graph (incl. {EDIT_DEBOUNCE_MS} ms debounce): {describe(burst)}")
+    print(f"last keystroke of a 4-key burst -> graph shows the text (incl. {EDIT_DEBOUNCE_MS} ms debounce): {describe(burst)}")
+    print(f"last keystroke of a 4-key burst -> graph laid out again: {describe(browser['burst_laid_out'])}")
     print(f"target: median <= 150 ms -> {'met' if statistics.median(browser['total']) <= 150 else 'NOT met'} "
           f"(isolated keystroke), {'met' if statistics.median(burst) <= 150 else 'NOT met'} (end of a burst)")
     print(f"machine load average while measuring: {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")

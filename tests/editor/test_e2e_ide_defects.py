@@ -290,3 +290,20 @@ def test_doc_preview_legend_names_shapes_and_long_lines_wrap(ide_page):
     longest = max(len(line) for line in editor_text(page).splitlines())
     assert longest > 100  # the option has an action line longer than the preview is wide
     assert blocks.evaluate_all("els => els.every(e => e.scrollWidth <= e.clientWidth)")
+
+
+def test_typing_in_a_condition_description_updates_the_shown_label_at_once(ide_page):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    text = editor_text(page)
+    wait_for_graph(page, "arrived")
+    at = text.index("/** the ball moved away") + len("/** the ball moved away")
+    set_cursor(page, at)
+    page.keyboard.type(" quickly")
+    edge = page.locator('#option-graph g.edge[id="transition_arrived__approach"]')
+    page.wait_for_function("() => document.querySelector('#option-graph g.edge[id=\"transition_arrived__approach\"]')"
+                           ".textContent.includes('away quickly')", timeout=10000)
+    # the text was written into the shown graph, then the new layout followed with the same text
+    assert page.evaluate("() => performance.getEntriesByName('xabsl:labels-patched').length") == 1
+    page.wait_for_function("() => performance.getEntriesByName('xabsl:graph-shown').length > 0", timeout=10000)
+    assert "away quickly" in edge.text_content()

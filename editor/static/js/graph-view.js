@@ -28,6 +28,32 @@ export function prepareDot(dot, opts) {
   }).join("\n");
 }
 
+const LABEL = /\b(x?label)="((?:[^"\\]|\\.)*)"/;
+const LABELS = new RegExp(LABEL.source, "g");
+
+/**
+ * The labels that changed between two DOTs that differ in nothing else (same statements, same
+ * ids, same attributes but a label), as [element id, label lines]; null when anything else
+ * changed, for then only a new layout shows it right.
+ * @param {string} before @param {string} after @returns {[string, string[]][]|null}
+ */
+export function labelChanges(before, after) {
+  const a = before.split("\n"), b = after.split("\n");
+  if (a.length !== b.length) return null;
+  /** @type {[string, string[]][]} */
+  const changes = [];
+  for (let i = 0; i < a.length; i++) {
+    if (a[i] === b[i]) continue;
+    if (a[i].replace(LABELS, "$1") !== b[i].replace(LABELS, "$1")) return null;
+    const id = /\bid="((?:[^"\\]|\\.)*)"/.exec(b[i])?.[1];
+    const label = LABEL.exec(b[i])?.[2];
+    if (!id || label === undefined || (b[i].match(LABELS) ?? []).length !== 1) return null;
+    // DOT escapes: \n \l \r end a line; \" and \\ stand for themselves
+    changes.push([id.replace(/\\(.)/g, "$1"), label.split(/\\[nlr]/).map((line) => line.replace(/\\(.)/g, "$1"))]);
+  }
+  return changes;
+}
+
 /** Layout workers. Two, so that the graph of the newest text starts at once even while the
  * previous one is still being laid out (whose result is then dropped); beyond that only the
  * newest request waits (older waiting ones resolve to null), so a burst of edits coalesces. */
@@ -133,6 +159,9 @@ export class GraphView {
     const large = (opts.states ?? 0) > LARGE_GRAPH_STATES;
     const prepared = prepareDot(dot, { labels: opts.labels ?? true, large });
     if (prepared === this._dot || prepared === this._wanted) return;
+    // Typing in a condition's description changes a label only: the shown graph gets the new
+    // text at once, and the new layout (which may move things a little) replaces it when done.
+    if (this._dot && this._patchLabels(labelChanges(this._dot, prepared))) performance.mark("xabsl:labels-patched");
     this._wanted = prepared;
     sharedLayout ??= new Layout();
     let svgText;
@@ -168,6 +197,25 @@ export class GraphView {
     this._highlight = null;
     this.highlight(highlight);
     if (this._find) this.find(this._find);
+  }
+
+  /**
+   * Write changed label texts into the shown SVG; false (nothing written) unless every changed
+   * element is there with as many text lines as its new label has.
+   * @param {[string, string[]][]|null} changes
+   */
+  _patchLabels(changes) {
+    if (!changes?.length) return false;
+    const targets = changes.map(([id, lines]) => {
+      const texts = this.container.querySelectorAll(`g[id="${CSS.escape(id)}"] text`);
+      return texts.length === lines.length ? { texts, lines } : null;
+    });
+    if (targets.some((t) => t === null)) return false;
+    for (const target of targets) {
+      const { texts, lines } = /** @type {{texts: NodeListOf<Element>, lines: string[]}} */ (target);
+      texts.forEach((text, i) => { text.textContent = lines[i]; });
+    }
+    return true;
   }
 
   /** Zoom by `factor` (from the fitted size on the first zoom). @param {number} factor */

@@ -88,3 +88,14 @@ test("a changed line is listed as removed, then added", () => {
   const lines = lineDiff("a\nb\nc", "a\nx\nc");
   assert.deepEqual(lines?.map((l) => `${l.op}${l.text}`), [" a", "-b", "+x", " c"]);
 });
+
+test("label-only changes between two DOTs are found, anything else is not", async () => {
+  const { labelChanges } = await import("../../../editor/static/js/graph-view.js");
+  const before = 'digraph {\n  "a" -> "b" [id="t_a__b", xlabel="ball\\nseen", class="x"];\n  "a" [id="state_a", label="a"];\n}';
+  const typed = before.replace("ball\\nseen", 'ball\\nseen \\"x\\"');
+  assert.deepEqual(labelChanges(before, typed), [["t_a__b", ["ball", 'seen "x"']]]);
+  assert.equal(labelChanges(before, before.replace('class="x"', 'class="y"')), null);
+  assert.equal(labelChanges(before, before.replace('"a" -> "b"', '"a" -> "c"')), null);
+  assert.equal(labelChanges(before, before + "\n"), null);
+  assert.deepEqual(labelChanges(before, before), []);
+});
