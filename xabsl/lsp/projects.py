@@ -37,6 +37,10 @@ class Project:
     def includes(self, path: Path) -> bool:
         return path == self.root or path in self.analysis().sources
 
+    def included_last_time(self, path: Path) -> bool:
+        """Whether the latest analysis read `path` (without analysing again: for every keystroke)."""
+        return path == self.root or (self._analysis is not None and path in self._analysis.sources)
+
 
 class Projects:
     """The compilations of the open documents, with the documents as unsaved buffers."""
@@ -94,7 +98,7 @@ class Projects:
         """The compilation `path` belongs to (created on first use)."""
         path = normalise(path)
         for project in self.projects.values():
-            if project.root == path:
+            if project.included_last_time(path):
                 return project
         for root in self._candidate_roots(path):
             project = self._project(root)
