@@ -11,6 +11,7 @@ import math
 from typing import Any, Callable
 
 from .payloads import REQUIRED, BadRequest, _kind, _string
+from .run_breakpoints import KINDS
 
 MAX_RUN_MESSAGE_BYTES = 1024 * 1024   # no run message needs more; the editing channel allows 16 MiB
 MAX_LIST = 64                          # robots, watched symbols, breakpoints
@@ -66,6 +67,21 @@ def _nullable_number(low: float, high: float) -> Callable[[str, Any], float | No
     return lambda name, value: None if value is None else check(name, value)
 
 
+def _breakpoint(name: str, value: Any) -> dict:
+    """{id, kind: enter|transition, option, state, source (the from-state of a transition)}."""
+    if not isinstance(value, dict):
+        raise BadRequest(f"'{name}' must be an object, not {_kind(value)}")
+    kind = value.get("kind")
+    if kind not in KINDS:
+        raise BadRequest(f"'{name}.kind' must be one of {', '.join(KINDS)}, not {_kind(kind)}")
+    checked = {"id": _name(f"{name}.id", value.get("id")), "kind": kind,
+               "option": _name(f"{name}.option", value.get("option")),
+               "state": _name(f"{name}.state", value.get("state")), "source": None}
+    if kind == "transition":
+        checked["source"] = _name(f"{name}.source", value.get("source"))
+    return checked
+
+
 _ROBOT = _whole(0, 63)
 _COORD = _number(-MAX_COORD, MAX_COORD)
 Field = tuple[Callable[[str, Any], Any], Any]
@@ -92,6 +108,8 @@ MESSAGES: dict[str, dict[str, Field]] = {
                  "value": (_nullable_number(-1e12, 1e12), None)},
     "save_log": {"path": (_name, REQUIRED)},
     "load_log": {"path": (_name, REQUIRED)},
+    "breakpoints": {"items": (_list_of(_breakpoint), [])},
+    "coverage": {"team": (_name, "blue")},
 }
 
 

@@ -23,6 +23,8 @@ from xabsl.sim.robot.behavior_control.compiled_behavior import BehaviorError
 from xabsl.sim.simulation import SimConfig, SimError, Simulation, TeamSetup
 
 from . import run_frames
+from .run_breakpoints import Breakpoint, Breakpoints
+from .run_coverage import Coverage
 from .project import Project, ProjectError
 from .run_log import LogError, LogPlayback, save_log
 from .run_timeline import Timeline
@@ -59,6 +61,8 @@ class RunSession:
         self._publish = publish
         self.sim: Simulation | None = None
         self.playback: LogPlayback | None = None   # a loaded log instead of a simulation
+        self.coverage = Coverage()
+        self.breakpoints = Breakpoints()           # kept across runs: they name options and states
         self.timeline: Timeline | None = None
         self.table: dict | None = None
         self.playing = False
@@ -167,6 +171,39 @@ class RunSession:
             return
         sim.step()
         timeline.recorded(sim)
+        paths = self._paths(sim)
+        self.coverage.frame(sim.frame, paths)
+        hit = self.breakpoints.check(paths)
+        if hit is not None:
+            bp = hit.breakpoint
+            self._pause("breakpoint", breakpoint=bp.id, robot=hit.robot, team=hit.team, option=bp.option,
+                        state=bp.state, source=self._state_source(hit.team, bp.option, bp.state))
+
+    def _paths(self, sim: Simulation) -> dict[int, tuple[str, list[tuple[int, int]]]]:
+        """Every XABSL robot's activation path of the last frame: robot -> (team, [(option, state)])."""
+        control = sim.modules["behavior_control"]
+        xabsl = control.instances["xabsl"]
+        return {r: (TEAMS[int(sim.world.team[r])], [tuple(p) for p in xabsl.engine(r).active_states().tolist()])
+                for r in xabsl.row_of if control.active[r] == "xabsl"}
+
+    def _tables(self) -> dict[str, tuple[list[str], list[list[str]]]]:
+        """Option and state names per XABSL team (team name -> (options, states per option))."""
+        if self.table is None:
+            return {}
+        return {t["team"]: (t["options"], t["states"]) for t in self.table["teams"] if t["options"]}
+
+    def _state_source(self, team: str, option: str, state: str) -> dict | None:
+        """Where a state is written: {path, line, col} (project-relative), or None."""
+        if self.sim is None:
+            return None
+        behavior = self.sim.behaviors.get(TEAMS.index(team))
+        model = behavior.model if behavior else None
+        o = model.options.get(option) if model else None
+        for st in (o.states if o else ()):
+            if st.name == state:
+                rel = self.project.relative(Path(st.name_span.file))
+                return None if rel is None else {"path": rel, "line": st.name_span.line, "col": st.name_span.col}
+        return None
 
     def _rebase(self) -> None:
         self._base_wall = time.monotonic()
@@ -210,6 +247,8 @@ class RunSession:
         self.playing = False
         if sim.frame < timeline.last:
             timeline.truncate(sim.frame)
+            self.coverage.restart_at(sim.frame)
+        self.breakpoints.forget_previous()
         return sim
 
     def _intervened(self) -> dict:
@@ -250,9 +289,22 @@ class RunSession:
         self.timeline = Timeline(sim)
         self.table = run_frames.behavior_table(sim, self.root)
         self.detail = {r: d for r, d in self.detail.items() if r < sim.world.robots}
+        self.coverage = Coverage()
+        statuses = self.breakpoints.resolve(self._tables())
         self._publish(self.table)
         self._publish(self.frame())
-        return {"hash": self.table["hash"], "agents": sim.behaviors[0].agents if 0 in sim.behaviors else []}
+        return {"hash": self.table["hash"], "agents": sim.behaviors[0].agents if 0 in sim.behaviors else [],
+                "breakpoints": statuses}
+
+    def _cmd_breakpoints(self, items: list[dict]) -> dict:
+        """Replace the breakpoints; each one's status against the run's behaviors."""
+        return {"breakpoints": self.breakpoints.set([Breakpoint(**item) for item in items], self._tables())}
+
+    def _cmd_coverage(self, team: str) -> dict:
+        for t in (self.table or {}).get("teams", []):
+            if t["team"] == team and t["options"]:
+                return self.coverage.report(team, t["options"], t["states"])
+        raise RunError(f"team {team} runs no XABSL behavior in this run")
 
     def _cmd_play(self) -> dict:
         self._need_any()
@@ -295,6 +347,7 @@ class RunSession:
         else:
             sim, timeline = self._need()
             timeline.seek(sim, frame)
+            self.breakpoints.forget_previous()
         self._send_frame()
         return {"frame": self._position}
 

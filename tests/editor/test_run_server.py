@@ -273,3 +273,50 @@ def test_a_file_that_is_no_log_is_refused_with_its_line(run, behavior):
     (behavior / "bad.jsonl").write_text('{"type": "header", "schema": "xabsl-sim-log/1", "teams": []}\nnot json\n')
     reply = run.request("load_log", path="bad.jsonl")
     assert reply["status"] == 422 and reply["error"] == "bad.jsonl:2: not a JSON line"
+
+
+def test_a_transition_breakpoint_pauses_the_game_and_names_the_source(run, behavior):
+    statuses = run.request("breakpoints", items=[
+        {"id": "b1", "kind": "transition", "option": "handle_game_state", "source": "waiting",
+         "state": "walking_to_position"},
+        {"id": "b2", "kind": "enter", "option": "no_such_option", "state": "x"},
+    ])["result"]["breakpoints"]
+    assert statuses[0] == {"id": "b1", "ok": True, "message": ""}
+    assert statuses[1]["ok"] is False and "no option no_such_option" in statuses[1]["message"]
+    run.pushed.clear()
+    run.request("speed", speed=0)
+    run.request("play")
+    paused = next(m for m in iter(run.ws.receive_json, None) if m["type"] == "paused")
+    assert paused["reason"] == "breakpoint" and paused["breakpoint"] == "b1"
+    assert paused["team"] == "blue" and paused["option"] == "handle_game_state"
+    source = paused["source"]
+    text = (behavior / source["path"]).read_text().splitlines()[source["line"] - 1]
+    assert source["path"] == "Options/handle_game_state.xabsl" and "walking_to_position" in text
+    frame = run.frame_after("select", robots=[])
+    assert frame["frame"] == 64 and frame["playing"] is False   # READY begins after 2 s
+
+
+def test_an_enter_breakpoint_stops_a_multi_frame_step_at_the_frame_it_hits(run):
+    run.request("breakpoints", items=[{"id": "r", "kind": "enter", "option": "look_at_ball", "state": "remember"}])
+    frame = run.frame_after("step", frames=500)
+    assert 60 <= frame["frame"] <= 70   # the robots look for the ball once READY begins (frame 64)
+    table = run.table["teams"][0]
+    o = table["options"].index("look_at_ball")
+    assert any(path[i] == o and table["states"][o][path[i + 1]] == "remember"
+               for path in frame["active"][:4] for i in range(0, len(path), 2))
+    # cleared, the step runs through
+    run.request("breakpoints", items=[])
+    assert run.frame_after("step", frames=100)["frame"] == frame["frame"] + 100
+
+
+def test_coverage_counts_visits_and_transitions_and_lists_what_never_ran(run):
+    run.frame_after("step", frames=100)
+    run.frame_after("seek", frame=10)
+    run.frame_after("step", frames=90)          # replayed frames are not counted again
+    report = run.request("coverage", team="blue")["result"]
+    options = report["options"]
+    assert options["play_soccer"]["states"]["playing"] == 100 * 4
+    assert ["waiting", "walking_to_position", 4] in options["handle_game_state"]["transitions"]
+    assert ["play_soccer", "removed"] in report["never"]
+    assert ["play_soccer", "playing"] not in report["never"]
+    assert run.request("coverage", team="red")["result"]["options"]   # the ball chaser is XABSL too
