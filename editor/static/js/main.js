@@ -210,6 +210,7 @@ async function save(path, force = false) {
       store.dispatch({ type: "notice", text: `${path} saved as ${result.encoding}: ${tab.encoding} cannot hold all its characters` });
     }
     if (!stillDirty) drafts.clear(path);
+    window.dispatchEvent(new CustomEvent("xabsl:saved", { detail: { path } }));   // the run view reloads
     if (compileOnSave && !compiling) {
       const others = store.getState().tabs.filter((t) => t.dirty && t.path !== path);
       if (others.length) store.dispatch({ type: "notice", text: `compile on save skipped: ${others.length} other file(s) unsaved` });
@@ -619,6 +620,9 @@ function bindDocLinks() {
 
 function bindChrome() {
   bindDocLinks();
+  // The run view (js/run/) reveals source places (a breakpoint hit) and asks to save all (Apply).
+  window.addEventListener("xabsl:reveal", (event) => jump(/** @type {CustomEvent} */ (event).detail));
+  window.addEventListener("xabsl:save-all", () => saveAll());
   $("save").addEventListener("click", () => { const a = store.getState().active; if (a) save(a); });
   $("compile").addEventListener("click", () => compile());
   const onSave = /** @type {HTMLInputElement} */ ($("compile-on-save"));
