@@ -108,7 +108,14 @@ def log_size(seconds: float) -> tuple[float, float]:
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--seconds", type=float, default=60.0)
+    ap.add_argument("--only", choices=("p1", "p1-frame", "p2"),
+                    help="run just this benchmark (bench/sim_instructions.py counts its instructions)")
     args = ap.parse_args()
+    if args.only:
+        runs = {"p1": lambda: p1_world_and_percepts(args.seconds), "p1-frame": lambda: speed(p1(), args.seconds),
+                "p2": lambda: speed(p2(), args.seconds)}
+        print(f"{args.only}: {runs[args.only]():.1f} x real time")
+        return
     print(f"P1 physics + percepts, 4 v 4, trivial controllers: {p1_world_and_percepts(args.seconds):7.1f} x "
           f"real time (target >= 2000)")
     print(f"P1 full frame, 4 v 4, numpy controllers:           {speed(p1(), args.seconds):7.1f} x real time")
