@@ -1,6 +1,7 @@
 """Running scenarios in the real simulation: expectations, pass rates, exit status, JUnit XML, the API."""
 from __future__ import annotations
 
+import io
 import json
 import xml.etree.ElementTree as ET
 
@@ -96,3 +97,22 @@ def test_the_shipped_scenarios_pass_at_their_rates(tmp_path, capsys):
     cases = ET.parse(junit).getroot().find("testsuite").findall("testcase")
     assert len(cases) >= 10 and all(c.find("failure") is None for c in cases)
     assert len({load_scenario(f).name for f in SHIPPED.glob("*.toml")}) == len(cases)
+
+
+
+class _Terminal(io.StringIO):
+    """A stderr that says it is a terminal, so the progress bar draws into it."""
+
+    def isatty(self) -> bool:
+        return True
+
+
+def test_a_progress_bar_on_a_terminal(tmp_path):
+    from xabsl.cli import build_parser
+    from xabsl.scenarios import test_command
+
+    path = _scenario(tmp_path, 'goal_by = "blue"\n')
+    args = build_parser("test").parse_args(["test", str(path)])
+    err = _Terminal()
+    assert test_command.run(args, stdout=io.StringIO(), stderr=err) == 0
+    assert "scenarios" in err.getvalue() and "2/2" in err.getvalue()

@@ -1,6 +1,7 @@
 """Tournaments in the real simulation: records, paired seeds, report files, workers, the command."""
 from __future__ import annotations
 
+import io
 import json
 from dataclasses import replace
 
@@ -86,3 +87,21 @@ def test_command_errors(tmp_path, capsys):
     assert "no agent `goalkeeper`" in capsys.readouterr().err
     assert main(base + ["--games", "2", "--seconds", "5", "--out", str(junk)]) == 2   # a file, not a directory
     assert "cannot write" in capsys.readouterr().err
+
+
+class _Terminal(io.StringIO):
+    """A stderr that says it is a terminal, so the progress bar draws into it."""
+
+    def isatty(self) -> bool:
+        return True
+
+
+def test_a_progress_bar_on_a_terminal():
+    from xabsl.cli import build_parser
+    from xabsl.tournament import tournament_command
+
+    args = build_parser("tournament").parse_args(["tournament", str(BALL_CHASER), str(SOCCER), "--games", "2",
+                                                  "--seconds", "3", "--jobs", "1"])
+    err = _Terminal()
+    assert tournament_command.run(args, stdout=io.StringIO(), stderr=err) == 0
+    assert "games" in err.getvalue() and "2/2" in err.getvalue()

@@ -26,9 +26,8 @@ class Check:
 class ExpectationWatcher:
     """Observer (`sim.add_observer(watcher)`) that evaluates `Expectations` frame by frame."""
 
-    def __init__(self, expect: Expectations, seconds: float) -> None:
+    def __init__(self, expect: Expectations) -> None:
         self.expect = expect
-        self.seconds = seconds
         self.met: dict[str, float] = {}         # positive expectation -> first time (s)
         self.violated: dict[str, tuple[float, str]] = {}   # negative expectation -> (time, what)
         self.positive = self._positive_names()

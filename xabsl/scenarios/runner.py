@@ -116,7 +116,7 @@ def run_seed(scenario: Scenario, seed: int, behaviors: dict | None = None) -> Se
     """One watched run of the scenario."""
     start = time.perf_counter()
     sim = build_simulation(scenario, seed, behaviors)
-    watcher = ExpectationWatcher(scenario.expect, scenario.seconds)
+    watcher = ExpectationWatcher(scenario.expect)
     sim.add_observer(watcher)
     sim.run(seconds=scenario.seconds, until=lambda s: watcher.decided)
     checks = tuple(watcher.finish(sim))
