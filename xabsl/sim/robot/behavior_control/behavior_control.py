@@ -136,6 +136,24 @@ class XabslBehavior(Solution):
                 for i in rows:
                     sim.coop_outgoing[int(team.robots[i])] = team.engines[i].generate_outgoing_message()
 
+    def swap_behavior(self, behavior: CompiledBehavior, robots: list[int]) -> None:
+        """Hot reload: `robots` (the robots of one team) run `behavior` from the next frame on.
+        Their engines are set up afresh, so every option starts in its initial state (the engine
+        has no way to be put into a given state from outside); overrides of symbols that the new
+        behavior still binds stay."""
+        new = TeamEngines(self.sim, behavior, robots)
+        self.sim.behaviors[int(self.sim.world.team[robots[0]])] = behavior   # snapshots name it
+        old = {id(t) for r in robots if r in self.row_of for t in [self.row_of[r][0]]}
+        self.teams = [t for t in self.teams if id(t) not in old] + [new]
+        self.row_of = {int(r): (t, i) for t in self.teams for i, r in enumerate(t.robots)}
+        for table, index in ((self.input_overrides, new.input_index), (self.output_overrides, new.output_index)):
+            for r in robots:
+                kept = {s: v for s, v in table.get(r, {}).items() if s in index}
+                if kept:
+                    table[r] = kept
+                else:
+                    table.pop(r, None)
+
     def _team_messages_in(self, team: TeamEngines, rows: list[int]) -> None:
         comm = self.sim.comm
         for i in rows:
