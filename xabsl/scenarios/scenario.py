@@ -88,7 +88,7 @@ _TOP = {"name": ("str", True), "description": ("str", False), "behavior": ("path
         "seeds": ("int", False), "first_seed": ("int", False), "pass_rate": ("number", False),
         "solutions": ("solutions", False), "ball": (_BALL, False), "robot": ("robots", True),
         "expect": (_EXPECT, True)}
-_SUBTABLES = {"ball": _BALL, "robot": _ROBOT, "expect": _EXPECT}
+_TABLES = ("ball", "robot", "expect")     # headers the locator looks for
 
 # Event kinds of the simulation log (docs/sim-log.md).
 EVENT_KINDS = ("state", "half", "goal", "kick", "grab", "release", "block", "penalty", "unpenalized",
@@ -137,7 +137,7 @@ class _Locator:
 def _split_key(key: tuple) -> tuple[str | None, int | None, str | None]:
     """("robot", 2, "x") -> ("robot", 2, "x"); ("expect", "goal_by") -> ("expect", None, "goal_by")."""
     if len(key) == 1:
-        return (key[0], None, None) if key[0] in _SUBTABLES else (None, None, key[0])
+        return (key[0], None, None) if key[0] in _TABLES else (None, None, key[0])
     if isinstance(key[1], int):
         return key[0], key[1], key[2] if len(key) > 2 else None
     return key[0], None, key[1]
@@ -170,7 +170,7 @@ class _Checker:
                 raise self.error(prefix + (k,), f"unknown key{hint}; keys here: {known}")
         for k, (kind, required) in schema.items():
             if required and k not in data:
-                raise self.error(prefix if prefix else (), f"missing key `{_key_name(prefix + (k,))}`")
+                raise self.error(prefix, f"missing key `{_key_name(prefix + (k,))}`")
         return {k: self.value(data[k], schema[k][0], prefix + (k,)) for k in data}
 
     def value(self, v: Any, kind, key: tuple) -> Any:
