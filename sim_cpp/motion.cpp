@@ -12,20 +12,24 @@ const char* const kSenseColumnNames[] = {
     "SensorData.head_pan", "SensorData.head_tilt", "SensorData.head_nod", "SensorData.head_speed",
     "SensorData.odometry_x", "SensorData.odometry_y", "SensorData.odometry_rot", "SensorData.fallen",
     "SensorData.ball_grabbed", "SensorData.in_grab_zone"};
-enum SenseParam { kNoiseTrans, kNoiseRot, kSGrabDistance, kSGrabAngle, kSenseParams };
+enum SenseParam { kNoiseTrans, kNoiseRot, kSGrabDistance, kSGrabAngle, kSFrameMs, kSenseParams };
 const char* const kSenseParamNames[] = {"robot.odometry_noise_translation",
                                         "robot.odometry_noise_rotation", "robot.grab_distance",
-                                        "robot.grab_angle"};
+                                        "robot.grab_angle", "timing.frame_ms"};
 
 // SensorData of every robot. Odometry is the true motion since the last frame in the robot's
-// frame of then, with multiplicative noise (three normals per robot and frame); a robot placed by
-// the referee or the API (moved more than 300 mm) reports none. `prev` becomes `pose`.
+// frame of then, with multiplicative noise (three normals per robot and frame); a robot that was
+// pushing into another robot (`contact_ms` > 0) slips: its legs walked as commanded (`walk`, the
+// walk speed in the robot frame) while its body moved less, and the odometry reports the walk. A
+// robot placed by the referee or the API (moved more than 300 mm) reports none. `prev` becomes
+// `pose`.
 void sense(Matrix matrix, CI64 cols, CF64 pose, F64 prev, CF64 head, CF64 head_speed, CBool fallen,
-           std::int64_t holder, CF64 ball, CU64 streams, CF64 params) {
+           CF64 walk, CF64 contact_ms, std::int64_t holder, CF64 ball, CU64 streams, CF64 params) {
   check_columns(cols, kSenseColumns, matrix);
   std::size_t n = pose.shape(0);
   if (pose.size() != 3 * n || prev.size() != 3 * n || head.size() != 3 * n ||
-      head_speed.size() != n || fallen.size() != n || streams.size() != n || ball.size() < 2 ||
+      head_speed.size() != n || fallen.size() != n || walk.size() != 3 * n ||
+      contact_ms.size() != n || streams.size() != n || ball.size() < 2 ||
       params.size() != kSenseParams || matrix.shape(0) != n)
     throw nb::value_error("sense: array shapes do not match");
   Board b(matrix, cols);
@@ -40,6 +44,11 @@ void sense(Matrix matrix, CI64 cols, CF64 pose, F64 prev, CF64 head, CF64 head_s
     if (orot < 0) orot += kTwoPi;
     orot -= kPi;
     bool teleported = std::hypot(dx, dy) > 300.0;
+    if (contact_ms.data()[r] > 0) {
+      const double* w = walk.data() + 3 * r;
+      double s_frame = p[kSFrameMs] / 1000.0;
+      ox = w[0] * s_frame, oy = w[1] * s_frame, orot = w[2] * s_frame;
+    }
     double z[3];
     Stream(streams.data()[r]).normals(z, 3);
     std::int64_t i = static_cast<std::int64_t>(r);
@@ -212,10 +221,11 @@ void motion_frame(Matrix matrix, CI64 cols, CI64 robots, F64 target, I64 action,
 }
 
 struct Sensing {
-  Matrix matrix; CI64 cols; CF64 pose; F64 prev; CF64 head, head_speed; CBool fallen; CF64 ball;
-  CU64 streams; CF64 params;
+  Matrix matrix; CI64 cols; CF64 pose; F64 prev; CF64 head, head_speed; CBool fallen;
+  CF64 walk, contact_ms; CF64 ball; CU64 streams; CF64 params;
   void run(std::int64_t holder) {
-    sense(matrix, cols, pose, prev, head, head_speed, fallen, holder, ball, streams, params);
+    sense(matrix, cols, pose, prev, head, head_speed, fallen, walk, contact_ms, holder, ball, streams,
+          params);
   }
 };
 struct MotionFrame {
@@ -238,7 +248,7 @@ void bind_motion(nb::module_& m) {
   m.attr("MOTION_PARAMS") = names(kMotionParamNames);
   m.attr("MOTION_CODES") = names(kCodeNames);
   nb::class_<Sensing>(m, "Sensing", "SensorData of every robot (odometry with noise, joints, flags)")
-      .def(nb::init<Matrix, CI64, CF64, F64, CF64, CF64, CBool, CF64, CU64, CF64>())
+      .def(nb::init<Matrix, CI64, CF64, F64, CF64, CF64, CBool, CF64, CF64, CF64, CU64, CF64>())
       .def("run", &Sensing::run);
   nb::class_<MotionFrame>(m, "MotionFrame", "the motion's frame: special actions, walk targets, head")
       .def(nb::init<Matrix, CI64, F64, I64, I64, I64, I64, Bool, F64, F64, F64, CF64, CBool, Bool, Bool,

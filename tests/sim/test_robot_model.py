@@ -100,6 +100,22 @@ def test_odometry_reports_the_walked_distance_with_ten_percent_noise():
     assert 0.07 < rel.std() < 0.13        # the profile's 10 %
 
 
+def test_a_robot_pushing_into_another_slips_and_its_odometry_reports_the_walk():
+    sim = idle(blue=2, game_state="playing", auto_game=False, seed=5)
+    sim.world.place_robot(0, -1000.0, 0.0, 0.0)
+    sim.world.place_robot(1, -1000.0 + 2 * sim.profile.robot.disc_radius + 5.0, 0.0, math.pi)
+    sim.place_ball(2000.0, 1500.0)
+    _requests(sim, 200, type=MOTION["walk"], walk_x=300.0)
+    sim.run(seconds=2.0)                      # both walk into each other: stuck, pushing
+    before = sim.world.pose[0].copy()
+    sim.step()
+    sim.step()
+    moved = float(np.hypot(*(sim.world.pose[0, :2] - before[:2]))) / 2
+    assert moved < 3.0                        # the body hardly moves
+    assert sim.world.contact_ms[0] > 0
+    assert sim.board["SensorData"].odometry_x[0] == pytest.approx(300.0 * 0.032, rel=0.4)
+
+
 def test_a_robot_placed_elsewhere_reports_no_odometry():
     sim = _robot()
     sim.step()

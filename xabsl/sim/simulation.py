@@ -31,6 +31,7 @@ from .rng import RandomStreams
 from .robot.behavior_control.behavior_control import BehaviorControl, XabslBehavior
 from .robot.behavior_control.compiled_behavior import CompiledBehavior, compile_behavior
 from .robot.modeling.ball_model import BallModelModule
+from .robot.modeling.pass_partners import PassPartnersModule
 from .robot.modeling.self_locator import SelfLocator
 from .robot.modeling.team_ball import TeamBallModule
 from .robot.modeling.team_model import (M_ANGLE, M_BALL_AGE, M_BALL_VAR, M_BALL_X, M_BALL_Y, M_PASSING,
@@ -41,7 +42,7 @@ from .robot.perception.perceptors import BallPerceptor, LandmarkPerceptor, Robot
 from .world import World
 
 MODULES = (BallPerceptor, LandmarkPerceptor, RobotPerceptor, SelfLocator, BallModelModule, TeamModel,
-           TeamBallModule, BehaviorControl, Motion)
+           TeamBallModule, PassPartnersModule, BehaviorControl, Motion)
 EXTERNAL = ("GameInfo", "SensorData")
 SNAPSHOT_FORMAT = "xabsl-sim-snapshot/1"
 
@@ -144,10 +145,10 @@ class Simulation:
         for module in self.modules.values():
             for solution in module.instances.values():
                 solution.bind()
-        m = self.motion
-        self._sensing = kernels.Sensing(self.board.matrix, columns(self.board, kernels.SENSE_COLUMNS),
-                                        self.world.pose, self.prev_pose, m.head, m.head_speed, self.world.fallen,
-                                        self.world.ball, stream_addresses(self, "odometry"),
+        m, w = self.motion, self.world
+        self._sensing = kernels.Sensing(self.board.matrix, columns(self.board, kernels.SENSE_COLUMNS), w.pose,
+                                        self.prev_pose, m.head, m.head_speed, w.fallen, m.speed, w.contact_ms,
+                                        w.ball, stream_addresses(self, "odometry"),
                                         parameters(self.profile, kernels.SENSE_PARAMS))
 
     # ---------------------------------------------------------------- set-up
@@ -262,7 +263,7 @@ class Simulation:
         touching &= ~world.removed[:, None] & ~world.removed[None, :]
         pushing = touching.any(axis=1) & (np.abs(self.motion.target[:, 0]) > 50.0)
         frame = p.timing.frame_ms
-        world.contact_ms = np.where(pushing, world.contact_ms + frame, 0.0)
+        world.contact_ms[:] = np.where(pushing, world.contact_ms + frame, 0.0)
         for r in np.flatnonzero(pushing & (world.contact_ms > 500) & ~world.fallen):
             if self.robot_stream(int(r), "motion").random() < p.robot.fall_probability_per_s * frame / 1000:
                 world.fallen[r] = True
