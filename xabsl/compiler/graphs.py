@@ -273,10 +273,6 @@ class GraphElement:
     attrs: dict[str, str | None]
     in_cluster: bool = False
 
-    @property
-    def is_edge(self) -> bool:
-        return " -> " in self.head
-
 
 @dataclass
 class OptionGraph:
