@@ -18,6 +18,8 @@ from typing import Any
 from xabsl.sim.game_controller.game_controller import TEAMS
 from xabsl.sim.simulation import MODULES, Simulation
 
+from .run_why import decision_path
+
 
 def behavior_hash(sim: Simulation) -> str:
     """The digest of every team's compiled behavior (and controller), 16 hex digits."""
@@ -55,6 +57,7 @@ def behavior_table(sim: Simulation, root: Path | None = None) -> dict:
         teams.append({
             "team": TEAMS[t], "controller": setup.controller, "agent": b.agent if b else None,
             "behavior": behavior, "ic_sha256": b.digest if b else None,
+            "sources": _sources(b.model, root) if b is not None and root is not None else {},
             "options": list(team.option_names) if team else [],
             "states": [list(s) for s in team.state_names] if team else [],
             "inputs": [s.symbol for s in b.inputs] if b else [],
@@ -68,6 +71,20 @@ def behavior_table(sim: Simulation, root: Path | None = None) -> dict:
         "camera": {"hfov": sim.profile.camera.hfov},
         "modules": {m.name: [s.name for s in m.solutions] for m in MODULES},
     }
+
+
+def _sources(model, root: Path) -> dict[str, dict]:
+    """Where each option and its states are written: {option: {path, line, states: {state: line}}}
+    with project-relative paths (options outside the project are left out)."""
+    out = {}
+    for name, option in model.options.items():
+        try:
+            rel = Path(option.file).resolve().relative_to(root.resolve()).as_posix()
+        except ValueError:
+            continue
+        out[name] = {"path": rel, "line": option.name_span.line,
+                     "states": {st.name: st.name_span.line for st in option.states}}
+    return out
 
 
 def _r(v: float, digits: int = 1) -> float:
@@ -129,7 +146,7 @@ def representations(sim: Simulation, robot: int) -> dict[str, dict]:
 
 def frame_message(sim: Simulation, table_hash: str, detail: dict[int, dict]) -> dict:
     """One frame: `detail` maps a selected robot to what to add for it ({"watch": (inputs,
-    outputs), "reps": bool})."""
+    outputs), "reps": bool, "why": option name or None})."""
     w, g = sim.world, sim.game
     control = sim.modules["behavior_control"]
     robots, active = [], []
@@ -156,12 +173,34 @@ def frame_message(sim: Simulation, table_hash: str, detail: dict[int, dict]) -> 
     return message
 
 
+def _why(sim: Simulation, robot: int, option: str) -> dict | None:
+    """The decision path of `option` in the robot's last frame (run_why), if it ran."""
+    def find(nodes):
+        for n in nodes:
+            if n.kind == "option" and n.name == option:
+                return n
+            hit = find(n.children)
+            if hit is not None:
+                return hit
+        return None
+
+    node = find(sim.activation_tree(robot))
+    behavior = sim.behaviors.get(int(sim.world.team[robot]))
+    if node is None or behavior is None:
+        return None
+    team, _ = sim.modules["behavior_control"].instances["xabsl"].row_of[robot]
+    values = symbol_values(sim, robot, list(team.input_index), list(team.output_index))
+    return decision_path(behavior.model, option, node, values, behavior.enumerations)
+
+
 def _detail(sim: Simulation, robot: int, want: dict) -> dict:
     control = sim.modules["behavior_control"]
     xabsl = control.instances["xabsl"]
     out: dict[str, Any] = {"solutions": {name: m.active[robot] for name, m in sim.modules.items()}}
     if control.active[robot] == "xabsl":
         out["tree"] = tree_nodes(sim, robot)
+        if want.get("why"):
+            out["why"] = _why(sim, robot, want["why"])
         inputs, outputs = want.get("watch", ((), ()))
         out["watch"] = symbol_values(sim, robot, list(inputs), list(outputs))
         out["overrides"] = {"inputs": dict(xabsl.input_overrides.get(robot, {})),

@@ -97,7 +97,7 @@ MESSAGES: dict[str, dict[str, Field]] = {
     "speed": {"speed": (_number(0, 10), REQUIRED)},
     "seek": {"frame": (_whole(0, MAX_FRAME), REQUIRED)},
     "select": {"robots": (_list_of(_ROBOT), []), "inputs": (_list_of(_name), []),
-               "outputs": (_list_of(_name), []), "reps": (_flag, False)},
+               "outputs": (_list_of(_name), []), "reps": (_flag, False), "why": (_optional_name, None)},
     "place_ball": {"x": (_COORD, REQUIRED), "y": (_COORD, REQUIRED)},
     "place_robot": {"robot": (_ROBOT, REQUIRED), "x": (_COORD, REQUIRED), "y": (_COORD, REQUIRED),
                     "angle": (_nullable_number(-100.0, 100.0), None)},
@@ -110,6 +110,7 @@ MESSAGES: dict[str, dict[str, Field]] = {
     "load_log": {"path": (_name, REQUIRED)},
     "breakpoints": {"items": (_list_of(_breakpoint), [])},
     "coverage": {"team": (_name, "blue")},
+    "reload": {},
 }
 
 

@@ -19,7 +19,7 @@ from typing import Any, Callable
 
 from xabsl.sim.game_controller.game_controller import TEAMS
 from xabsl.sim.representations import GAME_STATES
-from xabsl.sim.robot.behavior_control.compiled_behavior import BehaviorError
+from xabsl.sim.robot.behavior_control.compiled_behavior import BehaviorError, compile_behavior
 from xabsl.sim.simulation import SimConfig, SimError, Simulation, TeamSetup
 
 from . import run_frames
@@ -296,6 +296,37 @@ class RunSession:
         return {"hash": self.table["hash"], "agents": sim.behaviors[0].agents if 0 in sim.behaviors else [],
                 "breakpoints": statuses}
 
+    def _cmd_reload(self) -> dict:
+        """Hot reload: compile the project's behavior from disk and swap it into the robots that
+        run it. With errors the old behavior keeps running and the reply carries the diagnostics.
+        The timeline starts again at this frame (snapshots hold the engines of one behavior)."""
+        sim, _ = self._need()
+        teams = [t for t, setup in enumerate(sim.team_setups) if setup.controller == "xabsl"
+                 and setup.behavior is not None and Path(setup.behavior).resolve() == self.agents_file.resolve()]
+        if not teams:
+            raise RunError("no team of this run plays the project's behavior")
+        compiled = {}
+        for t in teams:
+            agent = sim.behaviors[t].agent
+            try:
+                compiled[t] = compile_behavior(self.agents_file, agent)
+            except BehaviorError as exc:
+                raise RunError("the behavior has errors; the running one goes on", 422,
+                               exc.render(self.root)) from None
+            except OSError as exc:
+                raise RunError(str(exc), 422) from None
+        control = sim.modules["behavior_control"].instances["xabsl"]
+        for t, behavior in compiled.items():
+            robots = [r for r in range(sim.world.robots) if int(sim.world.team[r]) == t]
+            control.swap_behavior(behavior, robots)
+        self.timeline = Timeline(sim)
+        self.table = run_frames.behavior_table(sim, self.root)
+        self.coverage = Coverage()
+        statuses = self.breakpoints.resolve(self._tables())
+        self._publish(self.table)
+        self._send_frame()
+        return {"hash": self.table["hash"], "breakpoints": statuses, "frame": sim.frame}
+
     def _cmd_breakpoints(self, items: list[dict]) -> dict:
         """Replace the breakpoints; each one's status against the run's behaviors."""
         return {"breakpoints": self.breakpoints.set([Breakpoint(**item) for item in items], self._tables())}
@@ -387,10 +418,11 @@ class RunSession:
             self.playback.close()
             self.playback = None
 
-    def _cmd_select(self, robots: list[int], inputs: list[str], outputs: list[str], reps: bool) -> dict:
+    def _cmd_select(self, robots: list[int], inputs: list[str], outputs: list[str], reps: bool,
+                    why: str | None) -> dict:
         for r in robots:
             self._robot(r)
-        self.detail = {r: {"watch": (tuple(inputs), tuple(outputs)), "reps": reps} for r in robots}
+        self.detail = {r: {"watch": (tuple(inputs), tuple(outputs)), "reps": reps, "why": why} for r in robots}
         if not self.playing:
             self._send_frame()
         return {"robots": robots}

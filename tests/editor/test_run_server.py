@@ -320,3 +320,46 @@ def test_coverage_counts_visits_and_transitions_and_lists_what_never_ran(run):
     assert ["play_soccer", "removed"] in report["never"]
     assert ["play_soccer", "playing"] not in report["never"]
     assert run.request("coverage", team="red")["result"]["options"]   # the ball chaser is XABSL too
+
+
+def test_hot_reload_swaps_the_saved_behavior_into_the_running_robots(run, behavior):
+    run.frame_after("step", frames=20)
+    old_hash = run.table["hash"]
+    source = behavior / "Options" / "look_forward.xabsl"
+    source.write_text(source.read_text().replace("head.request.tilt = -10;", "head.request.tilt = -20;"))
+    run.pushed.clear()
+    result = run.request("reload")["result"]
+    assert result["frame"] == 20 and result["hash"] == run.table["hash"] != old_hash
+    frame = run.last("frame")
+    assert frame["hash"] == run.table["hash"] and frame["first"] == 20 and frame["last"] == 20
+    assert run.frame_after("step", frames=5)["frame"] == 25
+    assert run.frame_after("seek", frame=3)["frame"] == 20     # the timeline starts at the reload
+
+
+def test_a_reload_with_errors_keeps_the_old_behavior_running(run, behavior):
+    run.frame_after("step", frames=10)
+    old_hash = run.table["hash"]
+    source = behavior / "Options" / "look_forward.xabsl"
+    source.write_text(source.read_text().replace("head.request.nod = 0;", "head.request.nod = ;"))
+    reply = run.request("reload")
+    assert reply["status"] == 422 and "Options/look_forward.xabsl:" in reply["diagnostics"]
+    frame = run.frame_after("step", frames=5)
+    assert frame["hash"] == old_hash and frame["frame"] == 15 and frame["first"] == 0
+
+
+def test_why_gives_the_decision_path_that_fired_with_its_conditions_and_values(run):
+    run.request("select", robots=[1], why="handle_game_state")
+    run.frame_after("step", frames=63)
+    why = run.frame_after("step")["detail"]["1"]["why"]     # frame 64: READY begins
+    assert (why["option"], why["state"], why["target"], why["chosen"]) == \
+        ("handle_game_state", "waiting", "walking_to_position", "walking_to_position")
+    assert [(s["node"], s["condition"], s["value"]) for s in why["steps"]] == [
+        ("dt_waiting_c", "game.state == _initial", False), ("dt_waiting_ce", "game.state == ready", True)]
+    assert why["steps"][1]["reads"] == {"game.state": "ready"}
+    assert why["steps"][1]["description"] == "the robots walk to their kick-off positions"
+    assert why["leaf"] == "dt_waiting_cet"
+    # a frame later the decision is that of the new state
+    later = run.frame_after("step")["detail"]["1"]["why"]
+    assert later["state"] == "walking_to_position" and all(s["value"] is False for s in later["steps"][:1])
+    run.request("select", robots=[1], why="no_such_option")
+    assert run.frame_after("step")["detail"]["1"]["why"] is None
