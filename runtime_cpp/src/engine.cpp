@@ -199,7 +199,8 @@ void Engine::Impl::executeOption(int oi, int depth, int parentNode) {
   }
   int node = -1;
   if (recordActivation) {
-    ActivationNode n;
+    node = static_cast<int>(graph.nodes.size());
+    ActivationNode& n = graph.nodes.emplace_back();  // capacity reserved at load: no allocation
     n.kind = ActivationNode::Kind::Option;
     n.index = oi;
     n.depth = depth;
@@ -214,13 +215,16 @@ void Engine::Impl::executeOption(int oi, int depth, int parentNode) {
     n.firstValue = static_cast<std::uint32_t>(graph.values.size());
     n.valueCount = static_cast<std::uint32_t>(o.paramCount);
     for (int i = 0; i < o.paramCount; ++i) graph.values.push_back(paramValues[o.firstParam + i]);
-    node = static_cast<int>(graph.nodes.size());
-    graph.nodes.push_back(n);
   }
   const State& st = states[o.activeState];
-  for (std::uint32_t a = st.firstAction; a < st.firstAction + st.actionCount; ++a) {
-    const Action& act = actions[a];
-    runAction(act.kind, act.target, act.code, code, depth + 1, node);
+  const Action* act = actions.data() + st.firstAction;
+  for (const Action* end = act + st.actionCount; act != end; ++act) {
+    if (act->kind <= ActionKind::AssignE) {  // the most common action, without runAction's frame
+      evaluateArguments(act->code, code);
+      writeOutput(act->target, stack[--sp]);
+    } else {
+      runAction(act->kind, act->target, act->code, code, depth + 1, node);
+    }
   }
 }
 

@@ -98,10 +98,14 @@ struct InputSymbol {
   std::vector<int> reportedValues;
 };
 
+/// How writeOutput() stores a value: binding kind and type in one switch (set at registration).
+enum class OutputStore : std::uint8_t { Internal, VariableD, VariableB, VariableE, SetterD, SetterB, SetterE };
+
 struct OutputSymbol {
   SymbolType type;
   int enumeration = -1;
   BindingKind kind = BindingKind::Variable;
+  OutputStore store = OutputStore::Internal;
   void* variable = nullptr;
   void* setter = nullptr;
   void* getter = nullptr;
@@ -141,6 +145,7 @@ struct Enumeration {
   }
 };
 
+// ORDER ACTION: the assignments first (executeOption tests `kind <= AssignE`).
 enum class ActionKind : std::uint8_t { AssignD, AssignB, AssignE, CallOption, CallBB };
 
 struct Action {
@@ -285,16 +290,22 @@ struct Engine::Impl {
   /// Runs code from `pc` until End (values stay on the stack) or Goto (sets gotoState/gotoLeaf).
   void run(std::uint32_t pc, const std::vector<Instr>& program);
   /// run() with a fast path for code made only of constants (literal arguments,
-  /// defaults of omitted parameters, constant assignments): no dispatch at all.
+  /// defaults of omitted parameters, constant assignments), plain decimal
+  /// inputs and option parameters: no dispatch at all.
   void evaluateArguments(std::uint32_t pc, const std::vector<Instr>& program) {
     const Instr* ip = program.data() + pc;
     double* s = stack.data() + sp;
-    while (ip->op == Op::PushConst) *s++ = (ip++)->k;
+    for (;; ++ip) {  // also plain decimal inputs and option parameters: no dispatch loop
+      if (ip->op == Op::PushConst) *s++ = ip->k;
+      else if (ip->op == Op::InputVarD) *s++ = *static_cast<const double*>(ip->ptr);
+      else if (ip->op == Op::Param) *s++ = paramValues[ip->a];
+      else break;
+    }
     if (ip->op == Op::End) {
       sp = static_cast<std::size_t>(s - stack.data());
       return;
     }
-    run(pc, program);  // general case: start over (copying constants had no effect)
+    run(pc, program);  // general case: start over (what was pushed is overwritten)
   }
   double evaluate(std::uint32_t pc) {
     run(pc, code);

@@ -94,31 +94,37 @@ double Engine::Impl::readOutput(int symbol) const {
 
 void Engine::Impl::writeOutput(int symbol, double value) {
   OutputSymbol& s = outputs[symbol];
-  // Normalise to the symbol's type so internal storage matches what a host variable would hold.
-  if (s.type == SymbolType::Boolean) value = value != 0 ? 1 : 0;
-  else if (s.type == SymbolType::Enumerated) value = static_cast<int>(value);
   if (!s.activeValueWasSet) {
     s.activeValueWasSet = true;
     setOutputs.push_back(symbol);  // once per symbol and tick: no reallocation
   }
-  s.lastValue = value;
-  switch (s.kind) {
-    case BindingKind::Internal: s.internalValue = value; return;
-    case BindingKind::Variable:
-      switch (s.type) {
-        case SymbolType::Decimal: *static_cast<double*>(s.variable) = value; return;
-        case SymbolType::Boolean: *static_cast<bool*>(s.variable) = value != 0; return;
-        case SymbolType::Enumerated: *static_cast<int*>(s.variable) = static_cast<int>(value); return;
-      }
+  // Normalised to the symbol's type, so internal storage holds what a host variable would.
+  switch (s.store) {
+    case OutputStore::VariableD: s.lastValue = value; *static_cast<double*>(s.variable) = value; return;
+    case OutputStore::VariableB:
+      s.lastValue = value != 0 ? 1 : 0;
+      *static_cast<bool*>(s.variable) = value != 0;
       return;
-    case BindingKind::Function:
-      switch (s.type) {
-        case SymbolType::Decimal: reinterpret_cast<DecimalSetter>(s.setter)(s.context, value); return;
-        case SymbolType::Boolean: reinterpret_cast<BooleanSetter>(s.setter)(s.context, value != 0); return;
-        case SymbolType::Enumerated:
-          reinterpret_cast<EnumeratedSetter>(s.setter)(s.context, static_cast<int>(value));
-          return;
-      }
+    case OutputStore::VariableE:
+      s.lastValue = static_cast<int>(value);
+      *static_cast<int*>(s.variable) = static_cast<int>(value);
+      return;
+    case OutputStore::SetterD:
+      s.lastValue = value;
+      reinterpret_cast<DecimalSetter>(s.setter)(s.context, value);
+      return;
+    case OutputStore::SetterB:
+      s.lastValue = value != 0 ? 1 : 0;
+      reinterpret_cast<BooleanSetter>(s.setter)(s.context, value != 0);
+      return;
+    case OutputStore::SetterE:
+      s.lastValue = static_cast<int>(value);
+      reinterpret_cast<EnumeratedSetter>(s.setter)(s.context, static_cast<int>(value));
+      return;
+    case OutputStore::Internal:
+      if (s.type == SymbolType::Boolean) value = value != 0 ? 1 : 0;
+      else if (s.type == SymbolType::Enumerated) value = static_cast<int>(value);
+      s.lastValue = s.internalValue = value;
       return;
   }
 }

@@ -148,6 +148,11 @@ bool Engine::Impl::addOutput(std::string_view name, SymbolType type, std::string
   s.type = type;
   if (type == SymbolType::Enumerated) s.enumeration = enumerationFor(enumeration, true);
   s.kind = kind;
+  static constexpr OutputStore kStores[2][3] = {
+      {OutputStore::VariableD, OutputStore::VariableB, OutputStore::VariableE},
+      {OutputStore::SetterD, OutputStore::SetterB, OutputStore::SetterE}};
+  s.store = kind == BindingKind::Internal ? OutputStore::Internal
+                                           : kStores[kind == BindingKind::Function ? 1 : 0][ti(type)];
   s.variable = variable;
   s.setter = setter;
   s.getter = getter;
