@@ -53,6 +53,11 @@ def test_common_decision_is_one_node_and_expands(ide_page):
     assert graph.locator("g.edge.common").count() > 4 * 4      # from every state but the target
     page.click("#expand-common")
     page.wait_for_selector('#option-graph g.node[id="common_decision"]')
+    # the copy is not in a git repository: the Changes view says so and the graph stays
+    page.click("#changes")
+    page.wait_for_function("() => document.getElementById('changes').textContent === 'Changes (?)'")
+    assert "is not in a git repository" in page.get_attribute("#changes", "title")
+    assert page.locator('#option-graph g.node[id="common_decision"]').count() == 1
 
 
 def test_changes_since_head_colour_the_option_graph(chromium, behavior_copy, start_ide):
