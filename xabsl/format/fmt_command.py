@@ -6,7 +6,7 @@ keep their encoding. A file that does not parse is left untouched and its syntax
 printed. With `--check` nothing is written and the files that would change are named; `--diff`
 prints what would change as a unified diff instead. Exit status: 0 when nothing was (or would be)
 wrong, 1 when a file does not parse or, with `--check`/`--diff`, would change, 2 for a path that
-cannot be read or written.
+cannot be read or written (or an internal error of the formatter, which leaves the file as it is).
 """
 from __future__ import annotations
 
@@ -87,7 +87,7 @@ def _format_file(path: Path, args) -> str:
     except LayoutMismatch as e:
         print(f"xabsl: internal error: {path}: {e} (the file is left as it is; please report this)",
               file=sys.stderr)
-        return "failed"
+        return "unusable"
     if result.text is None:
         source = SourceFile(path, text, encoding)
         for diag in result.diagnostics:
