@@ -6,17 +6,15 @@ from __future__ import annotations
 import re
 import shutil
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from fixture_paths import TINY_SOCCER  # noqa: E402
-from xabsl.cli import main  # noqa: E402
-from xabsl.compiler import compile_project  # noqa: E402
-from xabsl.diff import ChangeKind, diff_models  # noqa: E402
-from xabsl.diff.graph_merge import COLOURS, merged_option_graph  # noqa: E402
+from fixture_paths import TINY_SOCCER
+from xabsl.cli import main
+from xabsl.compiler import compile_project
+from xabsl.diff import ChangeKind, diff_models
+from xabsl.diff.graph_merge import COLOURS, merged_option_graph
 
 
 def git(repo: Path, *args: str) -> str:
