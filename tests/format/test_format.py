@@ -12,6 +12,7 @@ import shutil
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings, strategies as st
 
 from xabsl.cli import main
 from xabsl.compiler import compile_project
@@ -319,8 +320,6 @@ def test_missing_path_is_a_usage_error(tmp_path, capsys):
 
 
 # ---- comments anywhere (property) ----------------------------------------------------------------
-
-from hypothesis import given, settings, strategies as st  # noqa: E402
 
 _SAMPLES = [p for p in sources(REPO / "examples" / "behaviors") + sources(REPO / "tests" / "golden")
             if p.name != "agents.xabsl"][:12]
