@@ -502,7 +502,7 @@ const InputSymbolInfo& Engine::inputSymbolInfo(int s) const { return impl_->inpu
 int Engine::outputSymbolCount() const { return static_cast<int>(impl_->outputs.size()); }
 const OutputSymbolInfo& Engine::outputSymbolInfo(int s) const { return impl_->outputs.at(s).info; }
 double Engine::outputSymbolValue(int s) const {
-  if (s < 0 || s >= outputSymbolCount()) return 0;
+  if (s < 0 || static_cast<std::size_t>(s) >= impl_->outputs.size()) return 0;
   return impl_->readOutput(s);
 }
 bool Engine::outputSymbolWasSet(int s) const {

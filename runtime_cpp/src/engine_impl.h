@@ -98,7 +98,8 @@ struct InputSymbol {
   std::vector<int> reportedValues;
 };
 
-/// How writeOutput() stores a value: binding kind and type in one switch (set at registration).
+/// How writeOutput() stores and readOutput() reads a value: binding kind and
+/// type in one switch (set at registration).
 enum class OutputStore : std::uint8_t { Internal, VariableD, VariableB, VariableE, SetterD, SetterB, SetterE };
 
 struct OutputSymbol {

@@ -72,22 +72,14 @@ double Engine::Impl::readInput(int symbol, const double* args) {
 
 double Engine::Impl::readOutput(int symbol) const {
   const OutputSymbol& s = outputs[symbol];
-  switch (s.kind) {
-    case BindingKind::Internal: return s.internalValue;
-    case BindingKind::Variable:
-      switch (s.type) {
-        case SymbolType::Decimal: return *static_cast<const double*>(s.variable);
-        case SymbolType::Boolean: return *static_cast<const bool*>(s.variable) ? 1 : 0;
-        case SymbolType::Enumerated: return *static_cast<const int*>(s.variable);
-      }
-      break;
-    case BindingKind::Function:
-      switch (s.type) {
-        case SymbolType::Decimal: return reinterpret_cast<DecimalGetter>(s.getter)(s.context);
-        case SymbolType::Boolean: return reinterpret_cast<BooleanGetter>(s.getter)(s.context) ? 1 : 0;
-        case SymbolType::Enumerated: return reinterpret_cast<EnumeratedGetter>(s.getter)(s.context);
-      }
-      break;
+  switch (s.store) {
+    case OutputStore::Internal: return s.internalValue;
+    case OutputStore::VariableD: return *static_cast<const double*>(s.variable);
+    case OutputStore::VariableB: return *static_cast<const bool*>(s.variable) ? 1 : 0;
+    case OutputStore::VariableE: return *static_cast<const int*>(s.variable);
+    case OutputStore::SetterD: return reinterpret_cast<DecimalGetter>(s.getter)(s.context);
+    case OutputStore::SetterB: return reinterpret_cast<BooleanGetter>(s.getter)(s.context) ? 1 : 0;
+    case OutputStore::SetterE: return reinterpret_cast<EnumeratedGetter>(s.getter)(s.context);
   }
   return 0;
 }
