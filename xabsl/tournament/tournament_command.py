@@ -22,7 +22,7 @@ from ..cli import EXIT_ERRORS, EXIT_OK, EXIT_USAGE
 def register(subparsers) -> argparse.ArgumentParser:
     p = subparsers.add_parser(
         "tournament", help="play many seeded games of two behaviors, with statistics",
-        description="Play B against A on paired seeds (sides swapped), with 95 %% bootstrap intervals, "
+        description="Play B against A on paired seeds (sides swapped), with 95 % bootstrap intervals, "
                     "plots and an HTML report.")
     p.add_argument("a", metavar="A_AGENTS", type=Path, help="behavior A, the reference (agents file or directory)")
     p.add_argument("b", metavar="B_AGENTS", type=Path, help="behavior B, the one under test")
