@@ -22,14 +22,20 @@ from xabsl.parser import parse_layout
 from xabsl.source import SourceFile
 
 REPO = Path(__file__).resolve().parents[2]
-# (directory copied, agents files inside it): the ball chaser includes the soccer symbols, so the
-# example behaviors are copied together.
-BEHAVIORS = {
-    "examples": (REPO / "examples" / "behaviors", ["soccer/agents.xabsl", "ball_chaser/agents.xabsl"]),
-    "tiny_soccer": (REPO / "tests" / "fixtures" / "tiny_soccer", ["agents.xabsl"]),
-    **{case: (REPO / "tests" / "golden" / case, ["agents.xabsl"])
-       for case in ("worked_example", "spec_fragments", "constructs", "untitled")},
-}
+
+
+def _behaviors() -> dict[str, tuple[Path, list[str]]]:
+    """(directory to copy, agents files inside it) for every behavior in the repository. The example
+    behaviors are copied together: the ball chaser includes the soccer symbols."""
+    examples = REPO / "examples" / "behaviors"
+    found = {"examples": (examples, sorted(str(p.relative_to(examples)) for p in examples.rglob("agents.xabsl")))}
+    for parent in (REPO / "tests" / "fixtures", REPO / "tests" / "golden"):
+        for agents in sorted(parent.glob("*/agents.xabsl")):
+            found[agents.parent.name] = (agents.parent, ["agents.xabsl"])
+    return found
+
+
+BEHAVIORS = _behaviors()
 
 
 def sources(root: Path) -> list[Path]:
@@ -52,6 +58,7 @@ def fmt(text: str) -> str:
 @pytest.mark.parametrize("name", sorted(BEHAVIORS))
 def test_repository_behaviors_compile_identically_after_formatting(name, tmp_path, capsys):
     original, agents_files = BEHAVIORS[name]
+    assert agents_files, f"no behavior under {original}"
     copy = tmp_path / name
     shutil.copytree(original, copy)
     before = {a: emit_ic(_compiled(copy / a)) for a in agents_files}
