@@ -122,14 +122,9 @@ struct InputState {
   std::vector<Value> params;
   Value current;  // value of a symbol without parameters, updated at each draw
 
-  // Only the value of the symbol's own type: it is the one registered.
-  void draw() {
-    if (!params.empty()) return;
-    switch (kind) {
-      case SymbolDecl::Kind::DecimalInput: current.d = decimal(this); break;
-      case SymbolDecl::Kind::BooleanInput: current.b = boolean(this); break;
-      default: current.i = enumerated(this); break;
-    }
+  void advance() {
+    state += 0x9E3779B97F4A7C15ULL;
+    r = mix(state);
   }
 
   std::uint64_t hash() const {
@@ -164,6 +159,9 @@ struct RandomHost::Impl {
   std::uint64_t seed;
   int hold;
   std::vector<std::unique_ptr<InputState>> inputs;
+  // By how a draw updates them; a plain symbol's value (its own type only) is
+  // the variable the engine reads, an input function computes it when called.
+  std::vector<InputState*> plainDecimal, plainBoolean, plainEnumerated, functions;
   std::vector<std::unique_ptr<Value>> storage;  // outputs and basic-behavior parameters
 };
 
@@ -220,6 +218,10 @@ bool RandomHost::registerWith(Engine& e) {
           else if (pi.type == SymbolType::Boolean) ok &= e.registerInputSymbolBooleanParameter(d.name, pi.name, &p->params[i].b);
           else ok &= e.registerInputSymbolEnumeratedParameter(d.name, pi.name, d.parameterEnums[i], &p->params[i].i);
         }
+        auto& group = !plain ? impl_->functions
+                       : d.kind == K::DecimalInput ? impl_->plainDecimal
+                       : d.kind == K::BooleanInput ? impl_->plainBoolean : impl_->plainEnumerated;
+        group.push_back(p);
         impl_->inputs.push_back(std::move(s));
         break;
       }
@@ -244,11 +246,20 @@ bool RandomHost::registerWith(Engine& e) {
 
 void RandomHost::beginTick(std::int64_t t) {
   if (t % impl_->hold != 0) return;
-  for (auto& s : impl_->inputs) {
-    s->state += 0x9E3779B97F4A7C15ULL;
-    s->r = mix(s->state);
-    s->draw();
+  // Each symbol's generator is its own, so the order of the draws does not matter.
+  for (InputState* s : impl_->plainDecimal) {
+    s->advance();
+    s->current.d = InputState::decimal(s);
   }
+  for (InputState* s : impl_->plainBoolean) {
+    s->advance();
+    s->current.b = InputState::boolean(s);
+  }
+  for (InputState* s : impl_->plainEnumerated) {
+    s->advance();
+    s->current.i = InputState::enumerated(s);
+  }
+  for (InputState* s : impl_->functions) s->advance();
 }
 
 // ------------------------------------------------------------------ formatting
