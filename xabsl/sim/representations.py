@@ -67,9 +67,18 @@ class TeamInfo(Representation):
 
 class TeamBall(Representation):
     """The ball fused from the team mates' messages (team frame; see modeling/team_ball.py)."""
-    FIELDS = ("x", "y", "distance", "angle", "age", "sd", "mates", "valid")
+    FIELDS = ("x", "y", "distance", "angle", "age", "sd", "mates", "valid", "nearer_mates")
     DOC = {"age": "ms since the fused reports' ball was seen (weighted like the reports)",
-           "sd": "standard deviation per axis, mm", "mates": "reports fused"}
+           "sd": "standard deviation per axis, mm", "mates": "reports fused",
+           "nearer_mates": "mates whose report puts them nearer to the ball than this robot"}
+
+
+class PassPartners(Representation):
+    """The mate this robot passes to and the mate about to pass to it (modeling/pass_partners.py);
+    angles and distances relative to the robot."""
+    FIELDS = ("receiver_known", "receiver_seen", "receiver_angle", "receiver_distance", "sender_known",
+              "sender_seen", "sender_passing", "sender_angle", "sender_distance", "flank_angle")
+    DOC = {"flank_angle": "how far a receiver turns its side to the sender (rad)"}
 
 
 class MotionRequest(Representation):
@@ -91,4 +100,4 @@ class MotionInfo(Representation):
 
 
 ALL = (GameInfo, SensorData, BallPercept, LandmarkPercept, RobotPercept, RobotPose, BallModel,
-       TeamInfo, TeamBall, MotionRequest, BehaviorOutput, MotionInfo)
+       TeamInfo, TeamBall, PassPartners, MotionRequest, BehaviorOutput, MotionInfo)

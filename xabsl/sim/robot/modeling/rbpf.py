@@ -52,7 +52,7 @@ class RbpfParameters:
     grab_takes: float = 0.8          # under "grab" with the ball in the zone
     kick_hits: float = 0.9           # under a kick with the ball in the zone
     keep_grabbed: float = 0.95
-    chin_agrees: float = 0.98        # likelihood of the chin sensor's reading given the mode
+    chin_agrees: float = 0.995       # likelihood of the chin sensor's reading given the mode
     position_noise: float = 2.0      # per frame, free ball
     velocity_noise: float = 15.0     # per frame, free ball
     stopped_position_sd: float = 50.0
@@ -137,11 +137,17 @@ class RbpfBallModel(BallModelSolution):
         mean = np.repeat(mean, CHILDREN, axis=1)
         cov = np.repeat(cov, CHILDREN, axis=1)
         mean, cov = self._predict(cmode, mean, cov, dt, ox, oy, action, fired_ms)
-        # The chin sensor is a measurement of the mode, in every frame (relative weights).
-        agrees = (cmode == GRABBED) == chin[:, None]
-        w = w * np.where(agrees, 1.0, (1.0 - prm.chin_agrees) / prm.chin_agrees)
-        w = w / np.maximum(w.sum(axis=1, keepdims=True), 1e-300)
-        lost = self._reduced_model(robots, seen, cmode, mean, w)
+        # The chin sensor is a measurement of the mode, in every frame (relative likelihoods); the
+        # lost ball is a free one.
+        disagree = (1.0 - prm.chin_agrees) / prm.chin_agrees
+        w = w * np.where((cmode == GRABBED) == chin[:, None], 1.0, disagree)
+        kept = w.sum(axis=1)
+        lost_mass = self.p_lost[robots] * np.where(chin, disagree, 1.0)
+        known = (kept + lost_mass) > 0
+        p_lost = np.where(known, lost_mass / np.maximum(lost_mass + (1 - self.p_lost[robots]) * kept, 1e-300),
+                          self.p_lost[robots])
+        w = w / np.maximum(kept, 1e-300)[:, None]
+        lost = self._reduced_model(robots, p_lost, seen, cmode, mean, w)
         spawn_mode = np.zeros((k, SPAWNS), dtype=np.int64)
         spawn_mean = np.zeros((k, SPAWNS, 4))
         spawn_cov = np.zeros((k, SPAWNS, 4, 4))
@@ -155,6 +161,8 @@ class RbpfBallModel(BallModelSolution):
             lost[i] = 0.0
             self.last_z[robots[i]] = z
             self.last_z_ms[robots[i]] = sim.time_ms
+            # New particles at the percept are free balls, which the chin contradicts when it feels one.
+            spawn_w[i] *= np.where(chin[i, None], disagree, 1.0)
         # The chin feels a ball no particle holds: a grabbed particle.
         missing = chin & ~((cmode == GRABBED) & (w > 0)).any(axis=1)
         if missing.any():
@@ -369,12 +377,11 @@ class RbpfBallModel(BallModelSolution):
         p_detect = noise.p_detect + (noise.p_detect_far - noise.p_detect) * far
         return np.where(inside, 1.0 - p_detect, 1.0)
 
-    def _reduced_model(self, robots, seen, cmode, mean, w) -> np.ndarray:
+    def _reduced_model(self, robots, p, seen, cmode, mean, w) -> np.ndarray:
         """Step 5, for robots without a percept (weights changed in place): the children of modes
         that only a percept could confirm (stopped, manipulated) are discarded into the lost
         mass, and particles the camera should have seen lose weight (negative information).
-        Returns every robot's new p_lost, the probability that no particle holds the ball."""
-        p = self.p_lost[robots]
+        Returns every robot's new p_lost (from p), the probability that no particle holds the ball."""
         unseen = ~seen
         if not unseen.any():
             return p.copy()
@@ -382,7 +389,9 @@ class RbpfBallModel(BallModelSolution):
         wj = w[j]
         discard = (cmode[j] == STOPPED) | (cmode[j] == MANIPULATED)
         discarded = np.where(discard, wj, 0.0).sum(axis=1)
-        wj = np.where(discard, 0.0, wj) * self._not_seen_factor(robots[j], mean[j])
+        # The camera does not see a ball under the chin: no negative information for grabbed ones.
+        unseen_factor = np.where(cmode[j] == GRABBED, 1.0, self._not_seen_factor(robots[j], mean[j]))
+        wj = np.where(discard, 0.0, wj) * unseen_factor
         particles = (1.0 - p[j]) * wj.sum(axis=1)
         lost_mass = p[j] + (1.0 - p[j]) * discarded
         known = (particles + lost_mass) > 0

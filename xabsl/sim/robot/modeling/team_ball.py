@@ -5,13 +5,16 @@ ago it saw the ball and its estimate's variance. What the ball did since it was 
 so a report's variance grows with its age (`drift` mm per second of standard deviation); the
 reports are combined with inverse-variance weights, so a fresh, certain report outweighs an old
 or vague one. Reports whose ball was seen longer ago than `max_age_ms` are left out.
+
+`nearer_mates` counts the mates (goalie included) whose report puts them nearer to the ball than
+this robot is to its own ball estimate: who should go for a ball where no role says so.
 """
 from __future__ import annotations
 
 import numpy as np
 
 from ...framework import Module, Solution
-from .team_model import M_BALL_AGE, M_BALL_VAR, M_BALL_X, M_BALL_Y, M_SENT
+from .team_model import M_BALL_AGE, M_BALL_VAR, M_BALL_X, M_BALL_Y, M_SENT, M_X, M_Y
 
 
 class FusedTeamBall(Solution):
@@ -39,6 +42,9 @@ class FusedTeamBall(Solution):
         x = (w * inbox[:, :, M_BALL_X]).sum(axis=1) / safe
         y = (w * inbox[:, :, M_BALL_Y]).sum(axis=1) / safe
         out, pose = sim.board["TeamBall"], sim.board["RobotPose"]
+        own = sim.board["BallModel"]
+        mate_distance = np.hypot(inbox[:, :, M_BALL_X] - inbox[:, :, M_X], inbox[:, :, M_BALL_Y] - inbox[:, :, M_Y])
+        out.nearer_mates[robots] = (use & (mate_distance < own.distance[robots, None])).sum(axis=1)
         out.valid[robots] = known
         out.mates[robots] = use.sum(axis=1)
         out.x[robots] = np.where(known, x, 0.0)
