@@ -72,6 +72,7 @@ def plots(result: dict) -> dict[str, bytes]:
     import matplotlib
     matplotlib.use("Agg")   # no display: files only
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import MaxNLocator
 
     games = result["games"]
     diff = [g["goal_difference"] for g in games]
@@ -83,6 +84,8 @@ def plots(result: dict) -> dict[str, bytes]:
     ax.set_xlabel("game (two per seed; blue bar: B played blue)")
     ax.set_ylabel("goal difference B − A")
     ax.set_title("Goal difference per game")
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+    ax.yaxis.set_major_locator(MaxNLocator(integer=True))
     out["goal_difference"] = _png(fig)
     plt.close(fig)
 
@@ -95,6 +98,8 @@ def plots(result: dict) -> dict[str, bytes]:
     ax.set_xlabel("goal difference B − A")
     ax.set_ylabel("games")
     ax.set_title("Distribution of the goal difference")
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+    ax.yaxis.set_major_locator(MaxNLocator(integer=True))
     ax.legend()
     out["distribution"] = _png(fig)
     plt.close(fig)
@@ -106,6 +111,7 @@ def plots(result: dict) -> dict[str, bytes]:
     ax.set_xlabel("game")
     ax.set_ylabel("possession of B (%)")
     ax.set_title("Possession per game (last touch while playing)")
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     out["possession"] = _png(fig)
     plt.close(fig)
     return out
