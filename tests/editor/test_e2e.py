@@ -321,6 +321,16 @@ def test_signature_help_inside_a_call(ide_page):
     tooltip.wait_for(state="detached", timeout=10000)
 
 
+def rename_in_box(page, name: str) -> None:
+    """Types the new name into the rename box and applies it once the box lists its edits."""
+    box = page.locator(".inline-box .box-input")
+    box.wait_for(timeout=5000)
+    box.fill(name)
+    page.wait_for_selector(".inline-box .box-edit", timeout=10000)
+    page.keyboard.press("Enter")
+    page.wait_for_selector(".inline-box", state="detached")
+
+
 def test_f2_renames_a_state_everywhere_in_the_option(ide_page):
     page = ide_page
     open_file(page, OPTION_FILE)
@@ -329,9 +339,9 @@ def test_f2_renames_a_state_everywhere_in_the_option(ide_page):
     wait_for_graph(page, old)
     uses = len(re.findall(rf"\bgoto\s+{re.escape(old)}\b", text))
     assert uses >= 1
-    page.once("dialog", lambda dialog: dialog.accept("renamed_state"))
     set_cursor(page, re.search(rf"\bstate\s+{re.escape(old)}\b", text).end() - 1)
     page.keyboard.press("F2")
+    rename_in_box(page, "renamed_state")
     page.wait_for_function("() => window.xabslIde.pane.view.state.doc.toString().includes('state renamed_state')")
     new_text = editor_text(page)
     assert len(re.findall(r"\bgoto\s+renamed_state\b", new_text)) == uses
@@ -349,9 +359,9 @@ def test_f2_renames_an_option_across_files_without_saving(ide_page, behavior_cop
     callers = [p for p in (behavior_copy / "Options").glob("*.xabsl")
                if p.name != "go_to_ball.xabsl" and re.search(rf"\b{name.group(1)}\s*(option\s*)?\(", p.read_text())]
     assert callers, "some option calls go_to_ball"
-    page.once("dialog", lambda dialog: dialog.accept("walk_to_ball"))
     set_cursor(page, name.start(1) + 1)
     page.keyboard.press("F2")
+    rename_in_box(page, "walk_to_ball")
     caller = f"Options/{callers[0].name}"
     page.wait_for_selector(f'.tab.dirty[data-path="{caller}"]', timeout=10000)
     assert "walk_to_ball" in page.evaluate("p => window.xabslIde.pane.text(p)", caller)
