@@ -234,3 +234,150 @@ def test_a_run_saved_as_a_log_replays_in_the_view(ide_page, behavior_copy):
     assert frame(page)["robots"] == at_3["robots"] and frame(page)["ball"] == at_3["ball"]
     page.click("[data-testid=sim-gc-set]")
     page.wait_for_function("() => document.querySelector('.run-message').textContent.includes('replayed log')")
+
+
+def select_robot(page, robot: int) -> None:
+    rx, ry = robot_xy(page, robot)
+    page.mouse.click(*field_point(page, rx, ry))
+    page.wait_for_function(f"() => window.xabslRun.robot === {robot}")
+
+
+def test_a_breakpoint_hit_pauses_reveals_the_source_and_survives_a_reload(ide_page):
+    page = ide_page
+    open_run_view(page)
+    page.select_option("[data-testid=bp-kind]", "transition")
+    page.select_option("[data-testid=bp-option]", "handle_game_state")
+    page.select_option("[data-testid=bp-source]", "waiting")
+    page.select_option("[data-testid=bp-state]", "walking_to_position")
+    page.click("[data-testid=bp-add]")
+    page.wait_for_selector("[data-testid=bp-list] .bp:not(.unresolved)")
+    page.select_option("[data-testid=sim-speed]", "0")
+    page.click("[data-testid=sim-play]")
+    page.wait_for_selector("[data-testid=bp-list] .bp.hit", timeout=20000)
+    assert frame(page)["playing"] is False and frame(page)["frame"] == 64
+    # the source line of the state is shown in the editor
+    page.wait_for_selector("#tabs .tab.active[data-path='Options/handle_game_state.xabsl']")
+    page.wait_for_function("() => document.querySelector('.cm-activeLine')?.textContent.includes('state walking_to_position')")
+    assert page.evaluate("() => window.xabslRun.robot") is not None
+    # a reload of the page keeps it, resolved against the new run's behavior
+    page.reload()
+    page.wait_for_selector("body[data-ready=true]")
+    open_run_view(page)
+    page.wait_for_selector("[data-testid=bp-list] .bp:not(.unresolved)")
+    assert "waiting \u2192 walking_to_position" in page.text_content("[data-testid=bp-list]")
+
+
+def test_right_click_on_a_state_of_the_option_graph_toggles_an_enter_breakpoint(ide_page):
+    page = ide_page
+    open_run_view(page)
+    page.click(".tree li.file >> text=look_at_ball.xabsl")
+    node = page.locator("#option-graph g.node#state_remember")
+    node.wait_for()
+    node.click(button="right")
+    page.wait_for_selector("[data-testid=bp-list] .bp:not(.unresolved)")
+    assert "look_at_ball: entering remember" in page.text_content("[data-testid=bp-list]")
+    page.click("[data-testid=sim-step]")
+    page.evaluate("() => window.xabslRun.command('step', {frames: 500})")
+    page.wait_for_selector("[data-testid=bp-list] .bp.hit")
+    assert 60 <= frame(page)["frame"] <= 70
+
+
+def test_coverage_paints_the_option_graph_and_lists_states_never_visited(ide_page):
+    page = ide_page
+    open_run_view(page)
+    page.evaluate("() => window.xabslRun.command('step', {frames: 100})")
+    page.wait_for_function("() => window.xabslRun.frame.frame === 100")
+    page.click("[data-testid=sim-coverage]")
+    page.wait_for_selector("[data-testid=sim-never] .coverage-never[data-option=play_soccer][data-state=removed]")
+    page.click(".tree li.file >> text=handle_game_state.xabsl")
+    page.wait_for_selector("#option-graph g.node#state_waiting[data-visits]")
+    visits = {el.get_attribute("id"): int(el.get_attribute("data-visits"))
+              for el in page.locator("#option-graph g.node[data-visits]").all()}
+    assert visits["state_waiting"] > 0 and visits["state_walking_to_position"] > 0
+    assert visits["state_playing_soccer"] == 0 if "state_playing_soccer" in visits else True
+    # taken through the common decision, drawn from the "any state" node
+    taken = page.get_attribute("#option-graph g.edge#common_transition__walking_to_position", "data-taken")
+    assert int(taken) == 4
+    fill = page.evaluate("""() => getComputedStyle(document.querySelector(
+        '#option-graph g.node#state_waiting ellipse, #option-graph g.node#state_waiting polygon')).fill""")
+    assert fill != "rgb(255, 255, 255)"
+
+
+def test_the_editor_lights_the_lines_of_the_active_states(ide_page):
+    page = ide_page
+    open_run_view(page)
+    page.click("[data-testid=sim-step]")
+    select_robot(page, 0)
+    page.click(".tree li.file >> text=play_soccer.xabsl")
+    page.wait_for_selector("#tabs .tab.active[data-path='Options/play_soccer.xabsl']")
+    lit = page.locator(".cm-line.cm-sim-active")
+    lit.first.wait_for()
+    assert lit.count() == 1 and "state playing" in lit.first.text_content()
+    # a click on an option of the activation tree opens where it is written
+    page.click("[data-testid=activation-tree] .tree-node[data-name=head_control]")
+    page.wait_for_selector("#tabs .tab.active[data-path='Options/head_control.xabsl']")
+    page.wait_for_selector(".cm-line.cm-sim-active")
+
+
+def edit_and_save(page, path: str, old: str, new: str) -> None:
+    page.click(f'li.file[data-path="{path}"]')
+    page.wait_for_selector(f'.tab.active[data-path="{path}"]')
+    page.wait_for_function("p => window.xabslIde.pane.path === p", arg=path)
+    page.evaluate("""([old, text]) => { const v = window.xabslIde.pane.view; const doc = v.state.doc.toString();
+        const at = doc.indexOf(old); v.focus(); v.dispatch({changes: {from: at, to: at + old.length, insert: text}}); }""",
+                  [old, new])
+    page.keyboard.press("Control+s")
+    page.wait_for_selector(f'.tab:not(.dirty)[data-path="{path}"]')
+
+
+def test_saving_reloads_the_behavior_into_the_running_game_and_errors_keep_the_old_one(ide_page):
+    page = ide_page
+    open_run_view(page)
+    page.evaluate("() => window.xabslRun.command('step', {frames: 30})")
+    page.wait_for_function("() => window.xabslRun.frame.frame === 30")
+    old_hash = page.evaluate("() => window.xabslRun.table.hash")
+    edit_and_save(page, "Options/look_forward.xabsl", "head.request.tilt = -10;", "head.request.tilt = -20;")
+    page.wait_for_function("h => window.xabslRun.table.hash !== h && window.xabslRun.frame?.hash === window.xabslRun.table.hash",
+                           arg=old_hash)
+    assert "reloaded the behavior at frame 30" in page.text_content(".run-message")
+    new_hash = page.evaluate("() => window.xabslRun.table.hash")
+    page.click("[data-testid=sim-step]")
+    page.wait_for_function("() => window.xabslRun.frame.frame === 31")
+    edit_and_save(page, "Options/look_forward.xabsl", "head.request.nod = 0;", "head.request.nod = ;")
+    page.wait_for_function("() => document.querySelector('.run-message').textContent.includes('not reloaded')")
+    page.click("[data-testid=sim-step]")
+    page.wait_for_function("() => window.xabslRun.frame.frame === 32")
+    assert page.evaluate("() => window.xabslRun.frame.hash") == new_hash
+
+
+def test_why_shows_the_decision_path_in_the_inspector_the_editor_and_the_decision_graph(ide_page):
+    page = ide_page
+    open_run_view(page)
+    page.evaluate("() => window.xabslRun.command('step', {frames: 63})")
+    page.wait_for_function("() => window.xabslRun.frame.frame === 63")
+    select_robot(page, 1)
+    page.click("[data-testid=activation-tree] .tree-node[data-name=handle_game_state]")
+    page.wait_for_selector("#tabs .tab.active[data-path='Options/handle_game_state.xabsl']")
+    page.click("[data-testid=sim-step]")
+    page.wait_for_function("() => window.xabslRun.frame.frame === 64 && window.xabslRun.frame.detail['1'].why")
+    why = page.locator("[data-testid=sim-why]")
+    why.locator(".why-head").wait_for()
+    assert "in waiting, the tree chose walking_to_position" in why.locator(".why-head").text_content()
+    steps = why.locator(".why-step")
+    assert steps.count() == 2
+    assert "no" in steps.nth(0).get_attribute("class") and "yes" in steps.nth(1).get_attribute("class")
+    assert steps.nth(1).locator(".why-reads").text_content() == "game.state = ready"
+    # inline in the editor: the condition that held, with the value it read
+    line = page.locator(".cm-line.cm-sim-why-true")
+    line.wait_for()
+    assert "game.state == ready" in line.text_content()
+    assert line.get_attribute("data-why") == "true  (game.state = ready)"
+    assert "_initial" in page.locator(".cm-line.cm-sim-why-false").first.text_content()
+    # on the decision-tree graph of the state the decision ran in
+    page.evaluate("""() => { const v = window.xabslIde.pane.view; const doc = v.state.doc.toString();
+        v.focus(); v.dispatch({selection: {anchor: doc.indexOf('initial state waiting') + 15}}); }""")
+    page.click(".graph-toolbar button[data-view=decision]")
+    page.wait_for_selector("#decision-graph g.node.sim-why-true#dt_waiting_ce")
+    assert page.locator("#decision-graph g.node.sim-why-false#dt_waiting_c").count() == 1
+    assert page.locator("#decision-graph g.node.sim-why-leaf#dt_waiting_cet").count() == 1
+    assert page.locator("#decision-graph g.edge.sim-why-path").count() == 2

@@ -9,6 +9,10 @@ import { RunChannel } from "./run-channel.js";
 import { FieldView } from "./field-view.js";
 import { GraphHighlight } from "./graph-highlight.js";
 import { clock, renderTeam, renderTree, Watches } from "./inspector.js";
+import { EditorLines } from "./editor-lines.js";
+import { BreakpointsView } from "./breakpoints-view.js";
+import { CoverageView } from "./coverage-view.js";
+import { WhyView } from "./why-view.js";
 
 /** @type {[string, string][]} */
 const SPEEDS = [["0.1", "0.1\u00d7"], ["0.25", "0.25\u00d7"], ["0.5", "0.5\u00d7"], ["1", "1\u00d7"], ["2", "2\u00d7"],
@@ -17,6 +21,7 @@ const SPEEDS = [["0.1", "0.1\u00d7"], ["0.25", "0.25\u00d7"], ["0.5", "0.5\u00d7
 const OPPONENTS = [["ball_chaser", "ball chaser"], ["self", "this behavior"], ["walk_to_ball", "walk to ball"], ["stand", "standing"]];
 const GAME_STATES = ["initial", "ready", "set", "playing", "finished"];
 const INSPECTOR_MS = 100;   // how often the inspector is redrawn while the game runs
+const RELOAD_DEBOUNCE_MS = 300;   // saves closer together than this reload once
 
 /** @param {string} id */
 const $ = (id) => /** @type {HTMLElement} */ (document.getElementById(id));
@@ -40,6 +45,8 @@ class RunView {
     this.robot = null;
     this.showReps = false;
     this._inspected = 0;
+    /** @type {string|null} the option whose decision the Why section explains */
+    this.whyOption = null;
     this.agent = select([["", "agent"]], { title: "the agent of team blue (this behavior)", "data-testid": "sim-agent" });
     this.opponent = select(OPPONENTS, { title: "team red", "data-testid": "sim-opponent" });
     this.seed = /** @type {HTMLInputElement} */ (h("input", { type: "number", value: "1", min: "0", class: "run-seed", title: "seed" }));
@@ -67,6 +74,10 @@ class RunView {
       ...GAME_STATES.map((s) => hook("button", `sim-gc-${s}`, { class: "gc", title: `game controller: ${s}`,
         onclick: () => this.command("game_state", { state: s, kickoff: this.kickoff.value }) }, s)),
       this.kickoff, this.penalize,
+      hook("button", "sim-apply", { title: "save every file and swap the behavior into the running robots (also after each save)",
+        onclick: () => this._apply() }, "Apply"),
+      hook("button", "sim-coverage", { title: "coverage of the run on the option graph, and the states never visited",
+        onclick: (/** @type {Event} */ e) => this._toggleCoverage(/** @type {HTMLElement} */ (e.currentTarget)) }, "Coverage"),
       h("span", { class: "run-sep" }), this.logPath,
       hook("button", "sim-save-log", { title: "save the run as a simulation log (docs/sim-log.md)", onclick: () => this._saveLog() }, "Save log"),
       hook("button", "sim-open-log", { title: "replay a simulation log of the project", onclick: () => this._openLog() }, "Open log"),
@@ -101,11 +112,16 @@ class RunView {
     repsBox.addEventListener("toggle", () => { this.showReps = /** @type {HTMLDetailsElement} */ (repsBox).open; this._sendSelection(); });
     this.follow = /** @type {HTMLInputElement} */ (h("input", { type: "checkbox" }));
     this.follow.addEventListener("change", () => { this.highlight.follow = this.follow.checked; });
+    this.bpRoot = h("div", { class: "run-breakpoints" });
+    this.whyRoot = hook("div", "sim-why", { class: "run-why" });
+    this.coverageList = hook("div", "sim-never", { class: "run-coverage-list" });
     const inspector = h("div", { class: "run-inspector" },
       h("div", { class: "run-inspector-head" }, this.robotTitle,
         h("label", { title: "graphs scroll to the active node" }, this.follow, " follow")),
-      this.tree, h("div", { class: "pane-title" }, "Team"), this.team,
+      this.tree, h("div", { class: "pane-title" }, "Why"), this.whyRoot,
+      h("div", { class: "pane-title" }, "Team"), this.team,
       h("div", { class: "pane-title" }, "Watches"), h("div", { class: "watch-bar" }, this.watchInput, this.symbols), this.watchList,
+      h("div", { class: "pane-title" }, "Breakpoints"), this.bpRoot, this.coverageList,
       h("div", { class: "pane-title" }, "Solutions"), this.solutions, repsBox);
     this.timeline = /** @type {HTMLInputElement} */ (hook("input", "sim-timeline", { type: "range", min: "0", max: "0", value: "0",
       class: "run-timeline-range", "aria-label": "timeline" }));
@@ -115,11 +131,26 @@ class RunView {
       h("div", { class: "run-body" }, this.canvas, inspector),
       h("div", { class: "run-timeline" }, this.timeline, this.frameLabel)));
     this.highlight = new GraphHighlight($("option-graph"), $("call-graph"));
+    this.editorLines = new EditorLines($("editor"));
+    this.whyView = new WhyView(this.whyRoot, $("decision-graph"));
+    this.breakpoints = new BreakpointsView(this.bpRoot, $("option-graph"), {
+      shownOption: () => this.highlight.shownOption(),
+      onChange: (items) => this._sendBreakpoints(items),
+    });
+    this.coverage = new CoverageView(this.coverageList, $("option-graph"), {
+      shownOption: () => this.highlight.shownOption(),
+      report: () => this.command("coverage", { team: this._teamTable()?.team ?? "blue" }),
+      reveal: (option, state) => this.reveal(option, state),
+    });
     this.channel = new RunChannel({
       onOpen: () => this.start(),
       onClose: () => this._status("disconnected"),
       onMessage: (m) => this._onMessage(m),
     });
+    /** @type {number|undefined} */
+    this._reloadTimer = undefined;
+    // Saving reloads the behavior into the running robots (several saves in a row: once).
+    window.addEventListener("xabsl:saved", () => this._scheduleReload());
     // the bandwidth benchmark reads the bytes received
     /** @type {any} */ (window).xabslRun = this;
   }
@@ -147,6 +178,62 @@ class RunView {
     this.agent.value = chosen && result.agents.includes(chosen) ? chosen : result.agents[0] ?? "";
     await this.command("speed", { speed: Number(this.speed.value) });
     this._sendSelection();
+    await this._sendBreakpoints(this.breakpoints.items);
+    this.coverage.refresh();
+  }
+
+  /** @param {import("./breakpoints-view.js").Breakpoint[]} items */
+  async _sendBreakpoints(items) {
+    if (!this.table || this.table.log) return;
+    const result = await this.command("breakpoints", { items });
+    if (result) this.breakpoints.setStatus(result.breakpoints);
+  }
+
+  _apply() {
+    window.dispatchEvent(new CustomEvent("xabsl:save-all"));
+    this._scheduleReload();
+  }
+
+  _scheduleReload() {
+    if (!this.table || this.table.log) return;
+    clearTimeout(this._reloadTimer);
+    this._reloadTimer = window.setTimeout(() => this._reload(), RELOAD_DEBOUNCE_MS);
+  }
+
+  async _reload() {
+    try {
+      const result = await this.channel.request("reload");
+      this.breakpoints.setStatus(result.breakpoints);
+      this._status(`reloaded the behavior at frame ${result.frame}`);
+    } catch (error) {
+      const e = /** @type {any} */ (error);
+      this._status(e.status === 422 ? "not reloaded: the behavior has errors (see Problems); the running one goes on"
+        : `reload: ${e.message}`, e.diagnostics);
+    }
+  }
+
+  /** @param {HTMLElement} button */
+  _toggleCoverage(button) {
+    const on = !this.coverage.on;
+    button.classList.toggle("active", on);
+    this.coverage.toggle(on);
+  }
+
+  /** A click on an option of the tree: explain its decision, and show where it is written. @param {string} option @param {string|null} state */
+  explain(option, state) {
+    if (this.whyOption !== option) {
+      this.whyOption = option;
+      this._sendSelection();
+    }
+    this.reveal(option, state);
+  }
+
+  /** Show where `option` (and its `state`) is written, in the editor. @param {string} option @param {string|null} state */
+  reveal(option, state) {
+    const source = this._teamTable()?.sources?.[option];
+    if (!source) return;
+    const line = state !== null ? source.states[state] ?? source.line : source.line;
+    window.dispatchEvent(new CustomEvent("xabsl:reveal", { detail: { path: source.path, line, col: 1 } }));
   }
 
   toggle() {
@@ -165,7 +252,7 @@ class RunView {
   _sendSelection() {
     if (!this.channel.isOpen || !this.table) return;
     this.command("select", { robots: this.robot === null ? [] : [this.robot], inputs: this.watches.inputs(),
-      outputs: this.watches.outputs(), reps: this.showReps });
+      outputs: this.watches.outputs(), reps: this.showReps, why: this.whyOption });
   }
 
   _addWatch() {
@@ -211,6 +298,8 @@ class RunView {
     if (message.type === "run") {
       this.table = message;
       this.field.setTable(message);
+      const blue = message.teams.find((/** @type {any} */ t) => t.options.length);
+      if (blue) this.breakpoints.setTable(blue);
       this.frame = null;
       this.watches.clear();
       if (this.robot !== null && this.robot >= message.robots.length) this.selectRobot(null);
@@ -224,9 +313,18 @@ class RunView {
       this._renderFrame();
     } else if (message.type === "paused") {
       if (message.reason === "error") this._status(`the simulation stopped: ${message.error}`);
+      if (message.reason === "breakpoint") this._onBreakpoint(message);
     } else if (message.type === "error") {
       this._status(message.error);
     }
+  }
+
+  /** A breakpoint paused the game: select the robot, mark the breakpoint, show the source. @param {any} hit */
+  _onBreakpoint(hit) {
+    this.breakpoints.markHit(hit.breakpoint);
+    this.selectRobot(hit.robot);
+    this._status(`breakpoint: ${this.table.robots[hit.robot].team} ${this.table.robots[hit.robot].number}, ${hit.option} ${hit.state}`);
+    if (hit.source) window.dispatchEvent(new CustomEvent("xabsl:reveal", { detail: { ...hit.source } }));
   }
 
   _teamTable() {
@@ -271,7 +369,7 @@ class RunView {
     this.robotTitle.textContent = `${info.team} ${info.number}${penalized ? " (penalised)" : ""}`;
     this.penalize.textContent = penalized ? "Unpenalise" : "Penalise";
     const detail = f.detail?.[String(robot)];
-    renderTree(this.tree, detail?.tree, { onOption: () => {} });
+    renderTree(this.tree, detail?.tree, { onOption: (option, state) => this.explain(option, state) });
     renderTeam(this.team, table, f, robot, (r) => this.selectRobot(r));
     this.watches.update(detail?.watch, detail?.overrides);
     this._renderSolutions(detail?.solutions);
@@ -282,6 +380,8 @@ class RunView {
     const named = [];
     for (let i = 0; i + 1 < path.length; i += 2) named.push([team.options[path[i]], team.states[path[i]][path[i + 1]]]);
     this.highlight.set(named);
+    this.whyView.show(this.whyOption, detail?.why ?? null);
+    this.editorLines.set(named, team.sources ?? {}, detail?.why ?? null);
   }
 
   /** @param {Record<string, string>|undefined} active */

@@ -1,0 +1,120 @@
+// @ts-check
+// Breakpoints of the run view: a list with a form to add one (on entering a state, or on a
+// transition from one state to another) and a right-click on a state of the option graph, which
+// toggles "on entering" for it. They are kept in localStorage, so they survive a reload of the
+// page, and sent to the server with every new run, so they survive a reload of the behavior; the
+// server's status of each (resolved or not, and why) is shown beside it.
+import { h } from "../dom.js";
+
+/** @typedef {{id: string, kind: "enter"|"transition", option: string, state: string, source?: string|null}} Breakpoint */
+
+const STORAGE_KEY = "xabsl-run:breakpoints";
+
+export class BreakpointsView {
+  /**
+   * @param {HTMLElement} root @param {HTMLElement} optionGraph
+   * @param {{onChange: (items: Breakpoint[]) => void, shownOption: () => string|null}} handlers
+   */
+  constructor(root, optionGraph, handlers) {
+    this.root = root;
+    this.handlers = handlers;
+    /** @type {Breakpoint[]} */
+    this.items = [];
+    try { this.items = JSON.parse(localStorage.getItem(STORAGE_KEY) ?? "[]"); } catch { this.items = []; }
+    /** @type {Record<string, {ok: boolean, message: string}>} */
+    this.status = {};
+    /** @type {{options: string[], states: string[][]}|null} */
+    this.table = null;
+    this.kind = /** @type {HTMLSelectElement} */ (h("select", { "aria-label": "breakpoint kind", "data-testid": "bp-kind" },
+      h("option", { value: "enter" }, "entering"), h("option", { value: "transition" }, "transition")));
+    this.option = /** @type {HTMLSelectElement} */ (h("select", { "aria-label": "option", "data-testid": "bp-option" }));
+    this.source = /** @type {HTMLSelectElement} */ (h("select", { "aria-label": "from state", "data-testid": "bp-source", hidden: true }));
+    this.state = /** @type {HTMLSelectElement} */ (h("select", { "aria-label": "state", "data-testid": "bp-state" }));
+    this.kind.addEventListener("change", () => { this.source.hidden = this.kind.value !== "transition"; });
+    this.option.addEventListener("change", () => this._fillStates());
+    this.list = h("div", { class: "bp-list", "data-testid": "bp-list" });
+    root.replaceChildren(h("div", { class: "bp-form" }, this.kind, this.option, this.source, h("span", {}, "\u2192"), this.state,
+      h("button", { "data-testid": "bp-add", onclick: () => this._addFromForm() }, "Add")), this.list);
+    optionGraph.addEventListener("contextmenu", (event) => {
+      const node = /** @type {Element} */ (event.target).closest?.("g.node");
+      const option = handlers.shownOption();
+      if (!node || !node.id.startsWith("state_") || !option) return;
+      event.preventDefault();
+      this.toggleEnter(option, node.id.slice("state_".length));
+    });
+    this._render();
+  }
+
+  /** The behavior of the selected team: its options and states fill the form. @param {{options: string[], states: string[][]}} table */
+  setTable(table) {
+    this.table = table;
+    const chosen = this.option.value;
+    this.option.replaceChildren(...table.options.map((o) => h("option", { value: o }, o)));
+    if (table.options.includes(chosen)) this.option.value = chosen;
+    this._fillStates();
+  }
+
+  _fillStates() {
+    const o = this.table?.options.indexOf(this.option.value) ?? -1;
+    const states = o >= 0 ? /** @type {any} */ (this.table).states[o] : [];
+    for (const select of [this.source, this.state]) select.replaceChildren(...states.map((/** @type {string} */ s) => h("option", { value: s }, s)));
+  }
+
+  _addFromForm() {
+    if (!this.option.value || !this.state.value) return;
+    const kind = /** @type {"enter"|"transition"} */ (this.kind.value);
+    this.add({ id: "", kind, option: this.option.value, state: this.state.value,
+      source: kind === "transition" ? this.source.value : null });
+  }
+
+  /** @param {Breakpoint} bp */
+  add(bp) {
+    const same = (/** @type {Breakpoint} */ b) => b.kind === bp.kind && b.option === bp.option && b.state === bp.state && (b.source ?? null) === (bp.source ?? null);
+    if (this.items.some(same)) return;
+    this.items = [...this.items, { ...bp, id: bp.id || `bp${Date.now().toString(36)}${this.items.length}` }];
+    this._changed();
+  }
+
+  /** @param {string} option @param {string} state */
+  toggleEnter(option, state) {
+    const found = this.items.find((b) => b.kind === "enter" && b.option === option && b.state === state);
+    if (found) this.remove(found.id);
+    else this.add({ id: "", kind: "enter", option, state });
+  }
+
+  /** @param {string} id */
+  remove(id) {
+    this.items = this.items.filter((b) => b.id !== id);
+    this._changed();
+  }
+
+  /** The server's status of each breakpoint. @param {{id: string, ok: boolean, message: string}[]} statuses */
+  setStatus(statuses) {
+    this.status = Object.fromEntries(statuses.map((s) => [s.id, s]));
+    this._render();
+  }
+
+  /** Mark the breakpoint that paused the game. @param {string|null} id */
+  markHit(id) {
+    this.list.querySelectorAll(".bp.hit").forEach((el) => el.classList.remove("hit"));
+    if (id) this.list.querySelector(`.bp[data-id="${CSS.escape(id)}"]`)?.classList.add("hit");
+  }
+
+  _changed() {
+    localStorage.setItem(STORAGE_KEY, JSON.stringify(this.items));
+    this._render();
+    this.handlers.onChange(this.items);
+  }
+
+  _render() {
+    this.list.replaceChildren(...this.items.map((b) => {
+      const status = this.status[b.id];
+      const what = b.kind === "enter" ? `${b.option}: entering ${b.state}` : `${b.option}: ${b.source} \u2192 ${b.state}`;
+      return h("div", { class: `bp${status && !status.ok ? " unresolved" : ""}`, dataset: { id: b.id },
+        title: status?.message ?? "" },
+      h("span", { class: "bp-dot" }, "\u25cf"), h("span", { class: "bp-what" }, what),
+      status && !status.ok ? h("span", { class: "bp-problem" }, status.message) : null,
+      h("button", { class: "bp-remove", title: "remove", onclick: () => this.remove(b.id) }, "\u00d7"));
+    }));
+  }
+}

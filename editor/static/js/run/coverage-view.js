@@ -1,0 +1,97 @@
+// @ts-check
+// Coverage on the option graph: while it is on, each state node is filled by how often it was
+// active in the run (white: never, deep red: the most), each transition edge drawn by how often
+// it was taken (thick: often, dashed grey: never), and the states never visited are listed.
+// Styles only (a CSS variable and data attributes), so the graph is not laid out again.
+import { h } from "../dom.js";
+
+const REFRESH_MS = 1000;
+
+/** @param {number} share 0..1 */
+function heat(share) {
+  const r = 255, g = Math.round(255 - 170 * share), b = Math.round(255 - 190 * share);
+  return `rgb(${r}, ${g}, ${b})`;
+}
+
+export class CoverageView {
+  /**
+   * @param {HTMLElement} list where the never-visited states go
+   * @param {HTMLElement} optionGraph
+   * @param {{report: () => Promise<any>, shownOption: () => string|null, reveal: (option: string, state: string) => void}} handlers
+   */
+  constructor(list, optionGraph, handlers) {
+    this.list = list;
+    this.optionGraph = optionGraph;
+    this.handlers = handlers;
+    this.on = false;
+    /** @type {any} */
+    this.report = null;
+    /** @type {number|undefined} */
+    this._timer = undefined;
+    new MutationObserver(() => this._paint()).observe(optionGraph, { childList: true });
+  }
+
+  /** @param {boolean} on */
+  async toggle(on) {
+    this.on = on;
+    clearInterval(this._timer);
+    this.optionGraph.classList.toggle("run-coverage", on);
+    if (!on) { this._clear(); this.list.replaceChildren(); return; }
+    await this.refresh();
+    this._timer = window.setInterval(() => this.refresh(), REFRESH_MS);
+  }
+
+  async refresh() {
+    if (!this.on) return;
+    const report = await this.handlers.report();
+    if (!report || !this.on) return;
+    this.report = report;
+    this._paint();
+    this._renderNever();
+  }
+
+  _clear() {
+    this.optionGraph.querySelectorAll("g.node[data-visits], g.edge[data-taken]").forEach((el) => {
+      /** @type {HTMLElement} */ (el).style.removeProperty("--heat");
+      el.removeAttribute("data-visits");
+      el.removeAttribute("data-taken");
+    });
+  }
+
+  _paint() {
+    if (!this.on || !this.report) return;
+    const option = this.handlers.shownOption();
+    const data = option ? this.report.options[option] : null;
+    if (!data) { this._clear(); return; }
+    const counts = /** @type {Record<string, number>} */ (data.states);
+    const most = Math.max(1, ...Object.values(counts));
+    for (const [state, n] of Object.entries(counts)) {
+      const node = /** @type {HTMLElement|null} */ (this.optionGraph.querySelector(`g.node[id="${CSS.escape(`state_${state}`)}"]`));
+      if (!node) continue;
+      node.dataset.visits = String(n);
+      node.style.setProperty("--heat", n ? heat(Math.log1p(n) / Math.log1p(most)) : "#ffffff");
+      node.querySelector("title")?.replaceChildren(`${state}: active in ${n} robot frames`);
+    }
+    /** @type {Map<string, number>} edge id -> times taken */
+    const taken = new Map();
+    for (const [from, to, n] of data.transitions) {
+      for (const id of [`transition_${from}__${to}`, `common_transition_${from}__${to}`]) taken.set(id, n);
+      taken.set(`common_transition__${to}`, (taken.get(`common_transition__${to}`) ?? 0) + n);
+    }
+    const edges = this.optionGraph.querySelectorAll("g.edge");
+    const top = Math.max(1, ...taken.values());
+    for (const edge of edges) {
+      const n = taken.get(edge.id) ?? 0;
+      /** @type {HTMLElement} */ (edge).dataset.taken = String(n);
+      /** @type {HTMLElement} */ (edge).style.setProperty("--taken-width", `${1 + 3 * Math.log1p(n) / Math.log1p(top)}px`);
+    }
+  }
+
+  _renderNever() {
+    const never = /** @type {[string, string][]} */ (this.report.never);
+    this.list.replaceChildren(h("div", { class: "coverage-summary" },
+      `${never.length} state(s) never visited in ${this.report.frames} frames`),
+    ...never.map(([option, state]) => h("div", { class: "coverage-never", dataset: { option, state },
+      onclick: () => this.handlers.reveal(option, state) }, `${option}: ${state}`)));
+  }
+}
