@@ -111,6 +111,7 @@ MESSAGES: dict[str, dict[str, Field]] = {
     "breakpoints": {"items": (_list_of(_breakpoint), [])},
     "coverage": {"team": (_name, "blue")},
     "reload": {},
+    "open_scenario": {"path": (_name, REQUIRED), "seed": (_whole(0, 2 ** 31), None)},
 }
 
 

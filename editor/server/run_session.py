@@ -17,6 +17,8 @@ import time
 from pathlib import Path
 from typing import Any, Callable
 
+from xabsl.scenarios.runner import build_simulation
+from xabsl.scenarios.scenario import ScenarioError, load_scenario
 from xabsl.sim.game_controller.game_controller import TEAMS
 from xabsl.sim.representations import GAME_STATES
 from xabsl.sim.robot.behavior_control.compiled_behavior import BehaviorError, compile_behavior
@@ -278,10 +280,31 @@ class RunSession:
             red = TeamSetup(self.agents_file, opponent_agent or agent, players)
         else:
             red = TeamSetup(None, None, players, controller=opponent)
+        return self._begin(lambda: Simulation(SimConfig(blue=blue, red=red, seed=seed)))
+
+    def _cmd_open_scenario(self, path: str, seed: int | None) -> dict:
+        """A new run set up as a scenario file (docs/scenarios.md) says, for `seed` (default: its
+        first), paused at its first frame."""
+        target = self.project.resolve(path, suffixes=(".toml",))   # 403 / 404
         try:
-            sim = Simulation(SimConfig(blue=blue, red=red, seed=seed))
+            scenario = load_scenario(target)
+        except ScenarioError as exc:
+            raise self._scenario_error(exc) from None
+        result = self._begin(lambda: build_simulation(scenario, scenario.seeds[0] if seed is None else seed))
+        return {**result, "scenario": scenario.name}
+
+    def _scenario_error(self, exc: ScenarioError) -> RunError:
+        """The loader's message, with the project's files named relative to it."""
+        return RunError(str(exc).replace(f"{self.root}/", ""), 422)
+
+    def _begin(self, make: Callable[[], Simulation]) -> dict:
+        """A new run of the simulation `make()` builds: the table and the first frame go out."""
+        try:
+            sim = make()
         except BehaviorError as exc:
             raise RunError("the behavior has errors", 422, exc.render(self.root)) from None
+        except ScenarioError as exc:
+            raise self._scenario_error(exc) from None
         except (OSError, RuntimeError) as exc:
             raise RunError(str(exc), 422) from None
         self._close_playback()

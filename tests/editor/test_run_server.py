@@ -363,3 +363,17 @@ def test_why_gives_the_decision_path_that_fired_with_its_conditions_and_values(r
     assert later["state"] == "walking_to_position" and all(s["value"] is False for s in later["steps"][:1])
     run.request("select", robots=[1], why="no_such_option")
     assert run.frame_after("step")["detail"]["1"]["why"] is None
+
+
+def test_a_scenario_file_sets_up_the_run(run, behavior):
+    run.pushed.clear()
+    result = run.request("open_scenario", path="scenarios/ready_walk_to_kickoff.toml")["result"]
+    assert result["scenario"] == "READY: the team walks to its kick-off positions"
+    frame = run.last("frame")
+    assert frame["frame"] == 0 and frame["game"]["state"] == "ready"
+    assert frame["robots"][0][:2] == [-400.0, -1800.0]
+    assert run.frame_after("step", frames=5)["frame"] == 5
+    (behavior / "scenarios" / "broken.toml").write_text('name = "x"\nseconds = "long"\n')
+    reply = run.request("open_scenario", path="scenarios/broken.toml")
+    assert reply["status"] == 422 and reply["error"].startswith("scenarios/broken.toml")
+    assert run.request("open_scenario", path="agents.xabsl")["status"] == 403

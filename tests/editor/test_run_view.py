@@ -381,3 +381,13 @@ def test_why_shows_the_decision_path_in_the_inspector_the_editor_and_the_decisio
     assert page.locator("#decision-graph g.node.sim-why-false#dt_waiting_c").count() == 1
     assert page.locator("#decision-graph g.node.sim-why-leaf#dt_waiting_cet").count() == 1
     assert page.locator("#decision-graph g.edge.sim-why-path").count() == 2
+
+
+def test_a_scenario_file_opens_as_a_new_run(ide_page):
+    page = ide_page
+    open_run_view(page)
+    page.fill("[data-testid=sim-scenario-path]", "scenarios/ready_walk_to_kickoff.toml")
+    page.click("[data-testid=sim-open-scenario]")
+    page.wait_for_function("() => document.querySelector('.run-message').textContent.startsWith('scenario: READY')")
+    assert frame(page)["game"]["state"] == "ready" and frame(page)["robots"][0][:2] == [-400.0, -1800.0]
+    assert page.text_content("[data-testid=sim-time]") == "0:00"

@@ -61,11 +61,17 @@ class RunView {
     this.penalize = hook("button", "sim-penalize", { title: "penalise the selected robot (or bring it back)", disabled: true,
       onclick: () => this._penalize() }, "Penalise");
     this.message = h("span", { class: "run-message", role: "status" }, "");
+    this.scenarioPath = /** @type {HTMLInputElement} */ (hook("input", "sim-scenario-path", { type: "text",
+      placeholder: "scenarios/NAME.toml", class: "run-log-path", title: "a scenario file, relative to the project",
+      "aria-label": "scenario file" }));
     this.logPath = /** @type {HTMLInputElement} */ (hook("input", "sim-log-path", { type: "text", value: "runs/run.jsonl",
       class: "run-log-path", title: "the log file, relative to the project", "aria-label": "log file" }));
     const toolbar = h("div", { class: "run-toolbar" },
       this.agent, h("span", {}, "vs"), this.opponent, this.seed,
       hook("button", "sim-start", { title: "a new run with these teams", onclick: () => this.start() }, "New run"),
+      this.scenarioPath,
+      hook("button", "sim-open-scenario", { title: "a new run set up as a scenario file says (docs/scenarios.md)",
+        onclick: () => this._openScenario() }, "Open scenario"),
       h("span", { class: "run-sep" }),
       this.play,
       hook("button", "sim-step", { title: "one frame (32 ms)", onclick: () => this.command("step", { frames: 1 }) }, "Step"),
@@ -172,7 +178,11 @@ class RunView {
   async start() {
     const result = await this.command("start", { agent: this.agent.value || null, opponent: this.opponent.value,
       seed: Number(this.seed.value) || 0 });
-    if (!result) return;
+    if (result) await this._afterStart(result);
+  }
+
+  /** The controls and the run's settings after a new run began. @param {{agents: string[]}} result */
+  async _afterStart(result) {
     const chosen = this.agent.value;
     this.agent.replaceChildren(...result.agents.map((/** @type {string} */ a) => h("option", { value: a }, a)));
     this.agent.value = chosen && result.agents.includes(chosen) ? chosen : result.agents[0] ?? "";
@@ -269,6 +279,14 @@ class RunView {
     if (this.robot === null || !this.frame) return;
     const penalized = !!(this.frame.robots[this.robot][4] & 1);
     this.command("penalize", { robot: this.robot, penalized: !penalized });
+  }
+
+  async _openScenario() {
+    const path = this.scenarioPath.value.trim();
+    const result = await this.command("open_scenario", { path });
+    if (!result) return;
+    await this._afterStart(result);
+    this._status(`scenario: ${result.scenario}`);
   }
 
   async _saveLog() {
