@@ -339,7 +339,7 @@ def main() -> None:
     if "rbpf" in results and "kalman" in results:
         r, k = results["rbpf"], results["kalman"]
         if r["error_1s_after_kick_mm"] and k["error_1s_after_kick_mm"]:
-            print(f"rbpf error 1 s after a kick: {1 - r['error_1s_after_kick_mm'] / k['error_1s_after_kick_mm']:+.0%} "
+            print(f"rbpf error 1 s after a kick: {1 - r['error_1s_after_kick_mm'] / k['error_1s_after_kick_mm']:.0%} "
                   "lower than kalman (target >= 30 %)")
         print(f"rbpf position RMSE: {r['position_rmse_mm'] / k['position_rmse_mm'] - 1:+.0%} against kalman "
               "(target: no worse); targets: <= 100 us per robot-frame, full stack >= 50x")
