@@ -146,7 +146,7 @@ def representations(sim: Simulation, robot: int) -> dict[str, dict]:
 
 def frame_message(sim: Simulation, table_hash: str, detail: dict[int, dict]) -> dict:
     """One frame: `detail` maps a selected robot to what to add for it ({"watch": (inputs,
-    outputs), "reps": bool, "why": option name or None})."""
+    outputs), "reps": bool, "why": option name or None, "particles": bool})."""
     w, g = sim.world, sim.game
     control = sim.modules["behavior_control"]
     robots, active = [], []
@@ -207,4 +207,19 @@ def _detail(sim: Simulation, robot: int, want: dict) -> dict:
                             "outputs": dict(xabsl.output_overrides.get(robot, {}))}
     if want.get("reps"):
         out["representations"] = representations(sim, robot)
+    if want.get("particles"):
+        out["particles"] = particles(sim, robot)
     return out
+
+
+def particles(sim: Simulation, robot: int) -> list[list[float]] | None:
+    """The robot's ball-model particles in world coordinates ([x, y, weight], placed at the true
+    pose like `ball_estimate`), or None when its ball model keeps a single estimate."""
+    module = sim.modules["ball_model"]
+    found = module.instances[module.active[robot]].particles(robot)
+    if found is None:
+        return None
+    x0, y0, a = (float(v) for v in sim.world.pose[robot])
+    c, s = math.cos(a), math.sin(a)
+    return [[_r(x0 + c * p["x"] - s * p["y"]), _r(y0 + s * p["x"] + c * p["y"]), round(p["weight"], 4)]
+            for p in found]

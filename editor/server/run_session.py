@@ -442,10 +442,11 @@ class RunSession:
             self.playback = None
 
     def _cmd_select(self, robots: list[int], inputs: list[str], outputs: list[str], reps: bool,
-                    why: str | None) -> dict:
+                    why: str | None, particles: bool) -> dict:
         for r in robots:
             self._robot(r)
-        self.detail = {r: {"watch": (tuple(inputs), tuple(outputs)), "reps": reps, "why": why} for r in robots}
+        self.detail = {r: {"watch": (tuple(inputs), tuple(outputs)), "reps": reps, "why": why,
+                           "particles": particles} for r in robots}
         if not self.playing:
             self._send_frame()
         return {"robots": robots}

@@ -377,3 +377,13 @@ def test_a_scenario_file_sets_up_the_run(run, behavior):
     reply = run.request("open_scenario", path="scenarios/broken.toml")
     assert reply["status"] == 422 and reply["error"].startswith("scenarios/broken.toml")
     assert run.request("open_scenario", path="agents.xabsl")["status"] == 403
+
+
+def test_particles_of_a_particle_ball_model_on_demand(run):
+    run.request("select", robots=[0], particles=True)
+    assert run.frame_after("step")["detail"]["0"]["particles"] is None     # the Kalman filter
+    frame = run.frame_after("solution", robot=0, module="ball_model", solution="rbpf")
+    frame = run.frame_after("step", frames=10)
+    parts = frame["detail"]["0"]["particles"]
+    assert parts and all(len(p) == 3 for p in parts)
+    assert abs(sum(p[2] for p in parts) - 1.0) < 0.01

@@ -391,3 +391,21 @@ def test_a_scenario_file_opens_as_a_new_run(ide_page):
     page.wait_for_function("() => document.querySelector('.run-message').textContent.startsWith('scenario: READY')")
     assert frame(page)["game"]["state"] == "ready" and frame(page)["robots"][0][:2] == [-400.0, -1800.0]
     assert page.text_content("[data-testid=sim-time]") == "0:00"
+
+
+def test_the_particles_of_a_robots_ball_model_are_drawn_on_demand(ide_page):
+    page = ide_page
+    open_run_view(page)
+    select_robot(page, 0)
+    page.select_option(".run-solutions select[data-module=ball_model]", "rbpf")
+    page.check("[data-testid=sim-particles]")
+    page.evaluate("() => window.xabslRun.command('step', {frames: 20})")
+    page.wait_for_function("() => (window.xabslRun.frame.detail?.['0']?.particles ?? []).length > 0")
+    # the particles are drawn: the field's pixels at them are yellow (where the ball does not cover them)
+    def pixel(x, y):
+        return page.evaluate("""([px, py]) => { const c = document.querySelector('[data-testid=sim-field]');
+            const r = c.getBoundingClientRect(), d = window.devicePixelRatio || 1;
+            return Array.from(c.getContext('2d').getImageData((px - r.left) * d, (py - r.top) * d, 1, 1).data); }""",
+                             list(field_point(page, x, y)))
+    colours = [pixel(x, y) for x, y, _ in frame(page)["detail"]["0"]["particles"][:20]]
+    assert any(c[0] > 200 and c[1] > 200 and c[2] < 150 for c in colours), colours

@@ -1,7 +1,8 @@
 // @ts-check
 // The field of the run view: a 2-D canvas with the field's lines, goals and landmarks, the
-// robots (team colour, number, heading, the camera's field of view), the true ball and every
-// robot's ball estimate with its standard deviation. It draws on every animation frame, moving
+// robots (team colour, number, heading, the camera's field of view), the true ball, every
+// robot's ball estimate with its standard deviation and, when asked, the selected robot's
+// ball-model particles. It draws on every animation frame, moving
 // the robots and the ball smoothly between the two newest frames while the game runs, and lets
 // the user drag the ball or a robot (reported on release) and click a robot to select it.
 
@@ -279,5 +280,15 @@ export class FieldView {
     ctx.strokeStyle = "#000000";
     ctx.lineWidth = 1 / s;
     ctx.stroke();
+    // the selected robot's ball-model hypotheses, on top: they are what the robot believes
+    const parts = this.selected !== null ? frame.detail?.[String(this.selected)]?.particles : null;
+    if (parts) {
+      ctx.fillStyle = "rgba(255, 235, 59, 0.85)";
+      for (const [x, y, w] of parts) {
+        ctx.beginPath();
+        ctx.arc(x, y, 12 + 60 * Math.sqrt(w), 0, 2 * Math.PI);
+        ctx.fill();
+      }
+    }
   }
 }

@@ -116,6 +116,8 @@ class RunView {
     this.reps = h("pre", { class: "run-reps" });
     const repsBox = h("details", { class: "run-reps-box" }, h("summary", {}, "Representations"), this.reps);
     repsBox.addEventListener("toggle", () => { this.showReps = /** @type {HTMLDetailsElement} */ (repsBox).open; this._sendSelection(); });
+    this.particles = /** @type {HTMLInputElement} */ (hook("input", "sim-particles", { type: "checkbox" }));
+    this.particles.addEventListener("change", () => this._sendSelection());
     this.follow = /** @type {HTMLInputElement} */ (h("input", { type: "checkbox" }));
     this.follow.addEventListener("change", () => { this.highlight.follow = this.follow.checked; });
     this.bpRoot = h("div", { class: "run-breakpoints" });
@@ -123,6 +125,7 @@ class RunView {
     this.coverageList = hook("div", "sim-never", { class: "run-coverage-list" });
     const inspector = h("div", { class: "run-inspector" },
       h("div", { class: "run-inspector-head" }, this.robotTitle,
+        h("label", { title: "the ball model's particles of the selected robot, when it keeps any" }, this.particles, " particles"),
         h("label", { title: "graphs scroll to the active node" }, this.follow, " follow")),
       this.tree, h("div", { class: "pane-title" }, "Why"), this.whyRoot,
       h("div", { class: "pane-title" }, "Team"), this.team,
@@ -262,7 +265,8 @@ class RunView {
   _sendSelection() {
     if (!this.channel.isOpen || !this.table) return;
     this.command("select", { robots: this.robot === null ? [] : [this.robot], inputs: this.watches.inputs(),
-      outputs: this.watches.outputs(), reps: this.showReps, why: this.whyOption });
+      outputs: this.watches.outputs(), reps: this.showReps, why: this.whyOption,
+      particles: this.particles.checked });
   }
 
   _addWatch() {
