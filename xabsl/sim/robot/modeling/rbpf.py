@@ -441,7 +441,7 @@ class RbpfBallModel(BallModelSolution):
         total = (w.sum(axis=1) + spawn.sum(axis=1))[:, None]
         return w / total, spawn / total
 
-    def _spawn_at_percept(self, robots, z, R, spawn_mode, spawn_mean, spawn_cov, i) -> None:
+    def _spawn_at_percept(self, robots, z, R, spawn_mode, spawn_mean, spawn_cov, i) -> np.ndarray:
         """New particles at the percept (rows i of the spawn arrays): lying, rolling (speed from
         the last percept, if recent), unknown speed; and the slot of the re-inserted lost mass,
         also with unknown speed. Returns where a rolling spawn is possible."""
