@@ -12,6 +12,7 @@ from typing import Any, Callable
 
 from .payloads import REQUIRED, BadRequest, _kind, _string
 from .run_breakpoints import KINDS
+from .run_conditions import MAX_CONDITION
 
 MAX_RUN_MESSAGE_BYTES = 1024 * 1024   # no run message needs more; the editing channel allows 16 MiB
 MAX_LIST = 64                          # robots, watched symbols, breakpoints
@@ -68,15 +69,21 @@ def _nullable_number(low: float, high: float) -> Callable[[str, Any], float | No
 
 
 def _breakpoint(name: str, value: Any) -> dict:
-    """{id, kind: enter|transition, option, state, source (the from-state of a transition)}."""
+    """{id, kind: enter|transition|condition, option, state, source (the from-state of a
+    transition), condition (the expression of a condition)}."""
     if not isinstance(value, dict):
         raise BadRequest(f"'{name}' must be an object, not {_kind(value)}")
     kind = value.get("kind")
     if kind not in KINDS:
         raise BadRequest(f"'{name}.kind' must be one of {', '.join(KINDS)}, not {_kind(kind)}")
-    checked = {"id": _name(f"{name}.id", value.get("id")), "kind": kind,
-               "option": _name(f"{name}.option", value.get("option")),
-               "state": _name(f"{name}.state", value.get("state")), "source": None}
+    checked = {"id": _name(f"{name}.id", value.get("id")), "kind": kind}
+    if kind == "condition":
+        text = _string(f"{name}.condition", value.get("condition"))
+        if len(text) > MAX_CONDITION:
+            raise BadRequest(f"'{name}.condition' may have at most {MAX_CONDITION} characters")
+        return {**checked, "condition": text}
+    checked.update(option=_name(f"{name}.option", value.get("option")),
+                   state=_name(f"{name}.state", value.get("state")))
     if kind == "transition":
         checked["source"] = _name(f"{name}.source", value.get("source"))
     return checked

@@ -26,6 +26,7 @@ from xabsl.sim.simulation import SimConfig, SimError, Simulation, TeamSetup
 
 from . import run_frames
 from .run_breakpoints import Breakpoint, Breakpoints
+from .run_conditions import Condition, ConditionError, compile_condition
 from .run_coverage import Coverage
 from .project import Project, ProjectError
 from .run_log import LogError, LogPlayback, save_log
@@ -175,11 +176,12 @@ class RunSession:
         timeline.recorded(sim)
         paths = self._paths(sim)
         self.coverage.frame(sim.frame, paths)
-        hit = self.breakpoints.check(paths)
+        hit = self.breakpoints.check(paths, self._reader)
         if hit is not None:
             bp = hit.breakpoint
+            source = self._state_source(hit.team, bp.option, bp.state) if bp.kind != "condition" else None
             self._pause("breakpoint", breakpoint=bp.id, robot=hit.robot, team=hit.team, option=bp.option,
-                        state=bp.state, source=self._state_source(hit.team, bp.option, bp.state))
+                        state=bp.state, condition=bp.condition, source=source)
 
     def _paths(self, sim: Simulation) -> dict[int, tuple[str, list[tuple[int, int]]]]:
         """Every XABSL robot's activation path of the last frame: robot -> (team, [(option, state)])."""
@@ -193,6 +195,50 @@ class RunSession:
         if self.table is None:
             return {}
         return {t["team"]: (t["options"], t["states"]) for t in self.table["teams"] if t["options"]}
+
+    def _project_teams(self, sim: Simulation) -> list[int]:
+        """The teams that play the project's behavior."""
+        return [t for t, setup in enumerate(sim.team_setups) if setup.controller == "xabsl"
+                and setup.behavior is not None and Path(setup.behavior).resolve() == self.agents_file.resolve()]
+
+    def _resolve_breakpoints(self, items: list[Breakpoint] | None = None) -> list[dict]:
+        """(Re)resolve the breakpoints against this run's behaviors; conditions against the
+        project's behavior, watched on the robots that play it."""
+        teams = self._project_teams(self.sim) if self.sim is not None and self.playback is None else []
+        if not teams:
+            return self.breakpoints.resolve(self._tables()) if items is None \
+                else self.breakpoints.set(items, self._tables())
+        sim = self.sim
+        behavior = sim.behaviors[teams[0]]
+        control = sim.modules["behavior_control"].instances["xabsl"]
+        engines = control.row_of[next(r for r in range(sim.world.robots) if int(sim.world.team[r]) == teams[0])][0]
+
+        def check(text: str) -> Condition:
+            condition = compile_condition(self.agents_file, text, behavior.enumerations)
+            unbound = [name for kind, name in sorted(condition.symbols)
+                       if name not in (engines.input_index if kind == "input" else engines.output_index)]
+            if unbound:
+                raise ConditionError([{"message": f"`{name}` is not used by the behavior, so the simulation "
+                                                  "does not provide its value", "col": 1, "end_col": 1}
+                                      for name in unbound])
+            return condition
+
+        names = tuple(TEAMS[t] for t in teams)
+        if items is None:
+            return self.breakpoints.resolve(self._tables(), check, names)
+        return self.breakpoints.set(items, self._tables(), check, names)
+
+    def _reader(self, robot: int) -> Callable[[str, str], float | None]:
+        """What robot `robot`'s engine read and wrote in the last frame, by symbol."""
+        assert self.sim is not None
+        team, i = self.sim.modules["behavior_control"].instances["xabsl"].row_of[robot]
+
+        def read(kind: str, name: str) -> float | None:
+            k = (team.input_index if kind == "input" else team.output_index).get(name)
+            if k is None:
+                return None
+            return float(team.inputs[i, k] if kind == "input" else team.outputs[i, k])
+        return read
 
     def _state_source(self, team: str, option: str, state: str) -> dict | None:
         """Where a state is written: {path, line, col} (project-relative), or None."""
@@ -313,7 +359,7 @@ class RunSession:
         self.table = run_frames.behavior_table(sim, self.root)
         self.detail = {r: d for r, d in self.detail.items() if r < sim.world.robots}
         self.coverage = Coverage()
-        statuses = self.breakpoints.resolve(self._tables())
+        statuses = self._resolve_breakpoints()
         self._publish(self.table)
         self._publish(self.frame())
         return {"hash": self.table["hash"], "agents": sim.behaviors[0].agents if 0 in sim.behaviors else [],
@@ -324,8 +370,7 @@ class RunSession:
         run it. With errors the old behavior keeps running and the reply carries the diagnostics.
         The timeline starts again at this frame (snapshots hold the engines of one behavior)."""
         sim, _ = self._need()
-        teams = [t for t, setup in enumerate(sim.team_setups) if setup.controller == "xabsl"
-                 and setup.behavior is not None and Path(setup.behavior).resolve() == self.agents_file.resolve()]
+        teams = self._project_teams(sim)
         if not teams:
             raise RunError("no team of this run plays the project's behavior")
         compiled = {}
@@ -345,14 +390,14 @@ class RunSession:
         self.timeline = Timeline(sim)
         self.table = run_frames.behavior_table(sim, self.root)
         self.coverage = Coverage()
-        statuses = self.breakpoints.resolve(self._tables())
+        statuses = self._resolve_breakpoints()
         self._publish(self.table)
         self._send_frame()
         return {"hash": self.table["hash"], "breakpoints": statuses, "frame": sim.frame}
 
     def _cmd_breakpoints(self, items: list[dict]) -> dict:
         """Replace the breakpoints; each one's status against the run's behaviors."""
-        return {"breakpoints": self.breakpoints.set([Breakpoint(**item) for item in items], self._tables())}
+        return {"breakpoints": self._resolve_breakpoints([Breakpoint(**item) for item in items])}
 
     def _cmd_coverage(self, team: str) -> dict:
         for t in (self.table or {}).get("teams", []):

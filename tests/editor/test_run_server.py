@@ -387,3 +387,29 @@ def test_particles_of_a_particle_ball_model_on_demand(run):
     parts = frame["detail"]["0"]["particles"]
     assert parts and all(len(p) == 3 for p in parts)
     assert abs(sum(p[2] for p in parts) - 1.0) < 0.01
+
+
+def test_a_condition_breakpoint_is_checked_by_the_front_end_and_hits_when_it_becomes_true(run):
+    statuses = run.request("breakpoints", items=[
+        {"id": "bad", "kind": "condition", "condition": "ball.distanse < 300"},
+        {"id": "type", "kind": "condition", "condition": "game.state == 3"},
+        {"id": "ready", "kind": "condition", "condition": "game.state == ready && ball.distance > 0"},
+    ])["result"]["breakpoints"]
+    bad, wrong, good = statuses
+    assert bad["ok"] is False and bad["problems"][0]["col"] == 1 and bad["problems"][0]["end_col"] == 14
+    assert "unknown name `ball.distanse`" in bad["problems"][0]["message"]
+    assert "did you mean `ball.distance`" in bad["problems"][0]["message"]
+    assert wrong["ok"] is False and wrong["problems"][0]["col"] == 12
+    assert good == {"id": "ready", "ok": True, "message": "", "problems": []}
+    run.pushed.clear()
+    frame = run.frame_after("step", frames=500)
+    assert frame["frame"] == 64     # READY begins in frame 64, and the robots read it in that frame
+    paused = run.last("paused")
+    assert paused["breakpoint"] == "ready" and paused["condition"].startswith("game.state == ready")
+    assert paused["team"] == "blue"
+
+
+def test_a_condition_over_a_symbol_the_behavior_does_not_use_is_refused(run):
+    status = run.request("breakpoints", items=[
+        {"id": "c", "kind": "condition", "condition": "state_time > 3"}])["result"]["breakpoints"][0]
+    assert status["ok"] is False and "belongs to an option" in status["problems"][0]["message"]

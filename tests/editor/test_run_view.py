@@ -409,3 +409,23 @@ def test_the_particles_of_a_robots_ball_model_are_drawn_on_demand(ide_page):
                              list(field_point(page, x, y)))
     colours = [pixel(x, y) for x, y, _ in frame(page)["detail"]["0"]["particles"][:20]]
     assert any(c[0] > 200 and c[1] > 200 and c[2] < 150 for c in colours), colours
+
+
+def test_a_condition_breakpoint_shows_its_diagnostics_and_pauses_when_it_becomes_true(ide_page):
+    page = ide_page
+    open_run_view(page)
+    page.select_option("[data-testid=bp-kind]", "condition")
+    page.fill("[data-testid=bp-condition]", "game.state == redy")
+    page.press("[data-testid=bp-condition]", "Enter")
+    problem = page.locator("[data-testid=bp-list] .bp.unresolved .bp-problem")
+    problem.wait_for()
+    assert problem.text_content().startswith("col 15: unknown name `redy`")
+    page.click("[data-testid=bp-list] .bp.unresolved .bp-remove")
+    page.fill("[data-testid=bp-condition]", "game.state == ready")
+    page.press("[data-testid=bp-condition]", "Enter")
+    page.wait_for_selector("[data-testid=bp-list] .bp:not(.unresolved)")
+    page.select_option("[data-testid=sim-speed]", "0")
+    page.click("[data-testid=sim-play]")
+    page.wait_for_selector("[data-testid=bp-list] .bp.hit", timeout=20000)
+    assert frame(page)["frame"] == 64 and frame(page)["playing"] is False
+    assert "game.state == ready became true" in page.text_content(".run-message")

@@ -1,12 +1,14 @@
 // @ts-check
-// Breakpoints of the run view: a list with a form to add one (on entering a state, or on a
-// transition from one state to another) and a right-click on a state of the option graph, which
+// Breakpoints of the run view: a list with a form to add one (on entering a state, on a
+// transition from one state to another, or on a condition in XABSL syntax becoming true, which
+// the server checks with the front end and answers with diagnostics by column) and a right-click
+// on a state of the option graph, which
 // toggles "on entering" for it. They are kept in localStorage, so they survive a reload of the
 // page, and sent to the server with every new run, so they survive a reload of the behavior; the
 // server's status of each (resolved or not, and why) is shown beside it.
 import { h } from "../dom.js";
 
-/** @typedef {{id: string, kind: "enter"|"transition", option: string, state: string, source?: string|null}} Breakpoint */
+/** @typedef {{id: string, kind: "enter"|"transition"|"condition", option?: string, state?: string, source?: string|null, condition?: string}} Breakpoint */
 
 const STORAGE_KEY = "xabsl-run:breakpoints";
 
@@ -21,19 +23,29 @@ export class BreakpointsView {
     /** @type {Breakpoint[]} */
     this.items = [];
     try { this.items = JSON.parse(localStorage.getItem(STORAGE_KEY) ?? "[]"); } catch { this.items = []; }
-    /** @type {Record<string, {ok: boolean, message: string}>} */
+    /** @type {Record<string, {ok: boolean, message: string, problems?: {message: string, col: number}[]}>} */
     this.status = {};
     /** @type {{options: string[], states: string[][]}|null} */
     this.table = null;
     this.kind = /** @type {HTMLSelectElement} */ (h("select", { "aria-label": "breakpoint kind", "data-testid": "bp-kind" },
-      h("option", { value: "enter" }, "entering"), h("option", { value: "transition" }, "transition")));
+      h("option", { value: "enter" }, "entering"), h("option", { value: "transition" }, "transition"),
+      h("option", { value: "condition" }, "condition")));
+    this.condition = /** @type {HTMLInputElement} */ (h("input", { type: "text", class: "bp-condition", hidden: true,
+      placeholder: "ball.distance < 300 && game.state == playing", "aria-label": "condition", "data-testid": "bp-condition" }));
+    this.condition.addEventListener("keydown", (e) => { if (e.key === "Enter") this._addFromForm(); });
     this.option = /** @type {HTMLSelectElement} */ (h("select", { "aria-label": "option", "data-testid": "bp-option" }));
     this.source = /** @type {HTMLSelectElement} */ (h("select", { "aria-label": "from state", "data-testid": "bp-source", hidden: true }));
     this.state = /** @type {HTMLSelectElement} */ (h("select", { "aria-label": "state", "data-testid": "bp-state" }));
-    this.kind.addEventListener("change", () => { this.source.hidden = this.kind.value !== "transition"; });
+    this.kind.addEventListener("change", () => {
+      const kind = this.kind.value;
+      this.source.hidden = kind !== "transition";
+      for (const el of [this.option, this.state, this.arrow]) el.hidden = kind === "condition";
+      this.condition.hidden = kind !== "condition";
+    });
     this.option.addEventListener("change", () => this._fillStates());
     this.list = h("div", { class: "bp-list", "data-testid": "bp-list" });
-    root.replaceChildren(h("div", { class: "bp-form" }, this.kind, this.option, this.source, h("span", {}, "\u2192"), this.state,
+    this.arrow = h("span", {}, "\u2192");
+    root.replaceChildren(h("div", { class: "bp-form" }, this.kind, this.option, this.source, this.arrow, this.state, this.condition,
       h("button", { "data-testid": "bp-add", onclick: () => this._addFromForm() }, "Add")), this.list);
     optionGraph.addEventListener("contextmenu", (event) => {
       const node = /** @type {Element} */ (event.target).closest?.("g.node");
@@ -61,6 +73,11 @@ export class BreakpointsView {
   }
 
   _addFromForm() {
+    if (this.kind.value === "condition") {
+      const text = this.condition.value.trim();
+      if (text) this.add({ id: "", kind: "condition", condition: text });
+      return;
+    }
     if (!this.option.value || !this.state.value) return;
     const kind = /** @type {"enter"|"transition"} */ (this.kind.value);
     this.add({ id: "", kind, option: this.option.value, state: this.state.value,
@@ -69,7 +86,8 @@ export class BreakpointsView {
 
   /** @param {Breakpoint} bp */
   add(bp) {
-    const same = (/** @type {Breakpoint} */ b) => b.kind === bp.kind && b.option === bp.option && b.state === bp.state && (b.source ?? null) === (bp.source ?? null);
+    const same = (/** @type {Breakpoint} */ b) => b.kind === bp.kind && b.option === bp.option && b.state === bp.state
+      && (b.source ?? null) === (bp.source ?? null) && (b.condition ?? null) === (bp.condition ?? null);
     if (this.items.some(same)) return;
     this.items = [...this.items, { ...bp, id: bp.id || `bp${Date.now().toString(36)}${this.items.length}` }];
     this._changed();
@@ -88,7 +106,7 @@ export class BreakpointsView {
     this._changed();
   }
 
-  /** The server's status of each breakpoint. @param {{id: string, ok: boolean, message: string}[]} statuses */
+  /** The server's status of each breakpoint. @param {{id: string, ok: boolean, message: string, problems?: {message: string, col: number}[]}[]} statuses */
   setStatus(statuses) {
     this.status = Object.fromEntries(statuses.map((s) => [s.id, s]));
     this._render();
@@ -109,11 +127,13 @@ export class BreakpointsView {
   _render() {
     this.list.replaceChildren(...this.items.map((b) => {
       const status = this.status[b.id];
-      const what = b.kind === "enter" ? `${b.option}: entering ${b.state}` : `${b.option}: ${b.source} \u2192 ${b.state}`;
+      const what = b.kind === "enter" ? `${b.option}: entering ${b.state}`
+        : b.kind === "transition" ? `${b.option}: ${b.source} \u2192 ${b.state}` : `when ${b.condition}`;
+      const problems = status?.problems?.length ? status.problems.map((p) => `col ${p.col}: ${p.message}`).join("; ") : status?.message;
       return h("div", { class: `bp${status && !status.ok ? " unresolved" : ""}`, dataset: { id: b.id },
-        title: status?.message ?? "" },
+        title: problems ?? "" },
       h("span", { class: "bp-dot" }, "\u25cf"), h("span", { class: "bp-what" }, what),
-      status && !status.ok ? h("span", { class: "bp-problem" }, status.message) : null,
+      status && !status.ok ? h("span", { class: "bp-problem" }, problems ?? "") : null,
       h("button", { class: "bp-remove", title: "remove", onclick: () => this.remove(b.id) }, "\u00d7"));
     }));
   }

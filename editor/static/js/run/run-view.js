@@ -169,11 +169,11 @@ class RunView {
   async command(type, fields = {}) {
     try {
       const result = await this.channel.request(type, fields);
-      this._status("");
+      if (this.message.classList.contains("error")) this._status("");   // the last error is over
       return result;
     } catch (error) {
       const e = /** @type {any} */ (error);
-      this._status(`${type}: ${e.message}`, e.diagnostics);
+      this._status(`${type}: ${e.message}`, e.diagnostics, true);
       return null;
     }
   }
@@ -221,7 +221,7 @@ class RunView {
     } catch (error) {
       const e = /** @type {any} */ (error);
       this._status(e.status === 422 ? "not reloaded: the behavior has errors (see Problems); the running one goes on"
-        : `reload: ${e.message}`, e.diagnostics);
+        : `reload: ${e.message}`, e.diagnostics, true);
     }
   }
 
@@ -274,7 +274,7 @@ class RunView {
     const team = this._teamTable();
     if (!team || !text) return;
     const kind = team.inputs.includes(text) ? "input" : team.outputs.includes(text) ? "output" : null;
-    if (!kind) { this._status(`no input or output symbol ${text} in this behavior`); return; }
+    if (!kind) { this._status(`no input or output symbol ${text} in this behavior`, undefined, true); return; }
     this.watches.add(kind, text);
     this.watchInput.value = "";
   }
@@ -307,11 +307,12 @@ class RunView {
     this.command("seek", { frame: Number(this.timeline.value) });
   }
 
-  /** @param {string} text @param {string} [diagnostics] */
-  _status(text, diagnostics) {
+  /** A message in the toolbar; `error` marks it as one (the next command that works clears it).
+   * @param {string} text @param {string} [diagnostics] @param {boolean} [error] */
+  _status(text, diagnostics, error = !!diagnostics) {
     this.message.textContent = text;
     this.message.title = diagnostics ?? "";
-    this.message.classList.toggle("error", !!text);
+    this.message.classList.toggle("error", error);
   }
 
   // -- messages ---------------------------------------------------------------------------------
@@ -334,10 +335,10 @@ class RunView {
       this.field.setFrame(message, message.playing);
       this._renderFrame();
     } else if (message.type === "paused") {
-      if (message.reason === "error") this._status(`the simulation stopped: ${message.error}`);
+      if (message.reason === "error") this._status(`the simulation stopped: ${message.error}`, undefined, true);
       if (message.reason === "breakpoint") this._onBreakpoint(message);
     } else if (message.type === "error") {
-      this._status(message.error);
+      this._status(message.error, undefined, true);
     }
   }
 
@@ -345,7 +346,8 @@ class RunView {
   _onBreakpoint(hit) {
     this.breakpoints.markHit(hit.breakpoint);
     this.selectRobot(hit.robot);
-    this._status(`breakpoint: ${this.table.robots[hit.robot].team} ${this.table.robots[hit.robot].number}, ${hit.option} ${hit.state}`);
+    const robot = `${this.table.robots[hit.robot].team} ${this.table.robots[hit.robot].number}`;
+    this._status(`breakpoint: ${robot}, ${hit.condition ? `${hit.condition} became true` : `${hit.option} ${hit.state}`}`);
     if (hit.source) window.dispatchEvent(new CustomEvent("xabsl:reveal", { detail: { ...hit.source } }));
   }
 
