@@ -223,6 +223,7 @@ class EditorSocket:
         self.focus: Path | None = None
         self.inbox: asyncio.Queue = events.subscribe()
         self._failure: str | None = None  # the last analysis crash, not yet reported
+        self._unsent = False  # the last analysis was not sent, since newer input had come
 
     async def run(self) -> None:
         reader = asyncio.create_task(self._read())
@@ -266,7 +267,7 @@ class EditorSocket:
                 await self._send({"type": "error", "error": str(message), "status": message.status})
             else:
                 await self._handle(message)
-            if self.inbox.empty() and self.session.stale:
+            if self.inbox.empty() and (self.session.stale or self._unsent):
                 await self._publish()
 
     async def _publish(self) -> None:
@@ -276,8 +277,14 @@ class EditorSocket:
             failure, self._failure = self._failure, None
             await self._send({"type": "error", "request": "analysis", "status": 500,
                               "error": f"internal error, please report: {failure}"})
-        if not ran:
+        if not ran and not self._unsent:
             return
+        if not self.inbox.empty() and not self._unsent:
+            # Newer input came in during the analysis (typing in a burst): its analysis follows at
+            # once, so these results, already old, are not sent; every other one is, at least.
+            self._unsent = True
+            return
+        self._unsent = False
         # The graph first: the browser lays it out in a worker while it applies the diagnostics.
         if self.focus is not None:
             await self._send(await anyio.to_thread.run_sync(self.session.graph_message, self.focus))
