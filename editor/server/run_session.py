@@ -289,21 +289,19 @@ class RunSession:
         if self.playback is None:
             self._need()
 
-    def _intervene(self) -> Simulation:
-        """Pause and make the current frame the end of the timeline, before changing the game."""
+    def _intervention(self, change: Callable[[Simulation], None]) -> dict:
+        """Pause and apply `change` to the game at the shown frame, which becomes the end of the
+        timeline (the frames after it were another future). `change` raises before changing
+        anything when the request is wrong, and the timeline is then left as it was."""
         sim, timeline = self._need()
         self.playing = False
+        change(sim)
         if sim.frame < timeline.last:
             timeline.truncate(sim.frame)
             self.coverage.restart_at(sim.frame)
         self.breakpoints.forget_previous()
-        return sim
-
-    def _intervened(self) -> dict:
-        sim, timeline = self._need()
         timeline.mark(sim)
-        frame = self.frame()
-        self._publish(frame)
+        self._publish(self.frame())
         return {"frame": sim.frame}
 
     def _robot(self, robot: int) -> int:
@@ -434,8 +432,7 @@ class RunSession:
         if speed != 0 and not MIN_SPEED <= speed <= MAX_SPEED:
             raise RunError(f"speed must be from {MIN_SPEED:g} to {MAX_SPEED:g}, or 0 for as fast as possible")
         self.speed = speed
-        if self.sim is not None:
-            self._rebase()
+        self._rebase()
         return {"speed": speed}
 
     def _cmd_seek(self, frame: int) -> dict:
@@ -497,15 +494,15 @@ class RunSession:
         return {"robots": robots}
 
     def _cmd_place_ball(self, x: float, y: float) -> dict:
-        self._intervene().place_ball(x, y)
-        return self._intervened()
+        return self._intervention(lambda sim: sim.place_ball(x, y))
 
     def _cmd_place_robot(self, robot: int, x: float, y: float, angle: float | None) -> dict:
-        sim = self._intervene()
         r = self._robot(robot)
-        heading = float(sim.world.pose[r, 2]) if angle is None else angle
-        sim.place_robot(TEAMS[int(sim.world.team[r])], int(sim.world.number[r]), x, y, heading)
-        return self._intervened()
+
+        def place(sim: Simulation) -> None:
+            heading = float(sim.world.pose[r, 2]) if angle is None else angle
+            sim.place_robot(TEAMS[int(sim.world.team[r])], int(sim.world.number[r]), x, y, heading)
+        return self._intervention(place)
 
     def _cmd_game_state(self, state: str, kickoff: str | None) -> dict:
         names = [s.lstrip("_") for s in GAME_STATES]
@@ -513,31 +510,24 @@ class RunSession:
             raise RunError(f"game state must be one of {', '.join(names)}")
         if kickoff is not None and kickoff not in TEAMS:
             raise RunError("kick-off must be blue or red")
-        sim = self._intervene()
-        sim.game.set_state(state, None if kickoff is None else TEAMS.index(kickoff))
-        return self._intervened()
+        return self._intervention(lambda sim: sim.game.set_state(state, None if kickoff is None else TEAMS.index(kickoff)))
 
     def _cmd_penalize(self, robot: int, penalized: bool) -> dict:
-        sim = self._intervene()
         r = self._robot(robot)
-        if penalized:
-            sim.game.penalize(r)
-        elif sim.game.penalty_end[r] > 0:
-            sim.game.unpenalize(r)
-        return self._intervened()
+
+        def penalize(sim: Simulation) -> None:
+            if penalized:
+                sim.game.penalize(r)
+            elif sim.game.penalty_end[r] > 0:
+                sim.game.unpenalize(r)
+        return self._intervention(penalize)
 
     def _cmd_solution(self, robot: int, module: str, solution: str) -> dict:
-        sim = self._intervene()
-        sim.switch_solution(module, solution, [self._robot(robot)])
-        return self._intervened()
+        r = self._robot(robot)
+        return self._intervention(lambda sim: sim.switch_solution(module, solution, [r]))
 
     def _cmd_override(self, robot: int, kind: str, symbol: str, value: float | None) -> dict:
-        sim = self._intervene()
         r = self._robot(robot)
-        if kind == "input":
-            sim.set_input(r, symbol, value)
-        elif kind == "output":
-            sim.set_output(r, symbol, value)
-        else:
+        if kind not in ("input", "output"):
             raise RunError("an override's kind is input or output")
-        return self._intervened()
+        return self._intervention(lambda sim: (sim.set_input if kind == "input" else sim.set_output)(r, symbol, value))

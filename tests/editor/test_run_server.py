@@ -413,3 +413,11 @@ def test_a_condition_over_a_symbol_the_behavior_does_not_use_is_refused(run):
     status = run.request("breakpoints", items=[
         {"id": "c", "kind": "condition", "condition": "state_time > 3"}])["result"]["breakpoints"][0]
     assert status["ok"] is False and "belongs to an option" in status["problems"][0]["message"]
+
+
+def test_a_refused_intervention_in_the_past_keeps_the_future(run):
+    run.frame_after("step", frames=80)
+    run.frame_after("seek", frame=20)
+    reply = run.request("place_ball", x=9000.0, y=0.0)
+    assert "not on the carpet" in reply["error"]
+    assert run.frame_after("select", robots=[])["last"] == 80
