@@ -15,6 +15,7 @@ from pathlib import Path
 
 from xabsl.atomic import write_atomic
 from xabsl.sim.log import LogWriter
+from xabsl.sim.profiles import get_profile
 from xabsl.sim.simulation import Simulation
 
 from .run_timeline import Timeline
@@ -54,7 +55,6 @@ class LogPlayback:
     """A log file replayed frame by frame (see the module docstring)."""
 
     def __init__(self, path: Path, display: str) -> None:
-        self.path = path
         try:
             size = path.stat().st_size
         except OSError as exc:
@@ -115,7 +115,14 @@ class LogPlayback:
                           "ic_sha256": team.get("ic_sha256"), **self.teams[t], "inputs": [], "outputs": []})
         return {"type": "run", "hash": self.hash, "frame_ms": h.get("frame_ms", 32), "field": h["field"],
                 "teams": teams, "robots": [{"team": r["team"], "number": r["number"]} for r in first["robots"]],
-                "camera": {"hfov": 0.993}, "modules": {}, "log": self.display}
+                "camera": {"hfov": self._hfov()}, "modules": {}, "log": self.display}
+
+    def _hfov(self) -> float:
+        """The camera opening of the log's profile (the aibo one for an unknown profile)."""
+        try:
+            return get_profile(self.header.get("profile", "aibo")).camera.hfov
+        except KeyError:
+            return get_profile("aibo").camera.hfov
 
     def _read(self, k: int) -> dict:
         self._file.seek(self.offsets[k])
