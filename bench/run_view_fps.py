@@ -2,7 +2,8 @@
 
 Serves the bundled soccer behavior with `xabsl edit` on a free 127.0.0.1 port, opens the IDE in
 headless Debian chromium, opens the Simulation panel, puts the 4 v 4 game (soccer against the
-ball chaser) into PLAYING and plays it at each speed for a while. The page counts its animation
+ball chaser) into PLAYING and plays it at each speed for a while, then saves the game as a log
+and replays that at 1x (the design's P4: log playback). The page counts its animation
 frames (the field is drawn on each one) and the bytes the simulation channel received; the
 benchmark reads both at the start and the end of each period. At 10x and "max" it also times
 how long a pause takes from the click to the paused frame (responsiveness). Prints figures;
@@ -105,6 +106,18 @@ def main() -> int:
                     label = "max" if speed == 0 else f"{speed:g}x"
                     print(f"{label:>6} {m['fps']:7.1f} {m['gap_ms']:6.0f}ms {m['kBps']:8.1f} {m['sim_x']:7.1f} "
                           f"{pause_ms:6.0f}ms")
+                # the same game saved as a log and replayed at 1x (simulation design P4)
+                page.fill("[data-testid=sim-log-path]", "runs/bench.jsonl")
+                page.click("[data-testid=sim-save-log]")
+                page.wait_for_function("() => document.querySelector('.run-message').textContent.startsWith('saved')",
+                                       timeout=120000)
+                page.click("[data-testid=sim-open-log]")
+                page.wait_for_function("() => xabslRun.table.log && xabslRun.frame", timeout=120000)
+                page.select_option("[data-testid=sim-speed]", "1")
+                page.click("[data-testid=sim-play]")
+                page.wait_for_function("() => xabslRun.frame.playing")
+                m = measure(page, min(args.seconds, 5.0))
+                print(f"{'log 1x':>6} {m['fps']:7.1f} {m['gap_ms']:6.0f}ms {m['kBps']:8.1f} {m['sim_x']:7.1f}")
                 browser.close()
         finally:
             server.terminate()

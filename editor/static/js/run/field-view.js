@@ -263,7 +263,7 @@ export class FieldView {
       ctx.translate(x, y);
       ctx.scale(1, -1);
       ctx.fillStyle = "#ffffff";
-      ctx.font = `bold ${Math.round(120)}px sans-serif`;
+      ctx.font = "bold 120px sans-serif";   // world mm: the number is as tall as the robot
       ctx.textAlign = "center";
       ctx.textBaseline = "middle";
       ctx.fillText(String(info.number), 0, 0);
