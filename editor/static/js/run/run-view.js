@@ -160,7 +160,7 @@ class RunView {
     this._reloadTimer = undefined;
     // Saving reloads the behavior into the running robots (several saves in a row: once).
     window.addEventListener("xabsl:saved", () => this._scheduleReload());
-    // the bandwidth benchmark reads the bytes received
+    // the browser tests, the benchmark and scripts/screenshots read the view (frame, table, counters)
     /** @type {any} */ (window).xabslRun = this;
   }
 
