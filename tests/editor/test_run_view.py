@@ -429,3 +429,17 @@ def test_a_condition_breakpoint_shows_its_diagnostics_and_pauses_when_it_becomes
     page.wait_for_selector("[data-testid=bp-list] .bp.hit", timeout=20000)
     assert frame(page)["frame"] == 64 and frame(page)["playing"] is False
     assert "game.state == ready became true" in page.text_content(".run-message")
+
+
+def test_the_agents_of_both_teams_and_the_opponent_are_chosen_for_a_new_run(ide_page):
+    page = ide_page
+    open_run_view(page)
+    page.select_option("[data-testid=sim-opponent]", "self")
+    page.select_option("[data-testid=sim-opponent-agent]", "passing_challenge")
+    page.click("[data-testid=sim-start]")
+    page.wait_for_function("() => window.xabslRun.table.teams[1].agent === 'passing_challenge'")
+    teams = page.evaluate("() => window.xabslRun.table.teams.map(t => [t.controller, t.agent, t.behavior])")
+    assert teams == [["xabsl", "soccer", "agents.xabsl"], ["xabsl", "passing_challenge", "agents.xabsl"]]
+    page.select_option("[data-testid=sim-opponent]", "stand")
+    page.click("[data-testid=sim-start]")
+    page.wait_for_function("() => window.xabslRun.table.teams[1].controller === 'stand'")

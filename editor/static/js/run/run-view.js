@@ -49,6 +49,9 @@ class RunView {
     this.whyOption = null;
     this.agent = select([["", "agent"]], { title: "the agent of team blue (this behavior)", "data-testid": "sim-agent" });
     this.opponent = select(OPPONENTS, { title: "team red", "data-testid": "sim-opponent" });
+    this.opponentAgent = select([["", "agent"]], { title: "the agent of team red (when it plays this behavior)",
+      "data-testid": "sim-opponent-agent", hidden: true });
+    this.opponent.addEventListener("change", () => { this.opponentAgent.hidden = this.opponent.value !== "self"; });
     this.seed = /** @type {HTMLInputElement} */ (h("input", { type: "number", value: "1", min: "0", class: "run-seed", title: "seed" }));
     this.play = hook("button", "sim-play", { title: "play / pause (the game runs at the chosen speed)", onclick: () => this.toggle() }, "Play");
     this.speed = select(SPEEDS, { title: "speed", "data-testid": "sim-speed" });
@@ -67,7 +70,7 @@ class RunView {
     this.logPath = /** @type {HTMLInputElement} */ (hook("input", "sim-log-path", { type: "text", value: "runs/run.jsonl",
       class: "run-log-path", title: "the log file, relative to the project", "aria-label": "log file" }));
     const toolbar = h("div", { class: "run-toolbar" },
-      this.agent, h("span", {}, "vs"), this.opponent, this.seed,
+      this.agent, h("span", {}, "vs"), this.opponent, this.opponentAgent, this.seed,
       hook("button", "sim-start", { title: "a new run with these teams", onclick: () => this.start() }, "New run"),
       this.scenarioPath,
       hook("button", "sim-open-scenario", { title: "a new run set up as a scenario file says (docs/scenarios.md)",
@@ -179,16 +182,19 @@ class RunView {
   }
 
   async start() {
+    const self = this.opponent.value === "self";
     const result = await this.command("start", { agent: this.agent.value || null, opponent: this.opponent.value,
-      seed: Number(this.seed.value) || 0 });
+      opponent_agent: self ? this.opponentAgent.value || null : null, seed: Number(this.seed.value) || 0 });
     if (result) await this._afterStart(result);
   }
 
   /** The controls and the run's settings after a new run began. @param {{agents: string[]}} result */
   async _afterStart(result) {
-    const chosen = this.agent.value;
-    this.agent.replaceChildren(...result.agents.map((/** @type {string} */ a) => h("option", { value: a }, a)));
-    this.agent.value = chosen && result.agents.includes(chosen) ? chosen : result.agents[0] ?? "";
+    for (const choice of [this.agent, this.opponentAgent]) {
+      const chosen = choice.value;
+      choice.replaceChildren(...result.agents.map((/** @type {string} */ a) => h("option", { value: a }, a)));
+      choice.value = chosen && result.agents.includes(chosen) ? chosen : result.agents[0] ?? "";
+    }
     await this.command("speed", { speed: Number(this.speed.value) });
     this._sendSelection();
     await this._sendBreakpoints(this.breakpoints.items);
