@@ -205,7 +205,8 @@ def create_server(agents_file: Path | None = None) -> XabslLanguageServer:
     def completion(params: T.CompletionParams):
         path, analysis, offset = server.at(params.text_document.uri, params.position)
         text = server.projects.text(path, analysis)
-        prefix_start = offset - len(_WORD_BEFORE.search(text[:offset]).group())
+        line_start = text.rfind("\n", 0, offset) + 1   # the word being completed, on this line
+        prefix_start = offset - len(_WORD_BEFORE.search(text, line_start, offset).group())
         replace = server.positions(path, analysis).range(prefix_start, offset)
         items = []
         for c in analysis.completions_at(path, offset):

@@ -36,7 +36,7 @@ _READONLY = (M.Constant, M.EnumElement)
 
 
 def _classified(analysis: Analysis, path: Path):
-    """(start, end, type index, modifier bits) of every resolved name in the file."""
+    """(start, end, what it names, 1 for a declaration else 0) of every resolved name in the file."""
     for ref in analysis.result.references:
         if ref.span.file == path and type(ref.target) in _TYPE_OF:
             yield ref.span.start, ref.span.end, ref.target, 0
