@@ -110,3 +110,15 @@ def test_document_highlights_mark_the_declaration_and_its_uses_in_the_file(serve
     assert [text_at(text, h["range"]) for h in found] == ["approach"] * 3
     assert [h["kind"] for h in found] == [3, 2, 2]   # Write (the declaration), then Read
     assert server.request("textDocument/documentHighlight", _doc(uri, position_of(text, "decision", 1))) == []
+
+
+def test_signature_help_in_a_call_written_with_the_option_keyword(server, behavior):
+    path = behavior / "Options/play_soccer.xabsl"
+    text = path.read_text()
+    uri = server.open(path)
+    server.diagnostics(uri, 1)
+    call = "go_to_ball option(distance = 1000, "
+    result = server.request("textDocument/signatureHelp", _doc(uri, position_of(text, call, len(call))))
+    [sig] = result["signatures"]
+    start, end = sig["parameters"][result["activeParameter"]]["label"]
+    assert sig["label"][start:end] == "bool @fast"

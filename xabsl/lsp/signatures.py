@@ -14,7 +14,7 @@ from ..compiler import model as M
 from ..compiler.workspace import Analysis, signature
 
 _BLANKED = re.compile(r'/\*.*?(?:\*/|\Z)|//[^\n]*|"[^"\n]*"?', re.S)
-_CALLEE = re.compile(r"([A-Za-z_][A-Za-z0-9_.]*)\s*$")
+_CALLEE = re.compile(r"([A-Za-z_][A-Za-z0-9_.]*)\s*(?:option|behavior)?\s*$")   # `name option(...)` too
 _NAMED = re.compile(r"\s*([A-Za-z_][A-Za-z0-9_.]*)\s*=(?!=)")
 
 
