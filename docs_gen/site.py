@@ -164,6 +164,14 @@ class _Graphs:
         """The inline SVG of a rendered graph."""
         return Markup(self._items[key].svg)
 
+    def svg_if_any(self, key: str, id_prefix: str = "") -> Markup | None:
+        """The inline SVG of a rendered graph, or None; `id_prefix` goes before every element id
+        (a second drawing of a graph on the same page keeps the page's ids unique)."""
+        item = self._items.get(key)
+        if item is None:
+            return None
+        return Markup(item.svg.replace(' id="', f' id="{id_prefix}') if id_prefix else item.svg)
+
     def __len__(self) -> int:
         return len(self._items)
 
@@ -172,6 +180,14 @@ def _namespaces(model: M.Model, kind: M.NamespaceKind) -> list[tuple[str, M.Name
     """(page key, namespace) of every namespace of one kind, in source order; declarations
     without a namespace come last under `NO_NAMESPACE`."""
     return [(ns.name, ns) for ns in model.namespaces if ns.kind is kind]
+
+
+def _add_expanded(graphs: _Graphs, model: M.Model, option: M.Option, links: G.Links) -> None:
+    """An option with a common decision also gets the drawing of it from every state, which the
+    page's switch shows instead of the "any state" node."""
+    if option.common_decision is not None:
+        graphs.add(f"option-expanded:{option.name}",
+                   G.option_graph_dot(model, option.name, links=links, expand_common=True))
 
 
 def _option_context(model: M.Model, option: M.Option, links: PageLinks, graphs: _Graphs,
@@ -193,6 +209,7 @@ def _option_context(model: M.Model, option: M.Option, links: PageLinks, graphs: 
             callees.append(target)
     agents = [a for a in model.agents if a.root is option]
     return dict(option=option, states=states, graph=graphs.svg(f"option:{option.name}"),
+                expanded_graph=graphs.svg_if_any(f"option-expanded:{option.name}", "expanded-"),
                 uses=usage.uses(option), callees=callees, root_of=agents)
 
 
@@ -336,6 +353,7 @@ class _Site:
             page = self.sitemap.url(option)
             glinks = _graph_links(self.sitemap, page, model)
             graphs.add(f"option:{option.name}", G.option_graph_dot(model, option.name, links=glinks))
+            _add_expanded(graphs, model, option, glinks)
             for state in option.states:
                 graphs.add(f"decision:{option.name}:{state.name}",
                            G.decision_tree_dot(model, option.name, state.name, links=glinks))
@@ -458,6 +476,7 @@ def render_option_preview(model: M.Model, option_name: str) -> str:
     graphs = _Graphs()
     state_links = G.Links(state=lambda _o, name: f"#state-{name}")
     graphs.add(f"option:{option.name}", G.option_graph_dot(model, option.name, links=state_links))
+    _add_expanded(graphs, model, option, state_links)
     for state in option.states:
         graphs.add(f"decision:{option.name}:{state.name}",
                    G.decision_tree_dot(model, option.name, state.name, links=state_links))

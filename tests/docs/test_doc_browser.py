@@ -20,7 +20,7 @@ def page(chromium):
 def test_option_page_svg_has_size_and_nodes_link_to_states(page, site):
     option = next(iter(site.model.options.values()))
     page.goto((site.out / "options" / f"{option.name}.html").as_uri())
-    svg = page.locator(".state-machine svg")
+    svg = page.locator(".state-machine svg").locator("visible=true")
     box = svg.bounding_box()
     assert box is not None and box["width"] > 0 and box["height"] > 0
     state = option.states[-1]
@@ -32,6 +32,17 @@ def test_option_page_svg_has_size_and_nodes_link_to_states(page, site):
     # every decision-tree graph is drawn too
     for graph in page.locator(".decision-graph svg").all():
         assert graph.bounding_box()["height"] > 0
+
+
+def test_the_common_decision_is_one_node_and_the_switch_draws_it_from_every_state(page, site):
+    option = next(o for o in site.model.options.values() if o.common_decision is not None)
+    page.goto((site.out / "options" / f"{option.name}.html").as_uri())
+    once = page.locator('.state-machine .graph-common g[id="common_decision"]')
+    expanded = page.locator(".state-machine .graph-expanded svg")
+    assert once.bounding_box()["width"] > 0 and not expanded.is_visible()
+    page.click(f'label[for="expand-common-{option.name}"]')
+    assert expanded.bounding_box()["width"] > 0 and not once.is_visible()
+    assert page.locator('.graph-expanded g[id="expanded-common_decision"]').count() == 0
 
 
 def test_search_box_finds_options(page, site):
