@@ -304,6 +304,6 @@ def test_typing_in_a_condition_description_updates_the_shown_label_at_once(ide_p
     page.wait_for_function("() => document.querySelector('#option-graph g.edge[id=\"transition_arrived__approach\"]')"
                            ".textContent.includes('away quickly')", timeout=10000)
     # the text was written into the shown graph, then the new layout followed with the same text
-    assert page.evaluate("() => performance.getEntriesByName('xabsl:labels-patched').length") == 1
+    assert page.evaluate("() => performance.getEntriesByName('xabsl:labels-patched').length") >= 1
     page.wait_for_function("() => performance.getEntriesByName('xabsl:graph-shown').length > 0", timeout=10000)
     assert "away quickly" in edge.text_content()

@@ -17,10 +17,11 @@ import { GraphOptions } from "./graph-options.js";
 import { InlineBox, Refactorings } from "./refactor-ui.js";
 
 // When buffers go to the analysis: the first keystroke after a pause of IDLE_MS at once, later
-// ones of a burst after EDIT_DEBOUNCE_MS without typing. Short on purpose: the server analyses
-// only the newest text when edits arrive faster than it works, and the graph worker lays out only
-// the newest graph, so bursts of typing coalesce by themselves without a long fixed wait.
-const EDIT_DEBOUNCE_MS = 40;
+// ones of a burst in the next task (edits of one task go together). No fixed wait: the server
+// analyses only the newest text when edits arrive faster than it works (and does not send results
+// that newer input overtook), and the graph worker lays out only the newest graph, so bursts of
+// typing coalesce by themselves; a wait would only delay the last key of a burst.
+const EDIT_DEBOUNCE_MS = 0;
 const IDLE_MS = 250;
 /** @type {Map<string, number>} when the buffer of a path was last sent (performance.now) */
 const lastSent = new Map();
