@@ -190,7 +190,7 @@ class Plans:
         at = line_start if not text[line_start:close].strip() else close
         previous = text[:at].rstrip()  # the new state follows the last one after a blank line
         edit = _Edit(option.file, len(previous), at, "\n" + block)
-        return {"edits": self._edit_json([edit]), "state": name}
+        return {"edits": self._edit_json([edit])}
 
     def add_transition(self, path: Path, source: str, target: str) -> dict:
         """A transition from state `source` to state `target` whose condition is still to be
