@@ -17,7 +17,8 @@ again), and microseconds per robot-frame of the ball model (in the situations, a
 game of trivial controllers, 30 particles). Then P3: the full 4 v 4 stack (the soccer example
 against the ball chaser) with each ball model on every robot, in simulated seconds per wall
 second. The ball model's error is measured at the robot's true pose (localisation error left out).
-Prints figures; asserts nothing.
+Times are CPU time of this process (time.process_time), so that other work on the machine does
+not count. Prints figures; asserts nothing.
 """
 from __future__ import annotations
 
@@ -216,9 +217,9 @@ def run_situation(name: str, solution: str, seed: int, record: Record) -> None:
     run = module.run
 
     def timed():
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         run()
-        record.model_seconds += time.perf_counter() - t0
+        record.model_seconds += time.process_time() - t0
     module.run = timed
     frame_ms = sim.profile.timing.frame_ms
     frames = int(script.seconds * 1000 / frame_ms)
@@ -267,9 +268,9 @@ def model_speed(solution: str, seconds: float = 10.0) -> float:
     run, spent = module.run, [0.0]
 
     def timed():
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         run()
-        spent[0] += time.perf_counter() - t0
+        spent[0] += time.process_time() - t0
     module.run = timed
     frames = sim.run(seconds=seconds)
     return spent[0] / (frames * sim.world.robots) * 1e6

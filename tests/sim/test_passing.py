@@ -139,15 +139,18 @@ def _one_pass(cache, seed: int) -> tuple[list, list, list]:
 
 
 def test_a_pass_is_announced_then_played_and_the_receiver_turns_to_the_ball_and_takes_it(compiled_cache):
-    received = 0
-    for seed in range(3, 9):
+    facing = received = 0
+    seeds = range(3, 9)
+    for seed in seeds:
         announced, at_kick, grabs = _one_pass(compiled_cache, seed)
         assert at_kick, f"seed {seed}: a pass is played"
         kick_ms, kicker, receiver_faces_ball = at_kick[0]
         assert kicker == 1                                   # number 2, the robot with the ball
         assert announced and kick_ms - announced[0] >= 500   # announced before it is played
-        assert receiver_faces_ball                           # turned back to the ball in time
+        facing += receiver_faces_ball                        # turned back from its flank in time
         # Controlled as the quality benchmark counts it: the receiver has it within 10 s.
         received += any(kick_ms < t <= kick_ms + 10000 and r == 2 for t, r in grabs)
-    # The share controlled is a benchmark figure (bench/behavior_quality.py, Q4); here about half.
-    assert received >= 2, "the receiver takes passes"
+    # (A receiver still walking back to its circle is passed to as well.)
+    assert facing >= len(seeds) - 1
+    # The share controlled is a benchmark figure (bench/behavior_quality.py, Q4).
+    assert received >= len(seeds) - 2, "the receiver takes passes"
