@@ -541,6 +541,8 @@ class PyEngine {
     return true;
   }
 
+  int adoptState(const PyEngine& from) { return engine_->adoptState(*from.engine_); }
+
   nb::dict optionInfo(int o) const {
     const auto& info = engine_->optionInfo(o);
     nb::dict d;
@@ -869,6 +871,7 @@ NB_MODULE(_engine, m) {
       .def_prop_ro("output_array", &PyEngine::outputArray)
       .def("save_state", &PyEngine::saveState)
       .def("restore_state", &PyEngine::restoreState, "data"_a)
+      .def("adopt_state", &PyEngine::adoptState, "other"_a)
       .def("active_states", &PyEngine::activeStates)
       .def("option_names", &PyEngine::optionNames)
       .def("state_names", &PyEngine::stateNames, "option"_a)

@@ -612,4 +612,67 @@ bool Engine::restoreState(std::string_view blob) {
   return true;
 }
 
+int Engine::adoptState(const Engine& from) {
+  Impl& e = *impl_;
+  const Impl& f = *from.impl_;
+  if (!e.loaded || !f.loaded) {
+    stateError(e, "not-loaded", "adoptState() needs two engines with a successfully loaded behavior");
+    return -1;
+  }
+  // As after reset(): nothing ran, every option starts in its initial state.
+  for (Option& o : e.options) o.wasActive = o.isActive = false;
+  for (BasicBehavior& b : e.behaviors) b.wasActive = b.isActive = false;
+  for (auto* l : {&e.ranOptions, &e.prevOptions, &e.ranBehaviors, &e.prevBehaviors, &e.setOutputs}) l->clear();
+  e.now = f.now;
+  auto byName = [](const auto& items, std::string_view name) {
+    for (std::size_t i = 0; i < items.size(); ++i)
+      if (items[i].info.name == name) return static_cast<int>(i);
+    return -1;
+  };
+  int carried = 0;
+  for (int fo : f.prevOptions) {
+    const Option& old = f.options[fo];
+    int eo = byName(e.options, old.info.name);
+    if (eo < 0) continue;
+    Option& o = e.options[eo];
+    const std::string& stateName = old.info.states[old.activeState - old.firstState].name;
+    int s = -1;
+    for (int k = 0; k < o.stateCount; ++k)
+      if (o.info.states[k].name == stateName) s = k;
+    if (s < 0) continue;   // its state is gone: the option starts afresh
+    o.activeState = o.firstState + s;
+    o.wasActive = true;
+    o.timeActivated = old.timeActivated;
+    o.timeOfExecution = old.timeOfExecution;
+    const State& oldState = f.states[old.activeState];
+    State& state = e.states[o.activeState];
+    state.timeEntered = oldState.timeEntered;
+    state.stateTime = oldState.stateTime;
+    state.conflict = oldState.conflict;
+    e.prevOptions.push_back(eo);
+    ++carried;
+  }
+  for (int fb : f.prevBehaviors) {
+    int eb = byName(e.behaviors, f.behaviors[fb].info.name);
+    if (eb < 0) continue;
+    BasicBehavior& b = e.behaviors[eb];
+    b.wasActive = true;
+    b.timeActivated = f.behaviors[fb].timeActivated;
+    b.timeOfExecution = f.behaviors[fb].timeOfExecution;
+    e.prevBehaviors.push_back(eb);
+  }
+  for (std::size_t i = 0; i < e.outputs.size(); ++i) {
+    OutputSymbol& out = e.outputs[i];
+    out.activeValueWasSet = false;
+    for (const OutputSymbol& old : f.outputs) {
+      if (old.info.name != out.info.name || old.type != out.type) continue;
+      out.internalValue = old.internalValue;
+      out.lastValue = old.lastValue;
+      out.activeValueWasSet = old.activeValueWasSet;
+    }
+    if (out.activeValueWasSet) e.setOutputs.push_back(static_cast<int>(i));
+  }
+  return carried;
+}
+
 }  // namespace xabsl

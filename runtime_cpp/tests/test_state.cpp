@@ -115,6 +115,35 @@ INSTANTIATE_TEST_SUITE_P(TinySoccer, SoccerState,
                                   "_hold" + std::to_string(info.param.hold);
                          });
 
+TEST(State, AnEngineAdoptingTheStateOfTheSameBehaviorContinuesItsTrace) {
+  const int N = 151, M = 250;
+  trace::SymbolTable table = soccerTable();
+  Player a(table, "soccer", 3, 1);
+  for (int t = 0; t < N; ++t) a.tick(t);
+  Player b(table, "soccer", 3, 1);
+  b.skipTo(N);
+  int ran = 0;
+  for (const auto& n : a.engine.activationGraph().nodes) ran += n.kind == ActivationNode::Kind::Option;
+  EXPECT_EQ(b.engine.adoptState(a.engine), ran);   // every option of the last tick carried over
+  b.setOutputs(a.out);
+  for (int t = N; t < N + M; ++t) {
+    a.tick(t);
+    b.tick(t);
+    ASSERT_EQ(trace::traceLine(b.engine, t), trace::traceLine(a.engine, t)) << "tick " << t;
+  }
+  EXPECT_FALSE(b.engine.errorsOccurred());
+}
+
+TEST(State, AdoptingNeedsTwoLoadedEngines) {
+  trace::SymbolTable table = soccerTable();
+  Player a(table, "soccer", 1, 1);
+  Recorder rec;
+  Engine empty(&rec);
+  EXPECT_EQ(a.engine.adoptState(empty), -1);
+  EXPECT_TRUE(a.engine.hostErrorsOccurred());
+  EXPECT_FALSE(a.engine.errorsOccurred());
+}
+
 TEST(State, OptionAndStateTimes) {
   trace::SymbolTable table = soccerTable();
   Player a(table, "soccer", 1, 30);

@@ -360,6 +360,18 @@ class Engine:
         """
         return self._core.restore_state(data)
 
+    def adopt_state(self, other: "Engine") -> int:
+        """Hot reload: takes over the run-time state of `other`, an engine that ran another
+        version of the behavior, where the names still match.
+
+        Options that ran in `other`'s last tick and whose active state still exists continue in
+        it with their option and state times; basic behaviors keep their activation times;
+        output symbols of the same name and type keep their values. The rest starts afresh.
+        Returns the number of options carried over, or -1 (a host error) when either engine has
+        not loaded a behavior. The arrays of :meth:`array_input` / :meth:`array_output` belong to
+        the host and are not carried over."""
+        return self._core.adopt_state(other._core)
+
     def diagnostics(self) -> list[Diagnostic]:
         """Errors and messages reported since the last call (registration and run time)."""
         return [Diagnostic._from(d) for d in self._core.take_diagnostics()]

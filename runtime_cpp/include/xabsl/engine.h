@@ -218,6 +218,16 @@ class Engine {
   /// corrupt one ("state-corrupt") is refused with false and an error; the
   /// engine is then unchanged. Allocates; call it between ticks.
   bool restoreState(std::string_view blob);
+  /// Hot reload: takes over the run-time state of `from`, an engine that ran
+  /// another version of the behavior, wherever the names still match. Every
+  /// option that ran in `from`'s last tick and whose active state still exists
+  /// (by option and state name) continues in that state with its option and
+  /// state times; basic behaviors that ran keep their activation time; output
+  /// symbols of the same name and type keep their values; the time of the last
+  /// tick is kept. Everything else starts as after reset(). Returns the number
+  /// of options carried over, or -1 (and a host error) when either engine is not
+  /// loaded. Call it between ticks.
+  int adoptState(const Engine& from);
 
   // ---------------------------------------------------------------- team (engine.md §9)
   void setAgentPriority(int priority);

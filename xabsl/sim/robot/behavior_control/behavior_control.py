@@ -138,10 +138,19 @@ class XabslBehavior(Solution):
 
     def swap_behavior(self, behavior: CompiledBehavior, robots: list[int]) -> None:
         """Hot reload: `robots` (the robots of one team) run `behavior` from the next frame on.
-        Their engines are set up afresh, so every option starts in its initial state (the engine
-        has no way to be put into a given state from outside); overrides of symbols that the new
-        behavior still binds stay."""
+        Each new engine adopts its robot's old run-time state where names still match (an
+        option whose active state still exists goes on in it with its times; outputs keep their
+        values); overrides of symbols that the new behavior still binds stay."""
         new = TeamEngines(self.sim, behavior, robots)
+        for j, r in enumerate(new.robots):
+            if int(r) not in self.row_of:
+                continue
+            old, i = self.row_of[int(r)]
+            new.engines[j].adopt_state(old.engines[i])
+            kept = new.engines[j].output_array
+            for symbol, k in new.output_index.items():
+                if symbol in old.output_index:
+                    kept[k] = new.outputs[j, k] = old.outputs[i, old.output_index[symbol]]
         self.sim.behaviors[int(self.sim.world.team[robots[0]])] = behavior   # snapshots name it
         old = {id(t) for r in robots if r in self.row_of for t in [self.row_of[r][0]]}
         self.teams = [t for t in self.teams if id(t) not in old] + [new]
