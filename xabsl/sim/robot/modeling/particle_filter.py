@@ -169,9 +169,11 @@ class ParticleBallModel(BallModelSolution):
         self.publish(robots, est[:, 0], est[:, 1], est[:, 2], est[:, 3], np.where(has, spread, 2e6))
 
     def particles(self, robot: int) -> list[dict] | None:
+        """The robot's particles (robot-relative mm, mm/s), all of mode none."""
         w = self.weights[robot]
         if w.sum() <= 0:
             return []
         w = w / w.sum()
-        return [{"x": round(float(s[0]), 1), "y": round(float(s[1]), 1), "weight": round(float(wi), 4),
-                 "mode": "none"} for s, wi in zip(self.states[robot], w)]
+        return [{"x": round(float(s[0]), 1), "y": round(float(s[1]), 1), "vx": round(float(s[2]), 1),
+                 "vy": round(float(s[3]), 1), "weight": round(float(wi), 4), "mode": "none"}
+                for s, wi in zip(self.states[robot], w)]
