@@ -13,12 +13,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from xabsl.compiler import model as M
-from xabsl.parser.lexer import KEYWORDS
+from xabsl.compiler.rename import RenameRefused, check_identifier, kind_of, plan_rename
 
 from .project import ProjectError
-
-NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_.]*\Z")
-
 
 class RefactorError(ProjectError):
     """A refactoring that cannot be done (a clash, a bad name), with the reason the user is shown."""
@@ -35,48 +32,11 @@ class _Edit:
 
 
 def check_name(name: str) -> None:
-    if not NAME.match(name) or name.endswith("."):
-        raise RefactorError(f"`{name}` is not a valid name")
-    if name in KEYWORDS:
-        raise RefactorError(f"`{name}` is a keyword")
-
-
-def _kind(target) -> str:
-    return {M.Option: "option", M.State: "state", M.Parameter: "parameter", M.Agent: "agent",
-            M.InputSymbol: "input symbol", M.OutputSymbol: "output symbol", M.Constant: "constant",
-            M.BasicBehavior: "basic behavior", M.Enumeration: "enumeration", M.EnumElement: "enum element",
-            M.Namespace: "namespace"}.get(type(target), "name")
-
-
-def _siblings(model: M.Model, target) -> list:
-    """The declarations whose name the target's new name must not take."""
-    if isinstance(target, M.State):
-        return next((o.states for o in model.options.values() if any(s is target for s in o.states)), [])
-    if isinstance(target, M.Parameter):
-        owners = [*model.options.values(), *model.basic_behaviors.values(), *model.input_symbols]
-        return next((o.params for o in owners if any(p is target for p in o.params)), [])
-    if isinstance(target, M.EnumElement):
-        return target.enumeration.elements
-    if isinstance(target, (M.Option, M.BasicBehavior)):
-        return [*model.options.values(), *model.basic_behaviors.values()]
-    if isinstance(target, M.Agent):
-        return model.agents
-    if isinstance(target, M.Enumeration):
-        return list(model.enumerations.values())
-    if isinstance(target, M.Namespace):
-        return model.namespaces
-    return [*model.input_symbols, *model.output_symbols, *model.constants.values()]
-
-
-def _replacement(written: str, old: str, new: str) -> str | None:
-    """How one place that names the target is rewritten: `@old`, `owner.old` keep their prefix."""
-    if written == old:
-        return new
-    if written == f"@{old}":
-        return f"@{new}"
-    if written.endswith(f".{old}"):
-        return written[: -len(old)] + new
-    return None
+    """RefactorError unless `name` can be declared (an identifier, not a keyword)."""
+    try:
+        check_identifier(name)
+    except RenameRefused as e:
+        raise RefactorError(str(e)) from None
 
 
 class Plans:
@@ -116,8 +76,9 @@ class Plans:
         return result
 
     def rename(self, path: Path, utf16_offset: int, new_name: str) -> dict:
-        """The plan to rename what is named at the position: every edit, and the file rename of
-        an option that lives in `<name>.xabsl` (with the includes that name that file)."""
+        """The plan to rename what is named at the position (the compiler's rename planner):
+        every edit, and the file rename of an option or namespace that lives in `<name>.xabsl`
+        (with the includes that name that file)."""
         analysis = self.session.analysis
         if analysis is None:
             raise RefactorError("no analysis yet")
@@ -125,29 +86,19 @@ class Plans:
         target = analysis.target_at(path, offset)
         if target is None:
             raise RefactorError("nothing to rename here")
-        old = getattr(target, "name", "")
-        kind = _kind(target)
-        check_name(new_name)
-        if new_name == old:
+        kind = kind_of(target)
+        if new_name == target.name:
             raise RefactorError(f"the {kind} is already called `{new_name}`")
-        clash = next((d for d in _siblings(analysis.model, target) if d is not target and d.name == new_name), None)
-        if clash is not None:
-            raise RefactorError(f"there is already a{'n' if _kind(clash)[0] in 'aeiou' else ''} {_kind(clash)} "
-                                f"called `{new_name}`")
-        edits: list[_Edit] = []
-        for span in analysis.references_at(path, offset):
-            written = self._text(Path(span.file))[span.start:span.end]
-            replaced = _replacement(written, old, new_name)
-            if replaced is not None:
-                edits.append(_Edit(Path(span.file), span.start, span.end, replaced))
-        plan = {"kind": kind, "old": old, "new": new_name, "edits": [], "file": None}
-        if isinstance(target, M.Option) and target.file.stem == old:
-            new_file = target.file.with_name(new_name + target.file.suffix)
-            if new_file.exists():
-                raise RefactorError(f"{self.session.project.relative(new_file)} exists already")
-            plan["file"] = {"from": self.session.project.relative(target.file),
+        try:
+            planned = plan_rename(analysis, path, offset, new_name, self._text)
+        except RenameRefused as e:
+            raise RefactorError(str(e)) from None
+        edits = [_Edit(Path(e.path), e.start, e.end, e.new_text) for e in planned.edits]
+        plan = {"kind": kind, "old": target.name, "new": new_name, "edits": [], "file": None}
+        if planned.file_rename is not None:
+            old_file, new_file = planned.file_rename
+            plan["file"] = {"from": self.session.project.relative(old_file),
                             "to": self.session.project.relative(new_file)}
-            edits += self._include_edits(target.file, new_file)
         plan["edits"] = self._edit_json(sorted(edits, key=lambda e: (str(e.path), e.start)))
         return plan
 

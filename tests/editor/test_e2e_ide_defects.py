@@ -75,7 +75,7 @@ def test_rename_refuses_a_clash_then_previews_and_applies(ide_page):
     set_cursor(page, text.index(f"state {first}") + len("state ") + 1)
     page.keyboard.press("F2")
     type_in_box(page, second)
-    refused = page.locator(".inline-box .box-message.refused", has_text=f"there is already a state called `{second}`")
+    refused = page.locator(".inline-box .box-message.refused", has_text=f"state `{second}` already exists")
     refused.wait_for(timeout=5000)
     assert page.locator(".inline-box .box-apply").is_disabled()
     type_in_box(page, "walking_up")

@@ -71,7 +71,7 @@ def test_rename_refuses_a_clash_and_previews_every_edit(client, behavior):
     with client.websocket_connect("/ws") as ws:
         _open(ws, OPTION, text)
         reply = _refused(ws, "rename", path=OPTION, offset=offset, name=second)
-        assert reply["error"] == f"there is already a state called `{second}`"
+        assert f"state `{second}` already exists" in reply["error"]
         assert "keyword" in _refused(ws, "rename", path=OPTION, offset=offset, name="goto")["error"]
         plan = _request(ws, "rename", path=OPTION, offset=offset, name="looking")
     assert plan["kind"] == "state" and plan["old"] == first and plan["file"] is None

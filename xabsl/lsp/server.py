@@ -30,7 +30,7 @@ from .outline import document_symbols, folding_ranges, workspace_symbols
 from .positions import TextPositions
 from .projects import Project, Projects
 from .protocol import OPTION_GRAPH, OptionGraphParams, Protocol, guarded
-from .rename import RenameRefused, name_range, plan_rename
+from ..compiler.rename import RenameRefused, name_range, plan_rename
 from .signatures import signature_help
 from .tokens import LEGEND, semantic_tokens
 

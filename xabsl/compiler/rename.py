@@ -1,5 +1,8 @@
 """Rename: every place that names a declaration, refused when the new name cannot work.
 
+One planner for every tool that renames (the language server, the IDE); it only plans, and the
+tool applies the edits and the file rename its own way.
+
 The places come from the analysis' reference index (`Analysis.references_at`). A name is written
 either as declared (`arrived`), with the option-parameter `@`, or qualified (`owner.name`); only the
 declared part changes. Options and namespaces are named like their files (X7235), so renaming one
@@ -12,9 +15,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
 
-from ..compiler import model as M
-from ..compiler.workspace import Analysis
 from ..parser.lexer import KEYWORDS
+from . import model as M
+from .workspace import Analysis
 
 IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_.]*\Z")
 
@@ -45,7 +48,8 @@ def name_range(text: str, start: int, end: int, name: str) -> tuple[int, int]:
     return start, end
 
 
-def _kind(decl) -> str:
+def kind_of(decl) -> str:
+    """What a declaration is, in words ("state", "basic behavior")."""
     return {M.Option: "option", M.State: "state", M.Parameter: "parameter", M.InputSymbol: "symbol",
             M.OutputSymbol: "symbol", M.Constant: "constant", M.Enumeration: "enumeration",
             M.EnumElement: "enumeration element", M.BasicBehavior: "basic behavior", M.Agent: "agent",
@@ -78,19 +82,24 @@ def _clash(analysis: Analysis, target, new: str):
     return None
 
 
+def check_identifier(name: str) -> None:
+    """RenameRefused unless `name` can be declared: an identifier that is not a keyword."""
+    if not IDENTIFIER.match(name) or name.endswith("."):
+        raise RenameRefused(f"`{name}` is not an identifier: a letter or `_`, then letters, digits, `_` or `.`")
+    if name in KEYWORDS:
+        raise RenameRefused(f"`{name}` is a keyword")
+
+
 def check_new_name(analysis: Analysis, target, new: str) -> str:
     """The new name as it will be declared, or RenameRefused."""
     if isinstance(target, M.Parameter) and new.startswith("@"):
         new = new[1:]
-    if not IDENTIFIER.match(new) or new.endswith("."):
-        raise RenameRefused(f"`{new}` is not an identifier: a letter or `_`, then letters, digits, `_` or `.`")
-    if new in KEYWORDS:
-        raise RenameRefused(f"`{new}` is a keyword")
+    check_identifier(new)
     other = _clash(analysis, target, new)
     if other is not None and other is not target:
         where = f" ({other.name_span.file.name}:{other.name_span.line}:{other.name_span.col})"
-        raise RenameRefused(f"cannot rename {_kind(target)} `{target.name}` to `{new}`: "
-                            f"{_kind(other)} `{new}` already exists{where}")
+        raise RenameRefused(f"cannot rename {kind_of(target)} `{target.name}` to `{new}`: "
+                            f"{kind_of(other)} `{new}` already exists{where}")
     return new
 
 
@@ -127,7 +136,7 @@ def plan_rename(analysis: Analysis, path: Path, offset: int, new_name: str,
         old_file = target.file
         new_file = old_file.with_name(new + old_file.suffix)
         if new_file.exists() and new_file != old_file:
-            raise RenameRefused(f"cannot rename {_kind(target)} `{target.name}` to `{new}`: "
+            raise RenameRefused(f"cannot rename {kind_of(target)} `{target.name}` to `{new}`: "
                                 f"the file {new_file.name} already exists")
         plan.edits += _include_edits(analysis, text_of, old_file, new_file)
         plan.file_rename = (old_file, new_file)
