@@ -68,9 +68,7 @@ class Target:
         if analysis.has_errors:
             return "errors"
         if not model.agents:
-            # Known finding, reported: a compilation without an agent compiles without an error
-            # (the language spec requires one agents file for output); skipped so the campaign
-            # looks for new ones.
+            # `xabsl compile` refuses to write intermediate code for it (XB109).
             return "no agent"
         ic, symbols = emit_ic(model), emit_symtab(model)
         emit_model_json(model)

@@ -59,6 +59,18 @@ def test_errors_write_nothing_and_keep_old_outputs(tmp_path, capsys):
     assert "1 error," in err.strip().splitlines()[-1]
 
 
+def test_a_compilation_without_an_agent_writes_no_intermediate_code(tmp_path, capsys):
+    agents = copy_case("tiny_soccer", tmp_path / "no_agent")
+    text = agents.read_text()
+    agents.write_text("\n".join(line for line in text.splitlines() if not line.startswith(("agent ", "/** "))))
+    status = _compile(agents, "-o", tmp_path / "b.ic")
+    err = capsys.readouterr().err
+    assert status == 1
+    assert "error[XB109]" in err and "declares no agent" in err
+    assert not (tmp_path / "b.ic").exists()
+    assert _compile(agents, "--symbol-table", tmp_path / "b.syms") == 0    # a check-only output may go on
+
+
 def test_warnings_are_printed_and_do_not_fail(tmp_path, capsys):
     agents, _, _ = case_paths("constructs")
     assert _compile(agents, "-o", tmp_path / "c.ic") == 0

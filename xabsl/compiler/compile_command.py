@@ -109,7 +109,13 @@ def _run(args, stdout: TextIO | None, stderr: TextIO | None) -> int:
     model = result.model
     progress.phase(f"checked {len(result.sources)} files, {len(model.options)} options, "
                    f"{sum(len(o.states) for o in model.options.values())} states")
-    if result.has_errors:
+    if not result.has_errors and not model.agents and (args.output or args.cpp_header):
+        # Intermediate code needs exactly one agents file (language spec 7.4): without an agent
+        # the engine could load nothing it can run.
+        diagnostics.append(D.error(D.NO_AGENTS, f"{agents_file.name} declares no agent, so there is no agents file "
+                                   "to compile", None, 'declare one: `agent name("Title", root_option);`',
+                                   file=agents_file))
+    if result.has_errors or any(d.severity is D.Severity.ERROR for d in diagnostics):
         _print_diagnostics(args, result, diagnostics, base, stdout, stderr)
         return EXIT_ERRORS
 
