@@ -242,71 +242,42 @@ void deliver(F64 inbox, CF64 sent, CBool mates, CBool removed, double loss, std:
     }
 }
 
-enum TeamColumn { kTPoseX, kTPoseY, kTPoseAngle, kTOwnBallX, kTOwnBallY, kTSeeing, kTBallX, kTBallY,
-                  kTBestTtb, kTBehind, kTRecvSeen, kTRecvAngle, kTRecvDistance, kTIncoming,
-                  kTeamColumns };
-const char* const kTeamColumnNames[] = {
-    "RobotPose.x", "RobotPose.y", "RobotPose.angle", "BallModel.field_x", "BallModel.field_y",
-    "TeamInfo.mates_seeing_ball", "TeamInfo.ball_x", "TeamInfo.ball_y",
-    "TeamInfo.best_mate_time_to_ball", "TeamInfo.mates_behind_me", "TeamInfo.pass_receiver_seen",
-    "TeamInfo.pass_receiver_angle", "TeamInfo.pass_receiver_distance", "TeamInfo.pass_incoming"};
+enum TeamColumn { kTPoseX, kTSeeing, kTBestTtb, kTBehind, kTIncoming, kTeamColumns };
+const char* const kTeamColumnNames[] = {"RobotPose.x", "TeamInfo.mates_seeing_ball",
+                                        "TeamInfo.best_mate_time_to_ball", "TeamInfo.mates_behind_me",
+                                        "TeamInfo.pass_incoming"};
 
-// Team inputs from the mates' last messages (fresh: under 2 s old): the team ball (estimates
-// weighted by inverse variance), the best mate's time to the ball, mates behind, the pass
-// receiver (the nearest field-player mate by its communicated position; seen and bearing from the
-// robot percept when the camera sees it in our colour) and incoming passes.
-void team_model(Matrix matrix, CI64 cols, CI64 robots, CF64 inbox, CBool mates, CI64 numbers,
-                CI64 team, CF64 seen, CF64 distance, CF64 bearing, CF64 colour, I64 pass_target,
-                double now) {
+// Team inputs from the mates' last messages (fresh: under 2 s old): how many mates see the
+// ball, the best field-player mate's time to the ball, field-player mates behind, and whether a
+// mate announces a pass to this robot. (The team ball and the pass partners are modules of
+// their own.)
+void team_model(Matrix matrix, CI64 cols, CI64 robots, CF64 inbox, CBool mates, CI64 numbers, double now) {
   check_columns(cols, kTeamColumns, matrix);
   std::size_t n = numbers.size();
   check_robots(robots, n);
-  if (inbox.size() != n * n * kMessageFields || mates.size() != n * n || team.size() != n ||
-      seen.size() != n * n || distance.size() != n * n || bearing.size() != n * n ||
-      colour.size() != n * n || pass_target.size() != n)
+  if (inbox.size() != n * n * kMessageFields || mates.size() != n * n)
     throw nb::value_error("team_model: array shapes do not match");
   Board b(matrix, cols);
   const double inf = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < robots.size(); ++i) {
     std::int64_t r = robots.data()[i];
     const double* box = inbox.data() + r * n * kMessageFields;
-    double px = b(r, kTPoseX), py = b(r, kTPoseY), pa = b(r, kTPoseAngle);
-    double wsum = 0, wx = 0, wy = 0, ttb = inf, nearest = inf;
+    double px = b(r, kTPoseX), ttb = inf;
     int seeing_ball = 0, behind = 0, incoming = 0;
-    std::int64_t target = 0;
     for (std::size_t j = 0; j < n; ++j) {
       const double* msg = box + j * kMessageFields;
-      bool fresh = mates.data()[r * n + j] && now - msg[kSent] < 2000;
-      if (!fresh) continue;
-      bool field_player = numbers.data()[j] != 1;
-      if (msg[kMBallAge] < 1000) {
-        ++seeing_ball;
-        double w = 1.0 / std::max(msg[kMBallVar], 100.0);
-        wsum += w, wx += w * msg[kMBallX], wy += w * msg[kMBallY];
-      }
-      if (field_player) {
+      if (!mates.data()[r * n + j] || now - msg[kSent] >= 2000) continue;
+      if (msg[kMBallAge] < 1000) ++seeing_ball;
+      if (numbers.data()[j] != 1) {   // field players: not the goalie
         ttb = std::min(ttb, msg[kMTtb]);
         if (msg[kMX] < px) ++behind;
-        double d = std::hypot(msg[kMX] - px, msg[kMY] - py);
-        if (d < nearest) nearest = d, target = static_cast<std::int64_t>(j);
       }
       if (msg[kMPassing] > 0 && msg[kMTarget] == static_cast<double>(r)) incoming = 1;
     }
     b(r, kTSeeing) = seeing_ball;
-    b(r, kTBallX) = wsum > 0 ? wx / wsum : b(r, kTOwnBallX);
-    b(r, kTBallY) = wsum > 0 ? wy / wsum : b(r, kTOwnBallY);
     b(r, kTBestTtb) = ttb < inf ? ttb : 100000.0;
     b(r, kTBehind) = behind;
-    bool known = nearest < inf;
-    std::size_t o = static_cast<std::size_t>(r) * n + static_cast<std::size_t>(target);
-    bool in_view = known && seen.data()[o] > 0 && colour.data()[o] == static_cast<double>(team.data()[r]);
-    const double* msg = box + target * kMessageFields;
-    double angle = wrap(std::atan2(msg[kMY] - py, msg[kMX] - px) - pa);
-    b(r, kTRecvSeen) = in_view;
-    b(r, kTRecvAngle) = in_view ? bearing.data()[o] : (known ? angle : 0.0);
-    b(r, kTRecvDistance) = in_view ? distance.data()[o] : (known ? nearest : 0.0);
     b(r, kTIncoming) = incoming;
-    pass_target.data()[r] = known ? target : -1;
   }
 }
 
@@ -319,12 +290,8 @@ struct KalmanBallModel {
   void run(CI64 robots, double now) { kalman_ball_model(matrix, cols, robots, mean, cov, kicked, now, dt, params); }
 };
 struct TeamModel {
-  Matrix matrix; CI64 cols; CF64 inbox; CBool mates; CI64 numbers, team; CF64 seen, distance, bearing, colour;
-  I64 pass_target;
-  void run(CI64 robots, double now) {
-    team_model(matrix, cols, robots, inbox, mates, numbers, team, seen, distance, bearing, colour,
-               pass_target, now);
-  }
+  Matrix matrix; CI64 cols; CF64 inbox; CBool mates; CI64 numbers;
+  void run(CI64 robots, double now) { team_model(matrix, cols, robots, inbox, mates, numbers, now); }
 };
 
 }  // namespace
@@ -342,7 +309,7 @@ void bind_modeling(nb::module_& m) {
       .def(nb::init<Matrix, CI64, F64, F64, CBool, double, CF64>())
       .def("run", &KalmanBallModel::run);
   nb::class_<TeamModel>(m, "TeamModel", "TeamInfo rows from the robots' inboxes")
-      .def(nb::init<Matrix, CI64, CF64, CBool, CI64, CI64, CF64, CF64, CF64, CF64, I64>())
+      .def(nb::init<Matrix, CI64, CF64, CBool, CI64>())
       .def("run", &TeamModel::run);
   m.def("ball_publish", &ball_publish, "BallModel rows from estimates (x, y, vx, vy, variance, mode)");
   m.def("deliver", &deliver, "team messages of `latency` frames ago into the inbox, with loss");

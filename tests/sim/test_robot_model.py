@@ -158,8 +158,8 @@ def test_the_pass_receiver_is_the_nearest_field_player_mate_and_the_goalie_never
     sim.world.place_robot(2, 0.0, 1000.0, 0.0)
     sim.world.place_robot(3, 1500.0, -1000.0, 0.0)
     sim.run(seconds=0.5)
-    team = sim.board["TeamInfo"]
-    assert team.pass_receiver_distance[1] == pytest.approx(math.hypot(2000.0, 1000.0), abs=30.0)
+    partners = sim.board["PassPartners"]
+    assert partners.receiver_distance[1] == pytest.approx(math.hypot(2000.0, 1000.0), abs=30.0)
     assert sim.pass_target[1] == 2
     assert sim.pass_target[3] == 2
 

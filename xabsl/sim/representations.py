@@ -60,9 +60,8 @@ class BallModel(Representation):
 
 class TeamInfo(Representation):
     """What the team mates' messages say (see TeamCommunication)."""
-    FIELDS = ("mates_seeing_ball", "ball_x", "ball_y", "best_mate_time_to_ball",
-              "mates_behind_me", "pass_receiver_seen", "pass_receiver_angle",
-              "pass_receiver_distance", "pass_incoming", "home_x", "home_y")
+    FIELDS = ("mates_seeing_ball", "best_mate_time_to_ball", "mates_behind_me", "pass_incoming", "home_x",
+              "home_y")
 
 
 class TeamBall(Representation):

@@ -107,6 +107,8 @@ class Simulation:
                                       self.profile.noise.message_loss)
         self.coop_outgoing: list = [None] * n
         self.pass_target = np.full(n, -1)
+        # Nobody has seen the ball yet (not "seen at time 0").
+        self.board["BallModel"].last_seen_ms[:] = -1e7
         self.motion_kicked = np.zeros(n, dtype=bool)
         self.prev_pose = self.world.pose.copy()
         self.odometry_error = np.zeros((n, 3))
@@ -182,7 +184,6 @@ class Simulation:
         world, p = self.world, self.profile
         world.events.clear()
         self.events = []
-        self.motion_kicked[:] = False
         self.game.update()
         self.comm.deliver(self.streams.get("world", "comm"), world.removed)
         self._update_game_info()
@@ -190,6 +191,7 @@ class Simulation:
         for module in self.order:
             module.run()
         self._send_messages()
+        self.motion_kicked[:] = False     # kicks of this frame's physics steps, seen next frame
         world.advance(self.motion, self.time_ms)
         self.time_ms += p.timing.frame_ms
         self.frame += 1
@@ -297,6 +299,7 @@ class Simulation:
             "modules": {n: m.state() for n, m in self.modules.items()},
             "streams": self.streams.state(), "prev_pose": self.prev_pose.copy(),
             "coop_outgoing": list(self.coop_outgoing), "pass_target": self.pass_target.copy(),
+            "motion_kicked": self.motion_kicked.copy(),
         }
         return pickle.dumps(state, protocol=pickle.HIGHEST_PROTOCOL)
 
@@ -323,6 +326,7 @@ class Simulation:
         self.prev_pose[:] = state["prev_pose"]
         self.coop_outgoing = list(state["coop_outgoing"])
         self.pass_target[:] = state["pass_target"]
+        self.motion_kicked[:] = state["motion_kicked"]
 
     # ---------------------------------------------------------------- API
     def add_observer(self, fn: Callable[["Simulation"], None]) -> None:

@@ -66,8 +66,8 @@ class TeamCommunication:
 
 class MessageTeamModel(Solution):
     name = "messages"
-    description = ("team inputs from the mates' last messages: ball, time to ball, positions, pass "
-                   "receiver (seen in the image when possible), incoming passes")
+    description = ("team inputs from the mates' last messages: mates seeing the ball, the best time to "
+                   "the ball, mates behind, incoming passes")
 
     def __init__(self, sim) -> None:
         super().__init__(sim)
@@ -75,10 +75,8 @@ class MessageTeamModel(Solution):
 
     def bind(self) -> None:
         sim = self.sim
-        rp = sim.board["RobotPercept"]
         self.kernel = kernels.TeamModel(sim.board.matrix, self.cols, sim.comm.inbox, sim.comm.mates,
-                                        sim.world.number, sim.world.team, rp.seen, rp.distance, rp.bearing,
-                                        rp.team, sim.pass_target)
+                                        sim.world.number)
 
     def run(self, robots: np.ndarray) -> None:
         self.kernel.run(robots, float(self.sim.time_ms))
@@ -87,6 +85,6 @@ class MessageTeamModel(Solution):
 class TeamModel(Module):
     name = "team_model"
     kind = "modeling"
-    requires = ("RobotPose", "BallModel", "RobotPercept")
+    requires = ("RobotPose",)
     provides = ("TeamInfo",)
     solutions = (MessageTeamModel,)
