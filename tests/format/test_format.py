@@ -84,6 +84,11 @@ def _compiled(agents: Path):
 
 # ---- layout rules -------------------------------------------------------------------------------
 
+def test_the_bundled_examples_are_in_the_canonical_layout(capsys):
+    # `xabsl fmt --check` is what a project's CI would run; the examples set the standard.
+    assert main(["fmt", "--check", str(REPO / "examples")]) == 0, capsys.readouterr().out
+
+
 def test_canonical_layout_of_an_option():
     source = """/** doc */ option   demo
 {
