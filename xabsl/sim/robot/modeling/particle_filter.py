@@ -122,7 +122,6 @@ class ParticleBallModel(BallModelSolution):
     def run(self, robots: np.ndarray) -> None:
         sim = self.sim
         dt = sim.profile.timing.frame_ms / 1000.0
-        k = len(robots)
         ox, oy, orot = odometry(sim, robots)
         states = roll(move_states(self.states[robots], ox, oy, orot), dt, sim.profile.ball.deceleration)
         weights = self.weights[robots]
