@@ -174,11 +174,16 @@ def file_body(raw: bytes) -> FileBody:
     return FileBody(**_fields(body, _FILE_BODY))
 
 
-def client_message(message: Any) -> tuple[str, dict[str, Any]]:
-    """The type and the checked fields of a websocket message (see `MESSAGES`)."""
+def typed_message(message: Any, tables: dict[str, dict[str, Field]]) -> tuple[str, dict[str, Any]]:
+    """The type and the checked fields of a websocket message whose `type` names its table."""
     if not isinstance(message, dict):
         raise BadRequest("a message must be a JSON object")
     kind = message.get("type")
-    if not isinstance(kind, str) or kind not in MESSAGES:
+    if not isinstance(kind, str) or kind not in tables:
         raise BadRequest(f"unknown message type {_kind(kind)}")
-    return kind, _fields(message, MESSAGES[kind])
+    return kind, _fields(message, tables[kind])
+
+
+def client_message(message: Any) -> tuple[str, dict[str, Any]]:
+    """The type and the checked fields of an editing-channel message (see `MESSAGES`)."""
+    return typed_message(message, MESSAGES)

@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from typing import Any, Callable
 
-from .payloads import REQUIRED, BadRequest, _kind, _string
+from .payloads import REQUIRED, BadRequest, _flag, _kind, _string, typed_message
 from .run_breakpoints import KINDS
 from .run_conditions import MAX_CONDITION
 
@@ -47,12 +47,6 @@ def _whole(low: int, high: int) -> Callable[[str, Any], int]:
             raise BadRequest(f"'{name}' must be a whole number from {low} to {high}, not {_kind(value)}")
         return value
     return check
-
-
-def _flag(name: str, value: Any) -> bool:
-    if not isinstance(value, bool):
-        raise BadRequest(f"'{name}' must be true or false, not {_kind(value)}")
-    return value
 
 
 def _list_of(item: Callable[[str, Any], Any]) -> Callable[[str, Any], list]:
@@ -125,18 +119,4 @@ MESSAGES: dict[str, dict[str, Field]] = {
 
 def run_message(message: Any) -> tuple[str, dict[str, Any]]:
     """The type and the checked fields of a simulation-channel message (see `MESSAGES`)."""
-    if not isinstance(message, dict):
-        raise BadRequest("a message must be a JSON object")
-    kind = message.get("type")
-    if not isinstance(kind, str) or kind not in MESSAGES:
-        raise BadRequest(f"unknown message type {_kind(kind)}")
-    checked = {}
-    for name, (check, default) in MESSAGES[kind].items():
-        value = message.get(name)
-        if value is None:
-            if default is REQUIRED:
-                raise BadRequest(f"'{name}' is required")
-            checked[name] = default
-        else:
-            checked[name] = check(name, value)
-    return kind, checked
+    return typed_message(message, MESSAGES)
