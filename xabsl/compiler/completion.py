@@ -34,8 +34,13 @@ def _strip_comments(text: str) -> str:
     return re.sub(r'/\*.*?(\*/|$)|//[^\n]*|"[^"]*"', blank, text, flags=re.S)
 
 
-def _enclosing_call(code: str) -> str | None:
-    """Name of the call or input-symbol reference whose argument list the cursor is in."""
+_CALLEE = re.compile(r"([A-Za-z_][A-Za-z0-9_.]*)\s*(?:option|behavior)?\s*$")   # `name option(...)` too
+
+
+def open_call(code: str) -> tuple[str, int] | None:
+    """The callee of the innermost argument list still open at the end of `code` (a call or an
+    input-symbol reference) and the offset of its `(`; None outside an argument list. `code`
+    has its comments and strings blanked."""
     depth = 0
     for i in range(len(code) - 1, -1, -1):
         ch = code[i]
@@ -43,12 +48,18 @@ def _enclosing_call(code: str) -> str | None:
             depth += 1
         elif ch == "(":
             if depth == 0:
-                m = re.search(r"([A-Za-z_][A-Za-z0-9_.]*)\s*(?:option|behavior)?\s*$", code[:i])
-                return m.group(1) if m else None
+                m = _CALLEE.search(code[:i])
+                return (m.group(1), i) if m else None
             depth -= 1
         elif ch in ";{}" and depth == 0:
             return None
     return None
+
+
+def _enclosing_call(code: str) -> str | None:
+    """Name of the call or input-symbol reference whose argument list the cursor is in."""
+    found = open_call(code)
+    return found[0] if found else None
 
 
 def _enum_context(analysis: Analysis, code: str, option: M.Option | None) -> M.Enumeration | None:

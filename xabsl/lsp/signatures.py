@@ -11,30 +11,20 @@ import re
 from lsprotocol import types as T
 
 from ..compiler import model as M
+from ..compiler.completion import open_call
 from ..compiler.workspace import Analysis, signature
 
 _BLANKED = re.compile(r'/\*.*?(?:\*/|\Z)|//[^\n]*|"[^"\n]*"?', re.S)
-_CALLEE = re.compile(r"([A-Za-z_][A-Za-z0-9_.]*)\s*(?:option|behavior)?\s*$")   # `name option(...)` too
 _NAMED = re.compile(r"\s*([A-Za-z_][A-Za-z0-9_.]*)\s*=(?!=)")
 
 
 def _open_call(code: str) -> tuple[str, list[str]] | None:
     """The callee name of the innermost open argument list, and its arguments so far."""
-    depth = 0
-    for i in range(len(code) - 1, -1, -1):
-        ch = code[i]
-        if ch == ")":
-            depth += 1
-        elif ch == "(":
-            if depth == 0:
-                match = _CALLEE.search(code[:i])
-                if match is None:
-                    return None
-                return match.group(1), _split_arguments(code[i + 1:])
-            depth -= 1
-        elif ch in ";{}" and depth == 0:
-            return None
-    return None
+    found = open_call(code)
+    if found is None:
+        return None
+    name, paren = found
+    return name, _split_arguments(code[paren + 1:])
 
 
 def _split_arguments(text: str) -> list[str]:
