@@ -20,14 +20,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from ...angles import wrap
 from ...framework import Module, Solution
 from .team_model import M_BALL_VAR, M_BALL_X, M_BALL_Y, M_PASSING, M_SENT, M_TARGET, M_X, M_Y
 
 FLANK_ANGLE = np.radians(80.0)
-
-
-def _wrap(a):
-    return np.pi - np.mod(np.pi - a, 2 * np.pi)
 
 
 class MessagePassPartners(Solution):
@@ -63,7 +60,7 @@ class MessagePassPartners(Solution):
         pose = sim.board["RobotPose"]
         dx, dy = inbox[:, :, M_X] - pose.x[robots, None], inbox[:, :, M_Y] - pose.y[robots, None]
         dist = np.where(fresh, np.hypot(dx, dy), np.inf)
-        told_angle = _wrap(np.arctan2(dy, dx) - pose.angle[robots, None])
+        told_angle = wrap(np.arctan2(dy, dx) - pose.angle[robots, None])
         # The sender first: it also names who passed last.
         passing = fresh & (inbox[:, :, M_PASSING] > 0)
         to_me = fresh & (inbox[:, :, M_TARGET] == robots[:, None])

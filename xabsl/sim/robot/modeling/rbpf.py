@@ -28,6 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ...angles import wrap
 from ...representations import BALL_MODES, MOTION
 from .ball_model import MODE, BallModelSolution
 from .particle_filter import (move_states, odometry, percept_measurement, robot_uniforms,
@@ -360,7 +361,7 @@ class RbpfBallModel(BallModelSolution):
         pan, tilt, nod = sensors.head_pan[robots], sensors.head_tilt[robots], sensors.head_nod[robots]
         dist = np.hypot(mean[..., 0], mean[..., 1])
         bearing = np.arctan2(mean[..., 1], mean[..., 0])
-        off = np.pi - np.mod(np.pi - (bearing - pan[:, None]), 2 * np.pi)
+        off = wrap(bearing - pan[:, None])
         pitch = (-tilt - nod)[:, None]
         depression = np.arctan2(cam.height - p.ball.radius, np.maximum(dist, 1.0))
         inside = (np.abs(off) < cam.hfov / 2) & (depression <= pitch + cam.vfov / 2) & \
@@ -369,7 +370,7 @@ class RbpfBallModel(BallModelSolution):
         seen = rp.seen[robots] > 0
         if seen.any():
             half = np.arctan2(p.robot.body_width / 2, np.maximum(rp.distance[robots], 1.0))
-            gap = np.abs(np.pi - np.mod(np.pi - (bearing[..., None] - rp.bearing[robots][:, None, :]), 2 * np.pi))
+            gap = np.abs(wrap(bearing[..., None] - rp.bearing[robots][:, None, :]))
             hidden = seen[:, None, :] & (gap < half[:, None, :]) & (rp.distance[robots][:, None, :] < dist[..., None])
             inside &= ~hidden.any(axis=2)
         start = 0.7 * cam.ball_max_distance

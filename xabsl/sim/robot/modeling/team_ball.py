@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ...angles import wrap
 from ...framework import Module, Solution
 from .team_model import M_BALL_AGE, M_BALL_VAR, M_BALL_X, M_BALL_Y, M_SENT, M_X, M_Y
 
@@ -55,7 +56,7 @@ class FusedTeamBall(Solution):
         dx, dy = x - pose.x[robots], y - pose.y[robots]
         out.distance[robots] = np.where(known, np.hypot(dx, dy), 0.0)
         heading = np.arctan2(dy, dx) - pose.angle[robots]
-        out.angle[robots] = np.where(known, np.pi - np.mod(np.pi - heading, 2 * np.pi), 0.0)
+        out.angle[robots] = np.where(known, wrap(heading), 0.0)
 
 
 class TeamBallModule(Module):
