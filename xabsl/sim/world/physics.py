@@ -40,7 +40,6 @@ class Physics:
         self.profile = profile
         self.field = field
         self.robots = robots
-        self.dt = profile.timing.physics_step_ms / 1000.0
         self._build(robots)
 
     # ---------------------------------------------------------------- construction
