@@ -92,9 +92,12 @@ def test_option_parameter_is_a_variable() -> None:
     assert tokens("@state") == [(Name.Variable, "@state")]
 
 
-def test_keyword_followed_by_operator() -> None:
-    # The lexer decides keywords on [A-Za-z0-9_.] runs (the lenient rule of 1.4).
+def test_keyword_followed_by_a_hyphen_is_a_name() -> None:
+    # Keywords are decided on the [A-Za-z0-9_.-] run, as the parser does (the reference rule of
+    # 1.4): `state_time-1000` is the name `state_time` (which the checker reports), `-`, `1000`.
     assert tokens("state_time-1000") == [
+        (Name, "state_time"), (Operator, "-"), (Number.Float, "1000")]
+    assert tokens("state_time - 1000") == [
         (Keyword.Pseudo, "state_time"), (Operator, "-"), (Number.Float, "1000")]
 
 

@@ -2,8 +2,9 @@
 
 Implements the token rules of the language specification, section 1 (lexical structure):
 
-* keywords (1.4) are recognised on the whole maximal run of ``[A-Za-z0-9_.]`` only, so
-  ``state_time.x``, ``goto_ball`` and ``initial_pose`` are names, not keywords;
+* keywords (1.4) are recognised on the whole maximal run of ``[A-Za-z0-9_.-]`` only, as the
+  parser does, so ``state_time.x``, ``goto_ball`` and ``initial_pose`` are names, not keywords,
+  and so is ``state_time`` in ``state_time-1000`` (a name the checker reports as unknown);
 * identifiers (1.5) contain dots and may start with ``@`` (option parameters);
 * numbers (1.6) are ``digits [ '.' digits ]`` without exponent;
 * strings (1.7) and ranges (1.8) are single tokens that may span lines;
@@ -49,8 +50,8 @@ _OTHER = tuple(
     sorted(KEYWORDS - set(_TYPES + _CONSTANTS + _BUILTINS + _DECLARATIONS + _NAMESPACE))
 )
 
-# The keyword rule: the keyword must be the whole run of identifier characters.
-_WORD_END = r"(?![A-Za-z0-9_.])"
+# The keyword rule: the keyword must be the whole run of identifier characters and hyphens.
+_WORD_END = r"(?![A-Za-z0-9_.\-])"
 _IDENT = r"[A-Za-z_][A-Za-z0-9_.]*"
 # Only ASCII is significant outside comments and strings (1.1): no Unicode \s or \d.
 _SPACE = r"[ \t\r\n\f\v]+"
