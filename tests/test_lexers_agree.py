@@ -75,18 +75,22 @@ def _read(path: Path) -> str:
     return path.read_text(encoding="utf-8").replace("\r\n", "\n")
 
 
-def _parser_classes(path: Path, text: str) -> list[str | None]:
-    """The class of every character by the parser's lexer (None: outside every token)."""
+def _parser_spans(path: Path, text: str) -> list[tuple[int, int, str]]:
+    """(start, end, class) of every token and comment of the parser's lexer."""
     diags: list = []
     comments: list = []
     tokens = tokenize(SourceFile(path, text), diags, comments)
     assert not diags, f"{path}: {diags[0]}"
+    spans = [(t.span.start, t.span.end,
+              _PARSER_CLASSES.get(t.type) or (KEYWORD if t.type in _KEYWORD_TYPES else PUNCTUATION)) for t in tokens]
+    return spans + [(c.start, c.end, COMMENT) for c in comments]
+
+
+def _parser_classes(path: Path, text: str) -> list[str | None]:
+    """The class of every character by the parser's lexer (None: outside every token)."""
     classes: list[str | None] = [None] * len(text)
-    for token in tokens:
-        cls = _PARSER_CLASSES.get(token.type) or (KEYWORD if token.type in _KEYWORD_TYPES else PUNCTUATION)
-        classes[token.span.start:token.span.end] = [cls] * (token.span.end - token.span.start)
-    for span in comments:
-        classes[span.start:span.end] = [COMMENT] * (span.end - span.start)
+    for start, end, cls in _parser_spans(path, text):
+        classes[start:end] = [cls] * (end - start)
     return classes
 
 
@@ -192,6 +196,30 @@ def test_codemirror_agrees_with_the_parser(corpus) -> None:
 def test_textmate_agrees_with_the_parser(corpus) -> None:
     classes = _node_classes("textmate", {path: text for path, (text, _) in corpus.items()})
     _assert_agree(corpus, lambda path, text: classes[path])
+
+
+def test_the_editors_comment_test_agrees_with_the_parser(corpus) -> None:
+    """inCommentOrString (no completion popping up in comments, strings and ranges) says "inside"
+    exactly strictly between the ends of a comment, string or range token of the parser, checked
+    at every token's ends, next to them and in the middle."""
+    inside_kinds = {COMMENT, STRING}
+    asked: dict[str, list[int]] = {}
+    expected: dict[str, list[bool]] = {}
+    for path, (text, classes) in corpus.items():
+        spans = _parser_spans(path, text)
+        offsets = sorted({p for start, end, _ in spans for p in (start - 1, start, start + 1, (start + end) // 2,
+                                                                   end - 1, end, end + 1) if 0 <= p <= len(text)})
+        inner = [(start, end) for start, end, cls in spans if cls in inside_kinds]
+        utf16 = {index: unit for unit, index in _utf16_to_index(text).items()}
+        asked[str(path)] = [utf16[p] for p in offsets]
+        expected[str(path)] = [any(start < p < end for start, end in inner) for p in offsets]
+    result = subprocess.run(["node", str(RUNNER), "in-comment-or-string"], input=json.dumps(asked),
+                            capture_output=True, text=True, timeout=300, cwd=REPO)
+    assert result.returncode == 0, result.stderr
+    answers = json.loads(result.stdout)
+    wrong = [f"{Path(path).relative_to(REPO)} at UTF-16 offset {pos}: parser {want}, editor {got}"
+             for path in asked for pos, want, got in zip(asked[path], expected[path], answers[path]) if want != got]
+    assert not wrong, "\n".join(wrong[:20])
 
 
 def test_a_misclassified_token_is_reported(corpus) -> None:

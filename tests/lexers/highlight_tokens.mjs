@@ -1,10 +1,14 @@
-// Prints the tokens the IDE's and the VS Code extension's highlighters make of source files, as
-// JSON {path: [[from, to, name], ...]} with UTF-16 offsets into the file's text (line ends as LF).
-//   node highlight_tokens.mjs codemirror FILE...   the CodeMirror language (editor/static/js),
-//                                                  names are its token names
-//   node highlight_tokens.mjs textmate FILE...     the TextMate grammar (editors/vscode), names
-//                                                  are a token's scopes, outermost first, joined by spaces
-// Read by tests/test_lexers_agree.py, which maps the names to token classes.
+// What the IDE's and the VS Code extension's highlighters make of source files, for
+// tests/test_lexers_agree.py (which maps their token names to token classes). Offsets are UTF-16
+// offsets into a file's text with LF line ends.
+//   node highlight_tokens.mjs codemirror FILE...   {path: [[from, to, name], ...]}: the tokens of the
+//                                                  CodeMirror language (editor/static/js), by the
+//                                                  names its syntax tree gives them
+//   node highlight_tokens.mjs textmate FILE...     the same for the TextMate grammar (editors/vscode);
+//                                                  a name is the token's scopes, outermost first
+//   node highlight_tokens.mjs in-comment-or-string reads {path: [offset, ...]} from stdin, prints
+//                                                  {path: [bool, ...]}: the editor's inCommentOrString
+//                                                  (which keeps completion out of comments) there
 import { readFileSync } from "node:fs";
 import { createRequire } from "node:module";
 import { fileURLToPath } from "node:url";
@@ -65,13 +69,27 @@ async function textmateTokens(text) {
   return tokens;
 }
 
+/** @param {string} path */
+const readSource = (path) => readFileSync(path, "utf8").replace(/\r\n?/g, "\n");
+
 const [mode, ...files] = process.argv.slice(2);
 const lex = { codemirror: codemirrorTokens, textmate: textmateTokens }[mode];
-if (!lex) {
-  console.error("usage: node highlight_tokens.mjs codemirror|textmate FILE...");
-  process.exit(2);
+if (mode === "in-comment-or-string") {
+  const { inCommentOrString } = await import(`${REPO}editor/static/js/xabsl-language.js`);
+  const offsets = JSON.parse(readFileSync(0, "utf8"));
+  /** @type {Record<string, boolean[]>} */
+  const inside = {};
+  for (const [path, list] of Object.entries(offsets)) {
+    const text = readSource(path);
+    inside[path] = list.map((/** @type {number} */ pos) => inCommentOrString(text, pos));
+  }
+  process.stdout.write(JSON.stringify(inside));
+} else if (lex) {
+  /** @type {Record<string, [number, number, string][]>} */
+  const out = {};
+  for (const file of files) out[file] = await lex(readSource(file));
+  process.stdout.write(JSON.stringify(out));
+} else {
+  console.error("usage: node highlight_tokens.mjs codemirror|textmate FILE... | in-comment-or-string");
+  process.exitCode = 2;
 }
-/** @type {Record<string, [number, number, string][]>} */
-const out = {};
-for (const file of files) out[file] = await lex(readFileSync(file, "utf8").replace(/\r\n?/g, "\n"));
-process.stdout.write(JSON.stringify(out));

@@ -44,7 +44,7 @@ function completionSource(services) {
     const path = services.path();
     if (!path) return null;
     // Nothing to complete inside comments, strings and ranges.
-    if (!context.explicit && inCommentOrString(context.state.doc.sliceString(0, context.pos), context.pos)) return null;
+    if (!context.explicit && inCommentOrString(context.state.doc.toString(), context.pos)) return null;
     const word = context.matchBefore(/@?[A-Za-z_][A-Za-z0-9_.]*|@/);
     const afterGoto = context.matchBefore(/\bgoto\s+$/);
     if (!word && !afterGoto && !context.explicit && !context.matchBefore(/[(,=]\s*$/)) return null;

@@ -21,9 +21,13 @@ const DEFINES = new Set(["option", "state", "agent", "namespace", "behavior"]);
 export const KEYWORDS = [...CONTROL, ...DEFINITION, ...MODIFIER, ...TYPES, ...ATOMS, ...BUILTINS].sort();
 
 /**
- * Whether offset `pos` of `text` lies inside a comment, a string or a range literal (spec 1.3,
- * 1.7, 1.8: comments do not nest, strings and ranges have no escapes and may span lines).
- * @param {string} text  at least the text before `pos` @param {number} pos
+ * Whether offset `pos` of `text` lies inside a comment, a string or a range literal, as the
+ * parser's lexer splits the text (spec 1.3, 1.7, 1.8: comments do not nest, and the search for
+ * a comment's end starts after its opener, so an empty-looking doc comment runs on to the next
+ * end; strings and ranges have no escapes and may span lines; `[` starts a range only when a `]`
+ * follows somewhere). A comment or string still open at the end of the text (being typed)
+ * contains `pos` too.
+ * @param {string} text  the whole text @param {number} pos
  */
 export function inCommentOrString(text, pos) {
   let i = 0;
@@ -31,9 +35,12 @@ export function inCommentOrString(text, pos) {
     const two = text.slice(i, i + 2);
     let end = -1;
     if (two === "//") end = text.indexOf("\n", i);
-    else if (two === "/*") { end = text.indexOf("*/", i + 2); if (end >= 0) end += 2; }
-    else if (text[i] === '"') { end = text.indexOf('"', i + 1); if (end >= 0) end += 1; }
-    else if (text[i] === "[") { end = text.indexOf("]", i + 1); if (end >= 0) end += 1; }
+    else if (two === "/*") {
+      const opener = text.startsWith("/***", i) ? 4 : text.startsWith("/**", i) ? 3 : 2;
+      end = text.indexOf("*/", i + opener);
+      if (end >= 0) end += 2;
+    } else if (text[i] === '"') { end = text.indexOf('"', i + 1); if (end >= 0) end += 1; }
+    else if (text[i] === "[" && (end = text.indexOf("]", i + 1)) >= 0) end += 1;
     else { i++; continue; }
     if (end < 0 || end > pos) return true; // still open at pos
     i = end;
