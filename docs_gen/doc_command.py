@@ -8,8 +8,8 @@ stderr when it is a terminal. With `--check`, every internal link and anchor of 
 site is verified.
 
 Exit status: 0 success, 1 the behavior has errors (diagnostics on stderr) or `--check` found
-broken links, 2 usage errors (bad arguments, unusable output directory, Graphviz missing) or
-an internal error.
+broken links, 2 usage errors (bad arguments, unusable output directory, Graphviz missing); an
+internal error (a bug of the generator) escapes to the CLI, which reports it with status 70.
 """
 from __future__ import annotations
 
@@ -111,24 +111,14 @@ def run(args, stdout: TextIO | None = None, stderr: TextIO | None = None) -> int
     try:
         files = generate_site(result.model, out, result.sources, progress=progress,
                               jobs=getattr(args, "jobs", 2))
-    except GraphvizMissing as e:
-        progress.finish()
-        stderr.write(f"xabsl: error: {e}\n")
-        return EXIT_USAGE
-    except OutputDirectoryError as e:
-        progress.finish()
+    except (GraphvizMissing, OutputDirectoryError) as e:
         stderr.write(f"xabsl: error: {e}\n")
         return EXIT_USAGE
     except OSError as e:
-        progress.finish()
         stderr.write(f"xabsl: error: cannot write {out}: {e.strerror or e}\n")
         return EXIT_USAGE
-    except Exception as e:   # a bug in the generator, never a property of the behavior
+    finally:   # also before the CLI's message for a bug of the generator
         progress.finish()
-        stderr.write(f"xabsl: internal error: {type(e).__name__}: {e}\n"
-                     "please report this, with the behavior that triggers it\n")
-        return EXIT_USAGE
-    progress.finish()
     pages = sum(1 for name in files if name.endswith(".html"))
     stderr.write(f"wrote {pages} pages to {out} in {time.perf_counter() - started:.2f} s\n")
     if getattr(args, "check", False):

@@ -66,7 +66,9 @@ def run(args) -> int:
         import uvicorn
         from .app import STATIC_DIR, create_app
         from .payloads import MAX_BODY_BYTES
-    except ImportError as exc:
+    except ImportError as exc:   # a server dependency not installed; a broken module of ours is a bug
+        if (exc.name or "").partition(".")[0] in ("editor", "xabsl", "docs_gen"):
+            raise
         print(f"xabsl edit: error: {exc}", file=sys.stderr)
         return 2
     if not (STATIC_DIR / "vendor" / "codemirror.js").is_file():

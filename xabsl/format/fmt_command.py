@@ -6,7 +6,8 @@ keep their encoding. A file that does not parse is left untouched and its syntax
 printed. With `--check` nothing is written and the files that would change are named; `--diff`
 prints what would change as a unified diff instead. Exit status: 0 when nothing was (or would be)
 wrong, 1 when a file does not parse or, with `--check`/`--diff`, would change, 2 for a path that
-cannot be read or written (or an internal error of the formatter, which leaves the file as it is).
+cannot be read or written, 70 when the formatter's own check finds a bug of it (that file is left
+as it is, the others are formatted).
 """
 from __future__ import annotations
 
@@ -15,7 +16,7 @@ import sys
 from pathlib import Path
 
 from ..atomic import write_atomic
-from ..cli import EXIT_ERRORS, EXIT_OK, EXIT_USAGE
+from ..cli import EXIT_ERRORS, EXIT_INTERNAL_ERROR, EXIT_OK, EXIT_USAGE
 from ..compiler.project import SOURCE_SUFFIXES
 from ..diagnostics import render_text
 from ..source import SourceFile, decode
@@ -56,18 +57,21 @@ def run(args) -> int:
     if problems:
         return EXIT_USAGE
     status = EXIT_OK
-    counts = {"changed": 0, "unchanged": 0, "failed": 0, "unusable": 0}
+    counts = {"changed": 0, "unchanged": 0, "failed": 0, "unusable": 0, "internal": 0}
     for path in files:
         outcome = _format_file(path, args)
         counts[outcome] += 1
-        if outcome == "unusable":
-            status = EXIT_USAGE
+        if outcome == "internal":
+            status = EXIT_INTERNAL_ERROR
+        elif outcome == "unusable":
+            status = max(status, EXIT_USAGE)
         elif outcome == "failed" or (outcome == "changed" and (args.check or args.diff)):
             status = max(status, EXIT_ERRORS)
     verb = "would be reformatted" if args.check or args.diff else "reformatted"
     summary = f"{_files(counts['changed'])} {verb}, {counts['unchanged']} unchanged"
-    if counts["failed"] or counts["unusable"]:
-        summary += f", {_files(counts['failed'] + counts['unusable'])} not formatted"
+    not_formatted = counts["failed"] + counts["unusable"] + counts["internal"]
+    if not_formatted:
+        summary += f", {_files(not_formatted)} not formatted"
     print(summary, file=sys.stderr)
     return status
 
@@ -84,10 +88,10 @@ def _format_file(path: Path, args) -> str:
         return "unusable"
     try:
         result = format_source(text, path)
-    except LayoutMismatch as e:
-        print(f"xabsl: internal error: {path}: {e} (the file is left as it is; please report this)",
-              file=sys.stderr)
-        return "unusable"
+    except LayoutMismatch as e:   # the formatter's check of its own output: a bug, not the file's fault
+        print(f"xabsl: internal error: {path}: {type(e).__name__}: {e} (the file is left as it is)\n"
+              "this is a bug in xabsl; please report it, with that file", file=sys.stderr)
+        return "internal"
     if result.text is None:
         source = SourceFile(path, text, encoding)
         for diag in result.diagnostics:

@@ -89,6 +89,10 @@ def run(args, stdout=None, stderr=None) -> int:
     if args.seconds is not None and not 0 < args.seconds <= 36000:
         stderr.write("xabsl: error: --seconds must be between 0 and 36000\n")
         return EXIT_USAGE
+    from .profiles import PROFILES
+    if args.profile not in PROFILES:
+        stderr.write(f"xabsl: error: --profile: no profile {args.profile!r} (profiles: {', '.join(sorted(PROFILES))})\n")
+        return EXIT_USAGE
     from ..check_command import usable_root
     for path in [args.agents_file] + ([args.vs] if args.vs else []):
         problem = usable_root(path)

@@ -84,15 +84,16 @@ def run(args, stdout=None, stderr=None) -> int:
         against = load_result(args.against) if args.against else None
         with _Progress(stderr, args.games) as advance:
             result = run_tournament(config, on_done=advance, against=against)
-        if args.out:
-            write_report(args.out, result)
     except BehaviorError as e:
         stderr.write(e.render(relative_to=Path.cwd()) + "\n")
         return EXIT_ERRORS
     except (TournamentError, ExecutorError, SimError) as e:
         return _usage(stderr, str(e))
-    except OSError as e:
-        return _usage(stderr, f"cannot write {args.out}: {e.strerror or e}")
+    if args.out:
+        try:
+            write_report(args.out, result)
+        except OSError as e:
+            return _usage(stderr, f"cannot write {args.out}: {e.strerror or e}")
     if args.json:
         stdout.write(json.dumps(result, indent=1) + "\n")
     else:
