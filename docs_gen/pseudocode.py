@@ -12,6 +12,7 @@ from typing import Callable
 from markupsafe import Markup, escape
 
 from xabsl.compiler import model as M
+from xabsl.compiler.decision_paths import DecisionNode, state_decision
 from xabsl.compiler.graphs import expression_text
 
 Linker = Callable[[object, str], str]
@@ -69,47 +70,35 @@ def transition_html(transition: M.Transition, link: Linker) -> str:
 def decision_html(option: M.Option, state: M.State, link: Linker) -> Markup:
     """The decision of a state (common tree first) as linked pseudo code."""
     lines = _Lines()
+    decision = state_decision(option, state)
 
-    def branch(tree: M.DecisionTree, indent: int, common: bool) -> None:
-        if isinstance(tree, M.Transition):
-            lines.add(indent, transition_html(tree, link), common)
+    def leaf(record: DecisionNode, indent: int) -> None:
+        if record.implicit:
+            why = "no decision block" if state.decision is None else "no else"
+            lines.add(indent, f"{_kw('stay')}; <span class=\"comment\">// {why}</span>", record.common)
         else:
-            emit_if(tree, indent, "", common, None)
+            lines.add(indent, transition_html(record.node, link), record.common)
 
-    def emit_if(node: M.IfNode, indent: int, prefix: str, common: bool, tail) -> None:
+    def emit_if(record: DecisionNode, indent: int, prefix: str) -> None:
+        node, common = record.node, record.common
         if node.description:
             lines.add(indent, _doc(node.description), common)
         lines.add(indent, f"{prefix}{_kw('if')} ({expression_html(node.condition, link)})", common)
-        branch(node.then, indent + 1, common)
-        rest = node.orelse
-        if rest is None:
-            if tail is not None:
-                tail(indent)
-        elif isinstance(rest, M.IfNode):
-            emit_if(rest, indent, _kw("else") + " ", common, tail)
-        else:
-            lines.add(indent, _kw("else"), common)
-            branch(rest, indent + 1, common)
+        then, orelse = decision.branches(record)
+        branch(then, indent + 1)
+        if orelse.is_leaf:
+            lines.add(indent, _kw("else"), orelse.common)
+            leaf(orelse, indent + 1)
+        else:   # `else if`, also where the common chain ends in the state's own tree
+            emit_if(orelse, indent, _kw("else") + " ")
 
-    def own(indent: int, after_common: bool) -> None:
-        tree = state.decision
-        if tree is None:
-            if after_common:
-                lines.add(indent, _kw("else"), False)
-                indent += 1
-            lines.add(indent, f"{_kw('stay')}; <span class=\"comment\">// no decision block</span>", False)
-        elif isinstance(tree, M.IfNode) and after_common:
-            emit_if(tree, indent, _kw("else") + " ", False, None)
-        elif after_common:
-            lines.add(indent, _kw("else"), False)
-            branch(tree, indent + 1, False)
+    def branch(record: DecisionNode, indent: int) -> None:
+        if record.is_leaf:
+            leaf(record, indent)
         else:
-            branch(tree, indent, False)
+            emit_if(record, indent, "")
 
-    if isinstance(option.common_decision, M.IfNode):
-        emit_if(option.common_decision, 0, "", True, lambda indent: own(indent, True))
-    else:
-        own(0, False)
+    branch(decision.root, 0)
     return lines.html()
 
 

@@ -4,10 +4,11 @@ The engine reports, for every option it ran, which leaf of the decision tree fir
 (`decision_leaf`: leaves numbered in pre-order over the state's tree with the common decision's
 copy first, the tree of the state active before the decision). In an if / else-if tree the path
 to a leaf is fixed, and so is the value of every condition on it: true where the path takes the
-"yes" branch, false where it takes "no". This module walks the compiled behavior's Model the way
-the decision-tree graph is built (`graphs.decision_tree_dot`, whose node ids it returns) and adds
-the values, in this frame, of the symbols and parameters the conditions on the path read: input
-symbols as the engine got them, output symbols as it left them, the option's parameters.
+"yes" branch, false where it takes "no". This module finds the leaf in the decision's mapping
+(`decision_paths`, whose ids make the decision-tree graph's node ids, `graphs.decision_node_id`)
+and adds the values, in this frame, of the symbols and parameters the conditions on the path
+read: input symbols as the engine got them, output symbols as it left them, the option's
+parameters.
 Input functions with parameters are computed inside the engine and are not reported by it.
 """
 from __future__ import annotations
@@ -15,40 +16,8 @@ from __future__ import annotations
 from typing import Any, Iterator
 
 from xabsl.compiler import model as M
-from xabsl.compiler.graphs import expression_text
-
-
-def _steps(option: M.Option, state: M.State, leaf: int) -> tuple[list[tuple[str, M.IfNode, bool]], str, M.Transition] | None:
-    """[(node path, condition node, value)], the leaf's path and transition of leaf `leaf`."""
-    count = 0
-    found = None
-
-    def walk(tree: M.DecisionTree, path: str, steps: list, tail) -> None:
-        nonlocal count, found
-        if found is not None:
-            return
-        if isinstance(tree, M.Transition):
-            if count == leaf:
-                found = (steps, path, tree)
-            count += 1
-            return
-        walk(tree.then, path + "t", steps + [(path, tree, True)], None)
-        if tree.orelse is not None:
-            walk(tree.orelse, path + "e", steps + [(path, tree, False)], tail)
-        elif tail is not None:
-            tail(steps + [(path, tree, False)])
-
-    def own(steps: list) -> None:
-        if state.decision is None:
-            walk(M.Transition(state, True, state.span), "s", steps, None)
-        else:
-            walk(state.decision, "s", steps, None)
-
-    if option.common_decision is not None:
-        walk(option.common_decision, "c", [], own)
-    else:
-        own([])
-    return found
+from xabsl.compiler.decision_paths import state_decision
+from xabsl.compiler.graphs import decision_node_id, expression_text
 
 
 def _reads(expr: Any) -> Iterator[Any]:
@@ -86,13 +55,13 @@ def decision_path(model: M.Model, option_name: str, node: Any, values: dict[str,
     state = option.state(node.previous_state) if option is not None else None
     if state is None or node.decision_leaf < 0:
         return None
-    found = _steps(option, state, node.decision_leaf)
-    if found is None:
+    decision = state_decision(option, state)
+    leaf = decision.leaf(node.decision_leaf)
+    if leaf is None:
         return None
-    steps, leaf_path, transition = found
-    prefix = f"dt_{state.name}_"
     out = []
-    for path, ifnode, value in steps:
+    for step, value in decision.path_to(leaf):
+        ifnode = step.node
         reads: dict[str, Any] = {}
         for ref in _reads(ifnode.condition):
             if isinstance(ref, M.InputRef):
@@ -107,8 +76,8 @@ def decision_path(model: M.Model, option_name: str, node: Any, values: dict[str,
             elif ref.builtin is M.Builtin.STATE_TIME:
                 # after a transition the engine reports the new state's time, not the one read
                 reads["state_time"] = None if node.transitioned else node.state_time
-        out.append({"node": prefix + path, "line": ifnode.condition.span.line, "condition": expression_text(ifnode.condition),
+        out.append({"node": decision_node_id(state.name, step.id), "line": ifnode.condition.span.line, "condition": expression_text(ifnode.condition),
                     "description": ifnode.description, "value": value, "reads": reads})
-    target = state.name if transition.stay else (transition.target.name if transition.target else None)
-    return {"option": option.name, "state": state.name, "target": target, "chosen": node.decision_target,
-            "leaf": prefix + leaf_path, "leaf_line": transition.span.line, "steps": out}
+    return {"option": option.name, "state": state.name, "target": leaf.target.name if leaf.target else None,
+            "chosen": node.decision_target, "leaf": decision_node_id(state.name, leaf.id),
+            "leaf_index": leaf.leaf_index, "leaf_line": leaf.span.line, "steps": out}

@@ -32,6 +32,8 @@ class Option:
     initial: str = ""
     targets: list[bool] = field(default_factory=list)
     action_counts: list[int] = field(default_factory=list)
+    # per state, its decision tree in pre-order: "i" for a condition, the target state for a leaf
+    decisions: list[list[str]] = field(default_factory=list)
 
 
 @dataclass
@@ -267,7 +269,8 @@ class _Reader:
             option.action_counts.append(actions)
             for _ in range(actions):
                 self.action()
-            self.statement()
+            option.decisions.append([])
+            self.statement(option.decisions[-1])
         self.blank()
         self.blank()
         self.blank()
@@ -322,16 +325,18 @@ class _Reader:
                     self.fail(f"parameter {name}: type {letter} {enum} but declared {params[name]}")
             self.expr(letter, enum)
 
-    def statement(self) -> None:
+    def statement(self, nodes: list[str]) -> None:
         while True:   # `i` chains iteratively: the else branch is read by the next round
             t = self.tokens()
             if t == ["i"]:
+                nodes.append("i")
                 self.expr("b", None)
-                self.statement()
+                self.statement(nodes)
                 continue
             if len(t) == 2 and t[0] == "t":
                 if t[1] not in {s for s, _ in self.option.states}:
                     self.fail(f"transition to unknown state {t[1]}")
+                nodes.append(t[1])
                 return
             self.fail(f"statement expected, got {t}")
 

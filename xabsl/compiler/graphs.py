@@ -26,10 +26,11 @@ from dataclasses import dataclass
 from typing import Callable, Iterable, Iterator
 
 from . import model as M
+from .decision_paths import OWN_ROOT, DecisionNode, state_decision
 
 __all__ = [
     "Links", "GraphvizMissing", "GraphvizError", "option_graph", "option_graph_dot", "OptionGraph", "GraphElement",
-    "COMMON_NODE_ID", "decision_tree_dot", "agent_tree_dot",
+    "COMMON_NODE_ID", "decision_tree_dot", "decision_node_id", "agent_tree_dot",
     "call_graph_dot", "reachable_options", "render_svg", "render_svgs", "expression_text", "dot_quote", "html_escape",
     "state_node_id", "option_node_id", "behavior_node_id", "agent_node_id",
 ]
@@ -398,73 +399,64 @@ def _transition_edges_common(option: M.Option) -> list[tuple[str, list[str]]]:
 
 # ---- decision tree -------------------------------------------------------------------------------
 
+def decision_node_id(state_name: str, path: str) -> str:
+    """The node id of the decision-tree node `path` (a `decision_paths` id) of a state."""
+    return f"dt_{state_name}_{path}"
+
+
 def decision_tree_dot(model: M.Model, option_name: str, state_name: str, *, links: Links = NO_LINKS,
                       include_common: bool = True, id_prefix: str | None = None) -> str:
     """The decision tree of a state as DOT: conditions as boxes, transitions as leaves.
 
     With `include_common` the option's common decision tree comes first (dashed nodes); the
     state's own tree is the missing final `else` of its chain (spec 4.4). Node ids are
-    `<id_prefix><path>`, where the path spells the branches taken from the root (`c` common,
-    `s` state tree, then `t`/`e` for then/else), so they are stable under edits elsewhere.
-    The default prefix is `dt_<state>_`, which keeps ids unique when several trees share a page.
+    `<id_prefix><id>` with the ids of `decision_paths` (`c` common, `s` state tree, then `t`/`e`
+    for then/else), so they are stable under edits elsewhere. The default prefix is `dt_<state>_`
+    (`decision_node_id`), which keeps ids unique when several trees share a page.
     Raises KeyError for an unknown option or state.
     """
     option = _require_option(model, option_name)
     state = option.state(state_name)
     if state is None:
         raise KeyError(f"option {option_name!r} has no state {state_name!r}")
-    prefix = f"dt_{state.name}_" if id_prefix is None else id_prefix
+    prefix = decision_node_id(state.name, "") if id_prefix is None else id_prefix
     out = [f"digraph {dot_quote('decision_' + option.name + '_' + state.name)} {{",
            f"  graph{_attrs(id='decision_graph_' + state.name, rankdir='TB', nodesep='0.3', ranksep='0.35', fontname='Helvetica', fontsize='10')};",
            f"  node{_attrs(fontname='Helvetica', fontsize='10')};",
            f"  edge{_attrs(fontname='Helvetica', fontsize='9')};"]
     nodes: list[str] = []
     edges: list[str] = []
+    decision = state_decision(option, state)
 
-    def leaf(transition: M.Transition, path: str, common: bool) -> str:
-        node = prefix + path
-        target = state if transition.stay and transition.target is None else transition.target
-        if transition.stay:
-            label, name = "stay", state.name
-        else:
-            label, name = f"goto {target.name}" if target else "goto ?", target.name if target else None
-        url = links.state_url(option.name, name) if name else None
-        nodes.append(f"  {dot_quote(node)}{_attrs(id=node, label=label, shape='ellipse', style='filled' + (',dashed' if common else ''), fillcolor='#eef6ee', URL=url)};")
-        return node
+    def leaf(record: DecisionNode) -> None:
+        node, transition, target = prefix + record.id, record.node, record.target
+        label = "stay" if transition.stay else f"goto {target.name}" if target else "goto ?"
+        url = links.state_url(option.name, target.name) if target else None
+        nodes.append(f"  {dot_quote(node)}{_attrs(id=node, label=label, shape='ellipse', style='filled' + (',dashed' if record.common else ''), fillcolor='#eef6ee', URL=url)};")
 
-    def cond(node_obj: M.IfNode, path: str, common: bool) -> str:
-        node = prefix + path
+    def cond(record: DecisionNode) -> None:
+        node, node_obj = prefix + record.id, record.node
         expression = html_escape(expression_text(node_obj.condition))
         if node_obj.description:
             label = f"<B>{html_escape(node_obj.description)}</B><BR/>{expression}"
         else:
             label = expression
-        nodes.append(f"  {dot_quote(node)}{_attrs(id=node, label_html=label, shape='box', style='rounded' + (',dashed' if common else ''))};")
-        return node
+        nodes.append(f"  {dot_quote(node)}{_attrs(id=node, label_html=label, shape='box', style='rounded' + (',dashed' if record.common else ''))};")
 
-    def edge(src: str, dst: str, label: str, common: bool) -> None:
-        edges.append(f"  {dot_quote(src)} -> {dot_quote(dst)}{_attrs(id=f'{src}__{dst}', label=label, style='dashed' if common else None)};")
+    def draw(record: DecisionNode) -> None:
+        # nodes in pre-order; the edge to a branch after the branch's own edges
+        if record.is_leaf:
+            leaf(record)
+            return
+        cond(record)
+        src = prefix + record.id
+        for branch in decision.branches(record):
+            draw(branch)
+            dst = prefix + branch.id
+            edges.append(f"  {dot_quote(src)} -> {dot_quote(dst)}{_attrs(id=f'{src}__{dst}', label='yes' if branch.branch else 'no', style='dashed' if record.common else None)};")
 
-    def walk(tree: M.DecisionTree, path: str, common: bool, tail: Callable[[str], str] | None) -> str:
-        if isinstance(tree, M.Transition):
-            return leaf(tree, path, common)
-        here = cond(tree, path, common)
-        edge(here, walk(tree.then, path + "t", common, None), "yes", common)
-        if tree.orelse is not None:
-            edge(here, walk(tree.orelse, path + "e", common, tail), "no", common)
-        elif tail is not None:
-            edge(here, tail(path + "e"), "no", common)
-        return here
-
-    def own_tree(path: str = "s") -> str:
-        if state.decision is None:
-            return leaf(M.Transition(state, True, state.span), path, False)
-        return walk(state.decision, path, False, None)
-
-    if include_common and option.common_decision is not None:
-        walk(option.common_decision, "c", True, lambda path: own_tree("s"))
-    else:
-        own_tree()
+    root = decision.root if include_common else decision.node(OWN_ROOT)
+    draw(root)
     out.extend(nodes)
     out.extend(edges)
     out.append("}")

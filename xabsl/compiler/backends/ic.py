@@ -19,6 +19,7 @@ import math
 
 from ... import diagnostics as diag
 from .. import model as m
+from ..decision_paths import StateDecision, state_decision
 from . import ic_nodes as n
 
 _DECIMAL_COMPARISON = {"==": "=", "!=": "n", "<": "<", "<=": "l", ">": ">", ">=": "g"}
@@ -165,19 +166,20 @@ class _Lowering:
         return n.Call("a", a.behavior.name, self.args(a.args))
 
     # -- decision trees (spec 6)
-    def statement(self, tree: m.DecisionTree | None, state: m.State,
-                  rest: n.Statement | None = None) -> n.Statement:
-        """The tree of `state`; an `if` without else (end of the common chain) gets `rest`."""
-        if tree is None:
-            return rest if rest is not None else n.Transition(state.name)
-        if isinstance(tree, m.Transition):
-            # `stay` (also a target-less one from the common tree) means the own state.
-            target = state if tree.stay or tree.target is None else tree.target
-            return n.Transition(target.name)
-        orelse = self.statement(tree.orelse, state, rest) if tree.orelse is not None else rest
-        if orelse is None:
-            orelse = n.Transition(state.name)
-        return n.If(self.expr(tree.condition), self.statement(tree.then, state), orelse)
+    def decision(self, decision: StateDecision) -> n.Statement:
+        """The tree of a state with the common tree in front (`decision_paths` gives its nodes in
+        pre-order: a condition is followed by its then and then its else subtree)."""
+        nodes = iter(decision.nodes)
+
+        def build() -> n.Statement:
+            node = next(nodes)
+            if node.is_leaf:
+                return n.Transition(node.target.name)
+            condition = self.expr(node.node.condition)
+            then = build()
+            return n.If(condition, then, build())
+
+        return build()
 
     def option(self, option: m.Option) -> n.OptionDef:
         heads = []
@@ -191,9 +193,7 @@ class _Lowering:
                 heads.append(n.StateHead(state.name, "s", state.synchronized or "0"))
             else:
                 heads.append(n.StateHead(state.name, "n"))
-            own = self.statement(state.decision, state)
-            decision = (self.statement(option.common_decision, state, own)
-                        if option.common_decision is not None else own)
+            decision = self.decision(state_decision(option, state))
             actions = common_actions + tuple(self.action(a) for a in state.actions)
             bodies.append(n.StateBody(state.is_target, actions, decision))
         initial = option.initial_state
