@@ -41,6 +41,7 @@ def test_agent_and_options(result):
     agent = result.model.agent("ball_chaser")
     assert agent is not None and agent.root is not None and agent.root.name == "ball_chaser"
     options_dir = AGENTS.parent / "Options"
+    assert result.model.options
     for option in result.model.options.values():
         # one option per file, file name = option name, documented
         assert option.file.resolve() == (options_dir / f"{option.name}.xabsl").resolve()
@@ -60,6 +61,7 @@ def test_only_the_profile_symbols_are_used(result):
     declared = ([s.namespace for s in result.model.input_symbols] + [s.namespace for s in result.model.output_symbols]
                 + [c.namespace for c in result.model.constants.values()]
                 + [b.namespace for b in result.model.basic_behaviors.values()])
+    assert declared
     for namespace in declared:
         assert any(d in Path(namespace.file).resolve().parents for d in profile), namespace.name
 

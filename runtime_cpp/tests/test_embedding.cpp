@@ -307,7 +307,7 @@ TEST(Threads, EnginesOnTwoThreadsAreIndependent) {
     trace::RandomHost host(table, seed, 1);  // outlives the engine
     Engine engine;
     host.registerWith(engine);
-    if (!engine.load(ic)) return;
+    ASSERT_TRUE(engine.load(ic));  // a load that fails is a failure here, not an empty trace
     for (int t = 0; t < 2000; ++t) {
       host.beginTick(t);
       engine.execute(static_cast<TimeMs>(33 * t));

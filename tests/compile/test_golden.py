@@ -67,6 +67,7 @@ def test_engine_loads(case, tmp_path):
     syms = tmp_path / "behavior.syms"
     ic.write_bytes(emit_ic(model).encode("ascii"))
     syms.write_text(emit_symtab(model))
+    assert model.agents, "a golden case without an agent loads nothing in the engine"
     for agent in model.agents:
         run = subprocess.run([str(ENGINE), "--ic", str(ic), "--syms", str(syms), "--agent", agent.name,
                               "--ticks", "50", "--summary"], capture_output=True, text=True, timeout=60)

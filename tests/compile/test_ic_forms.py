@@ -118,13 +118,13 @@ def test_boolean_conditional_is_reported():
 # Spec 1.3: Ruby 1.8's 15-digit algorithm and the shortest round-trip form agree for every
 # literal with at most 15 significant digits and a decimal exponent in [-4, 14]. Python's repr
 # is the shortest round-trip form, so it serves as an independent oracle there.
-from hypothesis import given, strategies as st  # noqa: E402
+from hypothesis import assume, given, strategies as st  # noqa: E402
 
 
 @given(st.integers(min_value=1, max_value=10**15 - 1), st.integers(min_value=1, max_value=18))
 def test_format_decimal_agrees_with_shortest_form(mantissa, scale):
     x = float(f"{mantissa}e-{scale}")
-    if x == int(x) or not (1e-4 <= x < 1e15) or len(str(mantissa).strip("0")) > 15:
-        return
+    # outside the range the statement covers: rejected (too many rejections fail the test), not passed
+    assume(x != int(x) and 1e-4 <= x < 1e15 and len(str(mantissa).strip("0")) <= 15)
     assert format_decimal(x) == repr(x)
     assert format_decimal(-x) == repr(-x)

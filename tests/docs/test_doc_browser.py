@@ -30,7 +30,9 @@ def test_option_page_svg_has_size_and_nodes_link_to_states(page, site):
     page.wait_for_function(f"location.hash === '#state-{state.name}'")
     assert page.locator(f'section[id="state-{state.name}"]').is_visible()
     # every decision-tree graph is drawn too
-    for graph in page.locator(".decision-graph svg").all():
+    graphs = page.locator(".decision-graph svg").all()
+    assert len(graphs) >= len(option.states)
+    for graph in graphs:
         assert graph.bounding_box()["height"] > 0
 
 

@@ -58,6 +58,7 @@ def test_site_has_no_dead_links(site):
 
 def test_a_page_per_option_with_one_state_node_per_state(site):
     result, out = site, site.out
+    assert result.model.options
     for option in result.model.options.values():
         html = (out / "options" / f"{option.name}.html").read_text(encoding="utf-8")
         machine = html[html.index('<section class="state-machine">'):]
@@ -98,8 +99,9 @@ def test_pages_for_agents_symbols_behaviors_sources(site):
 
 
 def test_menu_on_every_page(site):
-    out = site.out
-    for page in out.rglob("*.html"):
+    pages = list(site.out.rglob("*.html"))
+    assert len(pages) > len(site.model.options)
+    for page in pages:
         assert '<nav class="menu"' in page.read_text(encoding="utf-8"), page
 
 

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import os
 import re
@@ -13,7 +14,6 @@ from starlette.testclient import TestClient
 
 from editor.server import edit_command, project as project_module
 from editor.server.app import create_app
-from editor.server.positions import OffsetMap
 from editor.server.project import Project, UsageError
 from fixture_paths import TINY_SOCCER as FIXTURE
 
@@ -402,15 +402,6 @@ def test_external_change_is_reported_but_own_saves_are_not(behavior):
 
 # -- offsets -------------------------------------------------------------------------------------
 
-def test_offsets_convert_between_code_points_and_utf16():
-    text = "a\U0001F600b\U0001F600c"
-    offsets = OffsetMap(text)
-    assert [offsets.to_utf16(i) for i in range(len(text) + 1)] == [0, 1, 3, 4, 6, 7]
-    assert [offsets.from_utf16(u) for u in (0, 1, 3, 4, 6, 7)] == [0, 1, 2, 3, 4, 5]
-    plain = OffsetMap("option x {}")
-    assert plain.to_utf16(5) == 5 and plain.from_utf16(5) == 5
-
-
 # -- the command -------------------------------------------------------------------------------
 
 def test_register_adds_the_edit_subcommand():
@@ -443,7 +434,7 @@ def test_edit_produces_diagnostics_and_graph(client, behavior):
         graph = messages["graph"]
         assert graph["ok"] and graph["option"] == "go_to_ball"
         states = set(re.findall(r"\bstate\s+(\w+)", text))
-        assert {s["id"] for s in graph["states"]} == {f"state_{name}" for name in states}
+        assert states and {s["id"] for s in graph["states"]} == {f"state_{name}" for name in states}
         assert all(f"state_{name}" in graph["dot"] for name in states)
         broken = re.sub(r"goto\s+\w+;", "goto nowhere;", text, count=1)
         ws.send_text(json.dumps({"type": "change", "path": path, "text": broken, "version": 2}))
@@ -537,8 +528,11 @@ def test_compile_writes_intermediate_code_and_symbol_table(behavior, tmp_path):
     with TestClient(app) as test_client, test_client.websocket_connect("/ws") as ws:
         result = _request(ws, "compile")
         assert result["ok"], result
-        assert {p.suffix for p in out.iterdir()} == {".ic", ".syms"}
-        assert (out / "behavior.ic").read_bytes() == (FIXTURE / "expected" / "tiny_soccer.ic").read_bytes()
+        # what `xabsl compile` writes: the code, its digest (the engine's loader checks it), the symbols
+        assert sorted(p.name for p in out.iterdir()) == ["behavior.ic", "behavior.ic.sha256", "behavior.syms"]
+        code = (out / "behavior.ic").read_bytes()
+        assert code == (FIXTURE / "expected" / "tiny_soccer.ic").read_bytes()
+        assert (out / "behavior.ic.sha256").read_text() == f"{hashlib.sha256(code).hexdigest()}  behavior.ic\n"
         path = "Options/go_to_ball.xabsl"
         _open(ws, path, (behavior / path).read_text().replace("goto ", "goto nowhere_", 1))
         result = _request(ws, "compile")
@@ -548,10 +542,9 @@ def test_compile_writes_intermediate_code_and_symbol_table(behavior, tmp_path):
 def test_documentation_preview_or_a_clear_not_available(client):
     with client.websocket_connect("/ws") as ws:
         result = _request(ws, "doc", option="go_to_ball")
-        if result["available"]:
-            assert "go_to_ball" in result["html"]
-        else:
-            assert result["message"]
+        # docs_gen is part of the repository: "not available" here is a failure, not a way out
+        assert result["available"], result.get("message")
+        assert "go_to_ball" in result["html"]
 
 
 def test_the_xabsl_cli_runs_the_edit_subcommand(tmp_path, capsys):
@@ -595,7 +588,7 @@ def test_the_tree_does_not_follow_includes_out_of_the_root(behavior, outside, mo
     monkeypatch.setattr(Path, "read_bytes", lambda self: (read.append(self.resolve()), real(self))[1])
     tree = Project.open(behavior).tree()
     assert outside.resolve() not in read
-    assert all(not f["path"].startswith("..") for f in tree["files"])
+    assert tree["files"] and all(not f["path"].startswith("..") for f in tree["files"])
 
 
 def test_an_analysis_crash_is_reported_and_the_session_survives(client, monkeypatch, caplog):

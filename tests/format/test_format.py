@@ -252,7 +252,9 @@ def test_whitespace_is_all_that_matters():
             return pad(1 if gap else 0)
         return pad(0) + "\n" * (1 if newlines == 1 else rng.randint(2, 4)) + pad(0)
 
-    for path in sources(REPO / "examples" / "behaviors") + sources(REPO / "tests" / "golden"):
+    paths = sources(REPO / "examples" / "behaviors") + sources(REPO / "tests" / "golden")
+    assert len(paths) > 20
+    for path in paths:
         text = path.read_text()
         layout = parse_layout(SourceFile(path, text))
         pieces = sorted([t.span for t in layout.tokens] + list(layout.comments), key=lambda s: s.start)
@@ -352,8 +354,9 @@ def test_comments_anywhere_survive_and_change_no_token(path, insertions):
     for at, comment in sorted(((gaps[i % len(gaps)], c) for i, c in insertions), reverse=True):
         text = text[:at] + comment + text[at:]
     result = format_source(text)
-    if result.text is None:
-        assert any("doc" in c for _i, c in insertions)   # only a misplaced doc comment may break it
+    if result.text is None:   # only a misplaced doc comment may break it, and the message says so
+        assert any("doc" in c for _i, c in insertions)
+        assert "unexpected doc comment `/** ... */`" in [d.message for d in result.diagnostics if d.is_error]
         return
     out = result.text
     assert comments_of(out) == comments_of(text)

@@ -22,6 +22,7 @@ def _scenario(tmp_path, expect: str, name: str = "s.toml", replace: dict | None 
 
 def test_a_goal_that_falls_passes_and_the_run_stops_once_decided(tmp_path):
     result = run_scenario(_scenario(tmp_path, 'goal_by = "blue"\nball_held_by = "red"\n', replace={"pass_rate = 1.0": "pass_rate = 0.0"}))
+    assert len(result.seeds) == 2
     for seed in result.seeds:
         checks = {c.name: c for c in seed.checks}
         assert checks["goal_by blue"].passed and checks["goal_by blue"].at_s < 1.5
@@ -46,7 +47,7 @@ def test_the_ball_at_the_end_and_within_s(tmp_path):
     # After the goal the ball is put back on the centre spot for the kick-off.
     assert run_scenario(_scenario(tmp_path, "ball_in_box = [-100.0, -100.0, 100.0, 100.0]\n")).passed
     late = run_scenario(_scenario(tmp_path, 'within_s = 0.2\ngoal_by = "blue"\n'))
-    assert not late.passed
+    assert not late.passed and len(late.seeds) == 2
     assert all(s.failures()[0].detail == "not within 0.2 s" for s in late.seeds)
 
 

@@ -70,7 +70,7 @@ def test_a_full_game(capsys):
                  "--full-game", "--players", "2", "--jobs", "2", "--json"]) == 0
     result = json.loads(capsys.readouterr().out)
     assert result["full_game"] and result["seconds"] is None
-    assert all(g["sim_seconds"] > 1200 for g in result["games"])
+    assert len(result["games"]) == 2 and all(g["sim_seconds"] > 1200 for g in result["games"])
 
 
 def test_command_errors(tmp_path, capsys):
