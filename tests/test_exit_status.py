@@ -113,6 +113,7 @@ def _user_error_cases(tmp: Path) -> list[tuple[list, str]]:
         (["doc", TINY_SOCCER, "-o", REPO / "README.md"], "is not a directory"),
         (["fmt", missing], "no such file or directory"),
         (["diff", "no-such-revision", TINY_SOCCER / "agents.xabsl"], "unknown revision 'no-such-revision'"),
+        (["diff", "HEAD", TINY_SOCCER / "agents.xabsl", "--html", REPO / "README.md"], "cannot write"),
         (["run", "--ic", tmp / "missing.ic"], "cannot read"),
         (["run", "--ic", tmp / "missing.ic", "--ticks", "many"], "invalid int value: 'many'"),
         (["sim", SOCCER, "--seconds", "-1"], "--seconds must be between 0 and 36000"),

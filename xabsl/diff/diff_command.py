@@ -77,8 +77,11 @@ def run(args) -> int:
         from .html_report import write_html_report
         try:
             page = write_html_report(args.html, diff, before.model, after.model, title)
-        except (GraphvizMissing, GraphvizError, OSError) as e:
+        except (GraphvizMissing, GraphvizError) as e:
             print(f"xabsl: error: {e}", file=sys.stderr)
+            return EXIT_USAGE
+        except OSError as e:
+            print(f"xabsl: error: cannot write {args.html}: {e.strerror or e}", file=sys.stderr)
             return EXIT_USAGE
         print(f"wrote {page}", file=sys.stderr)
     return EXIT_ERRORS if diff else EXIT_OK
