@@ -178,6 +178,21 @@ def test_a_bug_in_check_is_status_70_not_1(monkeypatch, capsys):
     assert "in _check" in err   # the frames of the subcommand, down to the fault
 
 
+def test_the_message_names_a_bare_exception_and_quotes_the_command(monkeypatch, capsys, tmp_path):
+    import xabsl.compiler
+
+    def fail(*args, **kwargs):
+        raise AssertionError()
+
+    monkeypatch.setattr(xabsl.compiler, "compile_project", fail)
+    root = tmp_path / "my behavior"
+    shutil.copytree(TINY_SOCCER, root, ignore=shutil.ignore_patterns("expected"))
+    assert cli.main(["check", str(root)]) == cli.EXIT_INTERNAL_ERROR
+    assert capsys.readouterr().err == ("xabsl: internal error: AssertionError\n"
+                                       "this is a bug in xabsl; please report it, with the output of "
+                                       f"`xabsl --traceback check '{root}'`\n")
+
+
 def test_a_bug_in_the_documentation_generator_is_status_70_not_2(monkeypatch, capsys, tmp_path):
     import docs_gen
     monkeypatch.setattr(docs_gen, "generate_site", _fail)

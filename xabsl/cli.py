@@ -109,7 +109,8 @@ def report_internal_error(error: BaseException, argv: list[str], stream=None) ->
         import traceback
         traceback.print_exception(error, file=stream)
     rerun = " ".join(["xabsl"] + (["--traceback"] if "--traceback" not in argv else []) + [shlex.quote(a) for a in argv])
-    stream.write(f"xabsl: internal error: {type(error).__name__}: {error}\n"
+    what = f"{type(error).__name__}: {error}" if str(error) else type(error).__name__
+    stream.write(f"xabsl: internal error: {what}\n"
                  f"this is a bug in xabsl; please report it, with the output of `{rerun}`\n")
 
 
