@@ -124,6 +124,7 @@ TEST(State, AnEngineAdoptingTheStateOfTheSameBehaviorContinuesItsTrace) {
   b.skipTo(N);
   int ran = 0;
   for (const auto& n : a.engine.activationGraph().nodes) ran += n.kind == ActivationNode::Kind::Option;
+  ASSERT_GT(ran, 0);                               // an engine that ran nothing would adopt nothing
   EXPECT_EQ(b.engine.adoptState(a.engine), ran);   // every option of the last tick carried over
   b.setOutputs(a.out);
   for (int t = N; t < N + M; ++t) {
@@ -148,12 +149,15 @@ TEST(State, OptionAndStateTimes) {
   trace::SymbolTable table = soccerTable();
   Player a(table, "soccer", 1, 30);
   for (int t = 0; t < 200; ++t) a.tick(t);
+  int options = 0;
   for (const auto& n : a.engine.activationGraph().nodes) {
     if (n.kind != ActivationNode::Kind::Option) continue;
+    ++options;
     EXPECT_EQ(a.engine.optionTime(n.index), n.behaviorTime);
     EXPECT_EQ(a.engine.stateTime(n.index), n.stateTime);
     EXPECT_EQ(a.engine.optionActiveState(n.index), n.activeState);
   }
+  EXPECT_GT(options, 0);  // the comparisons above ran for at least the root option
 }
 
 // ------------------------------------------------------------------ worked example
