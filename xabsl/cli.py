@@ -79,7 +79,8 @@ def main(argv: list[str] | None = None) -> int:
     """Run `xabsl` with `argv` (default: the process's arguments); returns the exit status."""
     argv = sys.argv[1:] if argv is None else list(argv)
     try:
-        parser = build_parser(next((a for a in argv if not a.startswith("-")), None))
+        at = _subcommand_at(argv)
+        parser = build_parser(argv[at] if at < len(argv) else None)
         args = parser.parse_args(argv)
         if not getattr(args, "handler", None):
             parser.print_help(sys.stderr)
@@ -95,10 +96,14 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_INTERNAL_ERROR
 
 
+def _subcommand_at(argv: list[str]) -> int:
+    """The index of the subcommand's name: the first argument that is no option (or len(argv))."""
+    return next((i for i, a in enumerate(argv) if not a.startswith("-")), len(argv))
+
+
 def traceback_wanted(argv: list[str]) -> bool:
     """Whether `--traceback` (before the subcommand) or XABSL_TRACEBACK=1 asks for tracebacks."""
-    command = next((i for i, a in enumerate(argv) if not a.startswith("-")), len(argv))
-    return "--traceback" in argv[:command] or os.environ.get(TRACEBACK_ENV, "") not in ("", "0")
+    return "--traceback" in argv[:_subcommand_at(argv)] or os.environ.get(TRACEBACK_ENV, "") not in ("", "0")
 
 
 def report_internal_error(error: BaseException, argv: list[str], stream=None) -> None:
