@@ -132,6 +132,7 @@ MESSAGES: dict[str, dict[str, Field]] = {
     "agents": {},
     "ping": {},
     # refactorings (refactor.Plans): each answers with edits for the browser to apply
+    "rename_target": _POSITION,
     "rename": {**_POSITION, "name": (_string, REQUIRED)},
     "add_state": {"path": (_string, REQUIRED), "name": (_string, REQUIRED)},
     "add_transition": {"path": (_string, REQUIRED), "source": (_string, REQUIRED), "target": (_string, REQUIRED)},

@@ -75,10 +75,8 @@ class Plans:
                                "after": after.strip()})
         return result
 
-    def rename(self, path: Path, utf16_offset: int, new_name: str) -> dict:
-        """The plan to rename what is named at the position (the compiler's rename planner):
-        every edit, and the file rename of an option or namespace that lives in `<name>.xabsl`
-        (with the includes that name that file)."""
+    def _rename_target(self, path: Path, utf16_offset: int):
+        """(analysis, code-point offset, the declaration named there), or the refusal."""
         analysis = self.session.analysis
         if analysis is None:
             raise RefactorError("no analysis yet")
@@ -86,6 +84,19 @@ class Plans:
         target = analysis.target_at(path, offset)
         if target is None:
             raise RefactorError("nothing to rename here")
+        return analysis, offset, target
+
+    def rename_target(self, path: Path, utf16_offset: int) -> dict:
+        """What F2 at the position renames: the current name and the kind of the declaration
+        named there (by itself or by a reference), for the rename box."""
+        _, _, target = self._rename_target(path, utf16_offset)
+        return {"name": target.name, "kind": kind_of(target)}
+
+    def rename(self, path: Path, utf16_offset: int, new_name: str) -> dict:
+        """The plan to rename what is named at the position (the compiler's rename planner):
+        every edit, and the file rename of an option or namespace that lives in `<name>.xabsl`
+        (with the includes that name that file)."""
+        analysis, offset, target = self._rename_target(path, utf16_offset)
         kind = kind_of(target)
         if new_name == target.name:
             raise RefactorError(f"the {kind} is already called `{new_name}`")

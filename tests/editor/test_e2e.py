@@ -339,6 +339,19 @@ def test_f2_renames_a_state_everywhere_in_the_option(ide_page):
     wait_for_graph(page, old)
     uses = len(re.findall(rf"\bgoto\s+{re.escape(old)}\b", text))
     assert uses >= 1
+    # F2 on a keyword: the server finds nothing to rename there, and no box opens
+    set_cursor(page, re.search(r"\bdecision\b", text).start() + 2)
+    page.keyboard.press("F2")
+    page.wait_for_function("() => document.querySelector('#notice').textContent.includes('nothing to rename here')")
+    assert page.locator(".inline-box").count() == 0
+    # on a `goto` of the state: the box names the state the server found there (not a word guessed)
+    set_cursor(page, re.search(rf"\bgoto\s+{re.escape(old)}\b", text).end() - 1)
+    page.keyboard.press("F2")
+    page.wait_for_selector(".inline-box .box-input")
+    assert page.locator(".inline-box .box-title").inner_text() == f"Rename state {old}"
+    assert page.input_value(".inline-box .box-input") == old
+    page.keyboard.press("Escape")
+    page.wait_for_selector(".inline-box", state="detached")
     set_cursor(page, re.search(rf"\bstate\s+{re.escape(old)}\b", text).end() - 1)
     page.keyboard.press("F2")
     rename_in_box(page, "renamed_state")

@@ -354,14 +354,8 @@ function rename() {
   const path = pane.path;
   if (!path) return;
   const offset = pane.cursor;
-  const line = pane.view.state.doc.lineAt(offset);
-  let start = offset - line.from, end = start;
-  while (start > 0 && /[\w.@]/.test(line.text[start - 1])) start--;
-  while (end < line.text.length && /[\w.]/.test(line.text[end])) end++;
-  const word = line.text.slice(start, end).replace(/^@/, "");
-  if (!word) return;
   const coords = pane.view.coordsAtPos(offset);
-  refactorings.rename(path, offset, word, coords ? { left: coords.left, top: coords.bottom + 4 } : undefined);
+  refactorings.rename(path, offset, coords ? { left: coords.left, top: coords.bottom + 4 } : undefined);
 }
 
 /**

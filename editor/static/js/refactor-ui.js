@@ -160,10 +160,24 @@ export class Refactorings {
     await this.deps.openFile(to);
   }
 
-  /** F2: rename what the cursor is on, everywhere. @param {string} path @param {number} offset @param {string} name @param {{left: number, top: number}} [anchor] */
-  rename(path, offset, name, anchor) {
+  /**
+   * F2: rename what the cursor is on, everywhere. The server says what is named at `offset` (the
+   * declaration's current name and kind) or that nothing can be renamed there.
+   * @param {string} path @param {number} offset @param {{left: number, top: number}} [anchor]
+   */
+  async rename(path, offset, anchor) {
+    /** @type {{name: string, kind: string}} */
+    let target;
+    try {
+      this.deps.flush();
+      target = await this.deps.request("rename_target", { path, offset });
+    } catch (error) {
+      this.deps.notice(/** @type {Error} */ (error).message);
+      return;
+    }
+    const { name, kind } = target;
     this.box.open({
-      title: `Rename ${name}`, value: name, anchor,
+      title: `Rename ${kind} ${name}`, value: name, anchor,
       plan: (value) => this._plan("rename", { path, offset, name: value }),
       apply: async (plan) => {
         const applied = await this.applyEdits(plan.edits);
