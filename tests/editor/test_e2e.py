@@ -429,3 +429,50 @@ def test_breadcrumbs_follow_the_cursor_and_find_marks_graph_nodes(ide_page):
     assert page.locator(f'#option-graph g.node.found[id="state_{last}"]').count() == 1
     page.fill("#graph-find", "")
     assert page.locator("#option-graph g.node.found").count() == 0
+
+
+def test_compile_on_save_is_remembered_and_compiles_once_all_is_saved(ide_page, behavior_copy):
+    """The switch survives a reload; a save then compiles, unless another file is unsaved; a
+    compile saves every file first without those saves compiling again."""
+    page = ide_page
+    compiles = []
+    page.on("websocket", lambda ws: ws.on("framesent", lambda frame: compiles.append(frame)
+                                          if '"type":"compile"' in frame.replace(" ", "") else None))
+    open_file(page, OPTION_FILE)
+    wait_for_graph(page, states_of(editor_text(page))[0])
+    page.check("#compile-on-save")
+    page.reload()
+    page.wait_for_selector("body[data-ready=true]", timeout=15000)
+    assert page.is_checked("#compile-on-save")
+    wait_for_graph(page, states_of(editor_text(page))[0])
+    output = "() => window.xabslIde.store.getState().output"
+    # two files edited: saving one of them does not compile
+    open_file(page, "agents.xabsl")
+    set_cursor(page, 0)
+    page.keyboard.type("// edited\n")
+    open_file(page, OPTION_FILE)
+    set_cursor(page, 0)
+    page.keyboard.type("// edited\n")
+    page.keyboard.press("Control+s")
+    page.wait_for_function("() => document.querySelector('#notice').textContent.includes('compile on save skipped')")
+    assert compiles == [] and page.evaluate(output)["ok"] is None
+    # saving the other one compiles
+    open_file(page, "agents.xabsl")
+    page.keyboard.press("Control+s")
+    page.wait_for_function(f"() => ({output})().ok === true", timeout=30000)
+    assert len(compiles) == 1
+    assert any(p.endswith(".ic") for p in page.evaluate(output)["written"])
+    assert (behavior_copy / "build" / "behavior.ic").is_file()
+    # Ctrl+B with an unsaved file: its save is part of the compile and starts none of its own
+    set_cursor(page, 0)
+    page.keyboard.type("// again\n")
+    page.keyboard.press("Control+b")
+    page.wait_for_selector('.tab[data-path="agents.xabsl"]:not(.dirty)')
+    for _ in range(100):
+        if len(compiles) == 2:
+            break
+        page.wait_for_timeout(100)
+    page.wait_for_function(f"() => ({output})().ok === true")
+    page.wait_for_timeout(500)
+    assert len(compiles) == 2
+    assert (behavior_copy / "agents.xabsl").read_text().startswith("// again\n// edited\n")
