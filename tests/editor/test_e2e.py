@@ -268,6 +268,48 @@ def test_decision_view_shows_the_tree_of_the_state_under_the_cursor(ide_page):
     assert "goto" in labels or "stay" in labels
 
 
+def cursor(page) -> int:
+    return page.evaluate("() => window.xabslIde.pane.cursor")
+
+
+def test_clicks_on_the_decision_tree_show_the_source_of_conditions_and_leaves(ide_page):
+    """A condition shows its expression, a leaf its goto, a shift+click on a leaf the state it
+    selects; the server's node map says what each node is."""
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    text = editor_text(page)
+    wait_for_graph(page, "approach")
+    page.click("button[data-view=decision]")
+    set_cursor(page, re.search(r"\bstate\s+approach\b", text).end())
+    page.wait_for_selector('#decision-graph g.node[id="dt_approach_st"]')
+    nodes = page.evaluate("() => window.xabslIde.store.getState().graph.nodeMap")
+    assert nodes["dt_approach_s"]["kind"] == "condition" and nodes["dt_approach_st"]["kind"] == "leaf"
+    leaf = nodes["dt_approach_st"]["decision"]
+    assert (leaf["leaf_index"], leaf["target"], leaf["target_node"]) == (0, "arrived", "state_arrived")
+    assert nodes["state_arrived"]["kind"] == "state"
+    own = text.index("initial state approach")
+    page.click('#decision-graph g.node[id="dt_approach_s"]')
+    condition = text.index("ball.distance < @distance + 50", own)
+    page.wait_for_function("o => window.xabslIde.pane.cursor === o", arg=condition)
+    set_cursor(page, 0)
+    page.click('#decision-graph g.node[id="dt_approach_st"]')
+    page.wait_for_function("o => window.xabslIde.pane.cursor === o", arg=text.index("goto arrived", own))
+    page.click('#decision-graph g.node[id="dt_approach_se"]')
+    page.wait_for_function("o => window.xabslIde.pane.cursor === o", arg=text.index("stay", own))
+    page.click('#decision-graph g.node[id="dt_approach_st"]', modifiers=["Shift"])
+    page.wait_for_function("o => window.xabslIde.pane.cursor === o", arg=text.index("target state arrived"))
+
+
+def test_a_click_on_any_state_shows_the_common_decision(ide_page):
+    page = ide_page
+    open_file(page, "Options/head_control.xabsl")
+    text = editor_text(page)
+    page.wait_for_selector('#option-graph g.node[id="common_decision"]', timeout=10000)
+    page.click('#option-graph g.node[id="common_decision"]')
+    start = text.index("/** the body options want to see the field ahead */")   # the tree, from its first if's doc comment
+    page.wait_for_function("o => window.xabslIde.pane.cursor === o", arg=start)
+
+
 def test_alt_left_goes_back_after_go_to_definition(ide_page):
     page = ide_page
     open_file(page, OPTION_FILE)

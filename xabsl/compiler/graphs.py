@@ -23,8 +23,10 @@ from __future__ import annotations
 import re
 import textwrap
 from dataclasses import dataclass
+from enum import Enum
 from typing import Callable, Iterable, Iterator
 
+from ..source import Span
 from . import model as M
 from .decision_paths import OWN_ROOT, DecisionNode, state_decision
 
@@ -33,6 +35,7 @@ __all__ = [
     "COMMON_NODE_ID", "decision_tree_dot", "decision_node_id", "agent_tree_dot",
     "call_graph_dot", "reachable_options", "render_svg", "render_svgs", "expression_text", "dot_quote", "html_escape",
     "state_node_id", "option_node_id", "behavior_node_id", "agent_node_id",
+    "GraphNodeKind", "GraphNode", "option_graph_nodes", "decision_tree_nodes", "call_graph_nodes",
 ]
 
 
@@ -463,25 +466,108 @@ def decision_tree_dot(model: M.Model, option_name: str, state_name: str, *, link
     return "\n".join(out) + "\n"
 
 
+# ---- what the nodes stand for -------------------------------------------------------------------
+
+class GraphNodeKind(Enum):
+    STATE = "state"
+    COMMON_DECISION = "common_decision"   # the "any state" node of an option graph
+    OPTION = "option"
+    BEHAVIOR = "behavior"
+    AGENT = "agent"
+    CONDITION = "condition"               # a decision-tree `if`
+    LEAF = "leaf"                         # a decision-tree `goto` / `stay`
+
+
+@dataclass(frozen=True)
+class GraphNode:
+    """What a graph node stands for: its `kind`, the `name` of the state, option, basic behavior or
+    agent (for decision-tree nodes: the state whose tree it is), the `span` a click on it shows (a
+    state's declaration, a callee's name, a condition's expression, a `goto` / `stay`), and for
+    decision-tree nodes the `decision_paths` record."""
+    kind: GraphNodeKind
+    name: str
+    span: Span | None
+    decision: DecisionNode | None = None
+
+
+def option_graph_nodes(model: M.Model, option_name: str) -> dict[str, GraphNode]:
+    """The nodes `option_graph` can draw for the option, by node id: its states, the common
+    decision's "any state" and the options and basic behaviors its states call. KeyError for an
+    unknown option."""
+    option = _require_option(model, option_name)
+    nodes = {state_node_id(s.name): GraphNode(GraphNodeKind.STATE, s.name, s.span) for s in option.states}
+    if option.common_decision is not None:
+        nodes[COMMON_NODE_ID] = GraphNode(GraphNodeKind.COMMON_DECISION, option.name, option.common_decision.span)
+    for call in option.calls():
+        if isinstance(call, M.OptionCall):
+            callee = model.options.get(call.option.name)
+            nodes[option_node_id(call.option.name)] = GraphNode(
+                GraphNodeKind.OPTION, call.option.name, callee.name_span if callee is not None else None)
+        else:
+            nodes[behavior_node_id(call.behavior.name)] = GraphNode(
+                GraphNodeKind.BEHAVIOR, call.behavior.name, call.behavior.name_span)
+    return nodes
+
+
+def decision_tree_nodes(model: M.Model, option_name: str, state_name: str, *,
+                        id_prefix: str | None = None) -> dict[str, GraphNode]:
+    """The nodes of `decision_tree_dot` (same arguments), by node id. KeyError for an unknown option
+    or state."""
+    option = _require_option(model, option_name)
+    state = option.state(state_name)
+    if state is None:
+        raise KeyError(f"option {option_name!r} has no state {state_name!r}")
+    prefix = decision_node_id(state.name, "") if id_prefix is None else id_prefix
+    nodes = {}
+    for record in state_decision(option, state).nodes:
+        if record.is_leaf:
+            nodes[prefix + record.id] = GraphNode(GraphNodeKind.LEAF, state.name, record.span, record)
+        else:
+            nodes[prefix + record.id] = GraphNode(GraphNodeKind.CONDITION, state.name, record.node.condition.span,
+                                                  record)
+    return nodes
+
+
+def call_graph_nodes(model: M.Model) -> dict[str, GraphNode]:
+    """The nodes the agent tree and the call graph can draw, by node id: agents, options, basic
+    behaviors, each at its name."""
+    nodes = {agent_node_id(a.name): GraphNode(GraphNodeKind.AGENT, a.name, a.name_span) for a in model.agents}
+    nodes.update((option_node_id(o.name), GraphNode(GraphNodeKind.OPTION, o.name, o.name_span))
+                 for o in model.options.values())
+    nodes.update((behavior_node_id(b.name), GraphNode(GraphNodeKind.BEHAVIOR, b.name, b.name_span))
+                 for b in model.basic_behaviors.values())
+    return nodes
+
+
 # ---- agent tree and call graph -------------------------------------------------------------------
 
-def _reachable(model: M.Model, root: M.OptionHeader) -> list[M.Option]:
+def _callees(option: M.Option) -> list[M.Option | M.BasicBehavior]:
+    """Options and basic behaviors an option calls, in order of first call."""
+    result: list = []
+    for call in option.calls():
+        target = call.option if isinstance(call, M.OptionCall) else call.behavior
+        if all(t is not target for t in result):
+            result.append(target)
+    return result
+
+
+def _reachable(root: M.Option) -> list[M.Option]:
     """Options reachable from `root`, depth-first in call order (cycles tolerated)."""
     seen: list[M.Option] = []
-    stack = [model.option_of(root)]
+    stack = [root]
     while stack:
         option = stack.pop()
         if any(o is option for o in seen):
             continue
         seen.append(option)
-        stack.extend(reversed([c for c in model.callees(option) if isinstance(c, M.Option)]))
+        stack.extend(reversed([c for c in _callees(option) if isinstance(c, M.Option)]))
     return seen
 
 
-def reachable_options(model: M.Model, root: M.OptionHeader) -> list[M.Option]:
-    """The options reachable from the root option `root` names through calls (root first,
-    depth-first in call order), as the agent tree shows them."""
-    return _reachable(model, root)
+def reachable_options(root: M.Option) -> list[M.Option]:
+    """The options reachable from `root` through calls (root first, depth-first in call order),
+    as the agent tree shows them."""
+    return _reachable(root)
 
 
 def _option_node(option: M.Option, links: Links, **extra: str | None) -> str:
@@ -512,9 +598,9 @@ def _call_graph(model: M.Model, graph_name: str, agents: Iterable[M.Agent], opti
     callees: set[int] = set()
     if focus is not None:
         for option in model.options.values():
-            if any(c is focus for c in model.callees(option)):
+            if any(c is focus for c in _callees(option)):
                 callers.add(id(option))
-        callees = {id(c) for c in model.callees(focus)}
+        callees = {id(c) for c in _callees(focus)}
     agents = list(agents)
     for agent in agents:
         out.append(_agent_node(agent, links))
@@ -532,11 +618,11 @@ def _call_graph(model: M.Model, graph_name: str, agents: Iterable[M.Agent], opti
     behavior_nodes: list[M.BasicBehavior] = []
     edges: list[str] = []
     for agent in agents:
-        if agent.root is not None and id(model.option_of(agent.root)) in listed:
+        if agent.root is not None and id(agent.root) in listed:
             edges.append(f"  {dot_quote(agent_node_id(agent.name))} -> {dot_quote(option_node_id(agent.root.name))}"
                          f"{_attrs(id=f'root_{agent.name}', style='bold')};")
     for option in options:
-        for callee in model.callees(option):
+        for callee in _callees(option):
             if isinstance(callee, M.Option):
                 if id(callee) not in listed:
                     continue
@@ -566,7 +652,7 @@ def agent_tree_dot(model: M.Model, agent_name: str, *, links: Links = NO_LINKS,
     agent = model.agent(agent_name)
     if agent is None:
         raise KeyError(f"no agent named {agent_name!r}")
-    options = _reachable(model, agent.root) if agent.root is not None else []
+    options = _reachable(agent.root) if agent.root is not None else []
     return _call_graph(model, "agent_tree_" + agent.name, [agent], options, links, behaviors, None)
 
 
@@ -574,14 +660,14 @@ def _within(model: M.Model, focus: M.Option, depth: int) -> set[int]:
     """Ids of the options at most `depth` calls away from `focus`, as caller or callee."""
     callers: dict[int, list[M.Option]] = {}
     for option in model.options.values():
-        for callee in model.callees(option):
+        for callee in _callees(option):
             callers.setdefault(id(callee), []).append(option)
     seen = {id(focus)}
     frontier = [focus]
     for _ in range(depth):
         step = []
         for option in frontier:
-            neighbours = [c for c in model.callees(option) if isinstance(c, M.Option)] + callers.get(id(option), [])
+            neighbours = [c for c in _callees(option) if isinstance(c, M.Option)] + callers.get(id(option), [])
             for n in neighbours:
                 if id(n) not in seen:
                     seen.add(id(n))
@@ -611,11 +697,11 @@ def call_graph_dot(model: M.Model, agent_name: str | None = None, focus_option: 
         if agent is None:
             raise KeyError(f"no agent named {agent_name!r}")
         agents = [agent]
-        options = _reachable(model, agent.root) if agent.root is not None else []
+        options = _reachable(agent.root) if agent.root is not None else []
     if focus is not None and depth is not None:
         near = _within(model, focus, depth)
         options = [o for o in options if id(o) in near]
-        agents = [a for a in agents if a.root is not None and id(model.option_of(a.root)) in near]
+        agents = [a for a in agents if a.root is not None and id(a.root) in near]
     return _call_graph(model, "call_graph", agents, options, links, behaviors, focus)
 
 

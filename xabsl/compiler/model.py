@@ -7,11 +7,7 @@ carries the `Span` of its source. The Model is source-faithful: canonical forms 
 intermediate code (folded literals, flattened `&&`) are the business of the back ends.
 
 Consumers (back ends, docs, editor, runtime tools) read the Model and never the syntax tree.
-Objects are plain dataclasses that are never changed once the Model is handed out: an edit gives a
-new Model that shares what the edit did not touch (`xabsl.compiler.pipeline`). So that an edit
-inside one option leaves its callers untouched, calls, agents and references hold the option's
-`OptionHeader` (name, parameters, file), and the body is the `Option` of the Model at hand:
-`model.option_of(call)`, `model.callees(option)`.
+Objects are plain dataclasses that are not changed after analysis.
 """
 from __future__ import annotations
 
@@ -422,7 +418,7 @@ class Assign:
 
 @dataclass(eq=False)
 class OptionCall:
-    option: "OptionHeader"         # the callee; its body is `model.option_of(call)`
+    option: "Option"
     args: list[Argument]
     span: Span
 
@@ -452,39 +448,16 @@ class State(_Declaration):
 
 
 @dataclass(eq=False, repr=False)
-class OptionHeader(_Declaration):
-    """What an option shows its callers: name, parameters, file. Calls, agent roots and
-    references hold it; an edit inside the option's body keeps it, so they stay valid."""
-    name: str
-    params: list[Parameter]
-    file: Path
-    name_span: Span
-
-
-@dataclass(eq=False, repr=False)
 class Option(_Declaration):
-    header: OptionHeader
+    name: str
     description: str
+    params: list[Parameter]
     states: list[State]
     common_decision: DecisionTree | None
     common_action: list[Action]
+    file: Path
     span: Span
-
-    @property
-    def name(self) -> str:
-        return self.header.name
-
-    @property
-    def params(self) -> list[Parameter]:
-        return self.header.params
-
-    @property
-    def file(self) -> Path:
-        return self.header.file
-
-    @property
-    def name_span(self) -> Span:
-        return self.header.name_span
+    name_span: Span
 
     @property
     def initial_state(self) -> State | None:
@@ -511,7 +484,7 @@ class Option(_Declaration):
 class Agent(_Declaration):
     name: str
     title: str
-    root: OptionHeader | None      # the root option's body is `model.option_of(agent.root)`
+    root: Option | None
     description: str
     span: Span
     name_span: Span
@@ -538,20 +511,6 @@ class Model(_Declaration):
 
     def agent(self, name: str) -> Agent | None:
         return next((a for a in self.agents if a.name == name), None)
-
-    def option_of(self, ref: "OptionHeader | OptionCall | Option") -> Option:
-        """The option of this Model that a call, an agent root or a header names."""
-        header = ref.option if isinstance(ref, OptionCall) else ref
-        return self.options[header.name]
-
-    def callees(self, option: Option) -> "list[Option | BasicBehavior]":
-        """Options and basic behaviors `option` calls, in order of first call."""
-        result: list = []
-        for call in option.calls():
-            target = self.options.get(call.option.name) if isinstance(call, OptionCall) else call.behavior
-            if target is not None and all(t is not target for t in result):
-                result.append(target)
-        return result
 
     @property
     def internal_enumerations(self) -> list[Enumeration]:

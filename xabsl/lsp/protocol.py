@@ -17,7 +17,7 @@ from lsprotocol import types as T
 from pygls.exceptions import JsonRpcException, JsonRpcInternalError
 from pygls.protocol import LanguageServerProtocol
 
-from ..lang.rename import RenameRefused
+from ..compiler.rename import RenameRefused
 
 logger = logging.getLogger(__name__)
 

@@ -11,9 +11,8 @@ import re
 from lsprotocol import types as T
 
 from ..compiler import model as M
-from ..lang.completion import open_call
-from ..lang.hover import signature
-from ..lang.queries import Queries
+from ..compiler.completion import open_call
+from ..compiler.workspace import Analysis, signature
 
 _BLANKED = re.compile(r'/\*.*?(?:\*/|\Z)|//[^\n]*|"[^"\n]*"?', re.S)
 _NAMED = re.compile(r"\s*([A-Za-z_][A-Za-z0-9_.]*)\s*=(?!=)")
@@ -47,7 +46,7 @@ def _callee(model: M.Model, name: str):
             or next((s for s in model.input_symbols if s.name == name and s.params), None))
 
 
-def signature_help(analysis: Queries, text: str, offset: int) -> T.SignatureHelp | None:
+def signature_help(analysis: Analysis, text: str, offset: int) -> T.SignatureHelp | None:
     code = _BLANKED.sub(lambda m: " " * len(m.group()), text[:offset])
     call = _open_call(code)
     if call is None:

@@ -111,7 +111,7 @@ export class GraphView {
   /**
    * @param {HTMLElement} container  where the SVG goes
    * @param {HTMLElement} banner  the message line above it
-   * @param {{onNode: (id: string, title: string, node: Element) => void}} handlers
+   * @param {{onNode: (id: string, title: string, node: Element, event: MouseEvent) => void}} handlers
    */
   constructor(container, banner, handlers) {
     this.container = container;
@@ -138,7 +138,7 @@ export class GraphView {
       const node = target.closest?.("g.node");
       if (!node) return;
       const title = node.querySelector("title")?.textContent ?? "";
-      handlers.onNode(node.id, title, node);
+      handlers.onNode(node.id, title, node, event);
     });
   }
 

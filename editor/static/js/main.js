@@ -15,26 +15,34 @@ import { h } from "./dom.js";
 import { installFormatCommand } from "./format-command.js";
 import { GraphOptions } from "./graph-options.js";
 import { InlineBox, Refactorings } from "./refactor-ui.js";
-import { EditSender } from "./edit-sender.js";
+
+// When buffers go to the analysis: the first keystroke after a pause of IDLE_MS at once, later
+// ones of a burst in the next task (edits of one task go together). No fixed wait: the server
+// analyses only the newest text when edits arrive faster than it works (and does not send results
+// that newer input overtook), and the graph worker lays out only the newest graph, so bursts of
+// typing coalesce by themselves; a wait would only delay the last key of a burst.
+const EDIT_DEBOUNCE_MS = 0;
+const IDLE_MS = 250;
+/** @type {Map<string, number>} when the buffer of a path was last sent (performance.now) */
+const lastSent = new Map();
 
 /** @param {string} id */
 const $ = (id) => /** @type {HTMLElement} */ (document.getElementById(id));
 
 const store = createStore(reduce, initialState);
-const drafts = new Drafts();
-const sender = new EditSender(sendChange);
-
-/** The document version of an open file (1 when opened, one more with every edit). @param {string} path */
-function versionOf(path) {
-  return store.getState().tabs.find((t) => t.path === path)?.version ?? 1;
-}
+/** @type {Drafts} */
+let drafts;
+/** @type {Record<string, number>} document version per path */
+const versions = {};
+/** @type {Map<string, number>} pending debounced sends */
+const sendTimers = new Map();
 
 const channel = new Channel({
   onStatus: (status) => store.dispatch({ type: "connection", status }),
   onOpen: () => {
     for (const tab of store.getState().tabs) {
       const text = pane.text(tab.path);
-      if (text != null) channel.send({ type: "open", path: tab.path, text, version: tab.version });
+      if (text != null) channel.send({ type: "open", path: tab.path, text, version: versions[tab.path] ?? 1 });
     }
     sendFocus();
   },
@@ -43,8 +51,7 @@ const channel = new Channel({
     if (message.type === "analysis") {
       store.dispatch({ type: "analysis", diagnostics: message.diagnostics, versions: message.versions,
         options: message.options, nodes: message.nodes, files: message.files, available: message.available });
-      pane.setDiagnostics(message.diagnostics, message.versions,
-        Object.fromEntries(store.getState().tabs.map((t) => [t.path, t.version])));
+      pane.setDiagnostics(message.diagnostics, message.versions, versions);
       if (!store.getState().agents.length) {
         channel.request("agents").then((agents) => store.dispatch({ type: "agents", agents })).catch(() => {});
       }
@@ -62,7 +69,7 @@ const channel = new Channel({
 /** @type {import("./language-features.js").Services} */
 const services = {
   path: () => pane.path,
-  flush: () => { if (pane.path && sender.pending(pane.path)) sender.flush(pane.path); },
+  flush: () => { if (pane.path && sendTimers.has(pane.path)) flushChange(pane.path); },
   request: (type, payload) => channel.request(type, payload),
   goTo: (span) => jump({ path: span.path, from: span.from, line: span.line, col: span.col }),
   showReferences: (spans) => store.dispatch({ type: "references", references: spans }),
@@ -72,11 +79,14 @@ const services = {
 const pane = new EditorPane($("editor"), {
   services,
   onEdit: (path, text, dirty) => {
-    store.dispatch({ type: "edited", path, dirty, version: versionOf(path) + 1 });
+    versions[path] = (versions[path] ?? 1) + 1;
+    store.dispatch({ type: "edited", path, dirty, version: versions[path] });
     const tab = store.getState().tabs.find((t) => t.path === path);
     if (dirty) drafts.save(path, { text, baseSha: tab?.baseSha ?? null, encoding: tab?.encoding ?? "utf-8" });
     else drafts.clear(path);
-    sender.edited(path);
+    clearTimeout(sendTimers.get(path));
+    if (!sendTimers.has(path) && performance.now() - (lastSent.get(path) ?? -Infinity) > IDLE_MS) flushChange(path);
+    else sendTimers.set(path, window.setTimeout(() => flushChange(path), EDIT_DEBOUNCE_MS));
   },
   onCursor: (path, offset) => {
     const graph = store.getState().graph;
@@ -88,7 +98,7 @@ const pane = new EditorPane($("editor"), {
 
 const optionGraph = new GraphView($("option-graph"), $("graph-banner"), { onNode: (id, title) => onStateNode(id, title) });
 const callGraph = new GraphView($("call-graph"), $("call-banner"), { onNode: (id, title) => onOptionNode(id, title) });
-const decisionGraph = new GraphView($("decision-graph"), $("decision-banner"), { onNode: (id, title, node) => onDecisionNode(node) });
+const decisionGraph = new GraphView($("decision-graph"), $("decision-banner"), { onNode: (id, title, node, event) => onDecisionNode(id, event) });
 const graphOptions = new GraphOptions($("labels"), () => sendFocus());
 /** @type {number|undefined} */
 let focusTimer;
@@ -103,10 +113,13 @@ function sendFocus() {
     ...graphOptions.fields() });
 }
 
-/** Send the buffer of `path` (EditSender decides when). @param {string} path */
-function sendChange(path) {
+/** Send the buffer of `path` now (cancelling its debounce). @param {string} path */
+function flushChange(path) {
+  clearTimeout(sendTimers.get(path));
+  sendTimers.delete(path);
   const text = pane.text(path);
-  if (text != null) channel.send({ type: "change", path, text, version: versionOf(path) });
+  if (text != null) channel.send({ type: "change", path, text, version: versions[path] ?? 1 });
+  lastSent.set(path, performance.now());
   // Timing marks of one edit's way to the graph (read by bench/editor_latency.py); the previous
   // edit's marks go, so they do not pile up.
   performance.clearMarks();
@@ -145,6 +158,7 @@ async function openFile(path, show = true) {
   const restored = !!draft && draft.text !== disk.text;
   const text = restored ? /** @type {any} */ (draft).text : disk.text;
   if (draft && !restored) drafts.clear(path);
+  versions[path] = 1;
   pane.open(path, text, disk.text);
   store.dispatch({ type: "tab-opened", path, dirty: restored, sha: content.sha256, encoding: content.encoding,
     eol: disk.eol, version: 1 });
@@ -198,7 +212,7 @@ async function save(path, force = false) {
     }
     if (!stillDirty) drafts.clear(path);
     window.dispatchEvent(new CustomEvent("xabsl:saved", { detail: { path } }));   // the run view reloads
-    if (store.getState().compileOnSave && !store.getState().compiling) {
+    if (compileOnSave && !compiling) {
       const others = store.getState().tabs.filter((t) => t.dirty && t.path !== path);
       if (others.length) store.dispatch({ type: "notice", text: `compile on save skipped: ${others.length} other file(s) unsaved` });
       else compile();
@@ -251,7 +265,7 @@ async function reloadFromDisk(path) {
   drafts.clear(path);
   store.dispatch({ type: "saved", path, sha: content.sha256, encoding: content.encoding, eol: disk.eol, dirty: false });
   store.dispatch({ type: "notice", text: `reloaded ${path}` });
-  sender.flush(path);
+  flushChange(path);
 }
 
 // -- navigation -------------------------------------------------------------------------------
@@ -280,13 +294,26 @@ async function navigate(direction) {
   await jump({ path: target.path, from: target.offset }, false);
 }
 
-/** A click on a state of the option graph. @param {string} id @param {string} title */
+/**
+ * What the graph node `id` stands for: the server's node map of the graphs shown (kind, name, the
+ * span a click shows, and for decision-tree nodes the decision record). @param {string} id
+ */
+function graphNode(id) {
+  return store.getState().graph.nodeMap[id];
+}
+
+/**
+ * A click on a node of the option graph: a state shows its declaration (while "+ Transition"
+ * picks, it is the transition's source or target), "any state" the common decision, a called
+ * option or basic behavior its definition. @param {string} id @param {string} title
+ */
 function onStateNode(id, title) {
   const { graph } = store.getState();
-  if (!graph.path) return;
-  if (id.startsWith("option_") || id.startsWith("behavior_")) { onOptionNode(id, title); return; }
-  if (pickingTransition && id.startsWith("state_")) {
-    const name = id.slice("state_".length);
+  const node = graphNode(id);
+  if (!graph.path || !node) return;
+  if (node.kind === "option" || node.kind === "behavior") { onOptionNode(id, title); return; }
+  if (pickingTransition && node.kind === "state") {
+    const name = node.name;
     if (!pickingTransition.source) {
       pickingTransition.source = name;
       transitionBanner(`transition from ${name}: now click its target state (Esc cancels)`);
@@ -298,25 +325,24 @@ function onStateNode(id, title) {
     refactorings.addTransition(graph.path, source, name);
     return;
   }
-  const state = graph.states.find((s) => s.id === id) ?? graph.states.find((s) => s.name === title);
-  if (state?.span) { jump(state.span); return; }
-  const name = id.startsWith("state_") ? id.slice("state_".length) : title;
-  const text = pane.text(graph.path) ?? "";
-  const match = new RegExp(`\\bstate\\s+${name.replace(/[.]/g, "\\.")}\\b`).exec(text);
-  if (match) jump({ path: graph.path, from: match.index + match[0].length - name.length });
+  if (node.span) jump(node.span);
 }
 
-/** A click on a leaf of the decision tree ("goto X" / "stay") jumps to that state. @param {Element} node */
-function onDecisionNode(node) {
-  const label = [...node.querySelectorAll("text")].map((t) => t.textContent).join(" ").trim();
-  const target = /^goto\s+(\S+)/.exec(label)?.[1] ?? (label === "stay" ? store.getState().graph.decisionState : null);
-  if (target) onStateNode(`state_${target}`, target);
+/**
+ * A click on a node of the decision tree shows its source: a condition its expression, a leaf its
+ * `goto` / `stay` (a state without decision block: the state). Shift+click on a leaf shows the
+ * state it selects instead. @param {string} id @param {MouseEvent} [event]
+ */
+function onDecisionNode(id, event) {
+  const node = graphNode(id);
+  const target = node?.decision?.leaf && event?.shiftKey ? node.decision.target_node : null;
+  const shown = target ? graphNode(target) : node;
+  if (shown?.span) jump(shown.span);
 }
 
-/** A click on an option of the call graph. @param {string} id @param {string} title */
+/** A click on an option, basic behavior or agent of the call graph shows its definition. @param {string} id @param {string} title */
 function onOptionNode(id, title) {
-  const { options, nodes } = store.getState();
-  const span = nodes[id] ?? options[id.startsWith("option_") ? id.slice("option_".length) : title];
+  const span = graphNode(id)?.span;
   if (span) jump(span);
 }
 
@@ -324,7 +350,7 @@ function onOptionNode(id, title) {
 
 const refactorings = new Refactorings({
   request: (type, payload) => channel.request(type, payload),
-  flush: () => sender.flushAll(),
+  flush: () => { for (const path of [...sendTimers.keys()]) flushChange(path); },
   openFile,
   discardTab,
   applyEdits: (path, edits) => pane.applyPlanEdits(path, edits),
@@ -381,12 +407,15 @@ function transitionBanner(text) {
 
 // -- compile, documentation, search ------------------------------------------------------------
 
+let compileOnSave = false;
+let compiling = false;
+
 async function compile() {
-  store.dispatch({ type: "compiling", on: true });
+  compiling = true;
   try {
     await saveAll();
   } finally {
-    store.dispatch({ type: "compiling", on: false });
+    compiling = false;
   }
   store.dispatch({ type: "output", output: { ok: null, message: "compiling\u2026", written: [] } });
   try {
@@ -412,7 +441,7 @@ async function refreshDoc() {
 
 /** @param {string} query @param {boolean} regex @param {boolean} caseSensitive */
 async function search(query, regex, caseSensitive) {
-  sender.flushAll();
+  for (const path of [...sendTimers.keys()]) flushChange(path);
   store.dispatch({ type: "search", search: { query, regex, case: caseSensitive, note: "searching\u2026", matches: [] } });
   try {
     const result = await channel.request("search", { query, regex, case: caseSensitive });
@@ -471,7 +500,6 @@ function render(state, prev) {
   }
   if (state.agents !== prev.agents || state.graphAgent !== prev.graphAgent) renderAgentFilter(state);
   if (state.doc !== prev.doc) renderDoc(state);
-  if (state.compileOnSave !== prev.compileOnSave) /** @type {HTMLInputElement} */ ($("compile-on-save")).checked = state.compileOnSave;
   if (state.connection !== prev.connection || state.notice !== prev.notice || state.analysisAvailable !== prev.analysisAvailable) {
     $("connection").textContent = state.connection === "open" ? "" : state.connection === "connecting" ? "connecting\u2026"
       : "offline: reconnecting\u2026 (edits are kept here)";
@@ -574,7 +602,7 @@ function renderConflict(state) {
     conflict.kind !== "deleted" ? h("button", { class: "reload", onclick: () => reloadFromDisk(path) }, "Reload") : null,
     h("button", { class: "keep", onclick: () => store.dispatch({ type: "keep-mine", path }) }, "Keep mine"),
     conflict.kind !== "deleted" ? h("button", { class: "diff", onclick: () => showDiff(path) }, "Diff") : null,
-    conflict.kind === "deleted" ? h("button", { class: "close", onclick: () => { drafts.clear(path); store.dispatch({ type: "edited", path, dirty: false, version: tab.version }); closeTab(path); } }, "Close") : null,
+    conflict.kind === "deleted" ? h("button", { class: "close", onclick: () => { drafts.clear(path); store.dispatch({ type: "edited", path, dirty: false, version: versions[path] }); closeTab(path); } }, "Close") : null,
     conflict.kind === "save" ? h("button", { class: "overwrite", onclick: () => save(path, true) }, "Overwrite") : null,
   ].filter((el) => el !== null));
 }
@@ -605,10 +633,10 @@ function bindChrome() {
   $("save").addEventListener("click", () => { const a = store.getState().active; if (a) save(a); });
   $("compile").addEventListener("click", () => compile());
   const onSave = /** @type {HTMLInputElement} */ ($("compile-on-save"));
-  store.dispatch({ type: "compile-on-save", on: localStorage.getItem("xabsl-ide:compile-on-save") === "1" });
+  onSave.checked = compileOnSave = localStorage.getItem("xabsl-ide:compile-on-save") === "1";
   onSave.addEventListener("change", () => {
-    store.dispatch({ type: "compile-on-save", on: onSave.checked });
-    localStorage.setItem("xabsl-ide:compile-on-save", onSave.checked ? "1" : "0");
+    compileOnSave = onSave.checked;
+    localStorage.setItem("xabsl-ide:compile-on-save", compileOnSave ? "1" : "0");
   });
   const shownGraph = () => {
     const view = store.getState().graphView;
@@ -672,8 +700,8 @@ function bindChrome() {
     }
   }, true); // capture: before CodeMirror's own Alt+arrow bindings
   window.addEventListener("beforeunload", (event) => {
-    drafts.flush();
-    sender.flushAll();
+    drafts?.flush();
+    for (const path of [...sendTimers.keys()]) flushChange(path);
   });
 }
 
@@ -684,7 +712,7 @@ async function start() {
   const project = await http.project();
   store.dispatch({ type: "project", project });
   $("project-name").textContent = project.name;
-  drafts.useProject(project.key);
+  drafts = new Drafts(project.key);
   store.dispatch({ type: "files", files: (await http.files()).files });
   const layout = drafts.loadLayout();
   if (layout.graphView) store.dispatch({ type: "graph-view", view: layout.graphView });

@@ -11,9 +11,13 @@
  * @typedef {{code: string, severity: "error"|"warning", message: string, hints: string[],
  *            span: SpanJson|null, path: string|null}} DiagnosticJson
  * @typedef {{name: string, id: string, span: SpanJson|null, initial: boolean, target: boolean}} GraphState
+ * @typedef {{id: string, leaf: boolean, common: boolean, implicit: boolean, leaf_index: number|null,
+ *            target: string|null, target_node: string|null}} DecisionNodeJson
+ * @typedef {{kind: "state"|"common_decision"|"option"|"behavior"|"agent"|"condition"|"leaf", name: string,
+ *            span: SpanJson|null, decision?: DecisionNodeJson}} GraphNodeJson
  * @typedef {{path: string|null, option: string|null, dot: string|null, ok: boolean, recovered: boolean,
  *            error: string|null, states: GraphState[], callDot: string|null, version: number|null,
- *            decisionDot: string|null, decisionState: string|null}} GraphInfo
+ *            decisionDot: string|null, decisionState: string|null, nodeMap: Record<string, GraphNodeJson>}} GraphInfo
  * @typedef {{path: string, line: number, col: number, from: number, to: number, text: string}} Match
  * @typedef {{
  *   project: null|{name: string, agents: string, key: string, analysis: boolean},
@@ -33,10 +37,8 @@
  *   output: {ok: boolean|null, message: string, written: string[]},
  *   doc: {option: string|null, html: string|null, message: string},
  *   nav: {back: {path: string, offset: number}[], forward: {path: string, offset: number}[]},
- *   notice: string,
- *   compileOnSave: boolean, compiling: boolean
+ *   notice: string
  * }} AppState
- * `compiling`: a compile is saving the files it needs (those saves start no compile of their own).
  * @typedef {{type: string, [key: string]: any}} Action
  */
 
@@ -54,7 +56,7 @@ export const initialState = Object.freeze({
   options: {},
   nodes: {},
   graph: { path: null, option: null, dot: null, ok: false, recovered: false, error: null, states: [], callDot: null,
-    version: null, decisionDot: null, decisionState: null },
+    version: null, decisionDot: null, decisionState: null, nodeMap: {} },
   cursorState: null,
   graphView: "option",
   graphLabels: true,
@@ -68,9 +70,19 @@ export const initialState = Object.freeze({
   notice: "",
   nav: { back: [], forward: [] },
   diff: { path: null, lines: [] },
-  compileOnSave: false,
-  compiling: false,
 });
+
+/**
+ * The node map (what the graphs' nodes stand for) while the last good option graph stays shown: its
+ * nodes, with the decision tree's from the new message when that brings a decision tree.
+ * @param {Record<string, GraphNodeJson>} previous @param {Record<string, GraphNodeJson>} next @param {boolean} decision
+ */
+function keptNodes(previous, next, decision) {
+  if (!decision) return previous;
+  const inTree = (/** @type {GraphNodeJson} */ n) => n.kind === "condition" || n.kind === "leaf";
+  return Object.fromEntries([...Object.entries(previous).filter(([, n]) => !inTree(n)),
+    ...Object.entries(next).filter(([, n]) => inTree(n))]);
+}
 
 const NAV_LIMIT = 50; // places remembered for back/forward navigation
 
@@ -142,7 +154,8 @@ export function reduce(state, action) {
         recovered: recovered || (keep && previous.recovered),
         error: action.ok ? null : action.error ?? "no graph", states, callDot: action.call_dot ?? previous.callDot,
         version: action.version ?? null, decisionDot,
-        decisionState: action.decision_state ?? (keep ? previous.decisionState : null) } };
+        decisionState: action.decision_state ?? (keep ? previous.decisionState : null),
+        nodeMap: keep ? keptNodes(previous.nodeMap, action.node_map ?? {}, !!action.decision_dot) : action.node_map ?? {} } };
     }
     case "cursor-state":
       return state.cursorState === action.name ? state : { ...state, cursorState: action.name };
@@ -180,10 +193,6 @@ export function reduce(state, action) {
       return { ...state, diff: { path: action.path, lines: action.lines }, bottom: "diff" };
     case "notice":
       return { ...state, notice: action.text };
-    case "compile-on-save":
-      return { ...state, compileOnSave: !!action.on };
-    case "compiling":
-      return { ...state, compiling: !!action.on };
     default:
       return state;
   }

@@ -15,7 +15,8 @@ const STORAGE_KEY = "xabsl-run:breakpoints";
 export class BreakpointsView {
   /**
    * @param {HTMLElement} root @param {HTMLElement} optionGraph
-   * @param {{onChange: (items: Breakpoint[]) => void, shownOption: () => string|null}} handlers
+   * @param {{onChange: (items: Breakpoint[]) => void, shownOption: () => string|null,
+   *          nodes: () => import("./graph-nodes.js").NodeMap}} handlers
    */
   constructor(root, optionGraph, handlers) {
     this.root = root;
@@ -49,10 +50,11 @@ export class BreakpointsView {
       h("button", { "data-testid": "bp-add", onclick: () => this._addFromForm() }, "Add")), this.list);
     optionGraph.addEventListener("contextmenu", (event) => {
       const node = /** @type {Element} */ (event.target).closest?.("g.node");
+      const state = node ? handlers.nodes()[node.id] : undefined;
       const option = handlers.shownOption();
-      if (!node || !node.id.startsWith("state_") || !option) return;
+      if (state?.kind !== "state" || !option) return;
       event.preventDefault();
-      this.toggleEnter(option, node.id.slice("state_".length));
+      this.toggleEnter(option, state.name);
     });
     this._render();
   }

@@ -4,6 +4,7 @@
 // it was taken (thick: often, dashed grey: never), and the states never visited are listed.
 // Styles only (a CSS variable and data attributes), so the graph is not laid out again.
 import { h } from "../dom.js";
+import { idsByName } from "./graph-nodes.js";
 
 const REFRESH_MS = 1000;
 
@@ -17,7 +18,8 @@ export class CoverageView {
   /**
    * @param {HTMLElement} list where the never-visited states go
    * @param {HTMLElement} optionGraph
-   * @param {{report: () => Promise<any>, shownOption: () => string|null, reveal: (option: string, state: string) => void}} handlers
+   * @param {{report: () => Promise<any>, shownOption: () => string|null, reveal: (option: string, state: string) => void,
+   *          nodes: () => import("./graph-nodes.js").NodeMap}} handlers
    */
   constructor(list, optionGraph, handlers) {
     this.list = list;
@@ -65,8 +67,10 @@ export class CoverageView {
     if (!data) { this._clear(); return; }
     const counts = /** @type {Record<string, number>} */ (data.states);
     const most = Math.max(1, ...Object.values(counts));
+    const states = idsByName(this.handlers.nodes(), "state");
     for (const [state, n] of Object.entries(counts)) {
-      const node = /** @type {HTMLElement|null} */ (this.optionGraph.querySelector(`g.node[id="${CSS.escape(`state_${state}`)}"]`));
+      const id = states.get(state);
+      const node = id === undefined ? null : /** @type {HTMLElement|null} */ (this.optionGraph.querySelector(`g.node[id="${CSS.escape(id)}"]`));
       if (!node) continue;
       node.dataset.visits = String(n);
       node.style.setProperty("--heat", n ? heat(Math.log1p(n) / Math.log1p(most)) : "#ffffff");

@@ -3,13 +3,19 @@
 // the option graph (when the shown option is on the selected robot's active path) and on every
 // option of that path in the call graph. Only classes change, so a graph is never laid out again
 // to highlight; a graph drawn anew (another option, an edit) is highlighted again by itself.
-// With `follow` on, the pane scrolls the active node into view when it changes.
+// With `follow` on, the pane scrolls the active node into view when it changes. Nodes are found
+// by what they stand for in the IDE's node map (`nodes`).
+import { idsByName } from "./graph-nodes.js";
 
 export class GraphHighlight {
-  /** @param {HTMLElement} optionGraph @param {HTMLElement} callGraph */
-  constructor(optionGraph, callGraph) {
+  /**
+   * @param {HTMLElement} optionGraph @param {HTMLElement} callGraph
+   * @param {() => import("./graph-nodes.js").NodeMap} nodes the node map of the graphs shown
+   */
+  constructor(optionGraph, callGraph, nodes) {
     this.optionGraph = optionGraph;
     this.callGraph = callGraph;
+    this.nodes = nodes;
     /** @type {[string, string][]} [option, state] in pre-order */
     this.path = [];
     this.follow = false;
@@ -39,13 +45,17 @@ export class GraphHighlight {
     for (const el of [this.optionGraph, this.callGraph]) {
       el.querySelectorAll(".sim-active").forEach((n) => n.classList.remove("sim-active"));
     }
-    if (state !== null) {
-      const node = this.optionGraph.querySelector(`g.node[id="${CSS.escape(`state_${state}`)}"]`);
+    const nodes = this.nodes();
+    const stateId = state !== null ? idsByName(nodes, "state").get(state) : undefined;
+    if (stateId !== undefined) {
+      const node = this.optionGraph.querySelector(`g.node[id="${CSS.escape(stateId)}"]`);
       node?.classList.add("sim-active");
       if (node && this.follow) node.scrollIntoView({ block: "nearest", inline: "nearest" });
     }
+    const options = idsByName(nodes, "option");
     for (const [option] of this.path) {
-      this.callGraph.querySelector(`g.node[id="${CSS.escape(`option_${option}`)}"]`)?.classList.add("sim-active");
+      const id = options.get(option);
+      if (id !== undefined) this.callGraph.querySelector(`g.node[id="${CSS.escape(id)}"]`)?.classList.add("sim-active");
     }
   }
 }

@@ -13,6 +13,7 @@ import { EditorLines } from "./editor-lines.js";
 import { BreakpointsView } from "./breakpoints-view.js";
 import { CoverageView } from "./coverage-view.js";
 import { WhyView } from "./why-view.js";
+import { shownNodes } from "./graph-nodes.js";
 
 /** @type {[string, string][]} */
 const SPEEDS = [["0.1", "0.1\u00d7"], ["0.25", "0.25\u00d7"], ["0.5", "0.5\u00d7"], ["1", "1\u00d7"], ["2", "2\u00d7"],
@@ -142,17 +143,19 @@ class RunView {
     panel.replaceChildren(h("div", { class: "run-view" }, toolbar,
       h("div", { class: "run-body" }, this.canvas, inspector),
       h("div", { class: "run-timeline" }, this.timeline, this.frameLabel)));
-    this.highlight = new GraphHighlight($("option-graph"), $("call-graph"));
+    this.highlight = new GraphHighlight($("option-graph"), $("call-graph"), shownNodes);
     this.editorLines = new EditorLines($("editor"));
     this.whyView = new WhyView(this.whyRoot, $("decision-graph"));
     this.breakpoints = new BreakpointsView(this.bpRoot, $("option-graph"), {
       shownOption: () => this.highlight.shownOption(),
+      nodes: shownNodes,
       onChange: (items) => this._sendBreakpoints(items),
     });
     this.coverage = new CoverageView(this.coverageList, $("option-graph"), {
       shownOption: () => this.highlight.shownOption(),
       report: () => this.command("coverage", { team: this._teamTable()?.team ?? "blue" }),
       reveal: (option, state) => this.reveal(option, state),
+      nodes: shownNodes,
     });
     this.channel = new RunChannel({
       onOpen: () => this.start(),
