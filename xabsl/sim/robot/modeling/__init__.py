@@ -1,2 +1,1 @@
-# ball_model first: the filters in rbpf.py and particle_filter.py subclass its BallModelSolution.
-from . import ball_model  # noqa: F401
+"""Modeling modules: ball model, self-locator, team ball, team model, pass partners."""

@@ -4,6 +4,7 @@ Every solution estimates the ball relative to the robot (x forward, y left) and 
 estimate to `BallModelSolution.publish`, which derives what the behavior reads: distance, angle,
 speed, where the ball will come to rest, the field position, the grab zone and the mode.
 
+The base class is in ball_solution.py, the particle filters subclass it in files of their own.
 The interface is made for a multi-mode filter such as the Rao-Blackwellised particle filter: the
 mode (none, grabbed, kicked, stopped, manipulated) is an output, the action the robot requested
 last frame is available as `MotionInfo` of that frame, and `particles(robot)` gives drawable
@@ -14,34 +15,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ...framework import Module, Solution
-from ...framework.native import columns, kernels, parameters
-from ...representations import BALL_MODES
-
-MODE = {name: i for i, name in enumerate(BALL_MODES)}
-
-
-class BallModelSolution(Solution):
-    """Base of ball-model solutions: the common outputs (a compiled kernel, sim_cpp/modeling.cpp)."""
-
-    def __init__(self, sim) -> None:
-        super().__init__(sim)
-        self.cols = columns(sim.board, kernels.BALL_MODEL_COLUMNS)
-        self.params = parameters(sim.profile, kernels.BALL_MODEL_PARAMS)
-
-    def publish(self, robots: np.ndarray, x, y, vx, vy, variance, mode=None) -> None:
-        """BallModel rows of `robots` from robot-relative estimates; `mode` (codes of BALL_MODES)
-        or None for a filter without modes."""
-        estimate = np.empty((len(robots), 6))
-        estimate[:, 0], estimate[:, 1], estimate[:, 2], estimate[:, 3] = x, y, vx, vy
-        estimate[:, 4] = variance
-        estimate[:, 5] = -1.0 if mode is None else mode
-        kernels.ball_publish(self.sim.board.matrix, self.cols, robots, estimate, self.sim.motion_kicked,
-                             float(self.sim.time_ms), self.params)
-
-    def particles(self, robot: int) -> list[dict] | None:
-        """Drawable hypotheses of one robot (robot-relative), or None for single-estimate filters."""
-        return None
+from ...framework import Module
+from ...framework.native import kernels
+from .ball_solution import BallModelSolution
+from .particle_filter import ParticleBallModel
+from .rbpf import RbpfBallModel
 
 
 class BallOracle(BallModelSolution):
@@ -89,11 +67,6 @@ class KalmanBallModel(BallModelSolution):
 
     def run(self, robots: np.ndarray) -> None:
         self.kernel.run(robots, float(self.sim.time_ms))
-
-
-# The filters in their own files subclass BallModelSolution, so they are imported after it.
-from .particle_filter import ParticleBallModel  # noqa: E402
-from .rbpf import RbpfBallModel  # noqa: E402
 
 
 class BallModelModule(Module):

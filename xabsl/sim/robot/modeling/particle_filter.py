@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .ball_model import BallModelSolution
+from .ball_solution import BallModelSolution
 
 PARTICLES = 30
 

@@ -30,7 +30,7 @@ import numpy as np
 
 from ...angles import wrap
 from ...representations import BALL_MODES, MOTION
-from .ball_model import MODE, BallModelSolution
+from .ball_solution import MODE, BallModelSolution
 from .particle_filter import (move_states, odometry, percept_measurement, robot_uniforms,
                               low_variance_resample, roll)
 
