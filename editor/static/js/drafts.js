@@ -8,15 +8,20 @@ const PREFIX = "xabsl-ide";
 /** @typedef {{tabs: string[], active: string|null, graphView?: string, agent?: string|null, bottom?: string}} Layout */
 
 export class Drafts {
-  /** @param {string} projectKey */
-  constructor(projectKey) {
-    this.key = projectKey;
+  constructor() {
+    /** the project's key, set by `useProject` before the first draft */
+    this.key = "";
     /** @type {Map<string, number>} */
     this._timers = new Map();
     /** @type {Map<string, Draft>} */
     this._pending = new Map();
     window.addEventListener("pagehide", () => this.flush());
     window.addEventListener("beforeunload", () => this.flush());
+  }
+
+  /** The drafts and layout of the project with this key (from /api/project). @param {string} projectKey */
+  useProject(projectKey) {
+    this.key = projectKey;
   }
 
   /** @param {string} path */

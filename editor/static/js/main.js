@@ -15,34 +15,26 @@ import { h } from "./dom.js";
 import { installFormatCommand } from "./format-command.js";
 import { GraphOptions } from "./graph-options.js";
 import { InlineBox, Refactorings } from "./refactor-ui.js";
-
-// When buffers go to the analysis: the first keystroke after a pause of IDLE_MS at once, later
-// ones of a burst in the next task (edits of one task go together). No fixed wait: the server
-// analyses only the newest text when edits arrive faster than it works (and does not send results
-// that newer input overtook), and the graph worker lays out only the newest graph, so bursts of
-// typing coalesce by themselves; a wait would only delay the last key of a burst.
-const EDIT_DEBOUNCE_MS = 0;
-const IDLE_MS = 250;
-/** @type {Map<string, number>} when the buffer of a path was last sent (performance.now) */
-const lastSent = new Map();
+import { EditSender } from "./edit-sender.js";
 
 /** @param {string} id */
 const $ = (id) => /** @type {HTMLElement} */ (document.getElementById(id));
 
 const store = createStore(reduce, initialState);
-/** @type {Drafts} */
-let drafts;
-/** @type {Record<string, number>} document version per path */
-const versions = {};
-/** @type {Map<string, number>} pending debounced sends */
-const sendTimers = new Map();
+const drafts = new Drafts();
+const sender = new EditSender(sendChange);
+
+/** The document version of an open file (1 when opened, one more with every edit). @param {string} path */
+function versionOf(path) {
+  return store.getState().tabs.find((t) => t.path === path)?.version ?? 1;
+}
 
 const channel = new Channel({
   onStatus: (status) => store.dispatch({ type: "connection", status }),
   onOpen: () => {
     for (const tab of store.getState().tabs) {
       const text = pane.text(tab.path);
-      if (text != null) channel.send({ type: "open", path: tab.path, text, version: versions[tab.path] ?? 1 });
+      if (text != null) channel.send({ type: "open", path: tab.path, text, version: tab.version });
     }
     sendFocus();
   },
@@ -51,7 +43,8 @@ const channel = new Channel({
     if (message.type === "analysis") {
       store.dispatch({ type: "analysis", diagnostics: message.diagnostics, versions: message.versions,
         options: message.options, nodes: message.nodes, files: message.files, available: message.available });
-      pane.setDiagnostics(message.diagnostics, message.versions, versions);
+      pane.setDiagnostics(message.diagnostics, message.versions,
+        Object.fromEntries(store.getState().tabs.map((t) => [t.path, t.version])));
       if (!store.getState().agents.length) {
         channel.request("agents").then((agents) => store.dispatch({ type: "agents", agents })).catch(() => {});
       }
@@ -69,7 +62,7 @@ const channel = new Channel({
 /** @type {import("./language-features.js").Services} */
 const services = {
   path: () => pane.path,
-  flush: () => { if (pane.path && sendTimers.has(pane.path)) flushChange(pane.path); },
+  flush: () => { if (pane.path && sender.pending(pane.path)) sender.flush(pane.path); },
   request: (type, payload) => channel.request(type, payload),
   goTo: (span) => jump({ path: span.path, from: span.from, line: span.line, col: span.col }),
   showReferences: (spans) => store.dispatch({ type: "references", references: spans }),
@@ -79,14 +72,11 @@ const services = {
 const pane = new EditorPane($("editor"), {
   services,
   onEdit: (path, text, dirty) => {
-    versions[path] = (versions[path] ?? 1) + 1;
-    store.dispatch({ type: "edited", path, dirty, version: versions[path] });
+    store.dispatch({ type: "edited", path, dirty, version: versionOf(path) + 1 });
     const tab = store.getState().tabs.find((t) => t.path === path);
     if (dirty) drafts.save(path, { text, baseSha: tab?.baseSha ?? null, encoding: tab?.encoding ?? "utf-8" });
     else drafts.clear(path);
-    clearTimeout(sendTimers.get(path));
-    if (!sendTimers.has(path) && performance.now() - (lastSent.get(path) ?? -Infinity) > IDLE_MS) flushChange(path);
-    else sendTimers.set(path, window.setTimeout(() => flushChange(path), EDIT_DEBOUNCE_MS));
+    sender.edited(path);
   },
   onCursor: (path, offset) => {
     const graph = store.getState().graph;
@@ -113,13 +103,10 @@ function sendFocus() {
     ...graphOptions.fields() });
 }
 
-/** Send the buffer of `path` now (cancelling its debounce). @param {string} path */
-function flushChange(path) {
-  clearTimeout(sendTimers.get(path));
-  sendTimers.delete(path);
+/** Send the buffer of `path` (EditSender decides when). @param {string} path */
+function sendChange(path) {
   const text = pane.text(path);
-  if (text != null) channel.send({ type: "change", path, text, version: versions[path] ?? 1 });
-  lastSent.set(path, performance.now());
+  if (text != null) channel.send({ type: "change", path, text, version: versionOf(path) });
   // Timing marks of one edit's way to the graph (read by bench/editor_latency.py); the previous
   // edit's marks go, so they do not pile up.
   performance.clearMarks();
@@ -158,7 +145,6 @@ async function openFile(path, show = true) {
   const restored = !!draft && draft.text !== disk.text;
   const text = restored ? /** @type {any} */ (draft).text : disk.text;
   if (draft && !restored) drafts.clear(path);
-  versions[path] = 1;
   pane.open(path, text, disk.text);
   store.dispatch({ type: "tab-opened", path, dirty: restored, sha: content.sha256, encoding: content.encoding,
     eol: disk.eol, version: 1 });
@@ -212,7 +198,7 @@ async function save(path, force = false) {
     }
     if (!stillDirty) drafts.clear(path);
     window.dispatchEvent(new CustomEvent("xabsl:saved", { detail: { path } }));   // the run view reloads
-    if (compileOnSave && !compiling) {
+    if (store.getState().compileOnSave && !store.getState().compiling) {
       const others = store.getState().tabs.filter((t) => t.dirty && t.path !== path);
       if (others.length) store.dispatch({ type: "notice", text: `compile on save skipped: ${others.length} other file(s) unsaved` });
       else compile();
@@ -265,7 +251,7 @@ async function reloadFromDisk(path) {
   drafts.clear(path);
   store.dispatch({ type: "saved", path, sha: content.sha256, encoding: content.encoding, eol: disk.eol, dirty: false });
   store.dispatch({ type: "notice", text: `reloaded ${path}` });
-  flushChange(path);
+  sender.flush(path);
 }
 
 // -- navigation -------------------------------------------------------------------------------
@@ -350,7 +336,7 @@ function onOptionNode(id, title) {
 
 const refactorings = new Refactorings({
   request: (type, payload) => channel.request(type, payload),
-  flush: () => { for (const path of [...sendTimers.keys()]) flushChange(path); },
+  flush: () => sender.flushAll(),
   openFile,
   discardTab,
   applyEdits: (path, edits) => pane.applyPlanEdits(path, edits),
@@ -407,15 +393,12 @@ function transitionBanner(text) {
 
 // -- compile, documentation, search ------------------------------------------------------------
 
-let compileOnSave = false;
-let compiling = false;
-
 async function compile() {
-  compiling = true;
+  store.dispatch({ type: "compiling", on: true });
   try {
     await saveAll();
   } finally {
-    compiling = false;
+    store.dispatch({ type: "compiling", on: false });
   }
   store.dispatch({ type: "output", output: { ok: null, message: "compiling\u2026", written: [] } });
   try {
@@ -441,7 +424,7 @@ async function refreshDoc() {
 
 /** @param {string} query @param {boolean} regex @param {boolean} caseSensitive */
 async function search(query, regex, caseSensitive) {
-  for (const path of [...sendTimers.keys()]) flushChange(path);
+  sender.flushAll();
   store.dispatch({ type: "search", search: { query, regex, case: caseSensitive, note: "searching\u2026", matches: [] } });
   try {
     const result = await channel.request("search", { query, regex, case: caseSensitive });
@@ -500,6 +483,7 @@ function render(state, prev) {
   }
   if (state.agents !== prev.agents || state.graphAgent !== prev.graphAgent) renderAgentFilter(state);
   if (state.doc !== prev.doc) renderDoc(state);
+  if (state.compileOnSave !== prev.compileOnSave) /** @type {HTMLInputElement} */ ($("compile-on-save")).checked = state.compileOnSave;
   if (state.connection !== prev.connection || state.notice !== prev.notice || state.analysisAvailable !== prev.analysisAvailable) {
     $("connection").textContent = state.connection === "open" ? "" : state.connection === "connecting" ? "connecting\u2026"
       : "offline: reconnecting\u2026 (edits are kept here)";
@@ -602,7 +586,7 @@ function renderConflict(state) {
     conflict.kind !== "deleted" ? h("button", { class: "reload", onclick: () => reloadFromDisk(path) }, "Reload") : null,
     h("button", { class: "keep", onclick: () => store.dispatch({ type: "keep-mine", path }) }, "Keep mine"),
     conflict.kind !== "deleted" ? h("button", { class: "diff", onclick: () => showDiff(path) }, "Diff") : null,
-    conflict.kind === "deleted" ? h("button", { class: "close", onclick: () => { drafts.clear(path); store.dispatch({ type: "edited", path, dirty: false, version: versions[path] }); closeTab(path); } }, "Close") : null,
+    conflict.kind === "deleted" ? h("button", { class: "close", onclick: () => { drafts.clear(path); store.dispatch({ type: "edited", path, dirty: false, version: tab.version }); closeTab(path); } }, "Close") : null,
     conflict.kind === "save" ? h("button", { class: "overwrite", onclick: () => save(path, true) }, "Overwrite") : null,
   ].filter((el) => el !== null));
 }
@@ -633,10 +617,10 @@ function bindChrome() {
   $("save").addEventListener("click", () => { const a = store.getState().active; if (a) save(a); });
   $("compile").addEventListener("click", () => compile());
   const onSave = /** @type {HTMLInputElement} */ ($("compile-on-save"));
-  onSave.checked = compileOnSave = localStorage.getItem("xabsl-ide:compile-on-save") === "1";
+  store.dispatch({ type: "compile-on-save", on: localStorage.getItem("xabsl-ide:compile-on-save") === "1" });
   onSave.addEventListener("change", () => {
-    compileOnSave = onSave.checked;
-    localStorage.setItem("xabsl-ide:compile-on-save", compileOnSave ? "1" : "0");
+    store.dispatch({ type: "compile-on-save", on: onSave.checked });
+    localStorage.setItem("xabsl-ide:compile-on-save", onSave.checked ? "1" : "0");
   });
   const shownGraph = () => {
     const view = store.getState().graphView;
@@ -700,8 +684,8 @@ function bindChrome() {
     }
   }, true); // capture: before CodeMirror's own Alt+arrow bindings
   window.addEventListener("beforeunload", (event) => {
-    drafts?.flush();
-    for (const path of [...sendTimers.keys()]) flushChange(path);
+    drafts.flush();
+    sender.flushAll();
   });
 }
 
@@ -712,7 +696,7 @@ async function start() {
   const project = await http.project();
   store.dispatch({ type: "project", project });
   $("project-name").textContent = project.name;
-  drafts = new Drafts(project.key);
+  drafts.useProject(project.key);
   store.dispatch({ type: "files", files: (await http.files()).files });
   const layout = drafts.loadLayout();
   if (layout.graphView) store.dispatch({ type: "graph-view", view: layout.graphView });

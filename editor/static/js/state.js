@@ -37,8 +37,10 @@
  *   output: {ok: boolean|null, message: string, written: string[]},
  *   doc: {option: string|null, html: string|null, message: string},
  *   nav: {back: {path: string, offset: number}[], forward: {path: string, offset: number}[]},
- *   notice: string
+ *   notice: string,
+ *   compileOnSave: boolean, compiling: boolean
  * }} AppState
+ * `compiling`: a compile is saving the files it needs (those saves start no compile of their own).
  * @typedef {{type: string, [key: string]: any}} Action
  */
 
@@ -70,6 +72,8 @@ export const initialState = Object.freeze({
   notice: "",
   nav: { back: [], forward: [] },
   diff: { path: null, lines: [] },
+  compileOnSave: false,
+  compiling: false,
 });
 
 /**
@@ -193,6 +197,10 @@ export function reduce(state, action) {
       return { ...state, diff: { path: action.path, lines: action.lines }, bottom: "diff" };
     case "notice":
       return { ...state, notice: action.text };
+    case "compile-on-save":
+      return { ...state, compileOnSave: !!action.on };
+    case "compiling":
+      return { ...state, compiling: !!action.on };
     default:
       return state;
   }

@@ -1,4 +1,4 @@
-// Unit tests of the browser modules that need no DOM: the reducer and the line diff.
+// Unit tests of the browser modules that need no DOM: the reducer, the line diff, the edit sender.
 // Run by tests/editor/test_frontend_units.py (node --test).
 import { test } from "node:test";
 import assert from "node:assert/strict";
@@ -98,4 +98,40 @@ test("label-only changes between two DOTs are found, anything else is not", asyn
   assert.equal(labelChanges(before, before.replace('"a" -> "b"', '"a" -> "c"')), null);
   assert.equal(labelChanges(before, before + "\n"), null);
   assert.deepEqual(labelChanges(before, before), []);
+});
+
+test("compile on save and a compile's own saves are in the store", () => {
+  assert.equal(initialState.compileOnSave, false);
+  assert.equal(initialState.compiling, false);
+  let state = reduce(initialState, { type: "compile-on-save", on: true });
+  assert.equal(state.compileOnSave, true);
+  state = reduce(state, { type: "compiling", on: true });
+  assert.equal(state.compiling, true);
+  state = reduce(state, { type: "compiling", on: false });
+  assert.deepEqual([state.compileOnSave, state.compiling], [true, false]);
+  assert.equal(reduce(state, { type: "compile-on-save", on: false }).compileOnSave, false);
+});
+
+test("edits are sent at once after a pause, later ones of a burst in the next task", async () => {
+  const { EditSender } = await import("../../../editor/static/js/edit-sender.js");
+  /** @type {string[]} */
+  const sent = [];
+  const sender = new EditSender((path) => sent.push(path));
+  sender.edited("a.xabsl");                       // the first key after a pause: now
+  assert.deepEqual(sent, ["a.xabsl"]);
+  sender.edited("a.xabsl");                       // the next ones of the burst: in the next task, once
+  sender.edited("a.xabsl");
+  assert.equal(sender.pending("a.xabsl"), true);
+  assert.deepEqual(sent, ["a.xabsl"]);
+  await new Promise((resolve) => setTimeout(resolve, 5));
+  assert.deepEqual(sent, ["a.xabsl", "a.xabsl"]);
+  assert.equal(sender.pending("a.xabsl"), false);
+  sender.edited("a.xabsl");
+  sender.edited("b.xabsl");                       // another file has its own pause: now
+  assert.deepEqual(sent, ["a.xabsl", "a.xabsl", "b.xabsl"]);
+  sender.flushAll();                              // e.g. before a search: what waits goes now
+  assert.deepEqual(sent, ["a.xabsl", "a.xabsl", "b.xabsl", "a.xabsl"]);
+  assert.equal(sender.pending("a.xabsl"), false);
+  await new Promise((resolve) => setTimeout(resolve, 5));
+  assert.equal(sent.length, 4);                   // the flushed send is not repeated
 });
