@@ -17,20 +17,23 @@ import { inCommentOrString } from "./xabsl-language.js";
  * }} Services
  */
 
-/** Analysis-service completion kinds to CodeMirror completion types (icons). @type {Record<string, string>} */
-const KIND_TYPES = {
-  state: "enum", option: "class", behavior: "function", basic_behavior: "function",
-  symbol: "variable", input: "variable", output: "variable", internal: "variable",
-  constant: "constant", const: "constant", enum_element: "constant", element: "constant",
-  enum: "type", enumeration: "type", parameter: "property", keyword: "keyword", builtin: "keyword",
-  template: "text", snippet: "text",
+/**
+ * What a completion proposal is, as the server sends it (the values of xabsl.lang.completion's
+ * CompletionKind).
+ * @typedef {"option"|"behavior"|"state"|"symbol"|"constant"|"element"|"parameter"|"builtin"|"keyword"} CompletionKind
+ * @typedef {{label: string, kind: CompletionKind, detail: string|null, insert_text: string|null}} CompletionJson
+ */
+
+/** Each completion kind's CodeMirror completion type (its icon). @type {Record<CompletionKind, string>} */
+export const COMPLETION_TYPES = {
+  option: "class", behavior: "function", state: "enum", symbol: "variable", constant: "constant",
+  element: "constant", parameter: "property", builtin: "keyword", keyword: "keyword",
 };
 
-/** @param {{label: string, kind: string, detail: string|null, insert_text: string|null}} item */
+/** @param {CompletionJson} item */
 function toCompletion(item) {
-  const kind = String(item.kind ?? "").toLowerCase().replace(/[\s-]/g, "_");
-  const base = { label: item.label, detail: item.detail ?? undefined, type: KIND_TYPES[kind] ?? "variable",
-    boost: kind === "state" ? 2 : 0 };
+  const base = { label: item.label, detail: item.detail ?? undefined, type: COMPLETION_TYPES[item.kind] ?? "variable",
+    boost: item.kind === "state" ? 2 : 0 };
   const insert = item.insert_text;
   if (insert && /\$\{|#\{/.test(insert)) return snippetCompletion(insert, base);
   if (insert && insert !== item.label) return { ...base, apply: insert };
