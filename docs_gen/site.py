@@ -202,12 +202,8 @@ def _option_context(model: M.Model, option: M.Option, links: PageLinks, graphs: 
             calls=calls,
             graph=graphs.svg(f"decision:{option.name}:{state.name}"),
         ))
-    callees = []
-    for call in option.calls():
-        target = call.option if isinstance(call, M.OptionCall) else call.behavior
-        if all(c is not target for c in callees):
-            callees.append(target)
-    agents = [a for a in model.agents if a.root is option]
+    callees = model.callees(option)
+    agents = [a for a in model.agents if a.root is option.header]
     return dict(option=option, states=states, graph=graphs.svg(f"option:{option.name}"),
                 expanded_graph=graphs.svg_if_any(f"option-expanded:{option.name}", "expanded-"),
                 uses=usage.uses(option), callees=callees, root_of=agents)
@@ -382,7 +378,7 @@ class _Site:
         tick("index")
         for agent in model.agents:
             page = self.sitemap.url(agent)
-            reachable = G.reachable_options(agent.root) if agent.root is not None else []
+            reachable = G.reachable_options(model, agent.root) if agent.root is not None else []
             self._render("agent.html", page, f"Agent {agent.name}", agent=agent,
                          graph=graphs.svg(f"agent:{agent.name}"), reachable=reachable)
             tick(page)

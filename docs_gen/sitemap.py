@@ -141,12 +141,14 @@ class SiteMap:
     # -- queries --------------------------------------------------------------------------------
 
     def location(self, obj: object) -> Location | None:
-        """Where an object is documented, or None."""
+        """Where an object is documented, or None (a call's option header: where its option is)."""
+        if isinstance(obj, M.OptionHeader):
+            obj = self.model.options.get(obj.name)
         return self._locations.get(id(obj))
 
     def url(self, obj: object) -> str | None:
         """Root-relative URL of an object, or None if it has no place in the site."""
-        loc = self._locations.get(id(obj))
+        loc = self.location(obj)
         return loc.url if loc else None
 
     def href(self, obj: object, from_page: str) -> str | None:

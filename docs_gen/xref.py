@@ -31,6 +31,7 @@ class UsageIndex:
     """Uses of every declaration of a Model, grouped by using option."""
 
     def __init__(self, model: M.Model):
+        self.model = model
         self._uses: dict[int, list[Use]] = {}
         self._typed: dict[int, list] = {}
         self._keep: list[object] = []
@@ -77,7 +78,7 @@ class UsageIndex:
                 self._record(action.symbol, option, state, UseKind.WRITE)
                 self._scan_expr(action.value, option, state)
             else:
-                target = action.option if isinstance(action, M.OptionCall) else action.behavior
+                target = self.model.option_of(action) if isinstance(action, M.OptionCall) else action.behavior
                 self._record(target, option, state, UseKind.CALL)
                 for arg in action.args:
                     self._scan_expr(arg.value, option, state)

@@ -56,16 +56,14 @@ class Target:
     def run(self, data: bytes) -> str:
         """One execution; returns how far it got: "errors", "no agent" or "loaded"."""
         agents, changed = self.behaviors.apply(data)
-        workspace = Workspace(agents)
-        workspace.cache = self.cache
-        analysis = workspace.analyze()
-        result = analysis.result
+        workspace = Workspace(agents, parse_cache=self.cache)
+        result = workspace.analyze()
         for diagnostic in result.diagnostics:
             D.render_text(diagnostic, result.sources.get, relative_to=agents.parent)
         json.loads(D.render_json(result.diagnostics))
         model = result.model
         self.draw(model, changed)
-        if analysis.has_errors:
+        if result.has_errors:
             return "errors"
         if not model.agents:
             # `xabsl compile` refuses to write intermediate code for it (XB109).

@@ -101,8 +101,20 @@ def all_codes() -> list[Code]:
 
 
 @dataclass(frozen=True)
+class Label:
+    """A secondary place a diagnostic points at ("first declared here")."""
+
+    span: Span
+    message: str
+
+    def to_json(self) -> dict:
+        return {"file": str(self.span.file), "span": self.span.to_json(), "message": self.message}
+
+
+@dataclass(frozen=True)
 class Diagnostic:
-    """One finding: a code, a severity, a terse message, the most specific span and hints."""
+    """One finding: a code, a severity, a terse message, the most specific span, hints, and
+    secondary labels at related places."""
 
     code: str
     severity: Severity
@@ -110,6 +122,7 @@ class Diagnostic:
     span: Span | None
     hints: tuple[str, ...] = ()
     file: object | None = field(default=None, compare=False)  # path for file-level messages
+    related: tuple[Label, ...] = ()
 
     @property
     def name(self) -> str:
@@ -135,15 +148,18 @@ class Diagnostic:
             "file": str(self.path) if self.path else None,
             "span": self.span.to_json() if self.span else None,
             "hints": list(self.hints),
+            "related": [label.to_json() for label in self.related],
         }
 
 
-def error(code: str, message: str, span: Span | None, *hints: str, file=None) -> Diagnostic:
-    return Diagnostic(code, Severity.ERROR, message, span, tuple(h for h in hints if h), file)
+def error(code: str, message: str, span: Span | None, *hints: str, file=None,
+          related: Iterable[Label] = ()) -> Diagnostic:
+    return Diagnostic(code, Severity.ERROR, message, span, tuple(h for h in hints if h), file, tuple(related))
 
 
-def warning(code: str, message: str, span: Span | None, *hints: str, file=None) -> Diagnostic:
-    return Diagnostic(code, Severity.WARNING, message, span, tuple(h for h in hints if h), file)
+def warning(code: str, message: str, span: Span | None, *hints: str, file=None,
+            related: Iterable[Label] = ()) -> Diagnostic:
+    return Diagnostic(code, Severity.WARNING, message, span, tuple(h for h in hints if h), file, tuple(related))
 
 
 def sorted_diagnostics(diags: Iterable[Diagnostic]) -> list[Diagnostic]:
@@ -164,8 +180,21 @@ def _display_path(path, relative_to) -> str:
     return str(path)
 
 
+def _snippet(span: Span, source: SourceFile | None, mark: str) -> list[str]:
+    """The source line of a span with `mark` characters under it."""
+    if source is None:
+        return []
+    text = source.line_text(span.line)
+    gutter = str(span.line)
+    pad = " " * len(gutter)
+    expanded = text.expandtabs(1)  # a tab counts as one column, like the column numbers
+    width = (span.end_col - span.col) if span.end_line == span.line else len(expanded) - span.col + 1
+    return [f"{pad} |", f"{gutter} | {expanded}", f"{pad} | {' ' * (span.col - 1)}{mark * max(1, width)}"]
+
+
 def render_text(diag: Diagnostic, source_of: Callable[[object], SourceFile | None], relative_to=None) -> str:
-    """`path:line:col: error[X5552]: message`, the source line with a caret under the span, hints."""
+    """`path:line:col: error[X5552]: message`, the source line with a caret under the span, each
+    related place with its line (`-` under it), then the hints."""
     path = _display_path(diag.path, relative_to)
     head = f"{diag.severity.value}[{diag.code}]: {diag.message}"
     if diag.span is None:
@@ -173,17 +202,11 @@ def render_text(diag: Diagnostic, source_of: Callable[[object], SourceFile | Non
     else:
         span = diag.span
         lines = [f"{path}:{span.line}:{span.col}: {head}"]
-        source = source_of(span.file)
-        if source is not None:
-            text = source.line_text(span.line)
-            gutter = str(span.line)
-            pad = " " * len(gutter)
-            expanded = text.expandtabs(1)  # a tab counts as one column, like the column numbers
-            width = (span.end_col - span.col) if span.end_line == span.line else len(expanded) - span.col + 1
-            width = max(1, width)
-            lines.append(f"{pad} |")
-            lines.append(f"{gutter} | {expanded}")
-            lines.append(f"{pad} | {' ' * (span.col - 1)}{'^' * width}")
+        lines += _snippet(span, source_of(span.file), "^")
+    for label in diag.related:
+        where = _display_path(label.span.file, relative_to)
+        lines.append(f"  --> {where}:{label.span.line}:{label.span.col}: {label.message}")
+        lines += _snippet(label.span, source_of(label.span.file), "-")
     for hint in diag.hints:
         lines.append(f"  = help: {hint}")
     return "\n".join(lines)

@@ -1,54 +1,29 @@
 """One browser's view of the project: a Workspace with its unsaved buffers, answered as JSON.
 
-The analysis service (`xabsl.compiler.workspace.Workspace`) does all the language work; this module
-only turns its values into the messages of the editor protocol: spans become project-relative paths
-plus UTF-16 offsets (positions.py), diagnostics become plain objects, graphs become DOT with the
+The Workspace makes the snapshots and `xabsl.lang` answers the questions about them; this module
+only turns their values into the messages of the editor protocol: spans become project-relative
+paths plus UTF-16 offsets, diagnostics their protocol form as plain objects, graphs DOT with the
 state table needed to link graph nodes and source. Every method is synchronous and must be called
 from one thread at a time (the websocket session serialises them).
 """
 from __future__ import annotations
 
 import bisect
-import importlib
 import re
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from xabsl.atomic import write_atomic
+from xabsl.compiler.graphs import call_graph_dot, decision_tree_dot, option_graph_dot
+from xabsl.compiler.outputs import OutputFiles, WriteFailed, generate, write
+from xabsl.compiler.workspace import Workspace
 from xabsl.format import format_source
+from xabsl.lang import Queries, TextPositions, to_protocol
 
 from .changes import HeadComparison
 from .graph_nodes import call_graph_node_map, option_node_map
-from .positions import OffsetMap
 from .project import Project, ProjectError, decode
 
 _SEARCH_LIMIT = 500  # matches returned by one project search
-
-
-def _optional(module: str, name: str):
-    """An attribute of an optional module of the toolchain, or None if it does not exist (yet)."""
-    try:
-        return getattr(importlib.import_module(module), name)
-    except (ImportError, AttributeError):
-        return None
-
-
-def analysis_available() -> bool:
-    """Whether the analysis service (xabsl.compiler.workspace) can be imported."""
-    return _optional("xabsl.compiler.workspace", "Workspace") is not None
-
-
-def _graph_builders():
-    """The graph builders of the toolchain (xabsl.compiler.graphs), or Nones if absent."""
-    return (_optional("xabsl.compiler.graphs", "option_graph_dot"),
-            _optional("xabsl.compiler.graphs", "call_graph_dot"))
-
-
-@dataclass
-class _Text:
-    text: str
-    offsets: OffsetMap
 
 
 class AnalysisSession:
@@ -57,11 +32,10 @@ class AnalysisSession:
     def __init__(self, project: Project, out_dir: Path | None = None):
         self.project = project
         self.out_dir = out_dir or project.root / "build"
-        workspace_class = _optional("xabsl.compiler.workspace", "Workspace")
-        self.workspace = workspace_class(project.agents_file) if workspace_class else None
+        self.workspace = Workspace(project.agents_file)
         self.buffers: dict[Path, str] = {}
         self.versions: dict[Path, int] = {}
-        self.analysis = None
+        self.analysis: Queries | None = None   # the queries over the latest snapshot
         self.stale = True
         # What the graph pane shows: "option" (state machine only), "agents" (plus the call
         # graph, of `agent` or of all agents) or "decision" (plus the decision tree of `state`).
@@ -73,11 +47,7 @@ class AnalysisSession:
         self.expand_common = False
         self.changes = False
         self._head: HeadComparison | None = None
-        self._texts: dict[Path, _Text] = {}
-
-    @property
-    def available(self) -> bool:
-        return self.workspace is not None
+        self._texts: dict[Path, TextPositions] = {}
 
     # -- buffers ------------------------------------------------------------------------------
 
@@ -87,39 +57,38 @@ class AnalysisSession:
             return  # nothing to analyse again
         self.buffers[path] = text
         self._texts.pop(path, None)
-        if self.workspace is not None:
-            self.workspace.set_buffer(path, text)
+        self.workspace.set_buffer(path, text)
         self.stale = True
 
     def drop_buffer(self, path: Path) -> None:
         self.buffers.pop(path, None)
         self.versions.pop(path, None)
         self._texts.pop(path, None)
-        if self.workspace is not None:
-            self.workspace.drop_buffer(path)
+        self.workspace.drop_buffer(path)
         self.stale = True
 
     def invalidate(self, path: Path) -> None:
         self._texts.pop(path, None)
-        if self.workspace is not None:
-            self.workspace.invalidate(path)
+        self.workspace.invalidate(path)
         self.stale = True
 
     def ensure_analyzed(self) -> bool:
         """Analyse if anything changed since the last analysis; True if it ran."""
-        if not self.stale or self.workspace is None:
+        if not self.stale:
             return False
-        self.analysis = self.workspace.analyze()
+        result = self.workspace.analyze()
+        if self.analysis is None or self.analysis.result is not result:
+            self.analysis = Queries(result)
         self.stale = False
         return True
 
     # -- positions ----------------------------------------------------------------------------
 
-    def _text(self, path: Path) -> _Text:
+    def _text(self, path: Path) -> TextPositions:
         """The text spans of `path` refer to: the buffer, else what the analysis read, else disk."""
         text = self.buffers.get(path)
         if text is None and self.analysis is not None:
-            source = getattr(self.analysis, "sources", {}).get(path)
+            source = self.analysis.sources.get(path)
             text = source.text if source is not None else None
         cached = self._texts.get(path)
         if cached is not None and (text is None or cached.text is text or cached.text == text):
@@ -129,21 +98,21 @@ class AnalysisSession:
                 text, _ = decode(path.read_bytes())
             except OSError:
                 text = ""
-        cached = self._texts[path] = _Text(text, OffsetMap(text))
+        cached = self._texts[path] = TextPositions(text)
         return cached
 
     def offset_in(self, path: Path, utf16_offset: int) -> int:
-        return self._text(path).offsets.from_utf16(utf16_offset)
+        return self._text(path).from_utf16(utf16_offset)
 
     def span_json(self, span) -> dict | None:
         if span is None:
             return None
         path = Path(span.file)
-        offsets = self._text(path).offsets
+        positions = self._text(path)
         return {
             "path": self.project.relative(path),
-            "from": offsets.to_utf16(span.start),
-            "to": offsets.to_utf16(span.end),
+            "from": positions.to_utf16(span.start),
+            "to": positions.to_utf16(span.end),
             "line": span.line, "col": span.col, "end_line": span.end_line, "end_col": span.end_col,
         }
 
@@ -155,17 +124,24 @@ class AnalysisSession:
             diagnostics = self.analysis.diagnostics if self.analysis is not None else []
         result = []
         for diag in diagnostics:
-            span = self.span_json(diag.span)
-            path = getattr(diag, "path", None) if span is None else None
+            p = to_protocol(diag, self._text)
             result.append({
-                "code": diag.code,
-                "severity": diag.severity.value,
-                "message": diag.message,
-                "hints": list(diag.hints),
-                "span": span,
-                "path": span["path"] if span else (self.project.relative(Path(path)) if path else None),
+                "code": p.code,
+                "severity": p.severity,
+                "message": p.message,
+                "hints": list(p.hints),
+                "span": self._protocol_span_json(p.span),
+                "path": self.project.relative(p.path) if p.path else None,
+                "related": [dict(self._protocol_span_json(r.span), message=r.message) for r in p.related],
+                "unnecessary": p.unnecessary,
             })
         return result
+
+    def _protocol_span_json(self, span) -> dict | None:
+        if span is None:
+            return None
+        return {"path": self.project.relative(span.path), "from": span.utf16_start, "to": span.utf16_end,
+                "line": span.line, "col": span.col, "end_line": span.end_line, "end_col": span.end_col}
 
     def files(self) -> list[Path]:
         if self.analysis is None:
@@ -175,7 +151,7 @@ class AnalysisSession:
     def analysis_message(self) -> dict:
         return {
             "type": "analysis",
-            "available": self.available,
+            "available": True,
             "versions": {self.project.relative(p): v for p, v in self.versions.items()},
             "diagnostics": self.diagnostics_json(),
             "files": [self.project.relative(p) for p in self.files()],
@@ -224,10 +200,6 @@ class AnalysisSession:
         if self.analysis is None:
             message["error"] = "the analysis service is not available"
             return message
-        option_graph, call_graph = _graph_builders()
-        if option_graph is None or call_graph is None:
-            message["error"] = "the graph builders are not available"
-            return message
         model = self.analysis.model
         option = self.analysis.option_at(path, 0)
         message["option"] = option
@@ -235,7 +207,7 @@ class AnalysisSession:
         try:
             if self.view == "agents":
                 agent = self.agent if model is not None and model.agent(self.agent or "") is not None else None
-                message["call_dot"] = call_graph(model, agent, option if known else None)
+                message["call_dot"] = call_graph_dot(model, agent, option if known else None)
                 message["agent"] = agent
         except Exception as exc:  # a graph builder failing must not end the session
             message["call_error"] = f"{type(exc).__name__}: {exc}"
@@ -249,7 +221,7 @@ class AnalysisSession:
             return message
         recovered = self._file_has_errors(path)
         try:
-            message["dot"] = option_graph(model, option, expand_common=self.expand_common)
+            message["dot"] = option_graph_dot(model, option, expand_common=self.expand_common)
             if self.changes:
                 self._head = self._head or HeadComparison(self.project.agents_file)
                 message.update(self._head.option_changes(model, option, self.expand_common))
@@ -267,13 +239,11 @@ class AnalysisSession:
         else:
             message["ok"] = True
         if self.view == "decision" and self.state and any(s.name == self.state for s in definition.states):
-            decision_graph = _optional("xabsl.compiler.graphs", "decision_tree_dot")
-            if decision_graph is not None:
-                try:
-                    message["decision_dot"] = decision_graph(model, option, self.state)
-                    message["decision_state"] = self.state
-                except Exception as exc:
-                    message["decision_error"] = f"{type(exc).__name__}: {exc}"
+            try:
+                message["decision_dot"] = decision_tree_dot(model, option, self.state)
+                message["decision_state"] = self.state
+            except Exception as exc:
+                message["decision_error"] = f"{type(exc).__name__}: {exc}"
         message["node_map"].update(option_node_map(model, option, message.get("decision_state"), self.span_json))
         return message
 
@@ -288,7 +258,7 @@ class AnalysisSession:
         if self.analysis is None:
             return []
         items = self.analysis.completions_at(path, self.offset_in(path, offset))
-        return [{"label": c.label, "kind": getattr(c.kind, "value", c.kind), "detail": c.detail,
+        return [{"label": c.label, "kind": c.kind.value, "detail": c.detail,
                  "insert_text": c.insert_text} for c in items]
 
     def hover(self, path: Path, offset: int) -> str | None:
@@ -348,7 +318,7 @@ class AnalysisSession:
                 end_of_line = text.text.find("\n", start_of_line)
                 matches.append({
                     "path": entry["path"], "line": line, "col": match.start() - start_of_line + 1,
-                    "from": text.offsets.to_utf16(match.start()), "to": text.offsets.to_utf16(match.end()),
+                    "from": text.to_utf16(match.start()), "to": text.to_utf16(match.end()),
                     "text": text.text[start_of_line:end_of_line if end_of_line >= 0 else None].strip()[:200],
                 })
                 if len(matches) >= _SEARCH_LIMIT:
@@ -363,38 +333,24 @@ class AnalysisSession:
         errors = [d for d in diagnostics if d["severity"] == "error"]
         if errors:
             return {"ok": False, "message": f"{len(errors)} error(s): nothing written", "diagnostics": diagnostics}
-        emit_ic = _optional("xabsl.compiler.backends.ic", "emit_ic")
-        emit_symtab = _optional("xabsl.compiler.backends.symtab", "emit_symtab")
-        if emit_ic is None:
-            return {"ok": False, "message": "the intermediate-code back end is not available",
-                    "diagnostics": diagnostics}
         stem = self.project.root.name
-        model = self.analysis.model
         backend_diagnostics: list = []  # what the IC back end reports (warnings)
-        outputs = [(f"{stem}.ic", lambda: emit_ic(model, backend_diagnostics))]
-        if emit_symtab is not None:
-            outputs.append((f"{stem}.syms", lambda: emit_symtab(model)))
-        texts = []
-        for name, emit in outputs:  # everything is generated before anything is written
-            try:
-                texts.append((name, emit()))
-            except Exception as exc:  # a bug in a back end, never a property of the behavior
-                return {"ok": False, "message": f"{name}: internal error {type(exc).__name__}: {exc}",
-                        "diagnostics": diagnostics}
-        self.out_dir.mkdir(parents=True, exist_ok=True)
-        written = []
-        for name, text in texts:
-            target = self.out_dir / name
-            # The back end decides the line ends (CR LF for the IC); the text is written as is.
-            write_atomic(target, text.encode("utf-8"))
-            written.append(self.project.relative(target) or str(target))
+        files = OutputFiles(ic=self.out_dir / f"{stem}.ic", symbol_table=self.out_dir / f"{stem}.syms")
+        try:
+            artifacts = generate(self.analysis.model, files, backend_diagnostics)
+        except Exception as exc:  # a bug in a back end, never a property of the behavior
+            return {"ok": False, "message": f"internal error {type(exc).__name__}: {exc} (please report)",
+                    "diagnostics": diagnostics}
+        try:
+            written = [self.project.relative(p) or str(p) for p in write(artifacts, make_folders=True)]
+        except WriteFailed as exc:
+            return {"ok": False, "message": str(exc), "diagnostics": diagnostics}
         return {"ok": True, "message": "wrote " + ", ".join(written), "written": written,
                 "diagnostics": diagnostics + self.diagnostics_json(backend_diagnostics)}
 
     def doc_preview(self, option: str) -> dict:
-        render = _optional("docs_gen", "render_option_preview")
-        if render is None:
-            return {"available": False, "message": "documentation preview not available"}
+        from docs_gen import render_option_preview as render
+
         if self.analysis is None or self.analysis.model is None:
             return {"available": False, "message": "no model"}
         try:

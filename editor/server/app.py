@@ -34,7 +34,7 @@ from starlette.staticfiles import StaticFiles
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
 from . import payloads
-from .analysis import AnalysisSession, analysis_available
+from .analysis import AnalysisSession
 from .project import Project, ProjectError, SOURCE_SUFFIXES, digest
 from .refactor import Plans
 from .run_socket import RunSocket
@@ -124,7 +124,7 @@ def create_app(project: Project, *, out_dir: Path | None = None, watch: bool = T
     async def project_info(request: Request) -> Response:
         key = digest(str(project.root).encode("utf-8"))[:16]  # localStorage namespace of drafts
         return JSONResponse({"name": project.root.name, "agents": project.relative(project.agents_file),
-                             "key": key, "analysis": analysis_available()})
+                             "key": key, "analysis": True})
 
     async def files(request: Request) -> Response:
         return JSONResponse(project.tree())

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from xabsl.compiler import model as M
-from xabsl.compiler.rename import RenameRefused, check_identifier, kind_of, plan_rename
+from xabsl.lang.rename import RenameRefused, check_identifier, kind_of, plan_rename
 
 from .project import ProjectError
 
@@ -63,7 +63,7 @@ class Plans:
             after = text[line_start:line_end]
             for edit in sorted(line_edits, key=lambda e: e.start, reverse=True):
                 after = after[: edit.start - line_start] + edit.text + after[edit.end - line_start:]
-            offsets = self.session._text(path).offsets
+            offsets = self.session._text(path)
             line = text.count("\n", 0, edit.start) + 1
             for edit in line_edits:
                 start, end = offsets.to_utf16(edit.start), offsets.to_utf16(edit.end)

@@ -133,7 +133,7 @@ def compile_condition(agents_file: Path, text: str, enumerations: dict[str, list
     last = max((m.end() for m in _INCLUDE.finditer(source)), default=0)
     workspace.set_buffer(agents_file, f'{source[:last]}\ninclude "{_FILE}";\n{source[last:]}')
     workspace.set_buffer(scratch, _BEFORE + text + _AFTER)
-    result = workspace.analyze().result
+    result = workspace.analyze()
     def where(span) -> tuple[int, int | None]:
         if span.line == _LINE:
             return span.col, span.end_col if span.end_line == _LINE else len(text) + 1

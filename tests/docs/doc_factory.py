@@ -54,12 +54,12 @@ def demo_model(extra_state: bool = False) -> M.Model:
         states.insert(1, extra)
     walk = M.BasicBehavior("walk", [], "Walks.", span(), span(), None)
     sub_state = state("only", initial=True, target=True)
-    sub = M.Option("sub", "A sub option.", [], [sub_state], None, [], FILE, span(), span())
+    sub = M.Option(M.OptionHeader("sub", [], FILE, span()), "A sub option.", [sub_state], None, [], span())
     idle.actions = [M.BehaviorCall(walk, [], span())]
-    run.actions = [M.OptionCall(sub, [], span())]
-    demo = M.Option("demo", "The demo option.", [], states,
-                    if_(ref(over), goto(done), None, "game over"), [], FILE, span(), span())
-    agent = M.Agent("player", "Player", demo, "", span(), span())
+    run.actions = [M.OptionCall(sub.header, [], span())]
+    demo = M.Option(M.OptionHeader("demo", [], FILE, span()), "The demo option.", states,
+                    if_(ref(over), goto(done), None, "game over"), [], span())
+    agent = M.Agent("player", "Player", demo.header, "", span(), span())
     model = M.Model(Path("agents.xabsl"), [FILE])
     model.agents = [agent]
     model.options = {"demo": demo, "sub": sub}

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import os
 import re
@@ -13,7 +14,6 @@ from starlette.testclient import TestClient
 
 from editor.server import edit_command, project as project_module
 from editor.server.app import create_app
-from editor.server.positions import OffsetMap
 from editor.server.project import Project, UsageError
 from fixture_paths import TINY_SOCCER as FIXTURE
 
@@ -402,15 +402,6 @@ def test_external_change_is_reported_but_own_saves_are_not(behavior):
 
 # -- offsets -------------------------------------------------------------------------------------
 
-def test_offsets_convert_between_code_points_and_utf16():
-    text = "a\U0001F600b\U0001F600c"
-    offsets = OffsetMap(text)
-    assert [offsets.to_utf16(i) for i in range(len(text) + 1)] == [0, 1, 3, 4, 6, 7]
-    assert [offsets.from_utf16(u) for u in (0, 1, 3, 4, 6, 7)] == [0, 1, 2, 3, 4, 5]
-    plain = OffsetMap("option x {}")
-    assert plain.to_utf16(5) == 5 and plain.from_utf16(5) == 5
-
-
 # -- the command -------------------------------------------------------------------------------
 
 def test_register_adds_the_edit_subcommand():
@@ -537,8 +528,11 @@ def test_compile_writes_intermediate_code_and_symbol_table(behavior, tmp_path):
     with TestClient(app) as test_client, test_client.websocket_connect("/ws") as ws:
         result = _request(ws, "compile")
         assert result["ok"], result
-        assert {p.suffix for p in out.iterdir()} == {".ic", ".syms"}
-        assert (out / "behavior.ic").read_bytes() == (FIXTURE / "expected" / "tiny_soccer.ic").read_bytes()
+        # what `xabsl compile` writes: the code, its digest (the engine's loader checks it), the symbols
+        assert sorted(p.name for p in out.iterdir()) == ["behavior.ic", "behavior.ic.sha256", "behavior.syms"]
+        code = (out / "behavior.ic").read_bytes()
+        assert code == (FIXTURE / "expected" / "tiny_soccer.ic").read_bytes()
+        assert (out / "behavior.ic.sha256").read_text() == f"{hashlib.sha256(code).hexdigest()}  behavior.ic\n"
         path = "Options/go_to_ball.xabsl"
         _open(ws, path, (behavior / path).read_text().replace("goto ", "goto nowhere_", 1))
         result = _request(ws, "compile")

@@ -18,7 +18,7 @@ EXAMPLE = REPO / "examples" / "behaviors" / "soccer" / "agents.xabsl"
 @pytest.mark.parametrize("root", [FIXTURE / "agents.xabsl", EXAMPLE], ids=["tiny_soccer", "example"])
 def test_bundled_behaviors_check_clean(root):
     result = compile_project(root)
-    assert result.diagnostics == []
+    assert result.diagnostics == ()
     assert result.model.agents and all(a.root is not None for a in result.model.agents)
 
 
@@ -167,7 +167,8 @@ def test_model_resolves_references(tmp_path):
     assert not result.has_errors, result.diagnostics
     state = result.model.options["o"].states[0]
     call, fo, co = state.actions
-    assert isinstance(call, M.OptionCall) and call.option is result.model.options["o2"]
+    assert isinstance(call, M.OptionCall) and call.option is result.model.options["o2"].header
+    assert result.model.option_of(call) is result.model.options["o2"]
     assert isinstance(fo.value, M.Arithmetic) and isinstance(fo.value.left, M.InputRef)
     assert [a.param.qualified for a in fo.value.left.args] == ["fn.a", "fn.c"]
     assert isinstance(fo.value.left.args[0].value, M.ParameterRef)

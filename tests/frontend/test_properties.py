@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 from fixture_paths import TINY_SOCCER as FIXTURE
 from xabsl.compiler import compile_project
 from xabsl.compiler.workspace import Workspace
+from xabsl.lang import Queries
 
 from .project_builder import write_project
 
@@ -135,7 +136,7 @@ def test_mutated_programs_only_give_diagnostics(case):
     path, text = case
     workspace = Workspace(FIXTURE / "agents.xabsl")
     workspace.set_buffer(path, text)
-    analysis = workspace.analyze()
+    analysis = Queries(workspace.analyze())
     for d in analysis.diagnostics:
         assert d.code and d.message
         if d.span is not None:

@@ -7,6 +7,7 @@ import pytest
 
 from fixture_paths import TINY_SOCCER as FIXTURE
 from xabsl.compiler.workspace import Workspace
+from xabsl.lang import Queries
 
 
 @pytest.fixture
@@ -38,7 +39,7 @@ def test_unsaved_buffer_overrides_disk(project):
     assert [(d.code, d.span.file.name, d.span.line) for d in diags] == [("X5552", "go_to_ball.xabsl", line)]
     assert "did you mean `arrived`?" in diags[0].hints
     ws.drop_buffer(option)
-    assert ws.analyze().diagnostics == []
+    assert ws.analyze().diagnostics == ()
 
 
 def test_disk_change_is_seen_after_invalidate(project):
@@ -68,7 +69,7 @@ def test_partial_model_while_typing(project):
     text = option.read_text()
     broken = text.replace("walk(x = motion.speed, y = ball.y / 2, rot = ball.angle * 0.5);", "walk(x = ;")
     ws.set_buffer(option, broken)
-    analysis = ws.analyze()
+    analysis = Queries(ws.analyze())
     assert any(d.code == "X2537" for d in analysis.diagnostics)
     states = [s.name for s in analysis.model.options["go_to_ball"].states]
     assert states == ["search", "approach", "arrived"]  # the broken state keeps its name
@@ -76,7 +77,7 @@ def test_partial_model_while_typing(project):
 
 def test_definition_references_hover(project):
     ws = Workspace(project / "agents.xabsl")
-    analysis = ws.analyze()
+    analysis = Queries(ws.analyze())
     option = project / "Options" / "go_to_ball.xabsl"
     text = option.read_text()
     use = text.index("goto arrived") + len("goto ")
@@ -93,7 +94,7 @@ def test_definition_references_hover(project):
 
 def test_completion_contexts(project):
     ws = Workspace(project / "agents.xabsl")
-    analysis = ws.analyze()
+    analysis = Queries(ws.analyze())
     option = project / "Options" / "go_to_ball.xabsl"
     text = option.read_text()
     after_goto = text.index("goto approach") + len("goto ")
@@ -139,11 +140,15 @@ def test_incremental_result_equals_a_fresh_analysis(project, old, new):
     fresh.set_buffer(option, edited)
     assert _summary(incremental) == _summary(fresh.analyze())
     ws.set_buffer(option, text)  # and back
-    assert ws.analyze().diagnostics == []
-    # the callers still see the same option object, now with the edited states
-    play = ws.analyze().model.options["play_soccer"]
+    assert ws.analyze().diagnostics == ()
+    # the callers were not rebuilt: their calls hold the edited option's header, which leads to
+    # the option of the current Model
+    model = ws.analyze().model
+    play = model.options["play_soccer"]
     calls = [a for s in play.states for a in s.actions if getattr(a, "option", None) is not None]
-    assert calls[-1].option is ws.analyze().model.options["go_to_ball"]
+    assert play is incremental.model.options["play_soccer"]
+    assert calls[-1].option is model.options["go_to_ball"].header
+    assert model.option_of(calls[-1]) is model.options["go_to_ball"]
 
 
 def test_declaration_change_rebuilds(project):

@@ -1,46 +1,31 @@
 """The XABSL compiler: project loading, semantic analysis into a `Model`, and back ends.
 
-Front door: `compile_project(agents_file) -> CompileResult` for one-shot use; the `Workspace` of
-`xabsl.compiler.workspace` for repeated analysis with unsaved buffers (editor, language server).
+Front door: `compile_project(agents_file) -> CompileResult` for one-shot use (the pipeline of
+`xabsl.compiler.pipeline`); the `Workspace` of `xabsl.compiler.workspace` for repeated analysis
+with unsaved buffers (editor, language server). Both return immutable `CompileResult` snapshots.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from pathlib import Path
+from typing import TYPE_CHECKING
 
-from ..diagnostics import Diagnostic, sorted_diagnostics
-from ..source import SourceFile
-from .model import Model
+from ..diagnostics import sorted_diagnostics
 
+if TYPE_CHECKING:
+    from .model import Model
+    from .pipeline import CompileResult, compile_project
 
-@dataclass
-class CompileResult:
-    model: Model
-    diagnostics: list[Diagnostic]
-    sources: dict[Path, SourceFile] = field(default_factory=dict)
-    references: list = field(default_factory=list)
-
-    @property
-    def has_errors(self) -> bool:
-        return any(d.is_error for d in self.diagnostics)
-
-    @property
-    def errors(self) -> list[Diagnostic]:
-        return [d for d in self.diagnostics if d.is_error]
-
-    @property
-    def warnings(self) -> list[Diagnostic]:
-        return [d for d in self.diagnostics if not d.is_error]
+_LAZY = {"CompileResult": ("pipeline", "CompileResult"), "compile_project": ("pipeline", "compile_project"),
+         "Model": ("model", "Model")}
 
 
-def compile_project(root: Path, overlays: dict[Path, str] | None = None) -> CompileResult:
-    """Load, parse and check the compilation rooted at `root` (normally the agents file)."""
-    from .workspace import Workspace
+def __getattr__(name: str):
+    # Lazy, so that `xabsl --help` (which imports the subcommand modules) does not load the parser.
+    if name in _LAZY:
+        import importlib
 
-    workspace = Workspace(root)
-    for path, text in (overlays or {}).items():
-        workspace.set_buffer(path, text)
-    return workspace.analyze().result
+        module, attr = _LAZY[name]
+        return getattr(importlib.import_module(f"{__name__}.{module}"), attr)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 __all__ = ["CompileResult", "compile_project", "Model", "sorted_diagnostics"]

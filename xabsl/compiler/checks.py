@@ -38,13 +38,13 @@ def _callees(option: M.Option) -> list[M.OptionCall]:
 
 def _reachable(model: M.Model) -> set[str]:
     seen: set[str] = set()
-    stack = [a.root for a in model.agents if a.root is not None]
+    stack = [a.root.name for a in model.agents if a.root is not None]
     while stack:
-        option = stack.pop()
-        if option.name in seen:
+        name = stack.pop()
+        if name in seen:
             continue
-        seen.add(option.name)
-        stack.extend(c.option for c in _callees(option))
+        seen.add(name)
+        stack.extend(c.option.name for c in _callees(model.options[name]))
     return seen
 
 
@@ -69,7 +69,7 @@ def _call_cycles(model: M.Model, diags: list[Diagnostic]) -> None:
                     diags.append(D.warning(D.CALL_CYCLE, f"options call each other in a cycle: {text}", call.span,
                                            "no agent reaches this cycle yet; the engine would refuse it"))
             elif target not in color:
-                visit(call.option)
+                visit(model.option_of(call))
         path.pop()
         color[option.name] = 2
 

@@ -12,7 +12,8 @@ errors. Every output is generated in memory first and then written atomically (`
 so a failed compile never leaves a half-written or changed output file.
 
 Exit status: 0 success (also with warnings), 1 errors in the behavior, 2 usage errors, an
-unreadable input file, an unwritable output, or an internal error.
+unreadable input file or an unwritable output; an internal error (a bug in a back end) gets the
+CLI's internal-error status.
 """
 from __future__ import annotations
 
@@ -23,9 +24,9 @@ from pathlib import Path
 from typing import TextIO
 
 from .. import diagnostics as D
-from ..atomic import write_atomic
 from ..cli import EXIT_ERRORS, EXIT_OK, EXIT_USAGE
 from ..gc_pause import paused_gc
+from .outputs import OutputFiles, WriteFailed, generate, write
 
 
 def register(subparsers) -> argparse.ArgumentParser:
@@ -88,8 +89,7 @@ def run(args, stdout: TextIO | None = None, stderr: TextIO | None = None) -> int
 def _run(args, stdout: TextIO | None, stderr: TextIO | None) -> int:
     stdout = stdout or sys.stdout
     stderr = stderr or sys.stderr
-    outputs = [args.output, args.symbol_table, args.model, args.keywords, args.cpp_header]
-    if not any(outputs):
+    if not any([args.output, args.symbol_table, args.model, args.keywords, args.cpp_header]):
         stderr.write("xabsl: error: give at least one output (-o, --symbol-table, "
                      "--model, --keywords or --cpp-header)\n")
         return EXIT_USAGE
@@ -119,60 +119,17 @@ def _run(args, stdout: TextIO | None, stderr: TextIO | None) -> int:
         _print_diagnostics(args, result, diagnostics, base, stdout, stderr)
         return EXIT_ERRORS
 
+    files = OutputFiles(args.output, args.symbol_table, args.model, args.keywords, args.cpp_header)
+    artifacts = generate(model, files, diagnostics, progress.phase)   # a bug here is an internal error
     try:
-        artifacts = _emit(args, model, diagnostics, progress)
-    except Exception as e:   # a bug in a back end, never a property of the behavior
-        stderr.write(f"xabsl: internal error: {type(e).__name__}: {e}\n"
-                     "please report this, with the behavior that triggers it\n")
+        written = write(artifacts)
+    except WriteFailed as e:
+        _print_diagnostics(args, result, diagnostics, base, stdout, stderr)
+        stderr.write(f"xabsl: error: {e}\n")
         return EXIT_USAGE
-
-    written: list[Path] = []
-    for path, data in artifacts:
-        try:
-            write_atomic(path, data)
-        except OSError as e:
-            _print_diagnostics(args, result, diagnostics, base, stdout, stderr)
-            stderr.write(f"xabsl: error: cannot write {path}: {e.strerror or e}\n")
-            return EXIT_USAGE
-        written.append(path)
     progress.phase("wrote " + ", ".join(str(p) for p in written))
     _print_diagnostics(args, result, diagnostics, base, stdout, stderr)
     return EXIT_OK
-
-
-def _emit(args, model, diagnostics: list, progress: _Progress) -> list[tuple[Path, str]]:
-    """All requested artifacts as (path, text), generated before anything is written."""
-    artifacts: list[tuple[Path, str]] = []
-    if args.output:
-        from .backends.ic import emit_ic
-        text = emit_ic(model, diagnostics)
-        progress.phase(f"emitted intermediate code: {text.count(chr(10))} lines")
-        artifacts.append((args.output, text))
-        from .backends.digest import digest_path_for, emit_ic_digest
-        artifacts.append((digest_path_for(args.output), emit_ic_digest(text, args.output.name)))
-    if args.symbol_table:
-        from .backends.symtab import emit_symtab
-        text = emit_symtab(model)
-        progress.phase(f"emitted symbol table: {text.count(chr(10))} lines")
-        artifacts.append((args.symbol_table, text))
-    if args.model:
-        from .backends.model_json import emit_model_json
-        artifacts.append((args.model, emit_model_json(model)))
-        progress.phase("emitted JSON model")
-    if args.cpp_header:
-        from .backends.cpp_header import emit_cpp_header, namespace_for
-        artifacts.append((args.cpp_header, emit_cpp_header(model, namespace_for(args.cpp_header.name))))
-        progress.phase("emitted C++ header")
-    if args.keywords:
-        from .backends.keywords import emit_keywords
-        try:
-            existing = args.keywords.read_text(encoding="utf-8", errors="replace")
-        except OSError:
-            existing = ""
-        text = emit_keywords(model, existing)
-        progress.phase(f"emitted keyword list: {text.count(chr(10))} entries")
-        artifacts.append((args.keywords, text))
-    return artifacts
 
 
 def main(argv: list[str] | None = None) -> int:

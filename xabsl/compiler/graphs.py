@@ -541,33 +541,23 @@ def call_graph_nodes(model: M.Model) -> dict[str, GraphNode]:
 
 # ---- agent tree and call graph -------------------------------------------------------------------
 
-def _callees(option: M.Option) -> list[M.Option | M.BasicBehavior]:
-    """Options and basic behaviors an option calls, in order of first call."""
-    result: list = []
-    for call in option.calls():
-        target = call.option if isinstance(call, M.OptionCall) else call.behavior
-        if all(t is not target for t in result):
-            result.append(target)
-    return result
-
-
-def _reachable(root: M.Option) -> list[M.Option]:
+def _reachable(model: M.Model, root: M.OptionHeader) -> list[M.Option]:
     """Options reachable from `root`, depth-first in call order (cycles tolerated)."""
     seen: list[M.Option] = []
-    stack = [root]
+    stack = [model.option_of(root)]
     while stack:
         option = stack.pop()
         if any(o is option for o in seen):
             continue
         seen.append(option)
-        stack.extend(reversed([c for c in _callees(option) if isinstance(c, M.Option)]))
+        stack.extend(reversed([c for c in model.callees(option) if isinstance(c, M.Option)]))
     return seen
 
 
-def reachable_options(root: M.Option) -> list[M.Option]:
-    """The options reachable from `root` through calls (root first, depth-first in call order),
-    as the agent tree shows them."""
-    return _reachable(root)
+def reachable_options(model: M.Model, root: M.OptionHeader) -> list[M.Option]:
+    """The options reachable from the root option `root` names through calls (root first,
+    depth-first in call order), as the agent tree shows them."""
+    return _reachable(model, root)
 
 
 def _option_node(option: M.Option, links: Links, **extra: str | None) -> str:
@@ -598,9 +588,9 @@ def _call_graph(model: M.Model, graph_name: str, agents: Iterable[M.Agent], opti
     callees: set[int] = set()
     if focus is not None:
         for option in model.options.values():
-            if any(c is focus for c in _callees(option)):
+            if any(c is focus for c in model.callees(option)):
                 callers.add(id(option))
-        callees = {id(c) for c in _callees(focus)}
+        callees = {id(c) for c in model.callees(focus)}
     agents = list(agents)
     for agent in agents:
         out.append(_agent_node(agent, links))
@@ -618,11 +608,11 @@ def _call_graph(model: M.Model, graph_name: str, agents: Iterable[M.Agent], opti
     behavior_nodes: list[M.BasicBehavior] = []
     edges: list[str] = []
     for agent in agents:
-        if agent.root is not None and id(agent.root) in listed:
+        if agent.root is not None and id(model.option_of(agent.root)) in listed:
             edges.append(f"  {dot_quote(agent_node_id(agent.name))} -> {dot_quote(option_node_id(agent.root.name))}"
                          f"{_attrs(id=f'root_{agent.name}', style='bold')};")
     for option in options:
-        for callee in _callees(option):
+        for callee in model.callees(option):
             if isinstance(callee, M.Option):
                 if id(callee) not in listed:
                     continue
@@ -652,7 +642,7 @@ def agent_tree_dot(model: M.Model, agent_name: str, *, links: Links = NO_LINKS,
     agent = model.agent(agent_name)
     if agent is None:
         raise KeyError(f"no agent named {agent_name!r}")
-    options = _reachable(agent.root) if agent.root is not None else []
+    options = _reachable(model, agent.root) if agent.root is not None else []
     return _call_graph(model, "agent_tree_" + agent.name, [agent], options, links, behaviors, None)
 
 
@@ -660,14 +650,14 @@ def _within(model: M.Model, focus: M.Option, depth: int) -> set[int]:
     """Ids of the options at most `depth` calls away from `focus`, as caller or callee."""
     callers: dict[int, list[M.Option]] = {}
     for option in model.options.values():
-        for callee in _callees(option):
+        for callee in model.callees(option):
             callers.setdefault(id(callee), []).append(option)
     seen = {id(focus)}
     frontier = [focus]
     for _ in range(depth):
         step = []
         for option in frontier:
-            neighbours = [c for c in _callees(option) if isinstance(c, M.Option)] + callers.get(id(option), [])
+            neighbours = [c for c in model.callees(option) if isinstance(c, M.Option)] + callers.get(id(option), [])
             for n in neighbours:
                 if id(n) not in seen:
                     seen.add(id(n))
@@ -697,11 +687,11 @@ def call_graph_dot(model: M.Model, agent_name: str | None = None, focus_option: 
         if agent is None:
             raise KeyError(f"no agent named {agent_name!r}")
         agents = [agent]
-        options = _reachable(agent.root) if agent.root is not None else []
+        options = _reachable(model, agent.root) if agent.root is not None else []
     if focus is not None and depth is not None:
         near = _within(model, focus, depth)
         options = [o for o in options if id(o) in near]
-        agents = [a for a in agents if a.root is not None and id(a.root) in near]
+        agents = [a for a in agents if a.root is not None and id(model.option_of(a.root)) in near]
     return _call_graph(model, "call_graph", agents, options, links, behaviors, focus)
 
 

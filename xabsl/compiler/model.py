@@ -7,7 +7,11 @@ carries the `Span` of its source. The Model is source-faithful: canonical forms 
 intermediate code (folded literals, flattened `&&`) are the business of the back ends.
 
 Consumers (back ends, docs, editor, runtime tools) read the Model and never the syntax tree.
-Objects are plain dataclasses that are not changed after analysis.
+Objects are plain dataclasses that are never changed once the Model is handed out: an edit gives a
+new Model that shares what the edit did not touch (`xabsl.compiler.pipeline`). So that an edit
+inside one option leaves its callers untouched, calls, agents and references hold the option's
+`OptionHeader` (name, parameters, file), and the body is the `Option` of the Model at hand:
+`model.option_of(call)`, `model.callees(option)`.
 """
 from __future__ import annotations
 
@@ -418,7 +422,7 @@ class Assign:
 
 @dataclass(eq=False)
 class OptionCall:
-    option: "Option"
+    option: "OptionHeader"         # the callee; its body is `model.option_of(call)`
     args: list[Argument]
     span: Span
 
@@ -448,16 +452,39 @@ class State(_Declaration):
 
 
 @dataclass(eq=False, repr=False)
-class Option(_Declaration):
+class OptionHeader(_Declaration):
+    """What an option shows its callers: name, parameters, file. Calls, agent roots and
+    references hold it; an edit inside the option's body keeps it, so they stay valid."""
     name: str
-    description: str
     params: list[Parameter]
+    file: Path
+    name_span: Span
+
+
+@dataclass(eq=False, repr=False)
+class Option(_Declaration):
+    header: OptionHeader
+    description: str
     states: list[State]
     common_decision: DecisionTree | None
     common_action: list[Action]
-    file: Path
     span: Span
-    name_span: Span
+
+    @property
+    def name(self) -> str:
+        return self.header.name
+
+    @property
+    def params(self) -> list[Parameter]:
+        return self.header.params
+
+    @property
+    def file(self) -> Path:
+        return self.header.file
+
+    @property
+    def name_span(self) -> Span:
+        return self.header.name_span
 
     @property
     def initial_state(self) -> State | None:
@@ -484,7 +511,7 @@ class Option(_Declaration):
 class Agent(_Declaration):
     name: str
     title: str
-    root: Option | None
+    root: OptionHeader | None      # the root option's body is `model.option_of(agent.root)`
     description: str
     span: Span
     name_span: Span
@@ -511,6 +538,20 @@ class Model(_Declaration):
 
     def agent(self, name: str) -> Agent | None:
         return next((a for a in self.agents if a.name == name), None)
+
+    def option_of(self, ref: "OptionHeader | OptionCall | Option") -> Option:
+        """The option of this Model that a call, an agent root or a header names."""
+        header = ref.option if isinstance(ref, OptionCall) else ref
+        return self.options[header.name]
+
+    def callees(self, option: Option) -> "list[Option | BasicBehavior]":
+        """Options and basic behaviors `option` calls, in order of first call."""
+        result: list = []
+        for call in option.calls():
+            target = self.options.get(call.option.name) if isinstance(call, OptionCall) else call.behavior
+            if target is not None and all(t is not target for t in result):
+                result.append(target)
+        return result
 
     @property
     def internal_enumerations(self) -> list[Enumeration]:

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .. import diagnostics as D
-from ..compiler.workspace import Analysis
+from ..lang.queries import Queries
 from ..diagnostics import Diagnostic
 
 _SUGGESTION = re.compile(r"`([^`]+)`")
@@ -37,7 +37,7 @@ def _suggestions(diag: Diagnostic) -> list[str]:
     return names
 
 
-def _new_state(analysis: Analysis, diag: Diagnostic, text: str) -> QuickFix | None:
+def _new_state(analysis: Queries, diag: Diagnostic, text: str) -> QuickFix | None:
     match = _MISSING_STATE.fullmatch(diag.message)
     option = analysis.model.options.get(match.group(1)) if match else None
     if option is None or option.span.file != diag.span.file:
@@ -54,7 +54,7 @@ def _new_state(analysis: Analysis, diag: Diagnostic, text: str) -> QuickFix | No
                     closing, closing, lead + body)
 
 
-def quick_fixes(analysis: Analysis, path: Path, start: int, end: int, text: str) -> list[QuickFix]:
+def quick_fixes(analysis: Queries, path: Path, start: int, end: int, text: str) -> list[QuickFix]:
     """The fixes for the diagnostics of `path` that touch the character range [start, end]."""
     fixes = []
     for diag in analysis.diagnostics:

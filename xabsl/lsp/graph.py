@@ -8,11 +8,11 @@ from typing import Callable
 from lsprotocol import types as T
 
 from ..compiler.graphs import option_graph_dot, state_node_id
-from ..compiler.workspace import Analysis
+from ..lang.queries import Queries
 from ..source import Span
 
 
-def option_graph(analysis: Analysis, option_name: str | None, path: Path, offset: int,
+def option_graph(analysis: Queries, option_name: str | None, path: Path, offset: int,
                  range_of: Callable[[Span], T.Range], uri_of: Callable[[Path], str],
                  expand_common: bool = False) -> dict:
     """As the IDE answers: `ok` is false while the option's file has errors, and then the view

@@ -11,8 +11,9 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..compiler.project import normalise, read_disk
-from ..compiler.workspace import Analysis, Workspace
-from .positions import TextPositions
+from ..compiler.workspace import Workspace
+from ..lang.queries import Queries
+from .positions import LspPositions
 
 AGENTS_FILE_NAME = "agents.xabsl"
 
@@ -25,13 +26,15 @@ class Project:
         self.workspace = Workspace(root)
         for path, text in buffers.items():
             self.workspace.set_buffer(path, text)
-        self._analysis: Analysis | None = None
+        self._analysis: Queries | None = None
         # what was last published per file: (document version, LSP diagnostics)
         self.published: dict[Path, tuple[int | None, list]] = {}
 
-    def analysis(self) -> Analysis:
-        """The analysis of the current buffers and disk (cheap when nothing changed)."""
-        self._analysis = self.workspace.analyze()
+    def analysis(self) -> Queries:
+        """The queries over the snapshot of the current buffers and disk (cheap when nothing changed)."""
+        result = self.workspace.analyze()
+        if self._analysis is None or self._analysis.result is not result:
+            self._analysis = Queries(result)
         return self._analysis
 
     def includes(self, path: Path) -> bool:
@@ -50,7 +53,7 @@ class Projects:
         self.folders = [normalise(f) for f in folders or []]
         self.buffers: dict[Path, str] = {}
         self.projects: dict[Path, Project] = {}
-        self._positions: dict[Path, TextPositions] = {}   # line tables, rebuilt when a text changes
+        self._positions: dict[Path, LspPositions] = {}   # line tables, rebuilt when a text changes
 
     # -- buffers ---------------------------------------------------------------------------------
 
@@ -106,7 +109,7 @@ class Projects:
                 return project
         return self._project(path)
 
-    def text(self, path: Path, analysis: Analysis | None = None) -> str:
+    def text(self, path: Path, analysis: Queries | None = None) -> str:
         """The text spans of `path` refer to: the open buffer, else what the analysis read, else disk."""
         path = normalise(path)
         if path in self.buffers:
@@ -117,9 +120,9 @@ class Projects:
         content = read_disk(path)
         return content[0] if content is not None else ""
 
-    def positions(self, path: Path, encoding: str, analysis: Analysis | None = None) -> TextPositions:
+    def positions(self, path: Path, encoding: str, analysis: Queries | None = None) -> LspPositions:
         text = self.text(path, analysis)
         cached = self._positions.get(path)
         if cached is None or cached.encoding != encoding or cached.text != text:
-            cached = self._positions[path] = TextPositions(text, encoding)
+            cached = self._positions[path] = LspPositions(text, encoding)
         return cached

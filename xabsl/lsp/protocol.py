@@ -17,7 +17,7 @@ from lsprotocol import types as T
 from pygls.exceptions import JsonRpcException, JsonRpcInternalError
 from pygls.protocol import LanguageServerProtocol
 
-from ..compiler.rename import RenameRefused
+from ..lang.rename import RenameRefused
 
 logger = logging.getLogger(__name__)
 

@@ -1,7 +1,7 @@
 """The XABSL language server (pygls): LSP requests answered from the analysis service.
 
-Every answer comes from `Workspace.analyze()` of the document's compilation (projects.py) and the
-queries of its `Analysis`, the same ones the IDE uses; this module only converts positions and
+Every answer comes from the snapshot `Workspace.analyze()` gives for the document's compilation
+(projects.py) and the queries of `xabsl.lang` over it, the same ones the IDE uses; this module only converts positions and
 values to the protocol. Diagnostics are published for every file of a compilation after each
 change (debounced while typing). How malformed requests and failing handlers are answered is
 protocol.py's business.
@@ -21,16 +21,17 @@ from pygls.lsp.server import LanguageServer
 
 from .. import __version__
 from ..compiler import model as M
-from ..compiler.workspace import Analysis
 from ..format import LayoutMismatch, format_source
 from .actions import quick_fixes
 from .diagnostics import to_lsp
 from .graph import option_graph
 from .outline import document_symbols, folding_ranges, workspace_symbols
-from .positions import TextPositions
+from ..lang.completion import CompletionKind
+from ..lang.queries import Queries
+from ..lang.rename import RenameRefused, name_range, plan_rename
+from .positions import LspPositions
 from .projects import Project, Projects
 from .protocol import OPTION_GRAPH, OptionGraphParams, Protocol, guarded
-from ..compiler.rename import RenameRefused, name_range, plan_rename
 from .signatures import signature_help
 from .tokens import LEGEND, semantic_tokens
 
@@ -39,11 +40,11 @@ logger = logging.getLogger(__name__)
 DEBOUNCE_S = 0.05           # quiet time after a change before diagnostics are recomputed
 _WORD_BEFORE = re.compile(r"[@A-Za-z0-9_.]*$")
 _COMPLETION_KINDS = {
-    "option": T.CompletionItemKind.Function, "behavior": T.CompletionItemKind.Method,
-    "state": T.CompletionItemKind.EnumMember, "symbol": T.CompletionItemKind.Variable,
-    "constant": T.CompletionItemKind.Constant, "element": T.CompletionItemKind.EnumMember,
-    "parameter": T.CompletionItemKind.Variable, "builtin": T.CompletionItemKind.Keyword,
-    "keyword": T.CompletionItemKind.Keyword,
+    CompletionKind.OPTION: T.CompletionItemKind.Function, CompletionKind.BEHAVIOR: T.CompletionItemKind.Method,
+    CompletionKind.STATE: T.CompletionItemKind.EnumMember, CompletionKind.SYMBOL: T.CompletionItemKind.Variable,
+    CompletionKind.CONSTANT: T.CompletionItemKind.Constant, CompletionKind.ELEMENT: T.CompletionItemKind.EnumMember,
+    CompletionKind.PARAMETER: T.CompletionItemKind.Variable, CompletionKind.BUILTIN: T.CompletionItemKind.Keyword,
+    CompletionKind.KEYWORD: T.CompletionItemKind.Keyword,
 }
 _SNIPPET_FIELD = re.compile(r"\$\{([^}:]*)\}")
 
@@ -76,14 +77,14 @@ class XabslLanguageServer(LanguageServer):
     def uri_of(self, path: Path) -> str:
         return self.uris.get(path) or uris.from_fs_path(str(path))
 
-    def location(self, decl_or_span, analysis: Analysis) -> T.Location:
+    def location(self, decl_or_span, analysis: Queries) -> T.Location:
         span = getattr(decl_or_span, "name_span", decl_or_span)
         return T.Location(self.uri_of(span.file), self.positions(span.file, analysis).span_range(span))
 
-    def positions(self, path: Path, analysis: Analysis | None = None) -> TextPositions:
+    def positions(self, path: Path, analysis: Queries | None = None) -> LspPositions:
         return self.projects.positions(path, self.encoding, analysis)
 
-    def document(self, uri: str) -> tuple[Path, Project, Analysis]:
+    def document(self, uri: str) -> tuple[Path, Project, Queries]:
         """The file, compilation and current analysis a request's document belongs to."""
         fs_path = uris.to_fs_path(uri)
         if not fs_path:
@@ -92,7 +93,7 @@ class XabslLanguageServer(LanguageServer):
         project = self.projects.project_of(path)
         return path, project, project.analysis()
 
-    def at(self, uri: str, position: T.Position) -> tuple[Path, Analysis, int]:
+    def at(self, uri: str, position: T.Position) -> tuple[Path, Queries, int]:
         path, _, analysis = self.document(uri)
         return path, analysis, self.positions(path, analysis).offset(position)
 
@@ -120,15 +121,13 @@ class XabslLanguageServer(LanguageServer):
             path = diag.path
             if path is not None:
                 by_file.setdefault(Path(path), []).append(diag)
-        files = list(analysis.sources)
-
-        def positions_of(path: Path) -> TextPositions:
+        def positions_of(path: Path) -> LspPositions:
             return self.positions(path, analysis)
 
         open_here = {p for p in self.projects.buffers if p in analysis.sources}
         sent = {}
         for path in set(project.published) | set(by_file) | open_here:
-            lsp = [to_lsp(d, positions_of(path), files, positions_of, self.uri_of) for d in by_file.get(path, [])]
+            lsp = [to_lsp(d, positions_of, self.uri_of) for d in by_file.get(path, [])]
             document = self.workspace.text_documents.get(self.uris.get(path, ""))
             version = document.version if document else None
             if project.published.get(path) != (version, lsp):   # unchanged files are not sent again
@@ -212,7 +211,7 @@ def create_server(agents_file: Path | None = None) -> XabslLanguageServer:
         for c in analysis.completions_at(path, offset):
             snippet = "${" in c.insert_text
             items.append(T.CompletionItem(
-                label=c.label, kind=_COMPLETION_KINDS.get(c.kind, T.CompletionItemKind.Text), detail=c.detail,
+                label=c.label, kind=_COMPLETION_KINDS[c.kind], detail=c.detail,
                 text_edit=T.TextEdit(replace, _snippet(c.insert_text) if snippet else c.insert_text),
                 insert_text_format=T.InsertTextFormat.Snippet if snippet else T.InsertTextFormat.PlainText))
         return T.CompletionList(is_incomplete=False, items=items)
@@ -227,8 +226,7 @@ def create_server(agents_file: Path | None = None) -> XabslLanguageServer:
             return None
         head, _, doc = text.partition("\n\n")
         value = f"```xabsl\n{head}\n```" + (f"\n\n{doc}" if doc else "")
-        span = next((s for s in analysis.references_at(path, offset)
-                     if s.file == path and s.start <= offset <= s.end), target.name_span)
+        span = analysis.name_span_at(path, offset) or target.name_span
         return T.Hover(T.MarkupContent(T.MarkupKind.Markdown, value),
                        range=server.positions(path, analysis).span_range(span))
 
@@ -274,8 +272,7 @@ def create_server(agents_file: Path | None = None) -> XabslLanguageServer:
         target = analysis.target_at(path, offset)
         if target is None:
             raise RenameRefused("nothing that can be renamed is named here")
-        span = next((s for s in analysis.references_at(path, offset)
-                     if s.file == path and s.start <= offset <= s.end), None)
+        span = analysis.name_span_at(path, offset)
         if span is None:
             return None
         start, end = name_range(server.projects.text(path, analysis), span.start, span.end, target.name)
@@ -321,7 +318,7 @@ def create_server(agents_file: Path | None = None) -> XabslLanguageServer:
             edit = T.TextEdit(positions.range(fix.start, fix.end), fix.new_text)
             actions.append(T.CodeAction(
                 title=fix.title, kind=T.CodeActionKind.QuickFix, is_preferred=fix.preferred or None,
-                diagnostics=[to_lsp(fix.diagnostic, positions, [], server.positions, server.uri_of)],
+                diagnostics=[to_lsp(fix.diagnostic, lambda p: server.positions(p, analysis), server.uri_of)],
                 edit=T.WorkspaceEdit(changes={server.uri_of(path): [edit]})))
         return actions
 

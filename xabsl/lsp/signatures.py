@@ -11,8 +11,9 @@ import re
 from lsprotocol import types as T
 
 from ..compiler import model as M
-from ..compiler.completion import open_call
-from ..compiler.workspace import Analysis, signature
+from ..lang.completion import open_call
+from ..lang.hover import signature
+from ..lang.queries import Queries
 
 _BLANKED = re.compile(r'/\*.*?(?:\*/|\Z)|//[^\n]*|"[^"\n]*"?', re.S)
 _NAMED = re.compile(r"\s*([A-Za-z_][A-Za-z0-9_.]*)\s*=(?!=)")
@@ -46,7 +47,7 @@ def _callee(model: M.Model, name: str):
             or next((s for s in model.input_symbols if s.name == name and s.params), None))
 
 
-def signature_help(analysis: Analysis, text: str, offset: int) -> T.SignatureHelp | None:
+def signature_help(analysis: Queries, text: str, offset: int) -> T.SignatureHelp | None:
     code = _BLANKED.sub(lambda m: " " * len(m.group()), text[:offset])
     call = _open_call(code)
     if call is None:

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ... import diagnostics as D
 from ...parser import ast as A
 from ...source import Span
 from .. import model as M
@@ -27,9 +28,9 @@ def did_you_mean(name: str, candidates) -> str:
     return "did you mean " + " or ".join(f"`{m}`" for m in matches) + "?"
 
 
-def location_of(span: Span) -> str:
-    """`file:line:col` of a span, for messages that point at a second place."""
-    return f"{span.file.name}:{span.line}:{span.col}"
+def first_declared(span: Span) -> D.Label:
+    """The related place of a duplicate declaration."""
+    return D.Label(span, "first declared here")
 
 
 def doc_of(text: A.Text | None) -> str:

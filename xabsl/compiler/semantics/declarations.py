@@ -6,6 +6,7 @@ Each option's body is resolved into a part of its own, which an incremental run 
 """
 from __future__ import annotations
 
+import dataclasses
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -16,7 +17,7 @@ from ...parser import ast as A
 from ...source import Span
 from .. import model as M
 from ..project import ParsedFile
-from .common import TYPE_NAMES, Reference, did_you_mean, doc_of, location_of, text_of
+from .common import TYPE_NAMES, Reference, did_you_mean, doc_of, first_declared, text_of
 from .resolution import OptionScope
 
 
@@ -69,11 +70,11 @@ class Analyzer:
         self._text_of = {f.path: f.source.text for f in files}
 
     # ---- diagnostics helpers
-    def error(self, code, message, span, *hints):
-        self.diags.append(D.error(code, message, span, *hints))
+    def error(self, code, message, span, *hints, related=()):
+        self.diags.append(D.error(code, message, span, *hints, related=related))
 
-    def warn(self, code, message, span, *hints):
-        self.diags.append(D.warning(code, message, span, *hints))
+    def warn(self, code, message, span, *hints, related=()):
+        self.diags.append(D.warning(code, message, span, *hints, related=related))
 
     def ref(self, span: Span, target) -> None:
         self.refs.append(Reference(span, target))
@@ -136,15 +137,13 @@ class Analyzer:
                 other = seen.get(name.lower())
                 if other is not None and other[0] != name:
                     self.error(D.CASE_COLLISION, f"{what} `{name}` differs from `{other[0]}` only in case", span,
-                               f"`{other[0]}` is declared at {location_of(other[1])}; the intermediate code sorts "
-                               "these names ignoring case")
+                               "the intermediate code sorts these names ignoring case",
+                               related=[D.Label(other[1], f"`{other[0]}` is declared here")])
                 seen.setdefault(name.lower(), (name, span))
 
     def option_body(self, option: M.Option, tree: A.Option) -> None:
-        """Declare the states of an option and resolve its body, into the option's own part."""
+        """Declare the states of a new `Option` and resolve its body, into the option's own part."""
         part = self.parts[option.name] = _OptionPart(tree)
-        option.states, option.common_decision, option.common_action = [], None, []
-        option.span, option.description = tree.span, doc_of(tree.doc)
         self.diags, self.refs = part.diags, part.refs
         try:
             self.declare_states(option, tree)
@@ -181,8 +180,16 @@ class Analyzer:
             if option is None or self.parts.get(option.name) is None or self.parts[option.name].tree is not o_old:
                 return None
             changed.append((option, o_new))
-        self.files = files
+        # Copy on write: a new Model and a new Option per edited option; everything else (and
+        # every Model handed out before) is shared and stays as it was.
+        options = dict(self.model.options)
+        fresh = []
         for option, tree in changed:
+            options[option.name] = M.Option(option.header, doc_of(tree.doc), [], None, [], tree.span)
+            fresh.append((options[option.name], tree))
+        self.model = dataclasses.replace(self.model, options=options)
+        self.files = files
+        for option, tree in fresh:
             self.option_body(option, tree)
         return self.result({option.name for option, _ in changed})
 
@@ -202,7 +209,7 @@ class Analyzer:
             name = self.check_no_at(t.enum, "enumeration")
             if name in seen:
                 self.error(D.DUPLICATE, f"enumeration `{name}` is declared twice", t.enum.span,
-                           f"first declared at {location_of(seen[name].name_span)}")
+                           related=[first_declared(seen[name].name_span)])
                 continue
             enum = M.Enumeration(name, kind is not None and kind.kind is A.SymbolKind.INTERNAL, doc_of(member.doc),
                                  member.span, t.enum.span, None)
@@ -264,7 +271,7 @@ class Analyzer:
         if any(n.name == name for n in self.model.namespaces):
             other = next(n for n in self.model.namespaces if n.name == name)
             self.error(D.DUPLICATE, f"namespace `{name}` is declared twice", ns.name.span,
-                       f"first declared at {location_of(other.name_span)}")
+                       related=[first_declared(other.name_span)])
         self.model.namespaces.append(namespace)
         if first is None:
             self.warn(D.EMPTY_NAMESPACE, f"namespace `{name}` declares nothing", ns.name.span)
@@ -295,7 +302,7 @@ class Analyzer:
         name = self.check_no_at(c.name, "constant")
         if name in self.model.constants:
             self.error(D.DUPLICATE, f"constant `{name}` is declared twice", c.name.span,
-                       f"first declared at {location_of(self.model.constants[name].name_span)}")
+                       related=[first_declared(self.model.constants[name].name_span)])
             return
         self.warn_twin(name, c.name.span, "constant")
         const = M.Constant(name, c.value.value, float(c.value.value), text_of(c.measure), doc_of(c.doc),
@@ -312,7 +319,7 @@ class Analyzer:
         if others:
             kind, other_span = others[0]
             self.warn(D.SYMBOL_TWIN, f"`{name}` is also declared as a {kind}; every use of it will be ambiguous",
-                      span, f"the other declaration is at {location_of(other_span)}")
+                      span, related=[D.Label(other_span, "the other declaration")])
 
     def declare_symbol(self, ns: M.Namespace, s: A.SymbolDecl) -> None:
         name = self.check_no_at(s.name, "symbol")
@@ -361,14 +368,14 @@ class Analyzer:
         if first is None:
             return False
         self.error(D.DUPLICATE, f"{TYPE_NAMES[type_.kind]} {kind} symbol `{first.name}` is declared twice",
-                   name.span, f"first declared at {location_of(first.name_span)}")
+                   name.span, related=[first_declared(first.name_span)])
         return True
 
     def declare_behavior(self, ns: M.Namespace, b: A.BehaviorDecl) -> None:
         name = self.check_no_at(b.name, "basic behavior")
         if name in self.model.basic_behaviors:
             self.error(D.DUPLICATE, f"basic behavior `{name}` is declared twice", b.name.span,
-                       f"first declared at {location_of(self.model.basic_behaviors[name].name_span)}")
+                       related=[first_declared(self.model.basic_behaviors[name].name_span)])
             return
         params = self.make_params(name, b.params, "basic behavior", internal_enum_ok=False)
         bb = M.BasicBehavior(name, params, doc_of(b.doc), b.span, b.name.span, ns)
@@ -379,7 +386,7 @@ class Analyzer:
         name = self.check_no_at(o.name, "option")
         if name in self.model.options:
             self.error(D.DUPLICATE, f"option `{name}` is declared twice", o.name.span,
-                       f"first declared at {location_of(self.model.options[name].name_span)}")
+                       related=[first_declared(self.model.options[name].name_span)])
             return
         if f.path.stem != name:
             self.warn(D.FILE_NAME, f"option `{name}` is in a file named `{f.path.name}`", o.name.span,
@@ -392,7 +399,7 @@ class Analyzer:
         stripped = [A.ParamDecl(p.doc, p.type, A.Name(p.name.text.lstrip("@"), p.name.span), p.range, p.measure, p.span)
                     for p in o.params]
         params = self.make_params(name, stripped, "option", internal_enum_ok=True)
-        option = M.Option(name, doc_of(o.doc), params, [], None, [], f.path, o.span, o.name.span)
+        option = M.Option(M.OptionHeader(name, params, f.path, o.name.span), doc_of(o.doc), [], None, [], o.span)
         self.model.options[name] = option
         self._option_asts.append((option, o))
 
@@ -402,7 +409,7 @@ class Analyzer:
             name = self.check_no_at(s.name, "state")
             if option.state(name) is not None:
                 self.error(D.DUPLICATE, f"state `{name}` is declared twice in option `{option.name}`", s.name.span,
-                           f"first declared at {location_of(option.state(name).name_span)}")
+                           related=[first_declared(option.state(name).name_span)])
                 continue
             capacity = synchronized = None
             if s.cooperation is not None:
@@ -445,7 +452,7 @@ class Analyzer:
                 existing = self.model.agent(name)
                 if existing is not None:
                     self.error(D.DUPLICATE, f"agent `{name}` is declared twice", a.name.span,
-                               f"first declared at {location_of(existing.name_span)}")
+                               related=[first_declared(existing.name_span)])
                     continue
                 agent = M.Agent(name, a.title.value, None, doc_of(a.doc), a.span, a.name.span)
                 self.model.agents.append(agent)
@@ -458,8 +465,8 @@ class Analyzer:
             self.error(D.UNKNOWN_NAME, f"unknown option `{a.root.text}` as root of agent `{agent.name}`", a.root.span,
                        did_you_mean(a.root.text, self.model.options))
             return
-        self.ref(a.root.span, option)
-        agent.root = option
+        self.ref(a.root.span, option.header)
+        agent.root = option.header
 
     def resolve_option(self, option: M.Option, o: A.Option) -> None:
         scope = OptionScope(self, option, None)
@@ -514,8 +521,9 @@ def analyze(files: list[ParsedFile], root: Path) -> SemanticResult:
 class IncrementalAnalysis:
     """Keeps the last analysis so that an edit inside one option re-resolves only that option.
 
-    The Model objects of unchanged declarations are kept (so references into them stay valid);
-    an edited option keeps its `Option` object and gets new states. Any change to a declaration
+    Each run hands out a new Model; one that was handed out is never changed. An edit inside
+    option bodies gives a Model that shares every unchanged object and has a new `Option` (with
+    the old `OptionHeader`, so calls into it stay valid) per edited option. Any change to a declaration
     (a symbol file, the agents file, an option's name or parameters) rebuilds everything."""
 
     def __init__(self) -> None:

@@ -13,7 +13,7 @@ from ...parser import ast as A
 from ...parser.lexer import KEYWORDS
 from ...source import Span
 from .. import model as M
-from .common import TYPE_NAMES, describe_decl, did_you_mean, doc_of, location_of, type_word
+from .common import TYPE_NAMES, describe_decl, did_you_mean, doc_of, type_word
 
 if TYPE_CHECKING:
     from .declarations import Analyzer
@@ -117,7 +117,7 @@ class OptionScope:
             self.a.error(D.AMBIGUOUS_NAME, f"`{name}` is both an option and a basic behavior", item.callee.span,
                          f"write `{name} option(...)` or `{name} behavior(...)`")
             return None
-        callee = found[0]
+        callee = found[0].header if options else found[0]
         self.a.ref(item.callee.span, callee)
         args = self.arguments(callee.name, callee.params, item.args, "option" if options else "basic behavior")
         if options:
@@ -148,7 +148,7 @@ class OptionScope:
             self.a.ref(arg.name.span, param)
             if param.name in set_names:
                 self.a.error(D.DUPLICATE_ARGUMENT, f"parameter `{param.name}` is set twice", arg.name.span,
-                             f"first set at {location_of(set_names[param.name])}")
+                             related=[D.Label(set_names[param.name], "first set here")])
                 self.expr(arg.value, None)
                 continue
             set_names[param.name] = arg.name.span

@@ -8,12 +8,40 @@ symbols, constants and built-ins.
 """
 from __future__ import annotations
 
+import enum
 import re
+from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
+from ..compiler import model as M
 from ..parser.lexer import KEYWORDS
-from . import model as M
-from .workspace import Analysis, Completion, signature
+from .hover import signature
+
+if TYPE_CHECKING:
+    from .queries import Queries
+
+
+class CompletionKind(str, enum.Enum):
+    """What a completion proposal is (the values are what the editor protocol sends)."""
+    OPTION = "option"
+    BEHAVIOR = "behavior"
+    STATE = "state"
+    SYMBOL = "symbol"
+    CONSTANT = "constant"
+    ELEMENT = "element"
+    PARAMETER = "parameter"
+    BUILTIN = "builtin"
+    KEYWORD = "keyword"
+
+
+@dataclass(frozen=True)
+class Completion:
+    """A completion proposal. `insert_text` may hold snippet fields written `${name}`."""
+    label: str
+    kind: CompletionKind
+    detail: str
+    insert_text: str
 
 _WORD_BEFORE = re.compile(r"[@A-Za-z0-9_.]*$")
 _BUILTINS = [("state_time", "decimal: ms since the state was entered"),
@@ -62,7 +90,7 @@ def _enclosing_call(code: str) -> str | None:
     return found[0] if found else None
 
 
-def _enum_context(analysis: Analysis, code: str, option: M.Option | None) -> M.Enumeration | None:
+def _enum_context(analysis: Queries, code: str, option: M.Option | None) -> M.Enumeration | None:
     """The enumeration expected at the cursor: after `enum_symbol =`, `enum_expr ==`, `param = `."""
     m = re.search(r"(@?[A-Za-z_][A-Za-z0-9_.]*)\s*(==|!=|=)\s*(?:[^;=(){}]*[?:]\s*)?$", code)
     if not m:
@@ -88,7 +116,7 @@ def _enum_context(analysis: Analysis, code: str, option: M.Option | None) -> M.E
     return None
 
 
-def complete(analysis: Analysis, path: Path, text: str, offset: int) -> list[Completion]:
+def complete(analysis: Queries, path: Path, text: str, offset: int) -> list[Completion]:
     model = analysis.model
     code = _strip_comments(text[:offset])
     prefix = _WORD_BEFORE.search(code).group()
@@ -103,11 +131,11 @@ def complete(analysis: Analysis, path: Path, text: str, offset: int) -> list[Com
 
     if re.search(r"\bgoto\s*$", before):
         for s in (option.states if option else []):
-            add(s.name, "state", signature(s))
+            add(s.name, CompletionKind.STATE, signature(s))
         return items
     if prefix.startswith("@"):
         for p in (option.params if option else []):
-            add(f"@{p.name}", "parameter", signature(p))
+            add(f"@{p.name}", CompletionKind.PARAMETER, signature(p))
         return items
     call = _enclosing_call(code)
     if call is not None and re.search(r"[(,]\s*$", before):
@@ -115,36 +143,36 @@ def complete(analysis: Analysis, path: Path, text: str, offset: int) -> list[Com
             (s for s in model.input_symbols if s.name == call), None)
         if callee is not None:
             for p in callee.params:
-                add(p.name, "parameter", signature(p), f"{p.name} = ")
+                add(p.name, CompletionKind.PARAMETER, signature(p), f"{p.name} = ")
             return items
     enum = _enum_context(analysis, before, option)
     if enum is not None:
         for e in enum.elements:
-            add(e.name, "element", signature(e))
+            add(e.name, CompletionKind.ELEMENT, signature(e))
     in_action = _in_block(code, "action")
     at_statement_start = re.search(r"[{;]\s*$", before) is not None
     if in_action and at_statement_start:
         for o in model.options.values():
-            add(o.name, "option", signature(o), _call_snippet(o.name, o.params))
+            add(o.name, CompletionKind.OPTION, signature(o), _call_snippet(o.name, o.params))
         for b in model.basic_behaviors.values():
-            add(b.name, "behavior", signature(b), _call_snippet(b.name, b.params))
+            add(b.name, CompletionKind.BEHAVIOR, signature(b), _call_snippet(b.name, b.params))
         for s in model.output_symbols:
-            add(s.name, "symbol", signature(s), f"{s.name} = ")
+            add(s.name, CompletionKind.SYMBOL, signature(s), f"{s.name} = ")
         return items
     if enum is None or not re.search(r"(==|!=|=)\s*$", before):
         for s in model.input_symbols:
-            add(s.name, "symbol", signature(s), _call_snippet(s.name, s.params)[:-1] if s.params else s.name)
+            add(s.name, CompletionKind.SYMBOL, signature(s), _call_snippet(s.name, s.params)[:-1] if s.params else s.name)
         for s in model.output_symbols:
-            add(s.name, "symbol", signature(s))
+            add(s.name, CompletionKind.SYMBOL, signature(s))
         for c in model.constants.values():
-            add(c.name, "constant", signature(c))
+            add(c.name, CompletionKind.CONSTANT, signature(c))
         for p in (option.params if option else []):
-            add(f"@{p.name}", "parameter", signature(p))
+            add(f"@{p.name}", CompletionKind.PARAMETER, signature(p))
         for name, detail in _BUILTINS:
-            add(name, "builtin", detail)
+            add(name, CompletionKind.BUILTIN, detail)
         for kw in sorted(KEYWORDS):
             if len(prefix) >= 2:
-                add(kw, "keyword", "keyword")
+                add(kw, CompletionKind.KEYWORD, "keyword")
     return items
 
 

@@ -3,7 +3,7 @@
 One planner for every tool that renames (the language server, the IDE); it only plans, and the
 tool applies the edits and the file rename its own way.
 
-The places come from the analysis' reference index (`Analysis.references_at`). A name is written
+The places come from the snapshot's reference index (`Queries.references_at`). A name is written
 either as declared (`arrived`), with the option-parameter `@`, or qualified (`owner.name`); only the
 declared part changes. Options and namespaces are named like their files (X7235), so renaming one
 kept in a file of its name also renames the file and rewrites the include lines that name it.
@@ -15,9 +15,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
 
+from ..compiler import model as M
 from ..parser.lexer import KEYWORDS
-from . import model as M
-from .workspace import Analysis
+from .queries import Queries
+from .symbols import kind_of as declaration_kind
 
 IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_.]*\Z")
 
@@ -50,13 +51,11 @@ def name_range(text: str, start: int, end: int, name: str) -> tuple[int, int]:
 
 def kind_of(decl) -> str:
     """What a declaration is, in words ("state", "basic behavior")."""
-    return {M.Option: "option", M.State: "state", M.Parameter: "parameter", M.InputSymbol: "symbol",
-            M.OutputSymbol: "symbol", M.Constant: "constant", M.Enumeration: "enumeration",
-            M.EnumElement: "enumeration element", M.BasicBehavior: "basic behavior", M.Agent: "agent",
-            M.Namespace: "namespace"}.get(type(decl), "declaration")
+    kind = declaration_kind(decl)
+    return kind.value if kind is not None else "declaration"
 
 
-def _clash(analysis: Analysis, target, new: str):
+def _clash(analysis: Queries, target, new: str):
     """The declaration that already has the name `new` where `target` lives, if any."""
     model = analysis.model
     if isinstance(target, M.State):
@@ -90,7 +89,7 @@ def check_identifier(name: str) -> None:
         raise RenameRefused(f"`{name}` is a keyword")
 
 
-def check_new_name(analysis: Analysis, target, new: str) -> str:
+def check_new_name(analysis: Queries, target, new: str) -> str:
     """The new name as it will be declared, or RenameRefused."""
     if isinstance(target, M.Parameter) and new.startswith("@"):
         new = new[1:]
@@ -103,7 +102,7 @@ def check_new_name(analysis: Analysis, target, new: str) -> str:
     return new
 
 
-def _include_edits(analysis: Analysis, text_of: Callable[[Path], str], old: Path, new: Path) -> list[TextEdit]:
+def _include_edits(analysis: Queries, text_of: Callable[[Path], str], old: Path, new: Path) -> list[TextEdit]:
     """Rewrite the include strings that name `old` so that they name `new`: only the file name
     at the end changes, the directory part stays as the author wrote it."""
     edits = []
@@ -115,9 +114,10 @@ def _include_edits(analysis: Analysis, text_of: Callable[[Path], str], old: Path
     return edits
 
 
-def plan_rename(analysis: Analysis, path: Path, offset: int, new_name: str,
-                text_of: Callable[[Path], str]) -> RenamePlan:
-    """What renaming the declaration at `offset` of `path` to `new_name` changes."""
+def plan_rename(analysis: Queries, path: Path, offset: int, new_name: str,
+                text_of: Callable[[Path], str], *, rename_file: bool = True) -> RenamePlan:
+    """What renaming the declaration at `offset` of `path` to `new_name` changes; with
+    `rename_file`, an option or namespace in a file of its name takes its file along."""
     target = analysis.target_at(path, offset)
     if target is None:
         raise RenameRefused("nothing that can be renamed is named here")
@@ -132,7 +132,7 @@ def plan_rename(analysis: Analysis, path: Path, offset: int, new_name: str,
         seen.add((span.file, span.start))
         start, end = name_range(text_of(span.file), span.start, span.end, target.name)
         plan.edits.append(TextEdit(span.file, start, end, new))
-    if isinstance(target, (M.Option, M.Namespace)) and target.file.stem == target.name:
+    if rename_file and isinstance(target, (M.Option, M.Namespace)) and target.file.stem == target.name:
         old_file = target.file
         new_file = old_file.with_name(new + old_file.suffix)
         if new_file.exists() and new_file != old_file:
