@@ -7,7 +7,7 @@ import re
 
 import pytest
 
-from fixture_paths import TINY_SOCCER_EXPECTED
+from fixture_paths import TINY_SOCCER, TINY_SOCCER_EXPECTED
 from xabsl.cli import main
 from xabsl.runtime.explain import run_explained
 from xabsl.runtime.trace import ExitStatus
@@ -51,9 +51,9 @@ agent mirror("Mirror", mirror);
 }
 
 
-def explain(ic, ticks=300, seed=1, hold=30, agent=None, syms=None) -> str:
+def explain(ic, ticks=300, seed=1, hold=30, agent=None, syms=None, source=None) -> str:
     out, err = io.StringIO(), io.StringIO()
-    status = run_explained(str(ic), syms and str(syms), agent, ticks, seed, hold, out, err)
+    status = run_explained(str(ic), syms and str(syms), agent, ticks, seed, hold, out, err, source and str(source))
     assert status == ExitStatus.OK, err.getvalue()
     return out.getvalue()
 
@@ -85,6 +85,31 @@ def test_state_changes_per_option_and_what_triggered_them():
     assert "  stop  go_to_ball\n" in shown[30]
     assert "  bb    stand_still()\n" in shown[30]
     assert "motion.type=motion.type.stand (was motion.type.walk)" in shown[30]
+
+
+def test_with_the_sources_state_changes_name_the_leaf_that_chose_them():
+    shown = blocks(explain(IC, ticks=300, seed=1, hold=30, source=TINY_SOCCER / "agents.xabsl"))
+    # support -> wait: the common decision's "not playing" (its second if, then); back to support:
+    # the else of wait's own tree
+    assert "  state play_soccer: support -> wait (leaf cet)\n" in shown[30]
+    assert "  state play_soccer: wait -> support (leaf se)\n" in shown[60]
+    changes = [line for body in shown.values() for line in body.splitlines() if line.startswith("  state ")]
+    assert changes and all(re.search(r" \(leaf [cs][te]*\)$", line) for line in changes)
+    # without the sources the report is the same but for the leaves and their legend line
+    plain = explain(IC, ticks=300, seed=1, hold=30)
+    named = explain(IC, ticks=300, seed=1, hold=30, source=TINY_SOCCER / "agents.xabsl")
+    assert re.sub(r" \(leaf \w+\)\n", "\n", named).replace(
+        named[named.index("  state ... (leaf L)"):named.index("  args")], "") == plain
+
+
+def test_sources_of_another_behavior_are_refused(tmp_path, capsys):
+    for name, text in MIRROR.items():
+        (tmp_path / name).write_text(text)
+    other = str(tmp_path / "agents.xabsl")
+    assert main(["run", "--ic", str(IC), "--explain", "--source", other]) == ExitStatus.BAD_ARGUMENTS
+    assert "does not compile to" in capsys.readouterr().err
+    assert main(["run", "--ic", str(IC), "--source", other]) == ExitStatus.BAD_ARGUMENTS
+    assert "--source needs --explain" in capsys.readouterr().err
 
 
 def test_summary_counts_state_changes_and_ticks_per_state():

@@ -4,7 +4,10 @@ The engine runs exactly as for the trace (same intermediate code, random input m
 and clock), but only the ticks where the behavior did something new are printed: options that
 started, stopped or changed state (or arguments), basic behaviors that changed, and output symbols
 that changed, each with the plain input symbols that changed since the tick before. A legend opens
-the report; a table of the states each option was in closes it.
+the report; a table of the states each option was in closes it. Given the behavior's sources
+(`--source`, which must compile to the same intermediate code), each state change names the
+decision-tree leaf that chose it by its `decision_paths` id, the id its node has in the IDE's and
+the documentation's decision-tree graphs.
 
 The plain inputs' values are computed from the symbol table with the input model of the trace
 format (the engine's random host draws the same numbers and does not expose them); input
@@ -15,7 +18,8 @@ from __future__ import annotations
 import textwrap
 from collections import Counter
 from dataclasses import dataclass
-from typing import TextIO
+from pathlib import Path
+from typing import Callable, TextIO
 
 from xabsl.runtime.engine import ActivationNode, Engine, format_number
 from xabsl.runtime.symbol_table import read_declarations
@@ -82,6 +86,7 @@ class _Tick:
     """What the behavior did in one tick, in printable form."""
 
     options: dict[str, tuple[str, str]]  # option (by call path) -> (state, arguments)
+    decided: dict[str, tuple[str, int]]  # option (by call path) -> (state the decision ran in, leaf)
     behaviors: tuple[str, ...]
     outputs: dict[str, str]
 
@@ -105,6 +110,7 @@ def _arguments(node: ActivationNode) -> str:
 
 def _observe(engine: Engine) -> _Tick:
     options: dict[str, tuple[str, str]] = {}
+    decided: dict[str, tuple[str, int]] = {}
     behaviors: list[str] = []
 
     def walk(node: ActivationNode, path: str) -> None:
@@ -113,6 +119,7 @@ def _observe(engine: Engine) -> _Tick:
             while key in options:  # the same option called twice from one state
                 key += "'"
             options[key] = (node.state or "", _arguments(node))
+            decided[key] = (node.previous_state or "", node.decision_leaf if node.decision_leaf is not None else -1)
             for child in node.children:
                 walk(child, key)
         else:
@@ -120,7 +127,7 @@ def _observe(engine: Engine) -> _Tick:
 
     for root in engine.activation_tree():
         walk(root, "")
-    return _Tick(options, tuple(behaviors), {n: _text(v) for n, v in engine.outputs().items()})
+    return _Tick(options, decided, tuple(behaviors), {n: _text(v) for n, v in engine.outputs().items()})
 
 
 def _option_label(key: str, arguments: str) -> str:
@@ -133,8 +140,13 @@ def _changes(before: dict[str, str], after: dict[str, str]) -> list[str]:
             for n, v in after.items() if before.get(n) != v]
 
 
-def _describe(previous: _Tick | None, now: _Tick) -> list[tuple[str, str]]:
-    """(tag, text) lines for what changed from ``previous`` to ``now``."""
+LeafNamer = Callable[[str, str, int], "str | None"]
+"""`(option, state the decision ran in, engine leaf index) -> leaf id` (or None)."""
+
+
+def _describe(previous: _Tick | None, now: _Tick, leaf_name: LeafNamer | None = None) -> list[tuple[str, str]]:
+    """(tag, text) lines for what changed from ``previous`` to ``now``; state changes name the
+    leaf that chose them when ``leaf_name`` is given."""
     lines: list[tuple[str, str]] = []
     old_options = previous.options if previous else {}
     for key, (state, arguments) in now.options.items():
@@ -143,7 +155,9 @@ def _describe(previous: _Tick | None, now: _Tick) -> list[tuple[str, str]]:
             continue
         old_state, old_arguments = old_options[key]
         if state != old_state:
-            lines.append(("state", f"{key.rsplit('/', 1)[-1]}: {old_state} -> {state}"))
+            name = key.rsplit("/", 1)[-1]
+            leaf = leaf_name(name, *now.decided[key]) if leaf_name is not None else None
+            lines.append(("state", f"{name}: {old_state} -> {state}" + (f" (leaf {leaf})" if leaf else "")))
         if arguments != old_arguments:
             lines.append(("args", f"{key.rsplit('/', 1)[-1]}({arguments}) (was {old_arguments})"))
     for key in old_options:
@@ -156,8 +170,11 @@ def _describe(previous: _Tick | None, now: _Tick) -> list[tuple[str, str]]:
     return lines
 
 
-def _legend(hold: int) -> str:
+def _legend(hold: int, leaves: bool) -> str:
     inputs = "new every tick" if hold == 1 else f"new every {hold} ticks"
+    leaf = ("  state ... (leaf L)    L: the decision-tree leaf that chose the state (its node id in the\n"
+            "                        decision-tree graph: c common tree, s the state's tree, t then, e else)\n"
+            if leaves else "")
     return f"""\
 legend
   tick T (N ms)         a tick in which the behavior did something new (quiet ticks are left out)
@@ -165,7 +182,7 @@ legend
                         input functions are left out (their value depends on the arguments)
   start option:state    an option that runs and did not run the tick before, with its state
   state option: a -> b  an option that changed its active state
-  args  option(p=v)     an option that runs with other arguments than the tick before
+{leaf}  args  option(p=v)     an option that runs with other arguments than the tick before
   stop  option          an option that ran the tick before and does not now
   bb    name(p=v); ...  the basic behaviors run in this tick, when they differ from the tick before
   out   name=v (was w)  output symbols whose value changed
@@ -194,20 +211,47 @@ def _grouped(lines: list[tuple[str, str]]) -> list[str]:
     return out
 
 
+def _leaf_namer(source: str, ic: str, err: TextIO) -> LeafNamer | ExitStatus:
+    """Leaf ids from the behavior's sources, which must compile to the intermediate code `ic`."""
+    from xabsl.compiler import compile_project
+    from xabsl.compiler.backends.ic import emit_ic
+    from xabsl.compiler.decision_paths import leaf_id
+
+    result = compile_project(Path(source))
+    if result.has_errors:
+        print(f"xabsl run: --source {source} has errors (see xabsl check)", file=err)
+        return ExitStatus.BAD_ARGUMENTS
+    try:
+        same = emit_ic(result.model) == Path(ic).read_bytes().decode("utf-8", "replace")
+    except OSError as exc:
+        print(f"xabsl run: cannot read {ic}: {exc.strerror}", file=err)
+        return ExitStatus.BAD_ARGUMENTS
+    if not same:
+        print(f"xabsl run: --source {source} does not compile to {ic}", file=err)
+        return ExitStatus.BAD_ARGUMENTS
+    return lambda option, state, index: leaf_id(result.model, option, state, index)
+
+
 def run_explained(ic: str, syms: str | None, agent: str | None, ticks: int, seed: int, hold: int,
-                  out: TextIO, err: TextIO) -> int:
+                  out: TextIO, err: TextIO, source: str | None = None) -> int:
     """Runs the driver like :func:`xabsl.runtime.trace.run_trace` and prints the readable report;
-    returns the same exit statuses."""
+    returns the same exit statuses. With `source` (the behavior's agents file) state changes name
+    the decision-tree leaf that chose them."""
     if ticks < 0 or hold < 1:
         print("xabsl run: --ticks must be >= 0 and --hold >= 1", file=err)
         return ExitStatus.BAD_ARGUMENTS
+    leaf_name = None
+    if source is not None:
+        leaf_name = _leaf_namer(source, ic, err)
+        if isinstance(leaf_name, ExitStatus):
+            return leaf_name
     loaded = open_run(ic, syms, agent, seed, hold, err)
     if isinstance(loaded, ExitStatus):
         return loaded
     engine = loaded.engine
     inputs = RandomInputs(loaded.syms_text, seed & _MASK, hold)
     out.write(f"xabsl run --explain: agent {engine.selected_agent} of {ic}, {ticks} ticks of {TICK_MS} ms, "
-              f"seed {seed}, hold {hold}\n\n{_legend(hold)}\n")
+              f"seed {seed}, hold {hold}\n\n{_legend(hold, leaf_name is not None)}\n")
     previous: _Tick | None = None
     previous_inputs: dict[str, str] = {}
     ticks_in_state: dict[str, Counter] = {}
@@ -226,7 +270,7 @@ def run_explained(ic: str, syms: str | None, agent: str | None, ticks: int, seed
             ticks_in_state.setdefault(name, Counter())[state] += 1
             if previous and key in previous.options and previous.options[key][0] != state:
                 transitions[name] += 1
-        lines = _describe(previous, now)
+        lines = _describe(previous, now, leaf_name)
         if lines:
             shown += 1
             out.write(f"tick {t} ({TICK_MS * t} ms)\n")

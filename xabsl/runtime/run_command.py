@@ -1,6 +1,6 @@
 """``xabsl run``: the trace driver (trace-format spec) through the Python binding.
 
-    xabsl run --ic F [--syms S] [--agent A] [--ticks N] [--seed S] [--hold H] [--summary | --explain]
+    xabsl run --ic F [--syms S] [--agent A] [--ticks N] [--seed S] [--hold H] [--summary | --explain [--source AGENTS]]
 
 Prints the same trace lines as the C++ ``xabsl-run`` (or, with ``--explain``, a report for people:
 see :mod:`xabsl.runtime.explain`); same exit statuses
@@ -33,6 +33,9 @@ def register(subparsers) -> argparse.ArgumentParser:
     mode.add_argument("--explain", action="store_true",
                       help="print for people: a legend, then only the ticks where something changed (inputs, "
                            "state changes per option, basic behaviors, outputs), then the time in each state")
+    p.add_argument("--source", metavar="AGENTS_FILE",
+                   help="with --explain: the behavior's sources (they must compile to the --ic file); state "
+                        "changes then name the decision-tree leaf that chose them")
     p.set_defaults(handler=run, func=run)
     return p
 
@@ -45,7 +48,10 @@ def run(args: argparse.Namespace) -> int:
         from xabsl.runtime.explain import run_explained
 
         return int(run_explained(args.ic, args.syms, args.agent, args.ticks, args.seed, args.hold,
-                                 sys.stdout, sys.stderr))
+                                 sys.stdout, sys.stderr, args.source))
+    if args.source is not None:
+        print("xabsl run: --source needs --explain", file=sys.stderr)
+        return 2
     return int(run_trace(args.ic, args.syms, args.agent, args.ticks, args.seed, args.hold, args.summary,
                          sys.stdout, sys.stderr))
 
