@@ -41,7 +41,11 @@
  *   compileOnSave: boolean, compiling: boolean
  * }} AppState
  * `compiling`: a compile is saving the files it needs (those saves start no compile of their own).
- * @typedef {{type: string, [key: string]: any}} Action
+ * @typedef {"project"|"files"|"connection"|"tab-opened"|"tab-activated"|"tab-closed"|"edited"|"saved"|"conflict"|
+ *            "keep-mine"|"analysis"|"graph"|"cursor-state"|"graph-view"|"agents"|"graph-agent"|"graph-labels"|
+ *            "bottom"|"references"|"search"|"output"|"doc"|"nav-push"|"nav-back"|"nav-forward"|"diff"|"notice"|
+ *            "compile-on-save"|"compiling"} ActionType  what the reducer handles (a typo does not type-check)
+ * @typedef {{type: ActionType, [key: string]: any}} Action
  */
 
 /** @type {AppState} */
