@@ -3,6 +3,8 @@
 Prints the median of
 - a cold `xabsl check` process (a new Python process each run; the grammar table cache warm), and
 - a warm re-check in a live Workspace after editing one option (what the editor does per keystroke),
+  also for an option of the soccer example that many options call (an edit rebuilds only the edited
+  option, whatever calls it),
 with the phase times of one in-process check. Targets: cold <= 0.3 s, warm <= 30 ms.
 
     python bench/check_speed.py [--runs N] [--options N]
@@ -36,22 +38,23 @@ def cold(root: Path, runs: int) -> list[float]:
     return times
 
 
-def warm(root: Path, runs: int) -> list[float]:
+def warm(root: Path, runs: int, option: Path, statement: str) -> list[float]:
+    """Re-check times after typing `statement` (with the run's number) into the first action of
+    `option`, as when typing there; each run must re-resolve that option only."""
     from xabsl.compiler.workspace import Workspace
 
     workspace = Workspace(root)
     workspace.analyze()
-    option = root.parent / "Options" / "option_007.xabsl"
     text = option.read_text()
-    anchor = text.index("action {")   # edit inside the first state's action, as when typing there
+    anchor = text.index("action {") + len("action {")
     times = []
     for i in range(runs):
-        edited = text[:anchor] + f"action {{\n      out.d0_0 = {i};" + text[anchor + len("action {"):]
+        edited = text[:anchor] + "\n      " + statement.format(i) + text[anchor:]
         start = time.perf_counter()
         workspace.set_buffer(option, edited)
         analysis = workspace.analyze()
         times.append(time.perf_counter() - start)
-        assert not analysis.has_errors
+        assert not analysis.has_errors and analysis.reanalysed_options == {option.stem}, analysis.diagnostics
     return times
 
 
@@ -81,13 +84,19 @@ def main() -> None:
         files = len(list(Path(tmp).rglob("*.xabsl")))
         cold(root, 1)  # fills the grammar and bytecode caches, like any earlier run would have
         c = cold(root, args.runs)
-        w = warm(root, args.runs * 3)
+        w = warm(root, args.runs * 3, root.parent / "Options" / "option_007.xabsl", "out.d0_0 = {};")
         p = phases(root)
+    soccer = Path(__file__).resolve().parents[1] / "examples" / "behaviors" / "soccer"
+    shared = soccer / "Options" / "go_to_point.xabsl"
+    callers = sum("go_to_point" in f.read_text() for f in shared.parent.glob("*.xabsl")) - 1
+    s = warm(soccer / "agents.xabsl", args.runs * 3, shared, "motion.walk_speed.x = {};")
     print(f"synthetic behavior: {args.options} options, {files} files, {lines} lines")
     print(f"cold `xabsl check` process: median {statistics.median(c) * 1000:.0f} ms "
           f"(min {min(c) * 1000:.0f}, max {max(c) * 1000:.0f}; target <= 300 ms)")
     print(f"warm re-check after editing one option: median {statistics.median(w) * 1000:.1f} ms "
           f"(min {min(w) * 1000:.1f}, max {max(w) * 1000:.1f}; target <= 30 ms)")
+    print(f"soccer example, warm re-check after editing go_to_point (called by {callers} options): median "
+          f"{statistics.median(s) * 1000:.1f} ms (min {min(s) * 1000:.1f}, max {max(s) * 1000:.1f})")
     print("in-process phases: " + ", ".join(f"{k} {v * 1000:.0f} ms" for k, v in p.items()))
 
 
