@@ -50,7 +50,7 @@ const channel = new Channel({
       }
     } else if (message.type === "graph") {
       if (message.path === store.getState().active) store.dispatch({ ...message, type: "graph" });
-      graphOptions.showChanges(message);
+      graphOptions.showChanges(store.getState().graphSwitches, message);
     } else if (message.type === "disk") {
       onDiskChange(message);
     } else if (message.type === "error") {
@@ -89,7 +89,7 @@ const pane = new EditorPane($("editor"), {
 const optionGraph = new GraphView($("option-graph"), $("graph-banner"), { onNode: (id, title) => onStateNode(id, title) });
 const callGraph = new GraphView($("call-graph"), $("call-banner"), { onNode: (id, title) => onOptionNode(id, title) });
 const decisionGraph = new GraphView($("decision-graph"), $("decision-banner"), { onNode: (id, title, node, event) => onDecisionNode(id, event) });
-const graphOptions = new GraphOptions($("labels"), () => sendFocus());
+const graphOptions = new GraphOptions($("labels"), (name) => { store.dispatch({ type: "graph-switch", name }); sendFocus(); });
 /** @type {number|undefined} */
 let focusTimer;
 
@@ -100,7 +100,7 @@ function sendFocus() {
   if (!state.active) return;
   const cursor = state.cursorState?.startsWith("state_") ? state.cursorState.slice("state_".length) : null;
   channel.send({ type: "focus", path: state.active, view: state.graphView, agent: state.graphAgent, state: cursor,
-    ...graphOptions.fields() });
+    ...GraphOptions.fields(state.graphSwitches) });
 }
 
 /** Send the buffer of `path` (EditSender decides when). @param {string} path */
@@ -483,6 +483,7 @@ function render(state, prev) {
   }
   if (state.agents !== prev.agents || state.graphAgent !== prev.graphAgent) renderAgentFilter(state);
   if (state.doc !== prev.doc) renderDoc(state);
+  if (state.graphSwitches !== prev.graphSwitches) graphOptions.render(state.graphSwitches);
   if (state.compileOnSave !== prev.compileOnSave) /** @type {HTMLInputElement} */ ($("compile-on-save")).checked = state.compileOnSave;
   if (state.connection !== prev.connection || state.notice !== prev.notice || state.analysisAvailable !== prev.analysisAvailable) {
     $("connection").textContent = state.connection === "open" ? "" : state.connection === "connecting" ? "connecting\u2026"

@@ -30,6 +30,7 @@
  *   options: Record<string, SpanJson|null>, nodes: Record<string, SpanJson|null>,
  *   graph: GraphInfo, cursorState: string|null,
  *   graphView: "option"|"agents"|"decision"|"doc", graphLabels: boolean,
+ *   graphSwitches: import("./graph-options.js").GraphSwitches,
  *   agents: {name: string, title: string, root: string}[], graphAgent: string|null,
  *   bottom: "problems"|"output"|"references"|"search"|"diff"|"simulation",
  *   diff: {path: string|null, lines: ({op: string, text: string}|null)[] | null},
@@ -44,7 +45,7 @@
  * @typedef {"project"|"files"|"connection"|"tab-opened"|"tab-activated"|"tab-closed"|"edited"|"saved"|"conflict"|
  *            "keep-mine"|"analysis"|"graph"|"cursor-state"|"graph-view"|"agents"|"graph-agent"|"graph-labels"|
  *            "bottom"|"references"|"search"|"output"|"doc"|"nav-push"|"nav-back"|"nav-forward"|"diff"|"notice"|
- *            "compile-on-save"|"compiling"} ActionType  what the reducer handles (a typo does not type-check)
+ *            "compile-on-save"|"compiling"|"graph-switch"} ActionType  what the reducer handles (a typo does not type-check)
  * @typedef {{type: ActionType, [key: string]: any}} Action
  */
 
@@ -66,6 +67,7 @@ export const initialState = Object.freeze({
   cursorState: null,
   graphView: "option",
   graphLabels: true,
+  graphSwitches: { expandCommon: false, changes: false },
   agents: [],
   graphAgent: null,
   bottom: "problems",
@@ -175,6 +177,8 @@ export function reduce(state, action) {
       return { ...state, graphAgent: action.agent };
     case "graph-labels":
       return { ...state, graphLabels: action.on };
+    case "graph-switch": // one of the option graph's switches flips
+      return { ...state, graphSwitches: { ...state.graphSwitches, [action.name]: !state.graphSwitches[/** @type {"expandCommon"|"changes"} */ (action.name)] } };
     case "bottom":
       return { ...state, bottom: action.panel };
     case "references":

@@ -135,3 +135,12 @@ test("edits are sent at once after a pause, later ones of a burst in the next ta
   await new Promise((resolve) => setTimeout(resolve, 5));
   assert.equal(sent.length, 4);                   // the flushed send is not repeated
 });
+
+test("the option graph's switches are in the store and flip one at a time", () => {
+  assert.deepEqual(initialState.graphSwitches, { expandCommon: false, changes: false });
+  let state = reduce(initialState, { type: "graph-switch", name: "changes" });
+  assert.deepEqual(state.graphSwitches, { expandCommon: false, changes: true });
+  state = reduce(state, { type: "graph-switch", name: "expandCommon" });
+  state = reduce(state, { type: "graph-switch", name: "changes" });
+  assert.deepEqual(state.graphSwitches, { expandCommon: true, changes: false });
+});
