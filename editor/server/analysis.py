@@ -211,7 +211,8 @@ class AnalysisSession:
                 message["agent"] = agent
         except Exception as exc:  # a graph builder failing must not end the session
             message["call_error"] = f"{type(exc).__name__}: {exc}"
-        message["node_map"] = call_graph_node_map(model, self.span_json)
+        # the call graph's nodes only while it is shown (a third of a graph message's time otherwise)
+        message["node_map"] = call_graph_node_map(model, self.span_json) if self.view == "agents" else {}
         if option is None:
             message["error"] = "the file has errors" if self._file_has_errors(path) else "no option is defined in this file"
             return message
