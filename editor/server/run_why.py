@@ -80,4 +80,4 @@ def decision_path(model: M.Model, option_name: str, node: Any, values: dict[str,
                     "description": ifnode.description, "value": value, "reads": reads})
     return {"option": option.name, "state": state.name, "target": leaf.target.name if leaf.target else None,
             "chosen": node.decision_target, "leaf": decision_node_id(state.name, leaf.id),
-            "leaf_index": leaf.leaf_index, "leaf_line": leaf.span.line, "steps": out}
+            "leaf_line": leaf.span.line, "steps": out}
