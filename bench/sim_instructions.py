@@ -19,7 +19,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 FRAME_MS = 32
 RUNS = {"p1": "P1 physics + percepts, trivial controllers", "p1-frame": "P1 whole frame, numpy controllers",
-        "p2": "P2 full stack, XABSL in the engine"}
+        "p2": "P2 full stack, XABSL in the engine", "p3": "P3 full stack, RBPF ball model"}
 
 
 def instructions(bench: str, seconds: float) -> int:

@@ -9,6 +9,7 @@ P1 full frame: the whole frame (referee, every module, messages, hash) with the 
     controller `walk_to_ball` instead of an engine, for comparison.
 P2: the full stack, 4 v 4: the soccer example against the ball chaser in the C++ engine, Kalman
     ball models.
+P3: the same with the Rao-Blackwellised particle filter ball model (30 particles) on every robot.
 Then the milliseconds per frame by module for P2, and the size of a logged game (JSON Lines),
 measured on a logged stretch and scaled to a full game (2 x 10 min plus the READY and SET phases).
 Prints figures; asserts nothing.
@@ -52,9 +53,13 @@ def p1() -> Simulation:
                                 seed=1, game_state="playing"))
 
 
-def p2() -> Simulation:
+def p2(ball_model: str = "kalman") -> Simulation:
     return Simulation(SimConfig(blue=TeamSetup(SOCCER, "soccer"), red=TeamSetup(CHASER), seed=1,
-                                game_state="playing"))
+                                game_state="playing", solutions={"ball_model": ball_model}))
+
+
+def p3() -> Simulation:
+    return p2("rbpf")
 
 
 def speed(sim: Simulation, seconds: float) -> float:
@@ -108,12 +113,12 @@ def log_size(seconds: float) -> tuple[float, float]:
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--seconds", type=float, default=60.0)
-    ap.add_argument("--only", choices=("p1", "p1-frame", "p2"),
+    ap.add_argument("--only", choices=("p1", "p1-frame", "p2", "p3"),
                     help="run just this benchmark (bench/sim_instructions.py counts its instructions)")
     args = ap.parse_args()
     if args.only:
         runs = {"p1": lambda: p1_world_and_percepts(args.seconds), "p1-frame": lambda: speed(p1(), args.seconds),
-                "p2": lambda: speed(p2(), args.seconds)}
+                "p2": lambda: speed(p2(), args.seconds), "p3": lambda: speed(p3(), args.seconds)}
         print(f"{args.only}: {runs[args.only]():.1f} x real time")
         return
     print(f"P1 physics + percepts, 4 v 4, trivial controllers: {p1_world_and_percepts(args.seconds):7.1f} x "
@@ -121,9 +126,12 @@ def main() -> None:
     print(f"P1 full frame, 4 v 4, numpy controllers:           {speed(p1(), args.seconds):7.1f} x real time")
     print(f"P2 full stack, 4 v 4, XABSL in the engine, Kalman:  {speed(p2(), args.seconds):7.1f} x real time "
           f"(target >= 100)")
-    print("P2 milliseconds per frame (32 ms of simulated time):")
-    for name, ms in breakdown(p2(), args.seconds / 2).items():
-        print(f"  {name:42s} {ms:7.3f}")
+    print(f"P3 full stack, 4 v 4, XABSL in the engine, RBPF:    {speed(p3(), args.seconds):7.1f} x real time "
+          f"(target >= 50)")
+    for title, sim in (("P2", p2()), ("P3", p3())):
+        print(f"{title} milliseconds per frame (32 ms of simulated time):")
+        for name, ms in breakdown(sim, args.seconds / 2).items():
+            print(f"  {name:42s} {ms:7.3f}")
     size, compressed = log_size(min(args.seconds, 30.0))
     print(f"log of a full game, every frame: about {size / 1e6:.0f} MB ({size / 1e6 / 20:.1f} MB with --log-every 20); "
           f"{compressed / 1e6:.1f} MB as .jsonl.gz")
