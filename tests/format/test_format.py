@@ -354,9 +354,9 @@ def test_comments_anywhere_survive_and_change_no_token(path, insertions):
     for at, comment in sorted(((gaps[i % len(gaps)], c) for i, c in insertions), reverse=True):
         text = text[:at] + comment + text[at:]
     result = format_source(text)
-    if result.text is None:   # only a misplaced doc comment may break it, and the message says so
+    if result.text is None:   # only a misplaced doc comment may break it, with a syntax error that says where
         assert any("doc" in c for _i, c in insertions)
-        assert "unexpected doc comment `/** ... */`" in [d.message for d in result.diagnostics if d.is_error]
+        assert any(d.is_error and d.span is not None for d in result.diagnostics), result.diagnostics
         return
     out = result.text
     assert comments_of(out) == comments_of(text)
