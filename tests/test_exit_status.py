@@ -193,6 +193,15 @@ def test_the_message_names_a_bare_exception_and_quotes_the_command(monkeypatch, 
                                        f"`xabsl --traceback check '{root}'`\n")
 
 
+def test_a_bug_in_a_back_end_is_status_70_and_writes_nothing(monkeypatch, capsys, tmp_path):
+    from xabsl.compiler.backends import ic
+    monkeypatch.setattr(ic, "emit_ic", _fail)
+    out = tmp_path / "out.ic"
+    assert cli.main(["compile", str(TINY_SOCCER), "-o", str(out)]) == cli.EXIT_INTERNAL_ERROR
+    _assert_internal_error(capsys.readouterr().err, f"compile {TINY_SOCCER} -o {out}")
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_a_bug_in_the_documentation_generator_is_status_70_not_2(monkeypatch, capsys, tmp_path):
     import docs_gen
     monkeypatch.setattr(docs_gen, "generate_site", _fail)
