@@ -4,9 +4,9 @@ message, the traceback only with `--traceback` or XABSL_TRACEBACK=1).
 
 User errors are provoked as a user makes them, in a real `python -m xabsl` process. A bug cannot
 be provoked without one, so the internal-error tests put a fault into one pipeline function: in
-process (monkeypatch) for the status mapping of each subcommand, and in a real process (a fault
-installed before the CLI starts) for the exit status, `--traceback`, the environment variable and
-the language server, which answers the failed request and goes on serving.
+process (monkeypatch) for check, compile, doc and fmt, and in a real process (a fault installed
+before the CLI starts) for the exit status, `--traceback`, the environment variable and the
+language server, which answers the failed request and goes on serving.
 """
 from __future__ import annotations
 
