@@ -145,7 +145,7 @@ def _utf16_to_index(text: str) -> dict[int, int]:
 
 
 def _disagreements(path: Path, text: str, expected: list, actual: list, limit: int = 8) -> list[str]:
-    """Runs of non-blank characters whose classes differ, as `file:line:col: text: parser X, lexer Y`."""
+    """Runs of non-blank characters whose classes differ, as `file:line:col: text: parser X, highlighter Y`."""
     source = SourceFile(path, text)
     found, index = [], 0
     while index < len(text) and len(found) < limit:
@@ -205,7 +205,7 @@ def test_the_editors_comment_test_agrees_with_the_parser(corpus) -> None:
     inside_kinds = {COMMENT, STRING}
     asked: dict[str, list[int]] = {}
     expected: dict[str, list[bool]] = {}
-    for path, (text, classes) in corpus.items():
+    for path, (text, _) in corpus.items():
         spans = _parser_spans(path, text)
         offsets = sorted({p for start, end, _ in spans for p in (start - 1, start, start + 1, (start + end) // 2,
                                                                    end - 1, end, end + 1) if 0 <= p <= len(text)})

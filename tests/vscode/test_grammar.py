@@ -33,13 +33,16 @@ def test_a_wrong_expectation_fails(tmp_path):
 
 
 def test_keyword_runs_follow_the_language_spec(tmp_path):
-    """Spec 1.4: a keyword only when the whole run of [A-Za-z0-9_.] equals it."""
+    """Spec 1.4: a keyword only when the whole run of [A-Za-z0-9_.-] equals it."""
     sample = tmp_path / "names.xabsl"
     sample.write_text(
         '// SYNTAX TEST "source.xabsl"\n'
         "goto_ball = initial_pose.x + action.nothing;\n"
         "// <--------- variable.other.xabsl\n"
         "//          ^^^^^^^^^^^^^^ variable.other.xabsl\n"
-        "//                           ^^^^^^^^^^^^^^ variable.other.xabsl - keyword.other.block.xabsl\n")
+        "//                           ^^^^^^^^^^^^^^ variable.other.xabsl - keyword.other.block.xabsl\n"
+        "x = state_time-1000 + state_time - 1;\n"
+        "//  ^^^^^^^^^^ variable.other.xabsl - variable.language.xabsl\n"
+        "//                    ^^^^^^^^^^ variable.language.xabsl\n")
     result = _run(sample)
     assert result.returncode == 0, result.stdout + result.stderr
