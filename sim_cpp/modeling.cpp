@@ -70,11 +70,13 @@ const char* const kBallParamNames[] = {"ball.deceleration", "robot.grab_distance
                                        "robot.grab_angle"};
 enum BallMode { kModeNone = 0, kModeGrabbed = 1, kModeKicked = 2 };   // BALL_MODES order
 
+}  // namespace
+
 // What the behavior reads of one robot's estimate (robot-relative x, y, vx, vy): distance,
 // angle, speed, where the ball comes to rest, the field position, the grab zone, the mode.
 // mode < 0: a filter without modes (grabbed from the chin, kicked in the frame of own kick).
-void publish_one(const Board& b, std::int64_t r, double x, double y, double vx, double vy,
-                 double variance, double mode, bool kicked, double now, const double* p) {
+void publish_ball(const Board& b, std::int64_t r, double x, double y, double vx, double vy,
+                  double variance, double mode, bool kicked, double now, const double* p) {
   bool seen = b(r, kPerceptSeen) > 0;
   if (seen) b(r, kBLastSeen) = now;
   b(r, kBSeen) = seen;
@@ -107,8 +109,10 @@ void check_ball(const Matrix& matrix, const CI64& cols, const CF64& params) {
       throw nb::value_error("ball model: column out of range");
 }
 
+namespace {
+
 // Publishes estimates computed elsewhere (a Python filter): rows of `estimate` are
-// (x, y, vx, vy, variance, mode) for `robots` in order; mode < 0 as in publish_one.
+// (x, y, vx, vy, variance, mode) for `robots` in order; mode < 0 as in publish_ball.
 void ball_publish(Matrix matrix, CI64 cols, CI64 robots, CF64 estimate, CBool kicked, double now,
                   CF64 params) {
   check_ball(matrix, cols, params);
@@ -119,7 +123,7 @@ void ball_publish(Matrix matrix, CI64 cols, CI64 robots, CF64 estimate, CBool ki
   for (std::size_t i = 0; i < robots.size(); ++i) {
     const double* e = estimate.data() + 6 * i;
     std::int64_t r = robots.data()[i];
-    publish_one(b, r, e[0], e[1], e[2], e[3], e[4], e[5], kicked.data()[r], now, params.data());
+    publish_ball(b, r, e[0], e[1], e[2], e[3], e[4], e[5], kicked.data()[r], now, params.data());
   }
 }
 
@@ -211,8 +215,8 @@ void kalman_ball_model(Matrix matrix, CI64 cols, CI64 robots, F64 mean, F64 cov,
           for (int y = 0; y < 4; ++y) P[x][y] -= K[x][0] * top[0][y] + K[x][1] * top[1][y];
       }
     }
-    publish_one(b, r, m[0], m[1], m[2], m[3], P[0][0] + P[1][1], -1.0, kicked.data()[r], now,
-                params.data());
+    publish_ball(b, r, m[0], m[1], m[2], m[3], P[0][0] + P[1][1], -1.0, kicked.data()[r], now,
+                 params.data());
   }
 }
 

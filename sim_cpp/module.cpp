@@ -22,6 +22,7 @@ NB_MODULE(_kernels, m) {
   m.doc() = "The simulation's compiled per-frame kernels (perception, modeling, motion, physics).";
   xabsl_sim::bind_perception(m);
   xabsl_sim::bind_modeling(m);
+  xabsl_sim::bind_rbpf(m);
   xabsl_sim::bind_motion(m);
   xabsl_sim::bind_physics(m);
 }

@@ -1,11 +1,13 @@
-"""The Rao-Blackwellised particle filter (`rbpf`) and the plain particle filter (`particle`) ball
-models: what they estimate, their modes, the reduced model without percepts, their particles in
-the API and the log, and their place in snapshots. The scripted situations are the ball-model
-benchmark's (bench/ball_model.py), so the benchmark's figures rest on tested behavior."""
+"""The Rao-Blackwellised particle filter (`rbpf`, a compiled kernel) and the plain particle filter
+(`particle`) ball models: what they estimate, their modes, the reduced model without percepts,
+their particles in the API and the log, their place in snapshots and the RBPF's determinism and
+parameters. The scripted situations are the ball-model benchmark's (bench/ball_model.py), so the
+benchmark's figures rest on tested behavior."""
 from __future__ import annotations
 
 import json
 import math
+from dataclasses import fields
 
 import numpy as np
 import pytest
@@ -13,9 +15,11 @@ import pytest
 from bench.ball_model import Grab, Pass, Record, run_situation
 from xabsl.cli import main
 from xabsl.sim import SimConfig, Simulation, TeamSetup
+from xabsl.sim import _kernels as kernels
 from xabsl.sim.representations import BALL_MODES
+from xabsl.sim.robot.modeling.rbpf import RbpfBallModel, RbpfParameters
 
-from .conftest import SOCCER, idle
+from .conftest import SOCCER, idle, walkers
 
 MODE = {m: i for i, m in enumerate(BALL_MODES)}
 
@@ -162,6 +166,88 @@ def test_a_snapshot_holds_the_particles_and_the_game_continues_identically():
     sim.run(seconds=1.0)
     assert sim.state_hash == after
     assert sim.modules["ball_model"].instances["rbpf"].particles(0) == particles
+
+
+def _rbpf_game(seed: int) -> Simulation:
+    return walkers(seed=seed, game_state="playing", solutions={"ball_model": "rbpf"})
+
+
+def _frames(sim: Simulation, frames: int) -> list[tuple]:
+    """Every frame's state hash and the RBPF's weights."""
+    rbpf = sim.modules["ball_model"].instances["rbpf"]
+    out = []
+    for _ in range(frames):
+        sim.step()
+        out.append((sim.state_hash, rbpf.weight.tobytes()))
+    return out
+
+
+def test_the_same_seed_gives_the_same_game_with_the_rbpf_on_every_robot():
+    a, b = _rbpf_game(3), _rbpf_game(3)
+    assert _frames(a, 150) == _frames(b, 150)
+    # The resampling draws from each robot's own ball_model stream.
+    start = _rbpf_game(3)
+    drawn = [a.robot_stream(r, "ball_model").bit_generator.state != start.robot_stream(r, "ball_model").bit_generator.state
+             for r in range(a.world.robots)]
+    assert sum(drawn) >= a.world.robots // 2
+    assert _frames(_rbpf_game(4), 150) != _frames(_rbpf_game(3), 150)
+
+
+def test_a_snapshot_restored_into_a_fresh_simulation_continues_the_rbpf_identically():
+    sim = _rbpf_game(6)
+    sim.run(seconds=4)
+    blob = sim.snapshot()
+    expected = _frames(sim, 100)
+    fresh = _rbpf_game(6)
+    fresh.restore(blob)
+    assert _frames(fresh, 100) == expected
+
+
+def test_every_robots_particles_stay_packed_normalised_and_within_the_cap():
+    sim = _rbpf_game(2)
+    rbpf = sim.modules["ball_model"].instances["rbpf"]
+    cap = rbpf.tuning.particles
+    alive = []
+    for _ in range(250):
+        sim.step()
+        w = rbpf.weight
+        live = (w > 0).sum(axis=1)
+        alive += live.tolist()
+        for r in range(sim.world.robots):
+            n = live[r]
+            assert np.all(np.diff(w[r, :n]) <= 0) and np.all(w[r, n:] == 0)          # heaviest first
+            assert n == 0 or abs(w[r, :n].sum() - 1.0) < 1e-9
+            assert not rbpf.mean[r, n:].any() and not rbpf.cov[r, n:].any() and not rbpf.mode[r, n:].any()
+            assert set(rbpf.mode[r, :n].tolist()) <= set(range(len(BALL_MODES)))
+        assert np.all((rbpf.p_lost >= 0) & (rbpf.p_lost <= 1))
+    assert 4 < max(alive) <= cap          # several hypotheses at times, never more than the cap
+
+
+def test_the_filters_parameters_reach_the_kernel_by_name():
+    assert sorted(kernels.RBPF_TUNING) == sorted(f.name for f in fields(RbpfParameters))
+    sim = walkers(seed=2, game_state="playing")
+    small = sim.modules["ball_model"].instances["rbpf"] = RbpfBallModel(sim, RbpfParameters(particles=4))
+    small.bind()
+    sim.switch_solution("ball_model", "rbpf")
+    alive = 0
+    for _ in range(250):
+        sim.step()
+        alive = max(alive, int((small.weight > 0).sum(axis=1).max()))
+    assert alive == 4          # with the default 30 this game has up to 9
+
+
+def test_the_kernel_refuses_arrays_that_do_not_fit():
+    sim = _watcher("rbpf")
+    rbpf = sim.modules["ball_model"].instances["rbpf"]
+    with pytest.raises(ValueError, match="robot index out of range"):
+        rbpf.kernel.run(np.array([1], dtype=np.int64), 0.0)
+    wrong = RbpfBallModel(sim, RbpfParameters(particles=20))
+    wrong.weight = np.zeros((1, 30))
+    with pytest.raises(ValueError, match="a row per robot"):
+        wrong.bind()
+    wrong.mode, wrong.mean, wrong.cov = np.zeros((1, 30), np.int64), np.zeros((1, 30, 4)), np.zeros((1, 30, 4, 4))
+    with pytest.raises(ValueError, match="a slot per particle"):
+        wrong.bind()
 
 
 def test_cli_logs_the_particles_of_a_game_with_the_rbpf(tmp_path, capsys):

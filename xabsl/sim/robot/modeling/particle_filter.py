@@ -4,11 +4,9 @@ Each particle is one point hypothesis (x, y, vx, vy) of the ball relative to the
 motion modes: odometry moves the particles, the rolling deceleration and random accelerations
 predict them, a percept weights them by its likelihood and replaces a share of them by particles
 at the percept (sensor resetting), and low-variance resampling keeps 30. The estimate is the
-weighted mean.
-
-Also the pieces the Rao-Blackwellised filter (rbpf.py) shares: the percept as a measurement with
-its covariance, odometry applied to robot-relative states, the rolling prediction and
-low-variance resampling, all vectorised over robots and particles.
+weighted mean. Its pieces (the percept as a measurement with its covariance, odometry applied
+to robot-relative states, the rolling prediction, low-variance resampling) are vectorised over
+robots and particles.
 """
 from __future__ import annotations
 
