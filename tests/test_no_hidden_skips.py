@@ -4,6 +4,8 @@ Python tests, the browser-module tests run by node and the C++ tests run by ctes
 from __future__ import annotations
 
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
@@ -52,3 +54,14 @@ def test_the_patterns_find_what_they_are_for():
     assert NODE.search('test.skip("a", () => {})') and NODE.search('test("a", { skip: true }, () => {})')
     assert CPP.search("TEST(Engine, DISABLED_Loads)") and CPP.search("GTEST_SKIP() << \"no data\";")
     assert not PYTHON.search('pytest.fail("node is not installed")')
+
+
+def test_a_skip_at_run_time_fails(tmp_path):
+    """The hook in tests/conftest.py turns a skip raised while a test runs into a failure."""
+    (tmp_path / "conftest.py").write_text((REPO / "tests" / "conftest.py").read_text(encoding="utf-8"))
+    (tmp_path / "test_tool.py").write_text(
+        "import pytest\n\ndef test_needs_a_tool():\n    getattr(pytest, 'sk' + 'ip')('the tool is missing')\n")
+    run = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", str(tmp_path)],
+                         capture_output=True, text=True, cwd=tmp_path)
+    assert run.returncode == 1, run.stdout
+    assert "1 failed" in run.stdout and "skipped, which counts as a failure" in run.stdout

@@ -84,7 +84,7 @@ class Simulation:
         try:
             self.profile = get_profile(config.profile)
         except KeyError as e:
-            raise SimError(str(e)) from None
+            raise SimError(e.args[0]) from None
         self.config = config
         teams = [config.blue] + ([config.red] if config.red else [])
         team, number = [], []
@@ -121,7 +121,7 @@ class Simulation:
             self.modules = {m.name: m(self, n) for m in MODULES}
             self.order = order_modules(list(self.modules.values()), EXTERNAL)
         except ModuleError as e:
-            raise SimError(str(e)) from None
+            raise SimError(e.args[0]) from None
         # Behaviors: compiled once per distinct (agents file, agent).
         self.behaviors: dict[int, CompiledBehavior] = {}
         control: XabslBehavior = self.modules["behavior_control"].instances["xabsl"]
@@ -372,7 +372,7 @@ class Simulation:
         try:
             m.switch(targets, solution)
         except ModuleError as e:
-            raise SimError(str(e)) from None
+            raise SimError(e.args[0]) from None
 
     def set_input(self, robot: int, symbol: str, value: float | None) -> None:
         """Forces an input symbol of a robot's behavior (None removes the override)."""
