@@ -15,8 +15,9 @@ states, other options, other branches' subtrees) keep it.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 from enum import Enum
+from typing import NamedTuple
+
 from ..source import Span
 from . import model as M
 
@@ -33,8 +34,7 @@ class DecisionNodeKind(Enum):
     LEAF = "leaf"             # a `goto` or `stay`
 
 
-@dataclass(frozen=True, eq=False)
-class DecisionNode:
+class DecisionNode(NamedTuple):
     """One node of a state's decision.
 
     `parent` is the id of the condition whose branch this node is (None for the root) and
