@@ -74,6 +74,12 @@ const char* const kActionFieldNames[] = {
     "contact_ms", "kick", "grab", "zone_x", "zone_half_length", "zone_half_width", "direction",
     "speed", "speed_sd", "direction_sd"};
 
+template <std::size_t N>
+constexpr std::size_t count(const char* const (&)[N]) { return N; }
+static_assert(count(kColumnNames) == kColumns && count(kParamNames) == kParams &&
+              count(kTuningNames) == kTunings && count(kActionFieldNames) == kActionFields,
+              "a name for every index");
+
 struct Particle {
   int mode;
   double m[4];
@@ -360,6 +366,7 @@ void RbpfBallModel::move(std::int64_t r, double ox, double oy, double orot) {
     if (!(weight_.data()[slot] > 0)) continue;
     Particle q;
     q.mode = static_cast<int>(mode_.data()[slot]);
+    if (q.mode < 0 || q.mode >= kModes) throw nb::value_error("RbpfBallModel: a particle's mode is out of range");
     q.w = weight_.data()[slot];
     const double* m = mean_.data() + 4 * slot;
     const double* P = cov_.data() + 16 * slot;

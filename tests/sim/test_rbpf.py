@@ -241,6 +241,9 @@ def test_the_kernel_refuses_arrays_that_do_not_fit():
     rbpf = sim.modules["ball_model"].instances["rbpf"]
     with pytest.raises(ValueError, match="robot index out of range"):
         rbpf.kernel.run(np.array([1], dtype=np.int64), 0.0)
+    rbpf.weight[0, 0], rbpf.mode[0, 0] = 1.0, len(BALL_MODES)       # a state no frame writes
+    with pytest.raises(ValueError, match="mode is out of range"):
+        rbpf.kernel.run(np.array([0], dtype=np.int64), 0.0)
     wrong = RbpfBallModel(sim, RbpfParameters(particles=20))
     wrong.weight = np.zeros((1, 30))
     with pytest.raises(ValueError, match="a row per robot"):
