@@ -39,23 +39,22 @@ export class GraphHighlight {
   _apply() {
     const shown = this.shownOption();
     const state = this.path.find(([option]) => option === shown)?.[1] ?? null;
-    const key = `${shown}|${state}|${this.path.map(([o]) => o).join(",")}`;
+    const nodes = this.nodes();
+    const stateId = state !== null ? idsByName(nodes, "state").get(state) : undefined;
+    const options = idsByName(nodes, "option");
+    const optionIds = this.path.map(([option]) => options.get(option)).filter((id) => id !== undefined);
+    // the ids, not the names: a node map that learns the call graph's nodes lights them
+    const key = `${shown}|${stateId}|${optionIds.join(",")}`;
     if (key === this._key) return;
     this._key = key;
     for (const el of [this.optionGraph, this.callGraph]) {
       el.querySelectorAll(".sim-active").forEach((n) => n.classList.remove("sim-active"));
     }
-    const nodes = this.nodes();
-    const stateId = state !== null ? idsByName(nodes, "state").get(state) : undefined;
     if (stateId !== undefined) {
       const node = this.optionGraph.querySelector(`g.node[id="${CSS.escape(stateId)}"]`);
       node?.classList.add("sim-active");
       if (node && this.follow) node.scrollIntoView({ block: "nearest", inline: "nearest" });
     }
-    const options = idsByName(nodes, "option");
-    for (const [option] of this.path) {
-      const id = options.get(option);
-      if (id !== undefined) this.callGraph.querySelector(`g.node[id="${CSS.escape(id)}"]`)?.classList.add("sim-active");
-    }
+    for (const id of optionIds) this.callGraph.querySelector(`g.node[id="${CSS.escape(/** @type {string} */ (id))}"]`)?.classList.add("sim-active");
   }
 }
