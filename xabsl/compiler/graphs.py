@@ -14,7 +14,9 @@ Conventions (those of the XSL documentation and CABSL):
 
 Stability: DOT is emitted in source order only (states, then callees in order of first call), and
 every node carries a stable `id` attribute (`state_<name>`, `option_<name>`, `behavior_<name>`,
-`agent_<name>`) that Graphviz copies to the SVG `<g class="node">` element. An edit that adds
+`agent_<name>`; decision-tree nodes `dt_<state>_<id>` with the ids of `decision_paths`) that
+Graphviz copies to the SVG `<g class="node">` element; `option_graph_nodes`, `decision_tree_nodes`
+and `call_graph_nodes` say what each id stands for, so tools never take ids apart. An edit that adds
 or removes one state therefore keeps the names and the relative order of all other nodes, and
 the layout changes little. A rank hint puts the initial state on top.
 """
