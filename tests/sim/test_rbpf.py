@@ -153,7 +153,14 @@ def test_robots_switch_to_the_rbpf_while_the_game_runs_and_back():
     sim.switch_solution("ball_model", "rbpf")
     sim.run(seconds=1.0)
     assert _error(sim) < 60.0
-    assert sim.modules["ball_model"].instances["rbpf"].particles(0)
+    rbpf = sim.modules["ball_model"].instances["rbpf"]
+    assert rbpf.particles(0)
+    sim.switch_solution("ball_model", "kalman")
+    sim.run(seconds=0.5)
+    sim.switch_solution("ball_model", "rbpf")          # starts afresh: nothing of before is kept
+    assert rbpf.particles(0) == [] and not rbpf.mean.any() and rbpf.p_lost[0] == 0.0
+    sim.run(seconds=0.5)
+    assert _error(sim) < 60.0
 
 
 def test_a_snapshot_holds_the_particles_and_the_game_continues_identically():

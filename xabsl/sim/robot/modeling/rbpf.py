@@ -84,8 +84,8 @@ class RbpfBallModel(BallModelSolution):
         self.last_z_ms = np.full(n, -10 ** 9)
 
     def reset(self, robots: np.ndarray) -> None:
-        self.weight[robots] = 0.0
-        self.p_lost[robots] = 0.0
+        for empty in (self.mode, self.mean, self.cov, self.weight, self.p_lost, self.last_z):
+            empty[robots] = 0
         self.last_z_ms[robots] = -10 ** 9
 
     def state(self):
