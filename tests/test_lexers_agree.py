@@ -26,7 +26,8 @@ from xabsl.source import SourceFile
 
 REPO = Path(__file__).resolve().parents[1]
 RUNNER = Path(__file__).resolve().parent / "lexers" / "highlight_tokens.mjs"
-CORNER_CASES = FIXTURES / "lexers" / "corner_cases.xabsl"
+# Tokens, not a behavior (so not a .xabsl file, which the parser tests expect to parse).
+CORNER_CASES = FIXTURES / "lexers" / "corner_cases.txt"
 
 KEYWORD, IDENTIFIER, NUMBER, STRING, COMMENT, PUNCTUATION = (
     "keyword", "identifier", "number", "string", "comment", "punctuation")
