@@ -10,15 +10,8 @@ Decisions where the spec is silent: option parameters are listed as written in t
 """
 from __future__ import annotations
 
+from ...parser.lexer import KEYWORDS   # language spec 1.4, the 31 reserved words
 from .. import model as m
-
-# Language spec 1.4, all 31 reserved words.
-KEYWORDS = (
-    "action", "action_done", "agent", "behavior", "bool", "capacity", "common", "conflict",
-    "const", "decision", "else", "enum", "false", "float", "function", "goto", "if", "include",
-    "initial", "input", "internal", "namespace", "option", "option_time", "output", "state",
-    "state_time", "stay", "synchronized", "target", "true",
-)
 
 
 def _template(name: str, params: list[m.Parameter]) -> str:
