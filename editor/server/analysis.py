@@ -13,7 +13,7 @@ import re
 from pathlib import Path
 from typing import Any
 
-from xabsl.compiler.graphs import call_graph_dot, decision_tree_dot, option_graph_dot
+from xabsl.compiler.graphs import call_graph_dot, decision_tree_dot, option_graph_dot, state_node_id
 from xabsl.compiler.outputs import OutputFiles, WriteFailed, generate, write
 from xabsl.compiler.workspace import Workspace
 from xabsl.format import format_source
@@ -156,21 +156,7 @@ class AnalysisSession:
             "diagnostics": self.diagnostics_json(),
             "files": [self.project.relative(p) for p in self.files()],
             "options": self.options_json(),
-            "nodes": self.graph_nodes_json(),
         }
-
-    def graph_nodes_json(self) -> dict:
-        """Where the call-graph nodes `option_X`, `behavior_X` and `agent_X` are declared."""
-        model = self.analysis.model if self.analysis is not None else None
-        if model is None:
-            return {}
-        nodes = {}
-        for prefix, decls in (("option_", model.options.values()), ("behavior_", model.basic_behaviors.values()),
-                              ("agent_", model.agents)):
-            for decl in decls:
-                span = getattr(decl, "name_span", None) or getattr(decl, "span", None)
-                nodes[prefix + decl.name] = self.span_json(span)
-        return nodes
 
     def options_json(self) -> dict:
         """Where each option is defined (for the call graph and navigation)."""
@@ -230,7 +216,7 @@ class AnalysisSession:
             message["error"] = f"{type(exc).__name__}: {exc}"
             return message
         message["states"] = [
-            {"name": s.name, "id": f"state_{s.name}", "span": self.span_json(s.span),
+            {"name": s.name, "id": state_node_id(s.name), "span": self.span_json(s.span),
              "initial": bool(s.is_initial), "target": bool(s.is_target)}
             for s in definition.states
         ]

@@ -42,7 +42,7 @@ const channel = new Channel({
     performance.mark(`xabsl:${message.type}-received`);
     if (message.type === "analysis") {
       store.dispatch({ type: "analysis", diagnostics: message.diagnostics, versions: message.versions,
-        options: message.options, nodes: message.nodes, files: message.files, available: message.available });
+        options: message.options, files: message.files, available: message.available });
       pane.setDiagnostics(message.diagnostics, message.versions,
         Object.fromEntries(store.getState().tabs.map((t) => [t.path, t.version])));
       if (!store.getState().agents.length) {
@@ -98,7 +98,7 @@ function sendFocus() {
   clearTimeout(focusTimer);
   const state = store.getState();
   if (!state.active) return;
-  const cursor = state.cursorState?.startsWith("state_") ? state.cursorState.slice("state_".length) : null;
+  const cursor = state.graph.states.find((s) => s.id === state.cursorState)?.name ?? null;
   channel.send({ type: "focus", path: state.active, view: state.graphView, agent: state.graphAgent, state: cursor,
     ...GraphOptions.fields(state.graphSwitches) });
 }
@@ -294,21 +294,13 @@ function graphNode(id) {
  * option or basic behavior its definition. @param {string} id @param {string} title
  */
 function onStateNode(id, title) {
-  const { graph } = store.getState();
+  const { graph, picking } = store.getState();
   const node = graphNode(id);
   if (!graph.path || !node) return;
   if (node.kind === "option" || node.kind === "behavior") { onOptionNode(id, title); return; }
-  if (pickingTransition && node.kind === "state") {
-    const name = node.name;
-    if (!pickingTransition.source) {
-      pickingTransition.source = name;
-      transitionBanner(`transition from ${name}: now click its target state (Esc cancels)`);
-      return;
-    }
-    const source = pickingTransition.source;
-    pickingTransition = null;
-    transitionBanner(null);
-    refactorings.addTransition(graph.path, source, name);
+  if (picking && node.kind === "state") {
+    store.dispatch({ type: "picking", picking: picking.source ? null : { source: node.name } });
+    if (picking.source) refactorings.addTransition(graph.path, picking.source, node.name);
     return;
   }
   if (node.span) jump(node.span);
@@ -380,11 +372,13 @@ function discardTab(path) {
   saveLayout();
 }
 
-/** "+ Transition": the next two clicks on states of the option graph pick source and target. */
-let pickingTransition = /** @type {null|{source: string|null}} */ (null);
-
-/** @param {string|null} text */
-function transitionBanner(text) {
+/**
+ * "+ Transition": the next two clicks on states of the option graph pick source and target; the
+ * banner says which is next. @param {import("./state.js").AppState["picking"]} picking
+ */
+function renderPicking(picking) {
+  const text = !picking ? null : picking.source ? `transition from ${picking.source}: now click its target state (Esc cancels)`
+    : "new transition: click its source state, then its target (Esc cancels)";
   const banner = $("graph-banner");
   banner.hidden = !text;
   banner.textContent = text ?? "";
@@ -446,6 +440,7 @@ function render(state, prev) {
     renderTree($("tree"), state, { open: openFile, rename: (path) => refactorings.moveFile(path),
       remove: (path) => refactorings.deleteFile(path) });
   }
+  if (state.picking !== prev.picking) renderPicking(state.picking);
   if (tabsChanged || state.active !== prev.active) {
     renderTabs($("tabs"), state, { activate, close: closeTab });
     renderConflict(state);
@@ -636,8 +631,7 @@ function bindChrome() {
     notice: (text) => store.dispatch({ type: "notice", text }) });
   $("add-state").addEventListener("click", () => { const a = store.getState().active; if (a) refactorings.addState(a); });
   $("add-transition").addEventListener("click", () => {
-    pickingTransition = pickingTransition ? null : { source: null };
-    transitionBanner(pickingTransition ? "new transition: click its source state, then its target (Esc cancels)" : null);
+    store.dispatch({ type: "picking", picking: store.getState().picking ? null : { source: null } });
   });
   $("new-option").addEventListener("click", () => refactorings.newOption());
   $("export-svg").addEventListener("click", () => exportGraph("svg"));
@@ -677,7 +671,7 @@ function bindChrome() {
     else if (mod && event.key.toLowerCase() === "b") { event.preventDefault(); compile(); }
     else if (mod && event.shiftKey && event.key.toLowerCase() === "f") { event.preventDefault(); $("search-query").focus(); }
     else if (event.key === "F2" && pane.view.hasFocus) { event.preventDefault(); rename(); }
-    else if (event.key === "Escape" && pickingTransition) { pickingTransition = null; transitionBanner(null); }
+    else if (event.key === "Escape" && store.getState().picking) store.dispatch({ type: "picking", picking: null });
     else if (event.altKey && event.key === "ArrowLeft" && store.getState().nav.back.length) {
       event.preventDefault(); event.stopPropagation(); navigate("back");
     } else if (event.altKey && event.key === "ArrowRight" && store.getState().nav.forward.length) {

@@ -27,7 +27,7 @@
  *   connection: "connecting"|"open"|"offline",
  *   analysisAvailable: boolean,
  *   diagnostics: DiagnosticJson[], versions: Record<string, number>,
- *   options: Record<string, SpanJson|null>, nodes: Record<string, SpanJson|null>,
+ *   options: Record<string, SpanJson|null>,
  *   graph: GraphInfo, cursorState: string|null,
  *   graphView: "option"|"agents"|"decision"|"doc", graphLabels: boolean,
  *   graphSwitches: import("./graph-options.js").GraphSwitches,
@@ -39,13 +39,15 @@
  *   doc: {option: string|null, html: string|null, message: string},
  *   nav: {back: {path: string, offset: number}[], forward: {path: string, offset: number}[]},
  *   notice: string,
- *   compileOnSave: boolean, compiling: boolean
+ *   compileOnSave: boolean, compiling: boolean,
+ *   picking: null|{source: string|null}
  * }} AppState
  * `compiling`: a compile is saving the files it needs (those saves start no compile of their own).
+ * `picking`: "+ Transition" is picking its source (`source` null) or its target state.
  * @typedef {"project"|"files"|"connection"|"tab-opened"|"tab-activated"|"tab-closed"|"edited"|"saved"|"conflict"|
  *            "keep-mine"|"analysis"|"graph"|"cursor-state"|"graph-view"|"agents"|"graph-agent"|"graph-labels"|
  *            "bottom"|"references"|"search"|"output"|"doc"|"nav-push"|"nav-back"|"nav-forward"|"diff"|"notice"|
- *            "compile-on-save"|"compiling"|"graph-switch"} ActionType  what the reducer handles (a typo does not type-check)
+ *            "compile-on-save"|"compiling"|"graph-switch"|"picking"} ActionType  what the reducer handles (a typo does not type-check)
  * @typedef {{type: ActionType, [key: string]: any}} Action
  */
 
@@ -61,7 +63,6 @@ export const initialState = Object.freeze({
   diagnostics: [],
   versions: {},
   options: {},
-  nodes: {},
   graph: { path: null, option: null, dot: null, ok: false, recovered: false, error: null, states: [], callDot: null,
     version: null, decisionDot: null, decisionState: null, nodeMap: {} },
   cursorState: null,
@@ -80,6 +81,7 @@ export const initialState = Object.freeze({
   diff: { path: null, lines: [] },
   compileOnSave: false,
   compiling: false,
+  picking: null,
 });
 
 /**
@@ -147,7 +149,7 @@ export function reduce(state, action) {
       return { ...state, tabs: updateTab(state.tabs, action.path, (t) => ({ ...t, baseSha: t.conflict?.sha ?? null, conflict: null })) };
     case "analysis":
       return { ...state, diagnostics: action.diagnostics, versions: action.versions, options: action.options ?? state.options,
-        nodes: action.nodes ?? state.nodes, compilation: action.files ?? state.compilation,
+        compilation: action.files ?? state.compilation,
         analysisAvailable: action.available };
     case "graph": {
       const previous = state.graph;
@@ -209,6 +211,8 @@ export function reduce(state, action) {
       return { ...state, compileOnSave: !!action.on };
     case "compiling":
       return { ...state, compiling: !!action.on };
+    case "picking": // "+ Transition": start (source null), the source picked, or done / cancelled (null)
+      return { ...state, picking: action.picking ?? null };
     default:
       return state;
   }

@@ -112,6 +112,16 @@ test("compile on save and a compile's own saves are in the store", () => {
   assert.equal(reduce(state, { type: "compile-on-save", on: false }).compileOnSave, false);
 });
 
+test("+ Transition's picking is in the store: source first, then done or cancelled", () => {
+  assert.equal(initialState.picking, null);
+  let state = reduce(initialState, { type: "picking", picking: { source: null } });
+  assert.deepEqual(state.picking, { source: null });
+  state = reduce(state, { type: "picking", picking: { source: "search" } });
+  assert.deepEqual(state.picking, { source: "search" });
+  assert.equal(reduce(state, { type: "picking", picking: null }).picking, null);
+  assert.equal(reduce(state, { type: "picking" }).picking, null);
+});
+
 test("edits are sent at once after a pause, later ones of a burst in the next task", async () => {
   const { EditSender } = await import("../../../editor/static/js/edit-sender.js");
   /** @type {string[]} */
