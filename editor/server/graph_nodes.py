@@ -11,6 +11,8 @@ from xabsl.compiler import model as M
 
 def _node_json(node: G.GraphNode, span_json: Callable) -> dict:
     out = {"kind": node.kind.value, "name": node.name, "span": span_json(node.span)}
+    if node.target is not None:
+        out["target"] = node.target
     record = node.decision
     if record is not None:
         target = record.target.name if record.is_leaf and record.target is not None else None

@@ -17,7 +17,7 @@ from typing import Any, Iterator
 
 from xabsl.compiler import model as M
 from xabsl.compiler.decision_paths import state_decision
-from xabsl.compiler.graphs import decision_node_id, expression_text
+from xabsl.compiler.graphs import decision_edge_id, decision_graph_id, decision_node_id, expression_text
 
 
 def _reads(expr: Any) -> Iterator[Any]:
@@ -49,7 +49,8 @@ def decision_path(model: M.Model, option_name: str, node: Any, values: dict[str,
                   enumerations: dict[str, list[tuple[str, int]]]) -> dict | None:
     """The why of one activation-tree node of `option_name` (an `ActivationNode`): {option,
     state (whose tree was run), target, leaf (graph node id), steps: [{node, line, condition,
-    description, value, reads: {name: value or null}}]}; `values` maps `in:NAME` / `out:NAME` to
+    description, value, reads: {name: value or null}}], graph (the id of that state's decision-tree
+    graph), edges (the ids of the graph's edges on the path)}; `values` maps `in:NAME` / `out:NAME` to
     this frame's symbol values, shown by `enumerations` for enumerated ones. None when the Model does not have that option, state or leaf."""
     option = model.options.get(option_name)
     state = option.state(node.previous_state) if option is not None else None
@@ -78,6 +79,8 @@ def decision_path(model: M.Model, option_name: str, node: Any, values: dict[str,
                 reads["state_time"] = None if node.transitioned else node.state_time
         out.append({"node": decision_node_id(state.name, step.id), "line": ifnode.condition.span.line, "condition": expression_text(ifnode.condition),
                     "description": ifnode.description, "value": value, "reads": reads})
+    ids = [step["node"] for step in out] + [decision_node_id(state.name, leaf.id)]
     return {"option": option.name, "state": state.name, "target": leaf.target.name if leaf.target else None,
-            "chosen": node.decision_target, "leaf": decision_node_id(state.name, leaf.id),
-            "leaf_line": leaf.span.line, "steps": out}
+            "chosen": node.decision_target, "leaf": ids[-1], "leaf_line": leaf.span.line, "steps": out,
+            "graph": decision_graph_id(state.name),
+            "edges": [decision_edge_id(a, b) for a, b in zip(ids, ids[1:])]}

@@ -81,3 +81,25 @@ def test_the_call_graph_nodes_are_in_the_map(behavior):
     kinds = {graph["node_map"][i]["kind"] for i in ids}
     assert {"agent", "option"} <= kinds
     assert source(behavior, graph["node_map"]["option_play_striker"]["span"]) == "play_striker"
+
+
+EDGES = re.compile(r'^\s*"state_([^"]+)" -> "state_([^"]+)" \[id="([^"]+)"', re.M)
+COMMON_EDGES = re.compile(r'^\s*"common_decision" -> "state_([^"]+)" \[id="([^"]+)"', re.M)
+GRAPH_ID = re.compile(r'^\s*graph \[id="([^"]+)"', re.M)
+
+
+@pytest.mark.parametrize("expand", [False, True])
+def test_every_transition_and_the_graphs_themselves_are_in_the_map(behavior, expand):
+    graph = graph_of(behavior, view="decision", state="wait", expand_common=expand)
+    nodes = graph["node_map"]
+    edges = EDGES.findall(graph["dot"])
+    assert edges and (COMMON_EDGES.findall(graph["dot"]) or expand)
+    for source_state, target, edge_id in edges:
+        assert (nodes[edge_id]["kind"], nodes[edge_id]["name"], nodes[edge_id]["target"]) == (
+            "transition", source_state, target)
+    for target, edge_id in COMMON_EDGES.findall(graph["dot"]):
+        assert (nodes[edge_id]["kind"], nodes[edge_id]["name"], nodes[edge_id]["target"]) == ("transition", "", target)
+    option_graph = GRAPH_ID.findall(graph["dot"])[0]        # the top graph's (a cluster has one too)
+    decision_graph = GRAPH_ID.findall(graph["decision_dot"])[0]
+    assert (nodes[option_graph]["kind"], nodes[option_graph]["name"]) == ("option_graph", "play_soccer")
+    assert (nodes[decision_graph]["kind"], nodes[decision_graph]["name"]) == ("decision_graph", "wait")

@@ -358,6 +358,9 @@ def test_why_gives_the_decision_path_that_fired_with_its_conditions_and_values(r
     assert why["steps"][1]["reads"] == {"game.state": "ready"}
     assert why["steps"][1]["description"] == "the robots walk to their kick-off positions"
     assert why["leaf"] == "dt_waiting_cet"
+    # the graph and its edges on the path, as the decision-tree graph names them
+    assert why["graph"] == "decision_graph_waiting"
+    assert why["edges"] == ["dt_waiting_c__dt_waiting_ce", "dt_waiting_ce__dt_waiting_cet"]
     # a frame later the decision is that of the new state
     later = run.frame_after("step")["detail"]["1"]["why"]
     assert later["state"] == "walking_to_position" and all(s["value"] is False for s in later["steps"][:1])

@@ -38,6 +38,7 @@ __all__ = [
     "call_graph_dot", "reachable_options", "render_svg", "render_svgs", "expression_text", "dot_quote", "html_escape",
     "state_node_id", "option_node_id", "behavior_node_id", "agent_node_id",
     "GraphNodeKind", "GraphNode", "option_graph_nodes", "decision_tree_nodes", "call_graph_nodes",
+    "option_graph_id", "decision_graph_id", "transition_edge_id", "decision_edge_id",
 ]
 
 
@@ -294,7 +295,7 @@ class OptionGraph:
     def dot(self) -> str:
         name = self.option
         out = [f"digraph {dot_quote('option_' + name)} {{",
-               f"  graph{_attrs(id='option_graph_' + name, rankdir='TB', nodesep='0.4', ranksep='0.5', fontname='Helvetica', fontsize='10', tooltip=name)};",
+               f"  graph{_attrs(id=option_graph_id(name), rankdir='TB', nodesep='0.4', ranksep='0.5', fontname='Helvetica', fontsize='10', tooltip=name)};",
                f"  node{_attrs(fontname='Helvetica', fontsize='10')};",
                f"  edge{_attrs(fontname='Helvetica', fontsize='9')};",
                "  subgraph cluster_states {",
@@ -350,16 +351,16 @@ def option_graph(model: M.Model, option_name: str, *, links: Links = NO_LINKS,
     for state in option.states:
         src = state_node_id(state.name)
         for target, labels in _transition_edges(state, state.decision):
-            elements.append(edge(src, state_node_id(target), f"transition_{state.name}__{target}",
+            elements.append(edge(src, state_node_id(target), transition_edge_id(state.name, target, False),
                                  label=label_of(labels), **{"class": "transition"}))
         if expand_common:
             for target, labels in common_edges:
                 if target != state.name:
-                    elements.append(edge(src, state_node_id(target), f"common_transition_{state.name}__{target}",
+                    elements.append(edge(src, state_node_id(target), transition_edge_id(state.name, target, True),
                                          style="dashed", label=label_of(labels), **{"class": "transition common"}))
     if not expand_common:
         for target, labels in common_edges:
-            elements.append(edge(COMMON_NODE_ID, state_node_id(target), f"common_transition__{target}",
+            elements.append(edge(COMMON_NODE_ID, state_node_id(target), transition_edge_id(None, target, True),
                                  style="dashed", label=label_of(labels), **{"class": "transition common"}))
 
     if show_calls:
@@ -404,6 +405,30 @@ def _transition_edges_common(option: M.Option) -> list[tuple[str, list[str]]]:
 
 # ---- decision tree -------------------------------------------------------------------------------
 
+def option_graph_id(option_name: str) -> str:
+    """The id of an option graph (Graphviz writes it on the SVG's top group)."""
+    return "option_graph_" + option_name
+
+
+def decision_graph_id(state_name: str) -> str:
+    """The id of a state's decision-tree graph."""
+    return "decision_graph_" + state_name
+
+
+def transition_edge_id(source: str | None, target: str, common: bool) -> str:
+    """The id of a transition edge of an option graph: of a state's own decision, of the common
+    decision drawn from "any state" (`source` None), or of the common decision expanded into an
+    edge from the state `source`."""
+    if not common:
+        return f"transition_{source}__{target}"
+    return f"common_transition_{source}__{target}" if source is not None else f"common_transition__{target}"
+
+
+def decision_edge_id(source_node: str, target_node: str) -> str:
+    """The id of the edge between two nodes of a decision-tree graph (by their node ids)."""
+    return f"{source_node}__{target_node}"
+
+
 def decision_node_id(state_name: str, path: str) -> str:
     """The node id of the decision-tree node `path` (a `decision_paths` id) of a state."""
     return f"dt_{state_name}_{path}"
@@ -426,7 +451,7 @@ def decision_tree_dot(model: M.Model, option_name: str, state_name: str, *, link
         raise KeyError(f"option {option_name!r} has no state {state_name!r}")
     prefix = decision_node_id(state.name, "") if id_prefix is None else id_prefix
     out = [f"digraph {dot_quote('decision_' + option.name + '_' + state.name)} {{",
-           f"  graph{_attrs(id='decision_graph_' + state.name, rankdir='TB', nodesep='0.3', ranksep='0.35', fontname='Helvetica', fontsize='10')};",
+           f"  graph{_attrs(id=decision_graph_id(state.name), rankdir='TB', nodesep='0.3', ranksep='0.35', fontname='Helvetica', fontsize='10')};",
            f"  node{_attrs(fontname='Helvetica', fontsize='10')};",
            f"  edge{_attrs(fontname='Helvetica', fontsize='9')};"]
     nodes: list[str] = []
@@ -458,7 +483,7 @@ def decision_tree_dot(model: M.Model, option_name: str, state_name: str, *, link
         for branch in decision.branches(record):
             draw(branch)
             dst = prefix + branch.id
-            edges.append(f"  {dot_quote(src)} -> {dot_quote(dst)}{_attrs(id=f'{src}__{dst}', label='yes' if branch.branch else 'no', style='dashed' if record.common else None)};")
+            edges.append(f"  {dot_quote(src)} -> {dot_quote(dst)}{_attrs(id=decision_edge_id(src, dst), label='yes' if branch.branch else 'no', style='dashed' if record.common else None)};")
 
     root = decision.root if include_common else decision.node(OWN_ROOT)
     draw(root)
@@ -478,6 +503,10 @@ class GraphNodeKind(Enum):
     AGENT = "agent"
     CONDITION = "condition"               # a decision-tree `if`
     LEAF = "leaf"                         # a decision-tree `goto` / `stay`
+    TRANSITION = "transition"             # an edge of an option graph: `name` its source state
+                                          # ("" for "any state"), `target` its target state
+    OPTION_GRAPH = "option_graph"         # a graph as a whole: `name` its option
+    DECISION_GRAPH = "decision_graph"     # `name` the state whose decision tree it draws
 
 
 @dataclass(frozen=True)
@@ -490,16 +519,29 @@ class GraphNode:
     name: str
     span: Span | None
     decision: DecisionNode | None = None
+    target: str | None = None             # a transition's target state
 
 
 def option_graph_nodes(model: M.Model, option_name: str) -> dict[str, GraphNode]:
-    """The nodes `option_graph` can draw for the option, by node id: its states, the common
-    decision's "any state" and the options and basic behaviors its states call. KeyError for an
-    unknown option."""
+    """What `option_graph` can draw for the option, by id: the graph itself, its states, the common
+    decision's "any state", the transitions (drawn from "any state" or, expanded, from every
+    state) and the options and basic behaviors its states call. KeyError for an unknown option."""
     option = _require_option(model, option_name)
-    nodes = {state_node_id(s.name): GraphNode(GraphNodeKind.STATE, s.name, s.span) for s in option.states}
+    nodes = {option_graph_id(option.name): GraphNode(GraphNodeKind.OPTION_GRAPH, option.name, option.span)}
+    nodes.update((state_node_id(s.name), GraphNode(GraphNodeKind.STATE, s.name, s.span)) for s in option.states)
     if option.common_decision is not None:
         nodes[COMMON_NODE_ID] = GraphNode(GraphNodeKind.COMMON_DECISION, option.name, option.common_decision.span)
+    common_targets = [target for target, _ in _transition_edges_common(option)]
+    for target in common_targets:   # drawn from "any state", or from every state when expanded
+        nodes[transition_edge_id(None, target, True)] = GraphNode(GraphNodeKind.TRANSITION, "", None, target=target)
+    for state in option.states:
+        for target, _ in _transition_edges(state, state.decision):
+            nodes[transition_edge_id(state.name, target, False)] = GraphNode(
+                GraphNodeKind.TRANSITION, state.name, None, target=target)
+        for target in common_targets:
+            if target != state.name:
+                nodes[transition_edge_id(state.name, target, True)] = GraphNode(
+                    GraphNodeKind.TRANSITION, state.name, None, target=target)
     for call in option.calls():
         if isinstance(call, M.OptionCall):
             callee = model.options.get(call.option.name)
@@ -520,7 +562,7 @@ def decision_tree_nodes(model: M.Model, option_name: str, state_name: str, *,
     if state is None:
         raise KeyError(f"option {option_name!r} has no state {state_name!r}")
     prefix = decision_node_id(state.name, "") if id_prefix is None else id_prefix
-    nodes = {}
+    nodes = {decision_graph_id(state.name): GraphNode(GraphNodeKind.DECISION_GRAPH, state.name, state.span)}
     for record in state_decision(option, state).nodes:
         if record.is_leaf:
             nodes[prefix + record.id] = GraphNode(GraphNodeKind.LEAF, state.name, record.span, record)

@@ -13,8 +13,9 @@
  * @typedef {{name: string, id: string, span: SpanJson|null, initial: boolean, target: boolean}} GraphState
  * @typedef {{id: string, leaf: boolean, common: boolean, implicit: boolean, leaf_index: number|null,
  *            target: string|null, target_node: string|null}} DecisionNodeJson
- * @typedef {{kind: "state"|"common_decision"|"option"|"behavior"|"agent"|"condition"|"leaf", name: string,
- *            span: SpanJson|null, decision?: DecisionNodeJson}} GraphNodeJson
+ * @typedef {{kind: "state"|"common_decision"|"option"|"behavior"|"agent"|"condition"|"leaf"|"transition"|
+ *            "option_graph"|"decision_graph", name: string, span: SpanJson|null, decision?: DecisionNodeJson,
+ *            target?: string}} GraphNodeJson  a transition: `name` its source state ("" for "any state")
  * @typedef {{path: string|null, option: string|null, dot: string|null, ok: boolean, recovered: boolean,
  *            error: string|null, states: GraphState[], callDot: string|null, version: number|null,
  *            decisionDot: string|null, decisionState: string|null, nodeMap: Record<string, GraphNodeJson>}} GraphInfo
@@ -91,7 +92,7 @@ export const initialState = Object.freeze({
  */
 function keptNodes(previous, next, decision) {
   if (!decision) return previous;
-  const inTree = (/** @type {GraphNodeJson} */ n) => n.kind === "condition" || n.kind === "leaf";
+  const inTree = (/** @type {GraphNodeJson} */ n) => n.kind === "condition" || n.kind === "leaf" || n.kind === "decision_graph";
   return Object.fromEntries([...Object.entries(previous).filter(([, n]) => !inTree(n)),
     ...Object.entries(next).filter(([, n]) => inTree(n))]);
 }

@@ -76,11 +76,21 @@ export class CoverageView {
       node.style.setProperty("--heat", n ? heat(Math.log1p(n) / Math.log1p(most)) : "#ffffff");
       node.querySelector("title")?.replaceChildren(`${state}: active in ${n} robot frames`);
     }
+    // times each transition was taken, and each state entered by one (what an edge from "any state" shows)
+    /** @type {Map<string, number>} */
+    const pairs = new Map();
+    /** @type {Map<string, number>} */
+    const into = new Map();
+    for (const [from, to, n] of /** @type {[string, string, number][]} */ (data.transitions)) {
+      pairs.set(`${from}\u0000${to}`, n);
+      into.set(to, (into.get(to) ?? 0) + n);
+    }
     /** @type {Map<string, number>} edge id -> times taken */
     const taken = new Map();
-    for (const [from, to, n] of data.transitions) {
-      for (const id of [`transition_${from}__${to}`, `common_transition_${from}__${to}`]) taken.set(id, n);
-      taken.set(`common_transition__${to}`, (taken.get(`common_transition__${to}`) ?? 0) + n);
+    for (const [id, node] of Object.entries(this.handlers.nodes())) {
+      if (node.kind !== "transition" || !node.target) continue;
+      const n = node.name ? pairs.get(`${node.name}\u0000${node.target}`) : into.get(node.target);
+      if (n !== undefined) taken.set(id, n);
     }
     const edges = this.optionGraph.querySelectorAll("g.edge");
     const top = Math.max(1, ...taken.values());

@@ -32,8 +32,8 @@ export class GraphHighlight {
 
   /** The option the option graph shows (Graphviz writes the graph's id on its top group). */
   shownOption() {
-    const id = this.optionGraph.querySelector("svg g.graph")?.id ?? "";
-    return id.startsWith("option_graph_") ? id.slice("option_graph_".length) : null;
+    const node = this.nodes()[this.optionGraph.querySelector("svg g.graph")?.id ?? ""];
+    return node?.kind === "option_graph" ? node.name : null;
   }
 
   _apply() {

@@ -44,14 +44,11 @@ export class WhyView {
     }
     const why = this.why;
     const shown = this.graph.querySelector("svg g.graph")?.id;
-    if (!why || shown !== `decision_graph_${why.state}`) return;
+    if (!why || shown !== why.graph) return;   // the graph shows another state's tree
     /** @param {string} id */
     const node = (id) => this.graph.querySelector(`g.node[id="${CSS.escape(id)}"]`);
-    const ids = why.steps.map((/** @type {any} */ s) => s.node).concat([why.leaf]);
     why.steps.forEach((/** @type {any} */ step) => node(step.node)?.classList.add(step.value ? "sim-why-true" : "sim-why-false"));
     node(why.leaf)?.classList.add("sim-why-leaf");
-    for (let i = 0; i + 1 < ids.length; i++) {
-      this.graph.querySelector(`g.edge[id="${CSS.escape(`${ids[i]}__${ids[i + 1]}`)}"]`)?.classList.add("sim-why-path");
-    }
+    for (const id of why.edges) this.graph.querySelector(`g.edge[id="${CSS.escape(id)}"]`)?.classList.add("sim-why-path");
   }
 }
