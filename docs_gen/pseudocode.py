@@ -14,20 +14,30 @@ from markupsafe import Markup, escape
 from xabsl.compiler import model as M
 from xabsl.compiler.decision_paths import DecisionNode, state_decision
 from xabsl.compiler.graphs import expression_text
+from xabsl.lang.symbols import DeclarationKind
+from xabsl.lang.symbols import kind_of as declaration_kind
 
 Linker = Callable[[object, str], str]
 """`link(declaration, text) -> HTML` for a name; must escape `text`."""
 
 
+_WORDS = {
+    DeclarationKind.INPUT_SYMBOL: "input", DeclarationKind.OUTPUT_SYMBOL: "output",
+    DeclarationKind.CONSTANT: "constant", DeclarationKind.PARAMETER: "parameter",
+    DeclarationKind.ELEMENT: "element", DeclarationKind.ENUMERATION: "enum", DeclarationKind.OPTION: "option",
+    DeclarationKind.STATE: "state", DeclarationKind.BASIC_BEHAVIOR: "behavior", DeclarationKind.AGENT: "agent",
+    DeclarationKind.NAMESPACE: "namespace",
+}
+
+
 def kind_of(obj: object) -> str:
-    """A short kind word for a declaration (used in CSS classes and `data-ref`)."""
-    if isinstance(obj, M.OutputSymbol):
-        return "internal" if obj.internal else "output"
-    return {
-        M.InputSymbol: "input", M.Constant: "constant", M.Parameter: "parameter",
-        M.EnumElement: "element", M.Enumeration: "enum", M.Option: "option", M.State: "state",
-        M.BasicBehavior: "behavior", M.Builtin: "builtin", M.Agent: "agent",
-    }.get(type(obj), "name")
+    """A short kind word for a declaration (used in CSS classes and `data-ref`): its
+    `DeclarationKind` (a call's option header is an option), internal symbols and built-ins apart."""
+    if isinstance(obj, M.OutputSymbol) and obj.internal:
+        return "internal"
+    if isinstance(obj, M.Builtin):
+        return "builtin"
+    return _WORDS.get(declaration_kind(obj), "name")
 
 
 def expression_html(expr: M.Expr, link: Linker) -> Markup:

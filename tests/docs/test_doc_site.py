@@ -167,6 +167,10 @@ def test_option_preview_fragment(tiny_soccer):
     assert 'data-ref="input:ball.seen"' in html
     assert 'xlink:href="#state-approach"' in html
     assert 'href="../' not in html
+    # a called option is an option (calls hold the option's header)
+    striker = docs_gen.render_option_preview(tiny_soccer.model, "play_striker")
+    assert 'data-ref="option:go_to_ball" class="ref ref-option"' in striker
+    assert "ref-name" not in striker
 
 
 
