@@ -78,6 +78,8 @@ class PageLinks:
         return relative(url, self.page) if url else None
 
     def __call__(self, obj: object, text: str | None = None) -> str:
+        if isinstance(obj, M.OptionHeader):   # a call's callee: the option, with its description
+            obj = self.sitemap.model.options.get(obj.name, obj)
         if text is None:
             text = getattr(obj, "name", None) or str(obj)
         kind = P.kind_of(obj)

@@ -171,6 +171,8 @@ def test_option_preview_fragment(tiny_soccer):
     striker = docs_gen.render_option_preview(tiny_soccer.model, "play_striker")
     assert 'data-ref="option:go_to_ball" class="ref ref-option"' in striker
     assert "ref-name" not in striker
+    calls = re.findall(r'<a data-ref="option:go_to_ball" class="ref ref-option"[^>]*>', striker)
+    assert calls and all('title="Walks to the ball' in a for a in calls)   # the option's description
 
 
 
