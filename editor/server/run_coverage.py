@@ -1,59 +1,47 @@
-"""Coverage of a run: how often each state was active and each transition taken, per team.
+"""Coverage in the run view: the live run's counts and the coverage files of the project.
 
-Fed once per simulated frame with every XABSL robot's activation path (option and state indices);
-a transition is an option active in two frames in a row with another state in the second. Frames
-simulated again (a seek, a replay) are not counted twice: only frames beyond the newest one
-counted so far are.
+The live run is counted by `xabsl.sim.coverage.CoverageRecorder`, the code `xabsl test
+--coverage` counts scenario runs with, so the run view paints both alike: a report is one entry of
+a coverage file (docs/scenarios.md: per option the states with their visits and the transitions
+taken, and the states never visited).
 """
 from __future__ import annotations
 
-from collections import Counter
+from pathlib import Path
+
+from xabsl.sim.coverage import CoverageFileError, CoverageRecorder, read_document
+
+from .project import Project
 
 
-class Coverage:
-    """Counts of one run (see the module docstring); `report` names them."""
+def live_report(recorder: CoverageRecorder, sim, team: str, root: Path) -> dict | None:
+    """The counts of team `team` in the live run so far (None: the team runs no XABSL behavior)."""
+    if sim is not None:
+        recorder.track(sim)
+    counts = recorder.coverage.team(team)
+    return None if counts is None else counts.entry(root)
 
-    def __init__(self) -> None:
-        self.visits: dict[str, Counter] = {}        # team -> (option, state) -> frames
-        self.transitions: dict[str, Counter] = {}   # team -> (option, from, to) -> times
-        self.until = -1                             # the newest frame counted
-        self._previous: dict[int, dict[int, int]] = {}
 
-    def frame(self, frame: int, paths: dict[int, tuple[str, list[tuple[int, int]]]]) -> None:
-        """`paths`: robot -> (team, [(option, state), ...]) of frame `frame`."""
-        if frame <= self.until:
-            return
-        if frame != self.until + 1:
-            self._previous.clear()    # after a gap (a new future), no transitions across it
-        self.until = frame
-        for robot, (team, path) in paths.items():
-            visits = self.visits.setdefault(team, Counter())
-            transitions = self.transitions.setdefault(team, Counter())
-            before = self._previous.get(robot, {})
-            now = {}
-            for option, state in path:
-                visits[(option, state)] += 1
-                now[option] = state
-                was = before.get(option)
-                if was is not None and was != state:
-                    transitions[(option, was, state)] += 1
-            self._previous[robot] = now
+def file_report(project: Project, rel: str, team: str) -> dict:
+    """The entry of the project's behavior in coverage file `rel` (project-relative): the one of
+    team `team`, or else the first; with `file`, the file's path. Raises ProjectError for a path
+    outside the project or a missing file, CoverageFileError for a file that is not a coverage
+    file or holds no coverage of the project's behavior."""
+    target = project.resolve(rel, suffixes=(".json",))
+    document = read_document(target, rel)
+    behavior = project.agents_file.resolve()
+    entries = [e for e in document["coverage"] if _names(target.parent, e["behavior"], behavior)]
+    if not entries:
+        found = ", ".join(sorted({e["behavior"] for e in document["coverage"]})) or "nothing"
+        raise CoverageFileError(f"{rel}: no coverage of this project's behavior "
+                                f"({project.relative(behavior) or behavior.name}); the file covers {found}")
+    chosen = next((e for e in entries if e["team"] == team), entries[0])
+    return {**chosen, "file": rel}
 
-    def restart_at(self, frame: int) -> None:
-        """The timeline was cut at `frame`: count again from there (the counts stay)."""
-        self.until = min(self.until, frame)
-        self._previous.clear()
 
-    def report(self, team: str, options: list[str], states: list[list[str]]) -> dict:
-        """{options: {name: {states: {state: frames}, transitions: [[from, to, times]]}},
-        never: [[option, state], ...] (states of options never visited included)}."""
-        visits = self.visits.get(team, Counter())
-        transitions = self.transitions.get(team, Counter())
-        out: dict[str, dict] = {}
-        never = []
-        for o, name in enumerate(options):
-            counts = {s: visits.get((o, k), 0) for k, s in enumerate(states[o])}
-            taken = [[states[o][a], states[o][b], n] for (opt, a, b), n in sorted(transitions.items()) if opt == o]
-            out[name] = {"states": counts, "transitions": taken}
-            never += [[name, s] for s, n in counts.items() if n == 0]
-        return {"team": team, "frames": self.until + 1, "options": out, "never": never}
+def _names(directory: Path, written: str, behavior: Path) -> bool:
+    """Whether the path `written` in a coverage file in `directory` is the agents file `behavior`."""
+    try:
+        return (directory / written).resolve() == behavior
+    except (OSError, ValueError):    # a NUL byte, a loop of links
+        return False

@@ -112,6 +112,7 @@ MESSAGES: dict[str, dict[str, Field]] = {
     "load_log": {"path": (_name, REQUIRED)},
     "breakpoints": {"items": (_list_of(_breakpoint), [])},
     "coverage": {"team": (_name, "blue")},
+    "coverage_file": {"path": (_name, REQUIRED), "team": (_name, "blue")},
     "reload": {},
     "open_scenario": {"path": (_name, REQUIRED), "seed": (_whole(0, 2 ** 31), None)},
 }

@@ -22,12 +22,13 @@ from xabsl.scenarios.scenario import ScenarioError, load_scenario
 from xabsl.sim.game_controller.game_controller import TEAMS
 from xabsl.sim.representations import GAME_STATES
 from xabsl.sim.robot.behavior_control.compiled_behavior import BehaviorError, compile_behavior
+from xabsl.sim.coverage import CoverageFileError, CoverageRecorder
 from xabsl.sim.simulation import SimConfig, SimError, Simulation, TeamSetup
 
 from . import run_frames
 from .run_breakpoints import Breakpoint, Breakpoints
 from .run_conditions import Condition, ConditionError, compile_condition
-from .run_coverage import Coverage
+from .run_coverage import file_report, live_report
 from .project import Project, ProjectError
 from .run_log import LogError, LogPlayback, save_log
 from .run_timeline import Timeline
@@ -64,7 +65,7 @@ class RunSession:
         self._publish = publish
         self.sim: Simulation | None = None
         self.playback: LogPlayback | None = None   # a loaded log instead of a simulation
-        self.coverage = Coverage()
+        self.coverage = CoverageRecorder()
         self.breakpoints = Breakpoints()           # kept across runs: they name options and states
         self.timeline: Timeline | None = None
         self.table: dict | None = None
@@ -175,7 +176,7 @@ class RunSession:
         sim.step()
         timeline.recorded(sim)
         paths = self._paths(sim)
-        self.coverage.frame(sim.frame, paths)
+        self.coverage.frame(sim)
         hit = self.breakpoints.check(paths, self._reader)
         if hit is not None:
             bp = hit.breakpoint
@@ -356,7 +357,7 @@ class RunSession:
         self.timeline = Timeline(sim)
         self.table = run_frames.behavior_table(sim, self.root)
         self.detail = {r: d for r, d in self.detail.items() if r < sim.world.robots}
-        self.coverage = Coverage()
+        self.coverage = CoverageRecorder()
         statuses = self._resolve_breakpoints()
         self._publish(self.table)
         self._publish(self.frame())
@@ -387,7 +388,7 @@ class RunSession:
             control.swap_behavior(behavior, robots)
         self.timeline = Timeline(sim)
         self.table = run_frames.behavior_table(sim, self.root)
-        self.coverage = Coverage()
+        self.coverage = CoverageRecorder()
         statuses = self._resolve_breakpoints()
         self._publish(self.table)
         self._send_frame()
@@ -398,10 +399,17 @@ class RunSession:
         return {"breakpoints": self._resolve_breakpoints([Breakpoint(**item) for item in items])}
 
     def _cmd_coverage(self, team: str) -> dict:
-        for t in (self.table or {}).get("teams", []):
-            if t["team"] == team and t["options"]:
-                return self.coverage.report(team, t["options"], t["states"])
-        raise RunError(f"team {team} runs no XABSL behavior in this run")
+        report = live_report(self.coverage, self.sim, team, self.root)
+        if report is None:
+            raise RunError(f"team {team} runs no XABSL behavior in this run")
+        return report
+
+    def _cmd_coverage_file(self, path: str, team: str) -> dict:
+        """A coverage file of the project (`xabsl test --coverage`): its entry for the behavior."""
+        try:
+            return file_report(self.project, path, team)
+        except CoverageFileError as exc:
+            raise RunError(str(exc), 422) from None
 
     def _cmd_play(self) -> dict:
         self._need_any()

@@ -1,0 +1,293 @@
+"""Coverage of behaviors in the simulation: how often each state was active, each transition taken.
+
+    from xabsl.sim.coverage import Coverage, CoverageRecorder
+    recorder = CoverageRecorder()
+    sim.add_observer(recorder)
+    sim.run(seconds=60)
+    total = Coverage()
+    total.merge(recorder.coverage)            # ... and the coverage of further runs
+    document = total.document(relative_to=Path("."))
+
+A `CoverageRecorder` observes one simulation. After each frame it counts, for every robot running
+an XABSL agent, the active state of every option in the robot's activation tree (a state's count
+is in robot frames), and every transition: an option active in two counted frames in a row with
+another state in the second. A frame number seen before (a seek back, a replay) is not counted
+again, and no transition is counted across a gap in the frame numbers.
+
+The counts are kept per behavior (agents file) and team side in numpy arrays indexed by the
+engine's option and state indices, so a frame costs one `active_states()` call per robot and a few
+array operations. Coverages add up (`Coverage.merge`): the merged counts of several runs are the
+sums of theirs, whatever the order. `Coverage.document()` is the coverage file (schema
+`xabsl-coverage/1`, docs/scenarios.md), `read_document()` reads one back, checked.
+"""
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+
+from .game_controller.game_controller import TEAMS
+
+SCHEMA = "xabsl-coverage/1"
+MAX_FILE_BYTES = 32 * 1024 * 1024
+
+
+class TeamCoverage:
+    """The counts of one behavior on one team side, over any number of runs."""
+
+    def __init__(self, behavior: Path, team: str, options: list[str], states: list[list[str]]) -> None:
+        self.behavior = behavior           # the agents file, absolute
+        self.team = team
+        self.agents: set[str] = set()
+        self.runs = 0
+        self.frames = 0
+        self.options = list(options)
+        self.states = [list(s) for s in states]
+        sizes = np.array([len(s) for s in self.states], dtype=np.int64)
+        self._sizes = sizes
+        # state (o, s) is visits[state_base[o] + s]; transition (o, a -> b) is
+        # transitions[pair_base[o] + a * sizes[o] + b]
+        self._state_base = np.concatenate(([0], np.cumsum(sizes)[:-1])).astype(np.int64)
+        self._pair_base = np.concatenate(([0], np.cumsum(sizes * sizes)[:-1])).astype(np.int64)
+        self.visits = np.zeros(int(sizes.sum()), dtype=np.int64)
+        self.transitions = np.zeros(int((sizes * sizes).sum()), dtype=np.int64)
+
+    def count(self, previous: np.ndarray | None, now: np.ndarray) -> None:
+        """One frame: `now[robot, option]` is the option's active state (-1: not active),
+        `previous` the same of the frame before (None: none counted)."""
+        self.frames += 1
+        active = now >= 0
+        _, options = np.nonzero(active)
+        np.add.at(self.visits, self._state_base[options] + now[active], 1)
+        if previous is None:
+            return
+        changed = active & (previous >= 0) & (previous != now)
+        if changed.any():
+            robots, options = np.nonzero(changed)
+            np.add.at(self.transitions, self._pair_base[options]
+                      + previous[robots, options] * self._sizes[options] + now[robots, options], 1)
+
+    def merge(self, other: "TeamCoverage") -> None:
+        """Adds the counts of `other` (the same behavior's tables) to these."""
+        if other.options != self.options or other.states != self.states:
+            raise ValueError(f"{self.behavior}: coverage of another version of the behavior "
+                             "(its options or states differ)")
+        self.visits += other.visits
+        self.transitions += other.transitions
+        self.runs += other.runs
+        self.frames += other.frames
+        self.agents |= other.agents
+
+    def copy(self) -> "TeamCoverage":
+        twin = TeamCoverage(self.behavior, self.team, self.options, self.states)
+        twin.merge(self)
+        return twin
+
+    def never(self) -> list[tuple[str, str]]:
+        """(option, state) of every state never active, in option and state order."""
+        return [(self.options[o], self.states[o][s]) for o in range(len(self.options))
+                for s in range(len(self.states[o])) if not self.visits[self._state_base[o] + s]]
+
+    def entry(self, relative_to: Path) -> dict:
+        """The counts as one entry of the coverage file (the behavior named relative to `relative_to`)."""
+        options = {}
+        for o, name in enumerate(self.options):
+            names = self.states[o]
+            base, n = int(self._state_base[o]), len(names)
+            taken = self.transitions[self._pair_base[o]:self._pair_base[o] + n * n]
+            options[name] = {
+                "states": {s: int(self.visits[base + k]) for k, s in enumerate(names)},
+                "transitions": [[names[int(i) // n], names[int(i) % n], int(taken[i])] for i in np.flatnonzero(taken)],
+            }
+        return {"behavior": Path(os.path.relpath(self.behavior, relative_to)).as_posix(), "team": self.team,
+                "agents": sorted(self.agents), "runs": self.runs, "frames": self.frames,
+                "options": options, "never": [list(p) for p in self.never()]}
+
+    def summary(self, relative_to: Path) -> str:
+        """Two lines: states visited of all, transitions taken, and the states never visited (the
+        behavior named relative to `relative_to` when it lies inside)."""
+        total = len(self.visits)
+        visited = int(np.count_nonzero(self.visits))
+        never = ", ".join(f"{o}.{s}" for o, s in self.never()) or "none"
+        try:
+            shown = self.behavior.relative_to(Path(relative_to).resolve()).as_posix()
+        except ValueError:
+            shown = str(self.behavior)
+        return (f"coverage of {shown}, team {self.team}: {visited} of {total} states visited, "
+                f"{int(np.count_nonzero(self.transitions))} transitions taken ({self.runs} runs, {self.frames} frames)\n"
+                f"  never visited: {never}")
+
+
+class Coverage:
+    """Counts per (agents file, team side); see the module docstring."""
+
+    def __init__(self) -> None:
+        self.teams: dict[tuple[Path, str], TeamCoverage] = {}
+
+    def merge(self, other: "Coverage") -> None:
+        """Adds every count of `other` to these."""
+        for key, counts in other.teams.items():
+            if key in self.teams:
+                self.teams[key].merge(counts)
+            else:
+                self.teams[key] = counts.copy()
+
+    def team(self, team: str) -> TeamCoverage | None:
+        """The counts of team side `team` (the first behavior that played it)."""
+        return next((c for (_, side), c in self.teams.items() if side == team), None)
+
+    def ordered(self) -> list[TeamCoverage]:
+        """Every behavior's and side's counts, by agents file and side."""
+        return [self.teams[k] for k in sorted(self.teams, key=lambda k: (str(k[0]), k[1]))]
+
+    def document(self, relative_to: Path) -> dict:
+        """The coverage file's contents; behavior paths relative to `relative_to` (the file's directory)."""
+        from xabsl import __version__
+
+        entries = [t.entry(relative_to) for t in self.ordered()]
+        return {"schema": SCHEMA, "xabsl_version": __version__, "coverage": entries}
+
+    def write(self, path: Path) -> None:
+        """The coverage file at `path`, written atomically (raises OSError)."""
+        from xabsl.atomic import write_atomic
+
+        path = Path(path)
+        write_atomic(path, json.dumps(self.document(path.resolve().parent), indent=1) + "\n")
+
+
+class CoverageRecorder:
+    """Observer (`sim.add_observer(recorder)`) that counts each new frame into `coverage`."""
+
+    def __init__(self, coverage: Coverage | None = None) -> None:
+        self.coverage = coverage if coverage is not None else Coverage()
+        self.until = -1                       # the newest frame counted
+        self._previous: dict[int, np.ndarray] = {}    # id(team engines) -> the last counted states
+        self._teams: dict[int, tuple[object, TeamCoverage, list[int]]] = {}
+        self._used: list[TeamCoverage] = []           # the counts this run has added a run to
+
+    def __call__(self, sim) -> None:
+        self.frame(sim)
+
+    def frame(self, sim) -> None:
+        """Counts the frame `sim` has just run, unless it was counted before."""
+        if sim.frame <= self.until:
+            return
+        if sim.frame != self.until + 1:
+            self._previous.clear()        # after a gap (a new future): no transitions across it
+        self.until = sim.frame
+        control = sim.modules["behavior_control"]
+        active = control.active
+        for team in control.instances["xabsl"].teams:
+            counts, robots = self._counts(sim, team)
+            now = np.full((len(robots), len(counts.options)), -1, dtype=np.int64)
+            running = [i for i, r in enumerate(robots) if active[r] == "xabsl"]
+            if running:
+                paths = [team.engines[i].active_states() for i in running]
+                states = np.concatenate(paths)
+                now[np.repeat(running, [len(p) for p in paths]), states[:, 0]] = states[:, 1]
+            counts.count(self._previous.get(id(team)), now)
+            self._previous[id(team)] = now
+
+    def track(self, sim) -> None:
+        """Every XABSL team of `sim` gets its counts (all zero before its first frame)."""
+        for team in sim.modules["behavior_control"].instances["xabsl"].teams:
+            self._counts(sim, team)
+
+    def restart_at(self, frame: int) -> None:
+        """The run goes on from `frame` in another future: count again from there (the counts stay)."""
+        self.until = min(self.until, frame)
+        self._previous.clear()
+
+    def _counts(self, sim, team) -> tuple[TeamCoverage, list[int]]:
+        """The counts `team` (one team's engines) adds to, and its robots."""
+        known = self._teams.get(id(team))
+        if known is not None and known[0] is team:
+            return known[1], known[2]
+        behavior = team.behavior
+        key = (Path(behavior.agents_file).resolve(), TEAMS[int(sim.world.team[team.robots[0]])])
+        counts = self.coverage.teams.get(key)
+        if counts is None or counts.options != team.option_names or counts.states != team.state_names:
+            counts = self.coverage.teams[key] = TeamCoverage(key[0], key[1], team.option_names, team.state_names)
+        if not any(c is counts for c in self._used):
+            counts.runs += 1
+            self._used.append(counts)
+        counts.agents.add(behavior.agent)
+        robots = [int(r) for r in team.robots]
+        self._teams[id(team)] = (team, counts, robots)
+        self._previous.pop(id(team), None)
+        return counts, robots
+
+
+class CoverageFileError(Exception):
+    """A coverage file that cannot be read or is not one (the message names the file and the key)."""
+
+
+def read_document(path: Path, name: str | None = None) -> dict:
+    """The coverage file at `path`, checked against the schema (raises CoverageFileError with
+    messages that call the file `name`, by default its path)."""
+    path = Path(path)
+    name = name or str(path)
+    try:
+        if path.stat().st_size > MAX_FILE_BYTES:
+            raise CoverageFileError(f"{name}: larger than {MAX_FILE_BYTES // (1024 * 1024)} MB, not a coverage file")
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except OSError as e:
+        raise CoverageFileError(f"cannot read {name}: {e.strerror or e}") from None
+    except UnicodeDecodeError as e:
+        raise CoverageFileError(f"{name}: not a coverage file (not UTF-8 text: {e.reason})") from None
+    except json.JSONDecodeError as e:
+        raise CoverageFileError(f"{name}:{e.lineno}:{e.colno}: not a coverage file (not JSON: {e.msg})") from None
+    check_document(data, name)
+    return data
+
+
+def check_document(data, name: str) -> None:
+    """Raises CoverageFileError naming the first part of `data` that is not as the schema says."""
+    def fail(where: str, what: str):
+        raise CoverageFileError(f"{name}: `{where}`: {what}" if where else f"{name}: {what}")
+
+    def count(value, where: str) -> None:
+        if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+            fail(where, f"expected a whole number of at least 0, got {json.dumps(value)[:40]}")
+
+    def text(value, where: str) -> None:
+        if not isinstance(value, str) or not value:
+            fail(where, f"expected a name, got {json.dumps(value)[:40]}")
+
+    if not isinstance(data, dict) or data.get("schema") != SCHEMA:
+        fail("", f"not a coverage file (`schema` must be {SCHEMA!r})")
+    entries = data.get("coverage")
+    if not isinstance(entries, list):
+        fail("coverage", "expected a list of entries")
+    for i, e in enumerate(entries):
+        at = f"coverage[{i}]"
+        if not isinstance(e, dict):
+            fail(at, "expected an object")
+        missing = [k for k in ("behavior", "team", "runs", "frames", "options", "never") if k not in e]
+        if missing:
+            fail(at, f"lacks {', '.join(missing)}")
+        text(e["behavior"], f"{at}.behavior")
+        if e["team"] not in TEAMS:
+            fail(f"{at}.team", f"expected {' or '.join(TEAMS)}")
+        count(e["runs"], f"{at}.runs")
+        count(e["frames"], f"{at}.frames")
+        if not isinstance(e["options"], dict):
+            fail(f"{at}.options", "expected an object: option -> {states, transitions}")
+        for option, o in e["options"].items():
+            where = f"{at}.options.{option}"
+            if not isinstance(o, dict) or not isinstance(o.get("states"), dict) or not isinstance(o.get("transitions"), list):
+                fail(where, "expected {states: {state: visits}, transitions: [[from, to, times], ...]}")
+            for state, visits in o["states"].items():
+                count(visits, f"{where}.states.{state}")
+            for k, t in enumerate(o["transitions"]):
+                if not (isinstance(t, list) and len(t) == 3 and t[0] in o["states"] and t[1] in o["states"]):
+                    fail(f"{where}.transitions[{k}]", "expected [from state, to state, times] of the option's states")
+                count(t[2], f"{where}.transitions[{k}]")
+        if not isinstance(e["never"], list):
+            fail(f"{at}.never", "expected a list of [option, state]")
+        for k, p in enumerate(e["never"]):
+            if not (isinstance(p, list) and len(p) == 2 and p[0] in e["options"]
+                    and p[1] in e["options"][p[0]]["states"]):
+                fail(f"{at}.never[{k}]", "expected [option, state] of the entry's options")
