@@ -429,6 +429,7 @@ class PyEngine {
       d["depth"] = n.depth;
       d["parent"] = n.parent;
       d["time"] = n.behaviorTime;
+      d["time_ns"] = n.timeNs;
       const auto& params = opt ? engine_->optionInfo(n.index).parameters : engine_->basicBehaviorInfo(n.index).parameters;
       d["name"] = opt ? engine_->optionInfo(n.index).name : engine_->basicBehaviorInfo(n.index).name;
       nb::list values;
@@ -828,6 +829,12 @@ NB_MODULE(_engine, m) {
       .def("agents", &PyEngine::agents)
       .def("select_agent", [](PyEngine& e, const std::string& a) { return e.engine().selectAgent(a); })
       .def("selected_agent", [](PyEngine& e) { return e.engine().selectedAgent(); })
+      .def("clear_root_actions", [](PyEngine& e) { e.engine().clearRootActions(); })
+      .def("add_root_option", [](PyEngine& e, const std::string& o) { return e.engine().addRootOption(o); }, "option"_a)
+      .def("add_root_basic_behavior", [](PyEngine& e, const std::string& b) { return e.engine().addRootBasicBehavior(b); },
+           "behavior"_a)
+      .def("reset_root_actions", [](PyEngine& e) { e.engine().resetRootActions(); })
+      .def("root_action_count", [](PyEngine& e) { return e.engine().rootActionCount(); })
       .def("set_root_decimal_parameter", [](PyEngine& e, int r, const std::string& p, double v) {
         return e.engine().setRootDecimalParameter(r, p, v); })
       .def("set_root_boolean_parameter", [](PyEngine& e, int r, const std::string& p, bool v) {
@@ -855,6 +862,8 @@ NB_MODULE(_engine, m) {
                                    m.agentPriority);
            })
       .def("set_record_activation", [](PyEngine& e, bool on) { e.engine().setRecordActivation(on); })
+      .def("set_profiling", [](PyEngine& e, bool on) { e.engine().setProfiling(on); })
+      .def("profiling", [](PyEngine& e) { return e.engine().profiling(); })
       .def("activation_tree", &PyEngine::activationTree)
       .def("outputs", &PyEngine::outputs)
       .def("output_value", &PyEngine::outputValue, "index"_a)
@@ -882,6 +891,14 @@ NB_MODULE(_engine, m) {
       .def("basic_behavior_count", [](PyEngine& e) { return e.engine().basicBehaviorCount(); })
       .def("basic_behavior_info", &PyEngine::basicBehaviorInfo, "behavior"_a)
       .def("element_name", &PyEngine::elementName, "enumeration"_a, "value"_a)
+      .def("enumeration_count", [](PyEngine& e) { return e.engine().enumerationCount(); })
+      .def("enumeration_info", [](PyEngine& e, int en) {
+        if (en < 0 || en >= e.engine().enumerationCount()) throw nb::index_error("no such enumeration index");
+        const auto& info = e.engine().enumerationInfo(en);
+        nb::dict d;
+        d["name"] = info.name;
+        d["elements"] = info.elements;
+        return d; }, "enumeration"_a)
       .def("trace_line", &PyEngine::traceLine, "tick"_a);
 
   m.def("execute_all", &executeAll, "engines"_a, "now_ms"_a, "inputs"_a.noconvert(), "outputs"_a.noconvert(),

@@ -2,11 +2,18 @@
 // tree (engine.md §4, §5, §6, §7), plus the public accessors of Engine.
 #include <algorithm>
 #include <charconv>
+#include <chrono>
 #include <utility>
 
 #include "engine_impl.h"
 
 namespace xabsl {
+
+namespace {
+std::int64_t elapsedNs(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start).count();
+}
+}  // namespace
 
 // ------------------------------------------------------------------ reporting
 
@@ -108,7 +115,8 @@ void Engine::Impl::runAction(ActionKind kind, int target, std::uint32_t pc,
       sp = base;
       if (!o.wasActive) o.timeActivated = now;
       o.timeOfExecution = now - o.timeActivated;
-      executeOption(target, depth, parentNode);
+      if (profiling) executeOptionTimed(target, depth, parentNode);
+      else executeOption(target, depth, parentNode);
       o.isActive = true;  // after the subtree ran (§4)
       ranOptions.push_back(target);  // at most once per option and tick: no reallocation
       return;
@@ -163,13 +171,33 @@ void Engine::Impl::runAction(ActionKind kind, int target, std::uint32_t pc,
         }
         graph.nodes.push_back(n);
       }
-      if (b.executeFn) b.executeFn(b.executeContext);
-      else if (b.execute) b.execute();
+      if (profiling) {
+        std::size_t node = graph.nodes.size() - 1;  // pushed just above
+        auto start = std::chrono::steady_clock::now();
+        callBasicBehavior(b);
+        graph.nodes[node].timeNs = elapsedNs(start);
+      } else {
+        callBasicBehavior(b);
+      }
       if (!b.isActive) ranBehaviors.push_back(target);
       b.isActive = true;
       return;
     }
   }
+}
+
+void Engine::Impl::callBasicBehavior(BasicBehavior& b) {
+  if (b.executeFn) b.executeFn(b.executeContext);
+  else if (b.execute) b.execute();
+}
+
+// executeOption() with its node's timeNs: the node it adds is the next one, as
+// the decision before it calls nothing that records.
+void Engine::Impl::executeOptionTimed(int oi, int depth, int parentNode) {
+  std::size_t node = graph.nodes.size();
+  auto start = std::chrono::steady_clock::now();
+  executeOption(oi, depth, parentNode);
+  graph.nodes[node].timeNs = elapsedNs(start);
 }
 
 void Engine::Impl::executeOption(int oi, int depth, int parentNode) {
@@ -458,11 +486,17 @@ std::size_t Engine::runtimeErrorCount() const { return impl_->runtimeErrors; }
 const ActivationGraph& Engine::activationGraph() const { return impl_->graph; }
 void Engine::setRecordActivation(bool on) {
   impl_->recordActivation = on;
+  impl_->profiling = on && impl_->profilingRequested;
   if (!on) {
     impl_->graph.nodes.clear();
     impl_->graph.values.clear();
   }
 }
+void Engine::setProfiling(bool on) {
+  impl_->profilingRequested = on;
+  impl_->profiling = on && impl_->recordActivation;
+}
+bool Engine::profiling() const { return impl_->profilingRequested; }
 void Engine::setTickObserver(TickObserver* o) { impl_->observer = o; }
 
 int Engine::optionCount() const { return static_cast<int>(impl_->options.size()); }

@@ -265,6 +265,8 @@ struct Engine::Impl {
 
   // ---- debugging
   bool recordActivation = true;
+  bool profilingRequested = false;  // setProfiling()
+  bool profiling = false;           // ActivationNode::timeNs: requested and recording the tree
   TickObserver* observer = nullptr;
   ActivationGraph graph;
 
@@ -329,6 +331,8 @@ struct Engine::Impl {
   void runAction(ActionKind kind, int target, std::uint32_t pc, const std::vector<Instr>& program,
                  int depth, int parentNode);
   void executeOption(int option, int depth, int parentNode);
+  void executeOptionTimed(int option, int depth, int parentNode);
+  static void callBasicBehavior(BasicBehavior& b);
   void executeBasicBehavior(int behavior, int depth, int parentNode);
   void installAgentRoot();
   std::uint32_t appendRootDefaults(ActionKind kind, int target);

@@ -1,5 +1,6 @@
 // Host API: registration variants, root actions, debug data, observers.
 #include "test_support.h"
+#include "xabsl/trace.h"
 
 namespace xabsl::test {
 namespace {
@@ -113,6 +114,63 @@ TEST(Api, ObserverAndRecordingSwitch) {
   r.engine.setTickObserver(nullptr);
   r.engine.execute(2);
   EXPECT_EQ(obs.ticks, 2);
+}
+
+// Inclusive times per node: every child's interval lies inside its parent's.
+void expectInclusiveTimes(const ActivationGraph& g) {
+  std::vector<std::int64_t> children(g.nodes.size(), 0);
+  for (const auto& n : g.nodes) {
+    EXPECT_GE(n.timeNs, 0);
+    if (n.parent >= 0) children[static_cast<std::size_t>(n.parent)] += n.timeNs;
+  }
+  for (std::size_t i = 0; i < g.nodes.size(); ++i) EXPECT_GE(g.nodes[i].timeNs, children[i]) << "node " << i;
+}
+
+TEST(Api, ProfilingRecordsInclusiveTimesPerNodeOnlyWhenOn) {
+  trace::SymbolTable table;
+  std::string err;
+  ASSERT_TRUE(table.parse(readFile(XABSL_TINY_SOCCER "/tiny_soccer.syms"), err)) << err;
+  std::string ic = readFile(XABSL_TINY_SOCCER "/tiny_soccer.ic");
+  trace::RandomHost hostA(table, 1, 1), hostB(table, 1, 1);
+  Engine profiled, plain;
+  ASSERT_TRUE(hostA.registerWith(profiled));
+  ASSERT_TRUE(hostB.registerWith(plain));
+  for (Engine* e : {&profiled, &plain}) {
+    ASSERT_TRUE(e->load(ic).ok);
+    ASSERT_TRUE(e->selectAgent("striker_test"));
+  }
+  EXPECT_FALSE(profiled.profiling());
+  bool nested = false;
+  for (int t = 0; t < 300; ++t) {
+    if (t == 100) profiled.setProfiling(true);
+    if (t == 200) profiled.setRecordActivation(false);  // no tree, no times
+    if (t == 250) profiled.setRecordActivation(true);   // profiling was still asked for
+    hostA.beginTick(t);
+    hostB.beginTick(t);
+    profiled.execute(static_cast<TimeMs>(33 * t));
+    plain.execute(static_cast<TimeMs>(33 * t));
+    const ActivationGraph& g = profiled.activationGraph();
+    if (t < 100) {
+      for (const auto& n : g.nodes) EXPECT_EQ(n.timeNs, 0);
+    } else if (t >= 200 && t < 250) {
+      EXPECT_TRUE(g.nodes.empty());
+    } else {
+      ASSERT_FALSE(g.nodes.empty());
+      EXPECT_GT(g.nodes[0].timeNs, 0);
+      expectInclusiveTimes(g);
+      for (const auto& n : g.nodes) nested |= n.parent >= 0;
+    }
+    // display only: the trace and the state are those of the engine that never profiled
+    if (t < 200 || t >= 250) ASSERT_EQ(trace::traceLine(profiled, t), trace::traceLine(plain, t));
+  }
+  EXPECT_TRUE(nested);
+  EXPECT_TRUE(profiled.profiling());
+  EXPECT_EQ(profiled.saveState(), plain.saveState()) << "timeNs must not enter the state";
+  ASSERT_TRUE(profiled.restoreState(profiled.saveState()));
+  for (const auto& n : profiled.activationGraph().nodes) EXPECT_EQ(n.timeNs, 0);
+  profiled.setProfiling(false);
+  profiled.execute(33 * 300);
+  for (const auto& n : profiled.activationGraph().nodes) EXPECT_EQ(n.timeNs, 0);
 }
 
 TEST(Api, DescriptionsOfTheLoadedBehavior) {

@@ -31,12 +31,14 @@ TEST(NoAllocation, TinySoccerTicks) {
   std::string err;
   ASSERT_TRUE(table.parse(readFile(XABSL_TINY_SOCCER "/tiny_soccer.syms"), err));
   std::string ic = readFile(XABSL_TINY_SOCCER "/tiny_soccer.ic");
-  for (const char* agent : {"soccer", "striker_test"}) {
+  for (const char* agent : {"soccer", "striker_test", "profiled"}) {
     Engine engine;
     trace::RandomHost host(table, 1, 1);
     ASSERT_TRUE(host.registerWith(engine));
     ASSERT_TRUE(engine.load(ic).ok);
-    ASSERT_TRUE(engine.selectAgent(agent));
+    bool profiled = agent == std::string("profiled");
+    engine.setProfiling(profiled);
+    ASSERT_TRUE(engine.selectAgent(profiled ? "striker_test" : agent));
     TeamMessage msg;
     // Warm-up tick so the team message vectors have their capacity.
     engine.execute(0);

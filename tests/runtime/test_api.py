@@ -187,3 +187,109 @@ def test_callbacks_referring_to_the_engine_are_collected():
     del e, out, sentinel
     gc.collect()
     assert ref() is None
+
+
+ROOTS_IC = ("0 0 2 one 0 two 3 d two.p b two.q e foot two.f "
+            "1 s n s 0 1 d x v 1 t s "
+            "1 s n s 0 3 d x p two.p b b p two.q e f p two.f t s 1 first one")
+
+
+def _roots_engine():
+    from xabsl.runtime import RootActionError  # noqa: F401 (exported)
+    e = Engine()
+    e.enumeration("foot", ["foot.left", "foot.right"])
+    outs = (e.decimal_output("x"), e.boolean_output("b"), e.enumerated_output("f", "foot"))
+    assert e.load(ROOTS_IC).ok
+    return e, outs
+
+
+def test_a_chosen_option_runs_as_the_root_with_typed_parameters_until_reset():
+    e, (x, b, f) = _roots_engine()
+    assert [(p.name, p.type, p.enumeration) for p in e.option_parameters("two")] == [
+        ("two.p", SymbolType.DECIMAL, ""), ("two.q", SymbolType.BOOLEAN, ""), ("two.f", SymbolType.ENUMERATED, "foot")]
+    assert e.enumeration_elements("foot") == ["foot.left", "foot.right"]
+    e.execute(0)
+    assert [n.name for n in e.activation_tree()] == ["one"] and x.value == 1
+    e.run_option("two", {"p": 5, "two.q": True, "f": "foot.right"})   # short or full names
+    assert e.root_action_count == 1
+    e.execute(10)
+    (root,) = e.activation_tree()
+    assert root.name == "two" and root.parameters == {"two.p": 5.0, "two.q": True, "two.f": "foot.right"}
+    assert (x.value, b.value, f.value) == (5.0, True, "foot.right")
+    e.run_option("two")   # unset parameters are 0 / false / the first element
+    e.execute(20)
+    assert (x.value, b.value, f.value) == (0.0, False, "foot.left")
+    assert e.add_root_option("one") == 1 and e.root_action_count == 2
+    e.execute(30)
+    assert [n.name for n in e.activation_tree()] == ["two", "one"]
+    e.reset_root_actions()
+    e.execute(40)
+    assert [n.name for n in e.activation_tree()] == ["one"]
+
+
+@pytest.mark.parametrize("option, parameters, message", [
+    ("three", {}, "no option 'three' (options: one, two)"),
+    ("two", {"z": 1}, "option 'two' has no parameter 'z' (parameters: two.p, two.q, two.f)"),
+    ("two", {"p": True}, "parameter 'two.p' is decimal: a finite number, not True"),
+    ("two", {"p": "7"}, "parameter 'two.p' is decimal"),
+    ("two", {"p": float("inf")}, "parameter 'two.p' is decimal"),
+    ("two", {"q": 1}, "parameter 'two.q' is boolean: true or false, not 1"),
+    ("two", {"f": "foot.middle"}, "parameter 'two.f' is enumerated: one of foot.left, foot.right, not 'foot.middle'"),
+    ("two", {"f": 1}, "parameter 'two.f' is enumerated"),
+])
+def test_a_wrong_root_option_is_refused_with_a_clear_error_and_changes_nothing(option, parameters, message):
+    from xabsl.runtime import RootActionError
+    e, _ = _roots_engine()
+    e.run_option("two", {"p": 2})
+    with pytest.raises(RootActionError) as info:
+        e.run_option(option, parameters)
+    assert message in str(info.value)
+    with pytest.raises(RootActionError):
+        e.add_root_option(option, parameters)
+    e.execute(0)
+    (root,) = e.activation_tree()
+    assert root.name == "two" and root.parameters["two.p"] == 2.0 and e.root_action_count == 1
+
+
+def test_a_root_option_is_part_of_the_saved_state():
+    e, (x, _, _) = _roots_engine()
+    e.run_option("two", {"p": 9})
+    blob = e.save_state()
+    other, (x2, _, _) = _roots_engine()
+    assert other.restore_state(blob)
+    other.execute(5)
+    assert other.activation_tree()[0].name == "two" and x2.value == 9
+
+
+def test_profiling_gives_each_node_its_inclusive_time_and_never_enters_the_state():
+    kicks = []
+    e2 = Engine()
+    e2.enumeration("foot", ["foot.left", "foot.right"])
+    e2.basic_behavior("kick", lambda f, strong, power: kicks.append(sum(range(2000))),
+                      [Param.enumerated("kick.foot", "foot"), Param.boolean("kick.strong"), Param.decimal("kick.power")])
+    assert e2.load("0 0 2 inner 0 root 0 1 s n s 0 1 a kick 0 t s 1 s n s 0 2 o inner 0 a kick 0 t s "
+                   "1 ag root").ok
+    e2.execute(0)
+    assert not e2.profiling and all(n.time_ns == 0 for n in _flat(e2.activation_tree()))
+    plain = e2.save_state()
+    e2.set_profiling(True)
+    assert e2.profiling
+    e2.execute(33)
+    (root,) = e2.activation_tree()
+    assert [c.name for c in root.children] == ["inner", "kick"] and root.children[0].children[0].name == "kick"
+    for node in _flat([root]):
+        assert node.time_ns > 0
+        assert node.time_ns >= sum(c.time_ns for c in node.children)
+    # the time is for display: a state saved with profiling on restores with none
+    saved = e2.save_state()
+    assert len(saved) == len(plain)
+    assert e2.restore_state(saved) and all(n.time_ns == 0 for n in _flat(e2.activation_tree()))
+    e2.set_profiling(False)
+    e2.execute(66)
+    assert all(n.time_ns == 0 for n in _flat(e2.activation_tree()))
+
+
+def _flat(nodes):
+    for n in nodes:
+        yield n
+        yield from _flat(n.children)

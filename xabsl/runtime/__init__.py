@@ -34,6 +34,7 @@ __all__ = [
     "Engine",
     "LoadResult",
     "Param",
+    "RootActionError",
     "Symbol",
     "SymbolType",
     "TeamMessage",

@@ -94,6 +94,11 @@ class TeamMessage:
     priority: int = 0
 
 
+class RootActionError(ValueError):
+    """A root action the loaded behavior cannot run: an unknown option or parameter, or a value of
+    the wrong type (an unknown element for an enumerated parameter)."""
+
+
 @dataclass
 class ActivationNode:
     """One executed option or basic behavior of the last tick.
@@ -103,6 +108,9 @@ class ActivationNode:
     before the decision, the decision-tree leaf that fired (leaves numbered in
     IC order, the common decision's copy first) and whether a transition
     happened. ``parameters`` maps parameter names to the values passed.
+    ``time_ns`` is the wall time the node's execution took in that tick,
+    children included (0 unless :meth:`Engine.set_profiling` is on); it is for
+    display only and never part of a saved state or a trace.
     """
 
     kind: str  # "option" or "basic_behavior"
@@ -110,6 +118,7 @@ class ActivationNode:
     depth: int
     time: int
     parameters: dict[str, Any]
+    time_ns: int = 0
     state: str | None = None
     state_time: int | None = None
     previous_state: str | None = None
@@ -413,6 +422,107 @@ class Engine:
         executed, entering, option_executed, priority = self._core.generate_outgoing_message()
         return TeamMessage(tuple(executed), tuple(entering), tuple(option_executed), priority)
 
+    # ---------------------------------------------------------------- root actions
+    def option_parameters(self, option: str) -> list[Param]:
+        """The parameters of `option` in declaration order (fully qualified names; an enumerated
+        one names its enumeration). Raises :class:`RootActionError` for an unknown option."""
+        return [Param(name, type_, self._core.enumeration_info(enum)["name"] if enum >= 0 else "")
+                for name, type_, enum in self._option_info(option)["parameters"]]
+
+    def enumeration_elements(self, enumeration: str) -> list[str]:
+        """The element names of an enumeration of the loaded behavior, in value order of the IC."""
+        return [name for name, _value in self._core.enumeration_info(self._enumeration_index(enumeration))["elements"]]
+
+    def run_option(self, option: str, parameters: Mapping[str, Any] | None = None) -> None:
+        """Runs `option` as the only root action from the next tick on, instead of the selected
+        agent's root option, with `parameters` (by fully qualified or short name; the rest are
+        0 / false / the first element): a number for a decimal parameter, a bool for a boolean
+        one, an element name for an enumerated one. Everything is checked before anything
+        changes; a mistake raises :class:`RootActionError` and the root actions stay as they
+        were (an option that reaches unregistered symbols is refused by the engine, which
+        leaves the agent's root option). :meth:`reset_root_actions` goes back to the agent's
+        root option."""
+        self._root_values(option, parameters or {})
+        self.clear_root_actions()
+        try:
+            self.add_root_option(option, parameters)
+        except RootActionError:
+            self.reset_root_actions()
+            raise
+
+    def add_root_option(self, option: str, parameters: Mapping[str, Any] | None = None) -> int:
+        """Appends `option` with `parameters` (as in :meth:`run_option`) to the root actions,
+        which run in order each tick; returns its root index. Raises :class:`RootActionError`
+        (nothing added) for an unknown option or parameter or a value of the wrong type."""
+        values = self._root_values(option, parameters or {})
+        if not self._core.add_root_option(option):
+            raise RootActionError("; ".join(d.message for d in self.diagnostics() if d.severity == "error")
+                                  or f"option '{option}' cannot run as a root action")
+        root = self._core.root_action_count() - 1
+        for name, value in values:
+            self._set_root(root, name, value)
+        return root
+
+    def clear_root_actions(self) -> None:
+        """Removes every root action: a tick then runs nothing until one is added."""
+        self._core.clear_root_actions()
+
+    def reset_root_actions(self) -> None:
+        """Back to the selected agent's root option (all parameters default) as the only root action."""
+        self._core.reset_root_actions()
+
+    @property
+    def root_action_count(self) -> int:
+        return self._core.root_action_count()
+
+    def _option_info(self, option: str) -> dict:
+        index = self._core.find_option(option)
+        if index < 0:
+            known = self._core.option_names()
+            hint = f" (options: {', '.join(known[:20])}{', ...' if len(known) > 20 else ''})" if known else \
+                " (nothing is loaded)"
+            raise RootActionError(f"no option '{option}'{hint}")
+        return self._core.option_info(index)
+
+    def _enumeration_index(self, enumeration: str) -> int:
+        if enumeration not in self._enum_names:
+            for i in range(self._core.enumeration_count()):
+                self._enum_names[self._core.enumeration_info(i)["name"]] = i
+        try:
+            return self._enum_names[enumeration]
+        except KeyError:
+            raise RootActionError(f"no enumeration '{enumeration}'") from None
+
+    def _root_values(self, option: str, parameters: Mapping[str, Any]) -> list[tuple[str, Any]]:
+        """(fully qualified name, checked value) of each given parameter of `option`."""
+        declared = {name: (type_, enum) for name, type_, enum in self._option_info(option)["parameters"]}
+        out = []
+        for given, value in parameters.items():
+            name = given if given in declared else f"{option}.{given}"
+            if name not in declared:
+                raise RootActionError(f"option '{option}' has no parameter '{given}' (parameters: "
+                                      f"{', '.join(declared) or 'none'})")
+            type_, enum = declared[name]
+            if type_ == SymbolType.BOOLEAN:
+                if not isinstance(value, bool):
+                    raise RootActionError(f"parameter '{name}' is boolean: true or false, not {value!r}")
+            elif type_ == SymbolType.DECIMAL:
+                if isinstance(value, bool) or not isinstance(value, (int, float)) or value != value \
+                        or value in (float("inf"), float("-inf")):
+                    raise RootActionError(f"parameter '{name}' is decimal: a finite number, not {value!r}")
+                value = float(value)
+            else:
+                elements = [n for n, _v in self._core.enumeration_info(enum)["elements"]]
+                if value not in elements:
+                    raise RootActionError(f"parameter '{name}' is enumerated: one of {', '.join(elements)}, "
+                                          f"not {value!r}")
+            out.append((name, value))
+        return out
+
+    def _set_root(self, root: int, name: str, value: Any) -> None:
+        if not self.set_root_parameter(name, value, root):  # checked before: a failure is a bug
+            raise RootActionError("; ".join(d.message for d in self.diagnostics() if d.severity == "error"))
+
     def set_root_parameter(self, name: str, value: Any, root: int = 0) -> bool:
         """Sets a parameter of the root option (bool, number, or an element name for enumerations)."""
         if isinstance(value, bool):
@@ -422,6 +532,15 @@ class Engine:
         return self._core.set_root_decimal_parameter(root, name, float(value))
 
     # ---------------------------------------------------------------- debugging
+    def set_profiling(self, on: bool) -> None:
+        """Profiling on or off (off at first): with it on, each node of :meth:`activation_tree`
+        carries ``time_ns``, the time its execution took. Off, it costs nothing."""
+        self._core.set_profiling(bool(on))
+
+    @property
+    def profiling(self) -> bool:
+        return self._core.profiling()
+
     def output(self, name: str) -> Any:
         """Current value of an output or internal symbol (enumerated: the element name, or ``#N``)."""
         index, type_, enumeration = self._find_output(name)
@@ -468,7 +587,7 @@ class Engine:
             info = (self._core.option_info(d["index"]) if d["kind"] == "option"
                     else self._core.basic_behavior_info(d["index"]))
             params = {p[0]: self._display(p[1], p[2], v) for p, v in zip(info["parameters"], d["values"])}
-            n = ActivationNode(d["kind"], d["name"], d["depth"], d["time"], params)
+            n = ActivationNode(d["kind"], d["name"], d["depth"], d["time"], params, d["time_ns"])
             if d["kind"] == "option":
                 n.state, n.state_time = d["state"], d["state_time"]
                 n.previous_state, n.decision_leaf = d["previous_state"], d["decision_leaf"]

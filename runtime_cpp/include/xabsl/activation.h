@@ -43,6 +43,10 @@ struct ActivationNode {
   /// booleans as 0/1, enumerated values as their integer.
   std::uint32_t firstValue = 0;
   std::uint32_t valueCount = 0;
+  /// Wall time of this node's execution in this tick, children included, in
+  /// nanoseconds (std::chrono::steady_clock); 0 unless Engine::setProfiling(true).
+  /// For display only: it is not part of saveState(), traces or any digest.
+  std::int64_t timeNs = 0;
 };
 
 /// The activation tree of the last execute() (valid until the next one).

@@ -242,6 +242,13 @@ class Engine {
   [[nodiscard]] const ActivationGraph& activationGraph() const;
   /// Recording the tree costs a little time per tick; on by default.
   void setRecordActivation(bool on);
+  /// Profiling: with it on, each node of the activation tree records the time
+  /// its execution took (ActivationNode::timeNs: an option's decision, actions
+  /// and subtree; a basic behavior's host call). Off by default, and then free:
+  /// execute() only tests the flag. Needs setRecordActivation(true). Not part of
+  /// saveState().
+  void setProfiling(bool on);
+  [[nodiscard]] bool profiling() const;
   /// Called after each tick (not owned; nullptr to remove).
   void setTickObserver(TickObserver* observer);
 
