@@ -2,7 +2,10 @@
 // Coverage on the option graph: while it is on, each state node is filled by how often it was
 // active in the run (white: never, deep red: the most), each transition edge drawn by how often
 // it was taken (thick: often, dashed grey: never), and the states never visited are listed.
-// Styles only (a CSS variable and data attributes), so the graph is not laid out again.
+// The counts are the live run's, refreshed every second, or a coverage file's (`show`: the
+// scenario runs of `xabsl test --coverage`, which do not change). Both are one entry of a
+// coverage file (docs/scenarios.md). Styles only (a CSS variable and data attributes), so the
+// graph is not laid out again.
 import { h } from "../dom.js";
 import { idsByName } from "./graph-nodes.js";
 
@@ -28,6 +31,8 @@ export class CoverageView {
     this.on = false;
     /** @type {any} */
     this.report = null;
+    /** @type {any} a coverage file's entry that is shown instead of the live run's counts */
+    this.loaded = null;
     /** @type {number|undefined} */
     this._timer = undefined;
     new MutationObserver(() => this._paint()).observe(optionGraph, { childList: true });
@@ -36,6 +41,7 @@ export class CoverageView {
   /** @param {boolean} on */
   async toggle(on) {
     this.on = on;
+    this.loaded = null;
     clearInterval(this._timer);
     this.optionGraph.classList.toggle("run-coverage", on);
     if (!on) { this._clear(); this.list.replaceChildren(); return; }
@@ -43,10 +49,20 @@ export class CoverageView {
     this._timer = window.setInterval(() => this.refresh(), REFRESH_MS);
   }
 
+  /** Show a coverage file's entry (the reply of `coverage_file`) until coverage is switched off. @param {any} report */
+  show(report) {
+    this.on = true;
+    this.loaded = this.report = report;
+    clearInterval(this._timer);
+    this.optionGraph.classList.add("run-coverage");
+    this._paint();
+    this._renderNever();
+  }
+
   async refresh() {
-    if (!this.on) return;
+    if (!this.on || this.loaded) return;
     const report = await this.handlers.report();
-    if (!report || !this.on) return;
+    if (!report || !this.on || this.loaded) return;
     this.report = report;
     this._paint();
     this._renderNever();
@@ -102,9 +118,11 @@ export class CoverageView {
   }
 
   _renderNever() {
-    const never = /** @type {[string, string][]} */ (this.report.never);
-    this.list.replaceChildren(h("div", { class: "coverage-summary" },
-      `${never.length} state(s) never visited in ${this.report.frames} frames`),
+    const r = this.report;
+    const never = /** @type {[string, string][]} */ (r.never);
+    const where = this.loaded ? ` of ${r.runs} runs in ${r.file} (team ${r.team})` : "";
+    this.list.replaceChildren(h("div", { class: "coverage-summary", dataset: { file: this.loaded ? r.file : "" } },
+      `${never.length} state(s) never visited in ${r.frames} frames${where}`),
     ...never.map(([option, state]) => h("div", { class: "coverage-never", dataset: { option, state },
       onclick: () => this.handlers.reveal(option, state) }, `${option}: ${state}`)));
   }

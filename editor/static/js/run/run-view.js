@@ -68,6 +68,10 @@ class RunView {
     this.scenarioPath = /** @type {HTMLInputElement} */ (hook("input", "sim-scenario-path", { type: "text",
       placeholder: "scenarios/NAME.toml", class: "run-log-path", title: "a scenario file, relative to the project",
       "aria-label": "scenario file" }));
+    this.coverageButton = hook("button", "sim-coverage", { title: "coverage of the run on the option graph, and the states never visited",
+      onclick: () => this._toggleCoverage(this.coverageButton) }, "Coverage");
+    this.coveragePath = /** @type {HTMLInputElement} */ (hook("input", "sim-coverage-path", { type: "text", value: "coverage.json",
+      class: "run-log-path", title: "a coverage file, relative to the project", "aria-label": "coverage file" }));
     this.logPath = /** @type {HTMLInputElement} */ (hook("input", "sim-log-path", { type: "text", value: "runs/run.jsonl",
       class: "run-log-path", title: "the log file, relative to the project", "aria-label": "log file" }));
     const toolbar = h("div", { class: "run-toolbar" },
@@ -86,8 +90,9 @@ class RunView {
       this.kickoff, this.penalize,
       hook("button", "sim-apply", { title: "save every file and swap the behavior into the running robots (also after each save)",
         onclick: () => this._apply() }, "Apply"),
-      hook("button", "sim-coverage", { title: "coverage of the run on the option graph, and the states never visited",
-        onclick: (/** @type {Event} */ e) => this._toggleCoverage(/** @type {HTMLElement} */ (e.currentTarget)) }, "Coverage"),
+      this.coverageButton,
+      this.coveragePath, hook("button", "sim-load-coverage", { title: "paint a coverage file of the project (xabsl test --coverage) on the option graph",
+        onclick: () => this._loadCoverage() }, "Load coverage"),
       h("span", { class: "run-sep" }), this.logPath,
       hook("button", "sim-save-log", { title: "save the run as a simulation log (docs/sim-log.md)", onclick: () => this._saveLog() }, "Save log"),
       hook("button", "sim-open-log", { title: "replay a simulation log of the project", onclick: () => this._openLog() }, "Open log"),
@@ -239,6 +244,13 @@ class RunView {
     const on = !this.coverage.on;
     button.classList.toggle("active", on);
     this.coverage.toggle(on);
+  }
+
+  async _loadCoverage() {
+    const report = await this.command("coverage_file", { path: this.coveragePath.value.trim(), team: this._teamTable()?.team ?? "blue" });
+    if (!report) return;
+    this.coverageButton.classList.add("active");
+    this.coverage.show(report);
   }
 
   /** A click on an option of the tree: explain its decision, and show where it is written. @param {string} option @param {string|null} state */
