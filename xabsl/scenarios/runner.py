@@ -20,6 +20,7 @@ from pathlib import Path
 from typing import Callable
 
 from xabsl.sim import SimConfig, SimError, Simulation, TeamSetup
+from xabsl.sim.coverage import Coverage, CoverageRecorder
 
 from .expectations import Check, ExpectationWatcher
 from .scenario import Scenario, ScenarioError, check_states, load_scenario
@@ -29,12 +30,13 @@ _GAME_STATE = {"initial": "_initial"}     # the simulation spells INITIAL as the
 
 @dataclass(frozen=True)
 class SeedResult:
-    """One seed's run: every expectation's outcome."""
+    """One seed's run: every expectation's outcome (and its coverage, when asked for)."""
 
     seed: int
     checks: tuple[Check, ...]
     sim_seconds: float
     wall_seconds: float
+    coverage: Coverage | None = None
 
     @property
     def passed(self) -> bool:
@@ -62,6 +64,14 @@ class ScenarioResult:
     @property
     def wall_seconds(self) -> float:
         return sum(s.wall_seconds for s in self.seeds)
+
+    def coverage(self) -> Coverage:
+        """The merged coverage of the seeds' runs (empty unless run with `coverage=True`)."""
+        total = Coverage()
+        for s in self.seeds:
+            if s.coverage is not None:
+                total.merge(s.coverage)
+        return total
 
     def report(self) -> str:
         """A few lines: the pass rate against the required one, then each failing seed's reasons."""
@@ -112,31 +122,38 @@ def prepare(scenario: Scenario, behaviors: dict | None = None) -> None:
     check_states(scenario, sim.behaviors[0].model)
 
 
-def run_seed(scenario: Scenario, seed: int, behaviors: dict | None = None) -> SeedResult:
-    """One watched run of the scenario."""
+def run_seed(scenario: Scenario, seed: int, behaviors: dict | None = None, coverage: bool = False) -> SeedResult:
+    """One watched run of the scenario; with `coverage`, the states and transitions it visited
+    (xabsl.sim.coverage) come with the result."""
     start = time.perf_counter()
     sim = build_simulation(scenario, seed, behaviors)
     watcher = ExpectationWatcher(scenario.expect)
     sim.add_observer(watcher)
+    recorder = CoverageRecorder() if coverage else None
+    if recorder is not None:
+        sim.add_observer(recorder)
     sim.run(seconds=scenario.seconds, until=lambda s: watcher.decided)
     checks = tuple(watcher.finish(sim))
-    return SeedResult(seed, checks, sim.time_ms / 1000.0, time.perf_counter() - start)
+    return SeedResult(seed, checks, sim.time_ms / 1000.0, time.perf_counter() - start,
+                      recorder.coverage if recorder is not None else None)
 
 
 _WORKER_BEHAVIORS: dict = {}   # compiled behaviors, one cache per worker process
 
 
-def _run_seed_in_worker(scenario: Scenario, seed: int) -> SeedResult:
-    return run_seed(scenario, seed, _WORKER_BEHAVIORS)
+def _run_seed_in_worker(scenario: Scenario, seed: int, coverage: bool) -> SeedResult:
+    return run_seed(scenario, seed, _WORKER_BEHAVIORS, coverage)
 
 
 def run_scenario(source: Scenario | Path | str, seeds: int | None = None, jobs: int = 1,
                  behaviors: dict | None = None,
-                 progress: Callable[[SeedResult], None] | None = None) -> ScenarioResult:
+                 progress: Callable[[SeedResult], None] | None = None,
+                 coverage: bool = False) -> ScenarioResult:
     """Loads (if given a path), checks and runs a scenario over its seeds (or the first `seeds`).
 
     Raises ScenarioError or BehaviorError before anything runs when the scenario or a behavior is
-    broken. `progress` is called after each seed."""
+    broken. `progress` is called after each seed. With `coverage`, each seed's result carries its
+    coverage (`ScenarioResult.coverage()` merges them)."""
     scenario = source if isinstance(source, Scenario) else load_scenario(source)
     behaviors = {} if behaviors is None else behaviors
     prepare(scenario, behaviors)
@@ -144,13 +161,14 @@ def run_scenario(source: Scenario | Path | str, seeds: int | None = None, jobs: 
     results: list[SeedResult] = []
     if jobs <= 1 or len(chosen) == 1:
         for seed in chosen:
-            results.append(run_seed(scenario, seed, behaviors))
+            results.append(run_seed(scenario, seed, behaviors, coverage))
             if progress:
                 progress(results[-1])
     else:
         try:
             with ProcessPoolExecutor(max_workers=min(jobs, len(chosen)), mp_context=get_context("spawn")) as pool:
-                for result in pool.map(_run_seed_in_worker, [scenario] * len(chosen), chosen):
+                for result in pool.map(_run_seed_in_worker, [scenario] * len(chosen), chosen,
+                                       [coverage] * len(chosen)):
                     results.append(result)
                     if progress:
                         progress(result)

@@ -3,7 +3,8 @@
 Every scenario is loaded and checked first (its keys, its behaviors, the states it names), so a
 broken file stops the run before any game is played. Exit status: 0 when every scenario reaches
 its pass rate, 1 when one does not (or a behavior has errors), 2 for a malformed scenario or
-usage errors.
+usage errors. With `--coverage FILE` the states and transitions every run visited, merged over
+all seeds of all scenarios, go to FILE (xabsl.sim.coverage) and a summary ends the output.
 """
 from __future__ import annotations
 
@@ -25,6 +26,8 @@ def register(subparsers) -> argparse.ArgumentParser:
     p.add_argument("--jobs", "-j", type=int, default=1, metavar="J", help="worker processes (default 1)")
     p.add_argument("--junit", type=Path, metavar="FILE", help="write a JUnit XML report to FILE")
     p.add_argument("--format", choices=("text", "json"), default="text", help="output format (default text)")
+    p.add_argument("--coverage", type=Path, metavar="FILE",
+                   help="write the states and transitions the runs visited to FILE (JSON, docs/scenarios.md)")
     p.set_defaults(handler=run)
     return p
 
@@ -33,6 +36,7 @@ def run(args, stdout=None, stderr=None) -> int:
     stdout = stdout or sys.stdout
     stderr = stderr or sys.stderr
     from xabsl.sim import BehaviorError
+    from xabsl.sim.coverage import Coverage
 
     from .junit import write_junit
     from .runner import collect, prepare, run_scenario
@@ -43,6 +47,9 @@ def run(args, stdout=None, stderr=None) -> int:
         return EXIT_USAGE
     if args.jobs < 1:
         stderr.write("xabsl: error: --jobs must be at least 1\n")
+        return EXIT_USAGE
+    if args.coverage and not args.coverage.resolve().parent.is_dir():
+        stderr.write(f"xabsl: error: cannot write {args.coverage}: no directory {args.coverage.parent}\n")
         return EXIT_USAGE
     paths = args.paths or [Path(".")]
     files = collect(paths)
@@ -69,7 +76,8 @@ def run(args, stdout=None, stderr=None) -> int:
         for scenario in scenarios:
             try:
                 result = run_scenario(scenario, seeds=args.seeds, jobs=args.jobs, behaviors=behaviors,
-                                      progress=lambda _seed, name=scenario.name: advance(name))
+                                      progress=lambda _seed, name=scenario.name: advance(name),
+                                      coverage=args.coverage is not None)
             except ScenarioError as e:
                 stderr.write(f"xabsl: error: {e}\n")
                 return EXIT_USAGE
@@ -90,6 +98,19 @@ def run(args, stdout=None, stderr=None) -> int:
         except OSError as e:
             stderr.write(f"xabsl: error: cannot write {args.junit}: {e.strerror or e}\n")
             return EXIT_USAGE
+    if args.coverage:
+        coverage = Coverage()
+        for r in results:
+            coverage.merge(r.coverage())
+        try:
+            coverage.write(args.coverage)
+        except OSError as e:
+            stderr.write(f"xabsl: error: cannot write {args.coverage}: {e.strerror or e}\n")
+            return EXIT_USAGE
+        if args.format == "text":
+            for team in coverage.ordered():
+                stdout.write(team.summary(relative_to=Path.cwd()) + "\n")
+            stdout.write(f"coverage: {args.coverage}\n")
     return EXIT_ERRORS if failed else EXIT_OK
 
 
