@@ -62,6 +62,7 @@ def behavior_table(sim: Simulation, root: Path | None = None) -> dict:
             "states": [list(s) for s in team.state_names] if team else [],
             "inputs": [s.symbol for s in b.inputs] if b else [],
             "outputs": [s.symbol for s in b.outputs] if b else [],
+            "option_parameters": _option_parameters(team) if team else {},
         })
     w = sim.world
     return {
@@ -71,6 +72,21 @@ def behavior_table(sim: Simulation, root: Path | None = None) -> dict:
         "camera": {"hfov": sim.profile.camera.hfov},
         "modules": {m.name: [s.name for s in m.solutions] for m in MODULES},
     }
+
+
+_TYPE_NAMES = {"DECIMAL": "decimal", "BOOLEAN": "boolean", "ENUMERATED": "enumerated"}
+
+
+def _option_parameters(team) -> dict[str, list]:
+    """What a root option may be given: {option: [[parameter (short name), type, elements of an
+    enumerated one or null]]}."""
+    engine = team.engines[0]
+    out = {}
+    for option in team.option_names:
+        out[option] = [[p.name.removeprefix(f"{option}."), _TYPE_NAMES[p.type.name],
+                        engine.enumeration_elements(p.enumeration) if p.enumeration else None]
+                       for p in engine.option_parameters(option)]
+    return out
 
 
 def _sources(model, root: Path) -> dict[str, dict]:
@@ -92,9 +108,10 @@ def _r(v: float, digits: int = 1) -> float:
     return round(v, digits) if math.isfinite(v) else 0.0
 
 
-def tree_nodes(sim: Simulation, robot: int) -> list[list]:
+def tree_nodes(sim: Simulation, robot: int, times: list[float] | None = None) -> list[list]:
     """The robot's activation tree in pre-order: [kind, name, depth, option time, parameters,
-    state, state time, transitioned] (basic behaviors stop after parameters)."""
+    state, state time, transitioned] (basic behaviors stop after parameters). `times`, if given,
+    receives the time each node took in µs, in the same order (zeros unless the engine profiles)."""
     out: list[list] = []
 
     def walk(nodes) -> None:
@@ -104,6 +121,8 @@ def tree_nodes(sim: Simulation, robot: int) -> list[list]:
                 out.append(["o", n.name, n.depth, n.time, params, n.state, n.state_time, bool(n.transitioned)])
             else:
                 out.append(["b", n.name, n.depth, n.time, params])
+            if times is not None:
+                times.append(round(n.time_ns / 1000, 2))
             walk(n.children)
 
     walk(sim.activation_tree(robot))
@@ -198,13 +217,18 @@ def _detail(sim: Simulation, robot: int, want: dict) -> dict:
     xabsl = control.instances["xabsl"]
     out: dict[str, Any] = {"solutions": {name: m.active[robot] for name, m in sim.modules.items()}}
     if control.active[robot] == "xabsl":
-        out["tree"] = tree_nodes(sim, robot)
+        times = [] if robot in xabsl.profiled else None
+        out["tree"] = tree_nodes(sim, robot, times)
+        if times is not None:
+            out["tree_us"] = times
         if want.get("why"):
             out["why"] = _why(sim, robot, want["why"])
         inputs, outputs = want.get("watch", ((), ()))
         out["watch"] = symbol_values(sim, robot, list(inputs), list(outputs))
+        root = xabsl.root_overrides.get(robot)
         out["overrides"] = {"inputs": dict(xabsl.input_overrides.get(robot, {})),
-                            "outputs": dict(xabsl.output_overrides.get(robot, {}))}
+                            "outputs": dict(xabsl.output_overrides.get(robot, {})),
+                            "root": None if root is None else {"option": root[0], "parameters": dict(root[1])}}
     if want.get("reps"):
         out["representations"] = representations(sim, robot)
     if want.get("particles"):

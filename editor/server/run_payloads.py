@@ -83,6 +83,21 @@ def _breakpoint(name: str, value: Any) -> dict:
     return checked
 
 
+def _parameters(name: str, value: Any) -> dict:
+    """Option parameters by name: numbers (finite), booleans or element names."""
+    if not isinstance(value, dict) or len(value) > MAX_LIST:
+        raise BadRequest(f"'{name}' must be an object of at most {MAX_LIST} parameters, not {_kind(value)}")
+    checked = {}
+    for key, v in value.items():
+        key = _name(f"{name} key", key)
+        if isinstance(v, str):
+            v = _name(f"{name}.{key}", v)
+        elif not isinstance(v, bool):
+            v = _number(-1e12, 1e12)(f"{name}.{key}", v)
+        checked[key] = v
+    return checked
+
+
 _ROBOT = _whole(0, 63)
 _COORD = _number(-MAX_COORD, MAX_COORD)
 Field = tuple[Callable[[str, Any], Any], Any]
@@ -99,7 +114,7 @@ MESSAGES: dict[str, dict[str, Field]] = {
     "seek": {"frame": (_whole(0, MAX_FRAME), REQUIRED)},
     "select": {"robots": (_list_of(_ROBOT), []), "inputs": (_list_of(_name), []),
                "outputs": (_list_of(_name), []), "reps": (_flag, False), "why": (_optional_name, None),
-               "particles": (_flag, False)},
+               "particles": (_flag, False), "profile": (_flag, False)},
     "place_ball": {"x": (_COORD, REQUIRED), "y": (_COORD, REQUIRED)},
     "place_robot": {"robot": (_ROBOT, REQUIRED), "x": (_COORD, REQUIRED), "y": (_COORD, REQUIRED),
                     "angle": (_nullable_number(-100.0, 100.0), None)},
@@ -108,6 +123,8 @@ MESSAGES: dict[str, dict[str, Field]] = {
     "solution": {"robot": (_ROBOT, REQUIRED), "module": (_name, REQUIRED), "solution": (_name, REQUIRED)},
     "override": {"robot": (_ROBOT, REQUIRED), "kind": (_name, REQUIRED), "symbol": (_name, REQUIRED),
                  "value": (_nullable_number(-1e12, 1e12), None)},
+    "root_option": {"robot": (_ROBOT, REQUIRED), "option": (_optional_name, None),
+                    "parameters": (_parameters, {})},
     "save_log": {"path": (_name, REQUIRED)},
     "load_log": {"path": (_name, REQUIRED)},
     "breakpoints": {"items": (_list_of(_breakpoint), [])},

@@ -17,6 +17,7 @@ import time
 from pathlib import Path
 from typing import Any, Callable
 
+from xabsl.runtime.engine import RootActionError
 from xabsl.scenarios.runner import build_simulation
 from xabsl.scenarios.scenario import ScenarioError, load_scenario
 from xabsl.sim.game_controller.game_controller import TEAMS
@@ -357,6 +358,7 @@ class RunSession:
         self.timeline = Timeline(sim)
         self.table = run_frames.behavior_table(sim, self.root)
         self.detail = {r: d for r, d in self.detail.items() if r < sim.world.robots}
+        self._profile()
         self.coverage = CoverageRecorder()
         statuses = self._resolve_breakpoints()
         self._publish(self.table)
@@ -383,16 +385,17 @@ class RunSession:
             except OSError as exc:
                 raise RunError(str(exc), 422) from None
         control = sim.modules["behavior_control"].instances["xabsl"]
+        notices = []
         for t, behavior in compiled.items():
             robots = [r for r in range(sim.world.robots) if int(sim.world.team[r]) == t]
-            control.swap_behavior(behavior, robots)
+            notices += control.swap_behavior(behavior, robots)
         self.timeline = Timeline(sim)
         self.table = run_frames.behavior_table(sim, self.root)
         self.coverage = CoverageRecorder()
         statuses = self._resolve_breakpoints()
         self._publish(self.table)
         self._send_frame()
-        return {"hash": self.table["hash"], "breakpoints": statuses, "frame": sim.frame}
+        return {"hash": self.table["hash"], "breakpoints": statuses, "frame": sim.frame, "notices": notices}
 
     def _cmd_breakpoints(self, items: list[dict]) -> dict:
         """Replace the breakpoints; each one's status against the run's behaviors."""
@@ -492,14 +495,21 @@ class RunSession:
             self.playback = None
 
     def _cmd_select(self, robots: list[int], inputs: list[str], outputs: list[str], reps: bool,
-                    why: str | None, particles: bool) -> dict:
+                    why: str | None, particles: bool, profile: bool) -> dict:
         for r in robots:
             self._robot(r)
         self.detail = {r: {"watch": (tuple(inputs), tuple(outputs)), "reps": reps, "why": why,
-                           "particles": particles} for r in robots}
+                           "particles": particles, "profile": profile} for r in robots}
+        self._profile()
         if not self.playing:
             self._send_frame()
         return {"robots": robots}
+
+    def _profile(self) -> None:
+        """Only the engines of robots inspected with `profile` time their options."""
+        if self.sim is not None:
+            self.sim.modules["behavior_control"].instances["xabsl"].set_profiled(
+                [r for r, d in self.detail.items() if d.get("profile")])
 
     def _cmd_place_ball(self, x: float, y: float) -> dict:
         return self._intervention(lambda sim: sim.place_ball(x, y))
@@ -539,3 +549,18 @@ class RunSession:
         if kind not in ("input", "output"):
             raise RunError("an override's kind is input or output")
         return self._intervention(lambda sim: (sim.set_input if kind == "input" else sim.set_output)(r, symbol, value))
+
+    def _cmd_root_option(self, robot: int, option: str | None, parameters: dict) -> dict:
+        """Run `option` with `parameters` as the robot's root instead of its agent's (None: back
+        to the agent's). Checked before anything changes."""
+        r = self._robot(robot)
+
+        def change(sim: Simulation) -> None:
+            control = sim.modules["behavior_control"].instances["xabsl"]
+            if r not in control.row_of:
+                raise RunError(f"robot {r} runs no XABSL behavior")
+            try:
+                control.set_root_option(r, option, parameters)
+            except RootActionError as exc:
+                raise RunError(str(exc)) from None
+        return self._intervention(change)

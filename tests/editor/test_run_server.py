@@ -192,6 +192,27 @@ def test_a_behavior_with_errors_is_refused_with_its_diagnostics(client, behavior
     ({"type": "start", "opponent": "nobody"}, "opponent must be one of"),
     ({"type": "explode"}, "unknown message type"),
     ({"type": "step", "frames": True}, "'frames' must be a whole number"),
+    ({"type": "root_option", "robot": 0, "option": "no_such_option"}, "no option 'no_such_option'"),
+    ({"type": "root_option", "robot": 0, "option": "go_to_point", "parameters": {"speed": 1}},
+     "option 'go_to_point' has no parameter 'speed'"),
+    ({"type": "root_option", "robot": 0, "option": "go_to_point", "parameters": {"x": "far"}},
+     "parameter 'go_to_point.x' is decimal"),
+    ({"type": "root_option", "robot": 0, "option": "kick", "parameters": {"kind": 3}},
+     "parameter 'kick.kind' is enumerated: one of motion.type."),
+    ({"type": "root_option", "robot": 0, "option": "kick", "parameters": {"kind": "motion.type.moonwalk"}},
+     "not 'motion.type.moonwalk'"),
+    ({"type": "root_option", "robot": 0, "option": "go_to_point", "parameters": {"x": 1e300}},
+     "'parameters.x' must be a number"),
+    ({"type": "root_option", "robot": 0, "option": "go_to_point", "parameters": [1, 2]},
+     "'parameters' must be an object"),
+    ({"type": "root_option", "robot": 0, "option": "go_to_point",
+      "parameters": {f"p{i}": 1 for i in range(100)}}, "at most 64 parameters"),
+    ({"type": "root_option", "robot": 0, "option": "go_to_point", "parameters": {"x": {"deep": [1]}}},
+     "'parameters.x' must be a number"),
+    ({"type": "root_option", "robot": 0, "option": "x" * 5000}, "1 to 200 characters"),
+    ({"type": "root_option", "robot": 99, "option": "go_to_point"}, "'robot' must be a whole number"),
+    ({"type": "root_option", "robot": 63, "option": "go_to_point"}, "no robot 63"),
+    ({"type": "root_option", "robot": 5, "option": "go_to_point"}, "no option 'go_to_point' (options: ball_chaser"),
 ])
 def test_hostile_messages_get_an_error_reply_and_the_run_goes_on(run, message, error):
     reply = run.request(message.pop("type"), **message)
@@ -424,3 +445,121 @@ def test_a_refused_intervention_in_the_past_keeps_the_future(run):
     reply = run.request("place_ball", x=9000.0, y=0.0)
     assert "not on the carpet" in reply["error"]
     assert run.frame_after("select", robots=[])["last"] == 80
+
+
+def _root(frame, robot=1):
+    detail = frame["detail"][str(robot)]
+    return detail["tree"][0][1], detail["tree"][0][4], detail["overrides"]["root"]
+
+
+def test_a_chosen_option_runs_as_the_root_and_is_part_of_the_run_state(run):
+    run.request("select", robots=[1])
+    run.frame_after("step", frames=10)
+    set_ = run.frame_after("root_option", robot=1, option="go_to_point",
+                           parameters={"x": 1000, "y": -500.5, "max_speed": 150})
+    assert set_["detail"]["1"]["overrides"]["root"] == {
+        "option": "go_to_point", "parameters": {"x": 1000.0, "y": -500.5, "max_speed": 150.0}}
+    name, params, _ = _root(run.frame_after("step", frames=5))
+    assert name == "go_to_point" and params == {"go_to_point.x": 1000.0, "go_to_point.y": -500.5,
+                                                 "go_to_point.angle": 0.0, "go_to_point.max_speed": 150.0}
+    assert run.frame_after("step")["active"][1][0] == run.table["teams"][0]["options"].index("go_to_point")
+    # the other robots still play their agent; a refused one changes nothing
+    assert _root(run.frame_after("select", robots=[2]), 2)[0] == "play_soccer"
+    run.request("select", robots=[1])
+    assert "no option" in run.request("root_option", robot=1, option="nope")["error"]
+    assert _root(run.frame_after("step"))[0] == "go_to_point"
+    # the timeline: before the override it is not there, after it it is again
+    before = run.frame_after("seek", frame=5)
+    assert _root(before)[0] == "play_soccer" and _root(before)[2] is None
+    again = run.frame_after("seek", frame=17)
+    assert _root(again)[0] == "go_to_point" and _root(again)[2]["option"] == "go_to_point"
+    # removed: back to the agent's root option
+    removed = run.frame_after("root_option", robot=1, option=None)
+    assert removed["detail"]["1"]["overrides"]["root"] is None
+    assert _root(run.frame_after("step"))[0] == "play_soccer"
+
+
+def test_the_table_says_which_parameters_each_option_takes(run):
+    parameters = run.table["teams"][0]["option_parameters"]
+    assert parameters["go_to_point"] == [["x", "decimal", None], ["y", "decimal", None],
+                                         ["angle", "decimal", None], ["max_speed", "decimal", None]]
+    kind, duration = parameters["kick"]
+    assert kind[:2] == ["kind", "enumerated"] and "motion.type.kick_k" in kind[2]
+    assert duration == ["duration", "decimal", None]
+    assert parameters["play_soccer"] == []
+    run.request("select", robots=[0])
+    run.frame_after("root_option", robot=0, option="kick", parameters={"kind": "motion.type.kick_k"})
+    name, params, _ = _root(run.frame_after("step"), 0)
+    assert name == "kick" and params["kick.kind"] == "motion.type.kick_k"
+
+
+PROBE = """/** Stands and looks to the side. */
+option probe {
+  /** Where to look. */
+  float @pan [-90..90] "deg";
+
+  initial state look {
+    action {
+      head.request.pan = @pan;
+      head.request.tilt = 0;
+      head.request.nod = 0;
+    }
+  }
+}
+"""
+
+
+def test_a_root_option_survives_a_hot_reload_while_it_exists_and_is_dropped_with_a_notice_after(
+        client, behavior):
+    agents = behavior / "agents.xabsl"
+    original = agents.read_text()
+    (behavior / "Options" / "probe.xabsl").write_text(PROBE)
+    agents.write_text(original.replace('include "Options/carry_ball.xabsl";',
+                                       'include "Options/carry_ball.xabsl";\ninclude "Options/probe.xabsl";'))
+    with client.websocket_connect("/ws/run") as ws:
+        run = Run(ws)
+        assert "error" not in run.request("start", agent="soccer", seed=3)
+        run.request("select", robots=[2])
+        run.frame_after("root_option", robot=2, option="probe", parameters={"pan": 30})
+        assert _root(run.frame_after("step", frames=3), 2)[:2] == ("probe", {"probe.pan": 30.0})
+        source = behavior / "Options" / "look_forward.xabsl"
+        source.write_text(source.read_text().replace("head.request.tilt = -10;", "head.request.tilt = -20;"))
+        kept = run.request("reload")["result"]
+        assert kept["notices"] == []
+        assert _root(run.frame_after("step"), 2)[:2] == ("probe", {"probe.pan": 30.0})
+        agents.write_text(original)
+        dropped = run.request("reload")["result"]
+        assert len(dropped["notices"]) == 1 and "probe" in dropped["notices"][0]
+        name, _, root = _root(run.frame_after("step"), 2)
+        assert name == "play_soccer" and root is None
+
+
+def test_profiling_is_on_only_for_robots_inspected_with_it(run):
+    run.request("select", robots=[1])
+    plain = run.frame_after("step", frames=2)["detail"]["1"]
+    assert "tree_us" not in plain
+    run.request("select", robots=[1], profile=True)
+    detail = run.frame_after("step", frames=2)["detail"]["1"]
+    times = detail["tree_us"]
+    assert len(times) == len(detail["tree"]) and times[0] > 0
+    # inclusive: each node's time covers its children's (pre-order, by depth)
+    for i, node in enumerate(detail["tree"]):
+        children = []
+        for j in range(i + 1, len(detail["tree"])):
+            depth = detail["tree"][j][2]
+            if depth <= node[2]:
+                break
+            if depth == node[2] + 1:
+                children.append(times[j])
+        assert times[i] + 0.02 >= sum(children)    # each is rounded to 0.01 µs
+    run.request("select", robots=[])
+    run.request("select", robots=[1])
+    assert "tree_us" not in run.frame_after("step")["detail"]["1"]
+
+
+def test_a_huge_root_option_message_is_refused_and_the_run_goes_on(run):
+    run.ws.send_text(json.dumps({"type": "root_option", "id": 99, "robot": 1, "option": "go_to_point",
+                                 "parameters": {"x": 1, "pad": "y" * (2 * MAX_RUN_MESSAGE_BYTES)}}))
+    assert run.ws.receive_json()["status"] == 413
+    run.request("select", robots=[1])
+    assert _root(run.frame_after("step"))[:1] == ("play_soccer",)

@@ -96,6 +96,9 @@ class XabslBehavior(Solution):
         self.row_of: dict[int, tuple[TeamEngines, int]] = {}
         self.input_overrides: dict[int, dict[str, float]] = {}
         self.output_overrides: dict[int, dict[str, float]] = {}
+        # robot -> (option, {parameter: value}) that runs as the root instead of the agent's
+        self.root_overrides: dict[int, tuple[str, dict]] = {}
+        self.profiled: set[int] = set()   # robots whose engines time each option (display only)
 
     def setup(self, behaviors: list[tuple[CompiledBehavior, list[int]]]) -> None:
         self.teams = [TeamEngines(self.sim, b, robots) for b, robots in behaviors if robots]
@@ -136,11 +139,32 @@ class XabslBehavior(Solution):
                 for i in rows:
                     sim.coop_outgoing[int(team.robots[i])] = team.engines[i].generate_outgoing_message()
 
-    def swap_behavior(self, behavior: CompiledBehavior, robots: list[int]) -> None:
+    def set_root_option(self, robot: int, option: str | None, parameters: dict | None = None) -> None:
+        """Runs `option` with `parameters` as the robot's root instead of its agent's root option
+        from the next frame on (None: back to the agent's). Raises KeyError for a robot without
+        an engine and xabsl.runtime.RootActionError (nothing changed) for an unknown option or
+        parameter or a value of the wrong type."""
+        engine = self.engine(robot)
+        if option is None:
+            engine.reset_root_actions()
+            self.root_overrides.pop(robot, None)
+            return
+        engine.run_option(option, parameters or {})
+        self.root_overrides[robot] = (option, dict(parameters or {}))
+
+    def set_profiled(self, robots) -> None:
+        """Profiling on for the engines of `robots`, off for every other one."""
+        self.profiled = {r for r in robots if r in self.row_of}
+        for r in self.row_of:
+            self.engine(r).set_profiling(r in self.profiled)
+
+    def swap_behavior(self, behavior: CompiledBehavior, robots: list[int]) -> list[str]:
         """Hot reload: `robots` (the robots of one team) run `behavior` from the next frame on.
         Each new engine adopts its robot's old run-time state where names still match (an
         option whose active state still exists goes on in it with its times; outputs keep their
-        values); overrides of symbols that the new behavior still binds stay."""
+        values); overrides of symbols that the new behavior still binds stay, and so does a root
+        option that still exists with its parameters. Returns a notice for each root option
+        dropped."""
         new = TeamEngines(self.sim, behavior, robots)
         for j, r in enumerate(new.robots):
             if int(r) not in self.row_of:
@@ -162,6 +186,24 @@ class XabslBehavior(Solution):
                     table[r] = kept
                 else:
                     table.pop(r, None)
+        self.set_profiled(self.profiled)
+        return self._reapply_root_options(robots)
+
+    def _reapply_root_options(self, robots: list[int]) -> list[str]:
+        from xabsl.runtime import RootActionError
+
+        notices = []
+        for r in robots:
+            if r not in self.root_overrides:
+                continue
+            option, parameters = self.root_overrides[r]
+            try:
+                self.engine(r).run_option(option, parameters)
+            except RootActionError as exc:
+                del self.root_overrides[r]
+                notices.append(f"robot {r}: the root option {option} is no longer run ({exc}); "
+                               "it plays its agent again")
+        return notices
 
     def _team_messages_in(self, team: TeamEngines, rows: list[int]) -> None:
         comm = self.sim.comm
@@ -187,7 +229,9 @@ class XabslBehavior(Solution):
                    for r, (t, i) in sorted(self.row_of.items())}
         overrides = ({r: dict(v) for r, v in self.input_overrides.items()},
                      {r: dict(v) for r, v in self.output_overrides.items()})
-        return {"engines": engines, "overrides": overrides}
+        # The engines' blobs hold their root actions; this is which robots were told to.
+        roots = {r: (o, dict(p)) for r, (o, p) in self.root_overrides.items()}
+        return {"engines": engines, "overrides": overrides, "root_options": roots}
 
     def set_state(self, state) -> None:
         for r, (t, i) in self.row_of.items():
@@ -201,6 +245,7 @@ class XabslBehavior(Solution):
             t.outputs[i, :len(outputs)] = outputs
         self.input_overrides, self.output_overrides = ({r: dict(v) for r, v in x.items()}
                                                        for x in state["overrides"])
+        self.root_overrides = {r: (o, dict(p)) for r, (o, p) in state.get("root_options", {}).items()}
 
 
 class WalkToBall(Solution):
