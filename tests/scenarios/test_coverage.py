@@ -101,7 +101,9 @@ def test_the_command_writes_the_merged_coverage_of_every_scenario_and_prints_a_s
     visited = sum(1 for d in entry["options"].values() for n in d["states"].values() if n)
     total = sum(len(d["states"]) for d in entry["options"].values())
     assert f"team blue: {visited} of {total} states visited" in printed
-    assert "never visited: " in printed and "play_soccer.removed" in printed
+    never = [f"{o}.{s}" for o, s in entry["never"]]
+    assert len(never) > 24, "two short scenarios leave much of the behavior unvisited"
+    assert f"  never visited: {', '.join(never[:24])} and {len(never) - 24} more\n" in printed
     assert f"coverage: {out}" in printed
 
 

@@ -32,6 +32,7 @@ from .game_controller.game_controller import TEAMS
 
 SCHEMA = "xabsl-coverage/1"
 MAX_FILE_BYTES = 32 * 1024 * 1024
+SUMMARY_NAMES = 24      # never-visited states a summary names (the file has them all)
 
 
 class TeamCoverage:
@@ -105,19 +106,21 @@ class TeamCoverage:
                 "agents": sorted(self.agents), "runs": self.runs, "frames": self.frames,
                 "options": options, "never": [list(p) for p in self.never()]}
 
-    def summary(self, relative_to: Path) -> str:
-        """Two lines: states visited of all, transitions taken, and the states never visited (the
-        behavior named relative to `relative_to` when it lies inside)."""
-        total = len(self.visits)
-        visited = int(np.count_nonzero(self.visits))
-        never = ", ".join(f"{o}.{s}" for o, s in self.never()) or "none"
+    def summary(self, relative_to: Path, listed: int = SUMMARY_NAMES) -> str:
+        """Two lines: states visited of all, transitions taken, and the first `listed` states
+        never visited (the behavior named relative to `relative_to` when it lies inside)."""
         try:
             shown = self.behavior.relative_to(Path(relative_to).resolve()).as_posix()
         except ValueError:
             shown = str(self.behavior)
-        return (f"coverage of {shown}, team {self.team}: {visited} of {total} states visited, "
-                f"{int(np.count_nonzero(self.transitions))} transitions taken ({self.runs} runs, {self.frames} frames)\n"
-                f"  never visited: {never}")
+        never = [f"{o}.{s}" for o, s in self.never()]
+        names = ", ".join(never[:listed]) or "none"
+        if len(never) > listed:
+            names += f" and {len(never) - listed} more"
+        runs = f"{self.runs} run{'s' if self.runs != 1 else ''}"
+        return (f"coverage of {shown}, team {self.team}: {np.count_nonzero(self.visits)} of {len(self.visits)} "
+                f"states visited, {np.count_nonzero(self.transitions)} transitions taken ({runs}, {self.frames} frames)\n"
+                f"  never visited: {names}")
 
 
 class Coverage:

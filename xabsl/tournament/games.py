@@ -35,6 +35,7 @@ class GameSpec:
     seconds: float | None   # None: a full game (both halves)
     profile: str = "aibo"
     players: int = 4
+    coverage: bool = False  # count the states and transitions the game visits (xabsl.sim.coverage)
 
 
 def schedule(a: Entrant, b: Entrant, games: int, seed_base: int, seconds: float | None,
@@ -53,8 +54,10 @@ _BEHAVIORS: dict = {}   # compiled behaviors, one cache per process (compiling t
 
 
 def play_game(spec: GameSpec) -> dict:
-    """Plays one game and returns its record (JSON-ready; `docs/tournaments.md` lists the fields)."""
+    """Plays one game and returns its record (JSON-ready; `docs/tournaments.md` lists the fields;
+    with `spec.coverage` also `coverage`, the game's `Coverage`, which `run_tournament` takes out)."""
     from xabsl.sim import SimConfig, Simulation, TeamSetup
+    from xabsl.sim.coverage import CoverageRecorder
 
     start = time.perf_counter()
     blue, red = (spec.a, spec.b) if spec.a_is_blue else (spec.b, spec.a)
@@ -64,12 +67,15 @@ def play_game(spec: GameSpec) -> dict:
     sim = Simulation(config, behaviors=_BEHAVIORS)
     tally = _Tally("A" if spec.a_is_blue else "B")
     sim.add_observer(tally)
+    recorder = CoverageRecorder() if spec.coverage else None
+    if recorder is not None:
+        sim.add_observer(recorder)
     sim.run(seconds=spec.seconds)
     score = sim.truth()["game"]["score"]
     goals = {tally.letter[0]: score[0], tally.letter[1]: score[1]}
     touched = sum(tally.possession_ms.values()) or 1
     diff = goals["B"] - goals["A"]
-    return {
+    record = {
         "game": spec.index, "seed": spec.seed, "blue": tally.letter[0],
         "goals": goals, "goal_difference": diff,
         "result": "B" if diff > 0 else ("A" if diff < 0 else "draw"),
@@ -78,6 +84,9 @@ def play_game(spec: GameSpec) -> dict:
         "sim_seconds": sim.time_ms / 1000.0, "state_hash": sim.state_hash,
         "wall_seconds": round(time.perf_counter() - start, 3),
     }
+    if recorder is not None:
+        record["coverage"] = recorder.coverage
+    return record
 
 
 class _Tally:

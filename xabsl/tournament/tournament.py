@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import json
 import subprocess
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from xabsl import __version__
@@ -66,9 +66,10 @@ def git_revision(path: Path) -> dict | None:
 
 
 def run_tournament(config: TournamentConfig, on_done: OnDone | None = None,
-                   against: dict | None = None) -> dict:
+                   against: dict | None = None, coverage=None) -> dict:
     """Runs the games and returns the result document; with `against` (an earlier result), adds
-    the regression check of B against it."""
+    the regression check of B against it; with `coverage` (a `xabsl.sim.coverage.Coverage`),
+    adds every game's counts to it."""
     a, b = describe_entrant(config.a), describe_entrant(config.b)
     try:
         specs = schedule(config.a, config.b, config.games, config.seed_base, config.seconds,
@@ -77,10 +78,16 @@ def run_tournament(config: TournamentConfig, on_done: OnDone | None = None,
         raise TournamentError(str(e)) from None
     if against is not None:
         check_comparable(against, config)
+    if coverage is not None:
+        specs = [replace(s, coverage=True) for s in specs]
     if config.ray:
         records = run_ray(specs, config.address, config.jobs, on_done)
     else:
         records = run_local(specs, config.jobs, on_done)
+    for record in records:
+        counts = record.pop("coverage", None)
+        if counts is not None:
+            coverage.merge(counts)
     result = {
         "schema": SCHEMA, "xabsl_version": __version__,
         "git_revision": git_revision(Path(config.b.behavior).resolve()),

@@ -2,7 +2,7 @@
 
     xabsl tournament A_AGENTS B_AGENTS [--agent A] [--vs-agent B] --games N
                      [--seconds S | --full-game] [--seed-base K] [--out DIR] [--jobs J]
-                     [--ray [--address ADDR]] [--against OLD.json] [--json]
+                     [--ray [--address ADDR]] [--against OLD.json] [--json] [--coverage FILE]
 
 Statistics are B's (goal difference B - A, B's wins ...), so B is the behavior under test and A
 the reference. Exit status: 0 after the games, 1 when a behavior has errors or when, with
@@ -43,6 +43,8 @@ def register(subparsers) -> argparse.ArgumentParser:
     p.add_argument("--against", type=Path, metavar="OLD.json",
                    help="an earlier results.json: exit 1 when B is worse than there beyond the interval")
     p.add_argument("--json", action="store_true", help="print the result document instead of the summary")
+    p.add_argument("--coverage", type=Path, metavar="FILE",
+                   help="write the states and transitions the games visited to FILE (JSON, docs/scenarios.md)")
     p.set_defaults(handler=run)
     return p
 
@@ -64,12 +66,15 @@ def run(args, stdout=None, stderr=None) -> int:
     jobs = args.jobs if args.jobs is not None else (os.cpu_count() or 1)
     if jobs < 1:
         return _usage(stderr, "--jobs must be at least 1")
+    if args.coverage and not args.coverage.resolve().parent.is_dir():
+        return _usage(stderr, f"cannot write {args.coverage}: no directory {args.coverage.parent}")
     from ..check_command import usable_root
     for path in (args.a, args.b):
         problem = usable_root(path)
         if problem:
             return _usage(stderr, problem)
     from xabsl.sim import BehaviorError, SimError
+    from xabsl.sim.coverage import Coverage
 
     from .executors import ExecutorError
     from .games import Entrant
@@ -80,10 +85,11 @@ def run(args, stdout=None, stderr=None) -> int:
     config = TournamentConfig(Entrant(str(args.a), args.agent), Entrant(str(args.b), args.vs_agent),
                               games=args.games, seconds=seconds, seed_base=args.seed_base, jobs=jobs,
                               ray=args.ray, address=args.address, players=args.players)
+    coverage = Coverage() if args.coverage else None
     try:
         against = load_result(args.against) if args.against else None
         with _Progress(stderr, args.games) as advance:
-            result = run_tournament(config, on_done=advance, against=against)
+            result = run_tournament(config, on_done=advance, against=against, coverage=coverage)
     except BehaviorError as e:
         stderr.write(e.render(relative_to=Path.cwd()) + "\n")
         return EXIT_ERRORS
@@ -94,10 +100,19 @@ def run(args, stdout=None, stderr=None) -> int:
             write_report(args.out, result)
         except OSError as e:
             return _usage(stderr, f"cannot write {args.out}: {e.strerror or e}")
+    if coverage is not None:
+        try:
+            coverage.write(args.coverage)
+        except OSError as e:
+            return _usage(stderr, f"cannot write {args.coverage}: {e.strerror or e}")
     if args.json:
         stdout.write(json.dumps(result, indent=1) + "\n")
     else:
         stdout.write(summary_text(result, args.out, args.against))
+        for team in coverage.ordered() if coverage is not None else []:
+            stdout.write(team.summary(relative_to=Path.cwd()) + "\n")
+        if coverage is not None:
+            stdout.write(f"coverage: {args.coverage}\n")
     return EXIT_ERRORS if result.get("against", {}).get("worse") else EXIT_OK
 
 
