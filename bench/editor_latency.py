@@ -80,8 +80,8 @@ def debounce_ms() -> int:
     """The IDE's edit debounce, read from the front end so the figures stay honest. (An isolated
     keystroke, as typed here, is sent at once; the debounce applies within bursts of typing.)"""
     import re
-    main_js = (REPO / "editor" / "static" / "js" / "main.js").read_text()
-    return int(re.search(r"EDIT_DEBOUNCE_MS = (\d+)", main_js).group(1))
+    sender = (REPO / "editor" / "static" / "js" / "edit-sender.js").read_text()
+    return int(re.search(r"EDIT_DEBOUNCE_MS = (\d+)", sender).group(1))
 
 
 def server_share(root: Path, runs: int = 15) -> list[float]:
