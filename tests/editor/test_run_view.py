@@ -443,3 +443,60 @@ def test_the_agents_of_both_teams_and_the_opponent_are_chosen_for_a_new_run(ide_
     page.select_option("[data-testid=sim-opponent]", "stand")
     page.click("[data-testid=sim-start]")
     page.wait_for_function("() => window.xabslRun.table.teams[1].controller === 'stand'")
+
+
+def _select_robot(page, robot: int) -> None:
+    rx, ry = robot_xy(page, robot)
+    page.mouse.click(*field_point(page, rx, ry))
+    page.wait_for_function(f"() => window.xabslRun.robot === {robot}")
+
+
+def test_a_chosen_option_runs_as_the_root_with_its_parameters_and_the_override_is_removable(ide_page):
+    page = ide_page
+    open_run_view(page)
+    page.click("[data-testid=sim-gc-playing]")
+    page.click("[data-testid=sim-step]")
+    _select_robot(page, 1)
+    tree = page.locator("[data-testid=activation-tree] .tree-node")
+    tree.first.wait_for()
+    assert tree.first.get_attribute("data-name") == "play_soccer"
+    page.select_option("[data-testid=sim-root-option]", "go_to_point")
+    fields = page.locator("[data-testid=sim-root-override] [data-parameter]")
+    assert [fields.nth(i).get_attribute("data-parameter") for i in range(fields.count())] == \
+        ["x", "y", "angle", "max_speed"]
+    page.fill("[data-testid=sim-root-override] [data-parameter=x]", "1200")
+    page.fill("[data-testid=sim-root-override] [data-parameter=max_speed]", "150")
+    page.click("[data-testid=sim-root-run]")
+    page.wait_for_function("() => window.xabslRun.frame.detail['1'].overrides.root?.option === 'go_to_point'")
+    page.click("[data-testid=sim-step]")
+    page.wait_for_function("() => document.querySelector('[data-testid=activation-tree] .tree-node')"
+                           "?.dataset.name === 'go_to_point'")
+    assert "x=1200" in tree.first.locator(".tree-params").text_content()
+    badge = page.locator("[data-testid=sim-root-badge]")
+    assert badge.is_visible() and "go_to_point" in badge.text_content()
+    # an enumerated parameter is chosen from its elements
+    page.select_option("[data-testid=sim-root-option]", "kick")
+    kinds = page.locator("[data-testid=sim-root-override] select[data-parameter=kind] option")
+    assert "motion.type.kick_k" in [kinds.nth(i).get_attribute("value") for i in range(kinds.count())]
+    badge.click()
+    page.wait_for_function("() => window.xabslRun.frame.detail['1'].overrides.root === null")
+    page.click("[data-testid=sim-step]")
+    page.wait_for_function("() => document.querySelector('[data-testid=activation-tree] .tree-node')"
+                           "?.dataset.name === 'play_soccer'")
+    assert not badge.is_visible()
+
+
+def test_the_activation_tree_shows_the_time_each_option_took(ide_page):
+    page = ide_page
+    open_run_view(page)
+    page.click("[data-testid=sim-gc-playing]")
+    _select_robot(page, 1)
+    page.click("[data-testid=sim-step]")
+    page.wait_for_function("() => (window.xabslRun.frame.detail['1']?.tree_us ?? []).length > 0")
+    nodes = page.locator("[data-testid=activation-tree] .tree-node")
+    times = page.locator("[data-testid=activation-tree] .tree-node .tree-us")
+    assert times.count() == nodes.count() > 1
+    texts = [times.nth(i).text_content() for i in range(times.count())]
+    assert all(re.fullmatch(r"\d+\.\d \u00b5s \d+%", t) for t in texts), texts
+    assert texts[0].endswith("100%")   # the root option is the robot's whole behavior time
+    assert float(texts[0].split()[0]) > 0

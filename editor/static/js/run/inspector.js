@@ -20,13 +20,17 @@ function show(v) {
 
 /**
  * The activation tree of one robot (frame.detail[robot].tree: [kind, name, depth, time, params,
- * state?, state time?, transitioned?] in pre-order).
+ * state?, state time?, transitioned?] in pre-order), with the time each node took in that frame
+ * when the engine profiles (frame.detail[robot].tree_us, µs, children included) and its share of
+ * the robot's behavior time (the root actions' sum).
  * @param {HTMLElement} root @param {any[]|undefined} tree
  * @param {{onOption: (name: string, state: string|null) => void}} handlers
+ * @param {number[]} [times]
  */
-export function renderTree(root, tree, handlers) {
+export function renderTree(root, tree, handlers, times) {
   if (!tree) { root.replaceChildren(h("div", { class: "empty" }, "Click a robot on the field.")); return; }
-  root.replaceChildren(...tree.map((node) => {
+  const total = times ? tree.reduce((sum, node, i) => sum + (node[2] === 0 ? times[i] ?? 0 : 0), 0) : 0;
+  root.replaceChildren(...tree.map((node, i) => {
     const [kind, name, depth, time, params, state, stateTime, transitioned] = node;
     const args = Object.entries(params).map(([k, v]) => `${k}=${show(v)}`).join(", ");
     const row = h("div", {
@@ -38,7 +42,9 @@ export function renderTree(root, tree, handlers) {
     args ? h("span", { class: "tree-params" }, `(${args})`) : null,
     kind === "o" ? h("span", { class: "tree-state" }, state) : null,
     h("span", { class: "tree-time", title: kind === "o" ? "option time / state time" : "behavior time" },
-      kind === "o" ? `${(time / 1000).toFixed(1)} s / ${(stateTime / 1000).toFixed(1)} s` : `${(time / 1000).toFixed(1)} s`));
+      kind === "o" ? `${(time / 1000).toFixed(1)} s / ${(stateTime / 1000).toFixed(1)} s` : `${(time / 1000).toFixed(1)} s`),
+    times ? h("span", { class: "tree-time tree-us", title: "time this frame, children included (share of the robot's behavior time)" },
+      `${times[i].toFixed(1)} \u00b5s ${total > 0 ? Math.round((100 * times[i]) / total) : 0}%`) : null);
     return row;
   }));
 }

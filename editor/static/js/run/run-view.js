@@ -13,6 +13,7 @@ import { EditorLines } from "./editor-lines.js";
 import { BreakpointsView } from "./breakpoints-view.js";
 import { CoverageView } from "./coverage-view.js";
 import { WhyView } from "./why-view.js";
+import { RootOptionView } from "./root-option-view.js";
 import { shownNodes } from "./graph-nodes.js";
 
 /** @type {[string, string][]} */
@@ -117,6 +118,13 @@ class RunView {
         if (this.robot !== null) this.command("override", { robot: this.robot, kind, symbol, value });
       },
     });
+    this.rootOptionRoot = hook("div", "sim-root-override", { class: "run-root-option" });
+    this.rootOption = new RootOptionView(this.rootOptionRoot, {
+      onRun: (option, parameters) => {
+        if (this.robot !== null) this.command("root_option", { robot: this.robot, option, parameters });
+      },
+      onRemove: () => { if (this.robot !== null) this.command("root_option", { robot: this.robot, option: null }); },
+    });
     this.watchInput = /** @type {HTMLInputElement} */ (h("input", { type: "text", list: "run-symbols", class: "watch-add",
       placeholder: "watch a symbol", "aria-label": "watch a symbol", "data-testid": "sim-watch-add" }));
     this.watchInput.addEventListener("keydown", (e) => { if (e.key === "Enter") this._addWatch(); });
@@ -138,6 +146,7 @@ class RunView {
         h("label", { title: "graphs scroll to the active node" }, this.follow, " follow")),
       this.tree, h("div", { class: "pane-title" }, "Why"), this.whyRoot,
       h("div", { class: "pane-title" }, "Team"), this.team,
+      h("div", { class: "pane-title" }, "Root option"), this.rootOptionRoot,
       h("div", { class: "pane-title" }, "Watches"), h("div", { class: "watch-bar" }, this.watchInput, this.symbols), this.watchList,
       h("div", { class: "pane-title" }, "Breakpoints"), this.bpRoot, this.coverageList,
       h("div", { class: "pane-title" }, "Solutions"), this.solutions, repsBox);
@@ -231,7 +240,7 @@ class RunView {
     try {
       const result = await this.channel.request("reload");
       this.breakpoints.setStatus(result.breakpoints);
-      this._status(`reloaded the behavior at frame ${result.frame}`);
+      this._status([`reloaded the behavior at frame ${result.frame}`, ...result.notices].join("; "));
     } catch (error) {
       const e = /** @type {any} */ (error);
       this._status(e.status === 422 ? "not reloaded: the behavior has errors (see Problems); the running one goes on"
@@ -287,7 +296,7 @@ class RunView {
     if (!this.channel.isOpen || !this.table) return;
     this.command("select", { robots: this.robot === null ? [] : [this.robot], inputs: this.watches.inputs(),
       outputs: this.watches.outputs(), reps: this.showReps, why: this.whyOption,
-      particles: this.particles.checked });
+      particles: this.particles.checked, profile: this.robot !== null });
   }
 
   _addWatch() {
@@ -414,7 +423,9 @@ class RunView {
     this.robotTitle.textContent = `${info.team} ${info.number}${penalized ? " (penalised)" : ""}`;
     this.penalize.textContent = penalized ? "Unpenalise" : "Penalise";
     const detail = f.detail?.[String(robot)];
-    renderTree(this.tree, detail?.tree, { onOption: (option, state) => this.explain(option, state) });
+    renderTree(this.tree, detail?.tree, { onOption: (option, state) => this.explain(option, state) }, detail?.tree_us);
+    this.rootOption.setTeam(this._teamTable());
+    this.rootOption.update(detail?.overrides?.root);
     renderTeam(this.team, table, f, robot, (r) => this.selectRobot(r));
     this.watches.update(detail?.watch, detail?.overrides);
     this._renderSolutions(detail?.solutions);
