@@ -53,14 +53,14 @@ def test_counts_are_the_robot_frames_of_each_active_state_and_the_changes_betwee
             before[r] = now
 
     sim.add_observer(plain_count)
-    sim.run(seconds=2)
+    sim.run(seconds=5)          # 156 frames: the recorder counts in blocks of 64
     entry = _entry(recorder.coverage, tmp_path)
     assert entry["frames"] == sim.frame and entry["runs"] == 1 and entry["agents"] == ["soccer"]
     assert (tmp_path / entry["behavior"]).resolve() == SOCCER     # relative to the given directory
     counted = {(o, s): n for o, d in entry["options"].items() for s, n in d["states"].items() if n}
     assert counted == dict(visits)
     taken = {(o, a, b): n for o, d in entry["options"].items() for a, b, n in d["transitions"]}
-    assert taken == dict(transitions) and taken, "the robots change states in two seconds"
+    assert taken == dict(transitions) and taken, "the robots change states in five seconds"
     assert sum(entry["options"]["play_soccer"]["states"].values()) == 3 * sim.frame
     never = [tuple(p) for p in entry["never"]]
     assert never == [(o, s) for o, d in entry["options"].items() for s, n in d["states"].items() if n == 0]

@@ -15,9 +15,9 @@ another state in the second. A frame number seen before (a seek back, a replay) 
 again, and no transition is counted across a gap in the frame numbers.
 
 The counts are kept per behavior (agents file) and team side in numpy arrays indexed by the
-engine's option and state indices, so a frame costs one `active_states()` call per robot and a few
-array operations. Coverages add up (`Coverage.merge`): the merged counts of several runs are the
-sums of theirs, whatever the order. `Coverage.document()` is the coverage file (schema
+engine's option and state indices: a frame costs one `active_states()` call per robot, and the
+counting, a few array operations, is done for 64 frames at once. Coverages add up
+(`Coverage.merge`): the merged counts of several runs are the sums of theirs, in any order. `Coverage.document()` is the coverage file (schema
 `xabsl-coverage/1`, docs/scenarios.md), `read_document()` reads one back, checked.
 """
 from __future__ import annotations
@@ -32,6 +32,7 @@ from .game_controller.game_controller import TEAMS
 
 SCHEMA = "xabsl-coverage/1"
 MAX_FILE_BYTES = 32 * 1024 * 1024
+BLOCK_FRAMES = 64       # frames a recorder reads before it counts them
 SUMMARY_NAMES = 24      # never-visited states a summary names (the file has them all)
 
 
@@ -55,20 +56,21 @@ class TeamCoverage:
         self.visits = np.zeros(int(sizes.sum()), dtype=np.int64)
         self.transitions = np.zeros(int((sizes * sizes).sum()), dtype=np.int64)
 
-    def count(self, previous: np.ndarray | None, now: np.ndarray) -> None:
-        """One frame: `now[robot, option]` is the option's active state (-1: not active),
-        `previous` the same of the frame before (None: none counted)."""
-        self.frames += 1
-        active = now >= 0
-        _, options = np.nonzero(active)
-        np.add.at(self.visits, self._state_base[options] + now[active], 1)
-        if previous is None:
-            return
-        changed = active & (previous >= 0) & (previous != now)
+    def count(self, previous: np.ndarray | None, frames: np.ndarray) -> None:
+        """Consecutive frames: `frames[k, robot, option]` is the option's active state in frame k
+        (-1: not active), `previous` the same of the frame before the first (None: none counted)."""
+        self.frames += len(frames)
+        active = frames >= 0
+        options = np.nonzero(active)[2]
+        self.visits += np.bincount(self._state_base[options] + frames[active], minlength=len(self.visits))
+        before = np.empty_like(frames)
+        before[0] = -1 if previous is None else previous
+        before[1:] = frames[:-1]
+        changed = active & (before >= 0) & (before != frames)
         if changed.any():
-            robots, options = np.nonzero(changed)
-            np.add.at(self.transitions, self._pair_base[options]
-                      + previous[robots, options] * self._sizes[options] + now[robots, options], 1)
+            options = np.nonzero(changed)[2]
+            taken = self._pair_base[options] + before[changed] * self._sizes[options] + frames[changed]
+            self.transitions += np.bincount(taken, minlength=len(self.transitions))
 
     def merge(self, other: "TeamCoverage") -> None:
         """Adds the counts of `other` (the same behavior's tables) to these."""
@@ -160,15 +162,53 @@ class Coverage:
         write_atomic(path, json.dumps(self.document(path.resolve().parent), indent=1) + "\n")
 
 
+class _TeamFrames:
+    """One team's engines as a recorder sees them: the counts they add to, their robots, and the
+    frames read but not counted yet (counting a block of frames at once costs less per frame)."""
+
+    def __init__(self, team, counts: TeamCoverage) -> None:
+        self.team = team
+        self.counts = counts
+        self.robots = [int(r) for r in team.robots]
+        self.block = np.full((BLOCK_FRAMES, len(self.robots), len(counts.options)), -1, dtype=np.int64)
+        self.filled = 0
+        self.previous: np.ndarray | None = None     # the states of the frame before the block
+
+    def read(self, active: list[str]) -> None:
+        """The active states of this frame (`active`: each robot's behavior-control solution)."""
+        now = self.block[self.filled]
+        now[:] = -1
+        for i, r in enumerate(self.robots):
+            if active[r] == "xabsl":
+                path = self.team.engines[i].active_states()
+                now[i, path[:, 0]] = path[:, 1]
+        self.filled += 1
+        if self.filled == BLOCK_FRAMES:
+            self.flush()
+
+    def flush(self) -> None:
+        if self.filled:
+            frames = self.block[:self.filled]
+            self.counts.count(self.previous, frames)
+            self.previous = frames[-1].copy()
+            self.filled = 0
+
+
 class CoverageRecorder:
     """Observer (`sim.add_observer(recorder)`) that counts each new frame into `coverage`."""
 
     def __init__(self, coverage: Coverage | None = None) -> None:
-        self.coverage = coverage if coverage is not None else Coverage()
+        self._coverage = coverage if coverage is not None else Coverage()
         self.until = -1                       # the newest frame counted
-        self._previous: dict[int, np.ndarray] = {}    # id(team engines) -> the last counted states
-        self._teams: dict[int, tuple[object, TeamCoverage, list[int]]] = {}
+        self._teams: dict[int, _TeamFrames] = {}      # id(team engines) -> what this run reads of them
         self._used: list[TeamCoverage] = []           # the counts this run has added a run to
+
+    @property
+    def coverage(self) -> Coverage:
+        """The counts of every frame seen so far."""
+        for frames in self._teams.values():
+            frames.flush()
+        return self._coverage
 
     def __call__(self, sim) -> None:
         self.frame(sim)
@@ -178,49 +218,44 @@ class CoverageRecorder:
         if sim.frame <= self.until:
             return
         if sim.frame != self.until + 1:
-            self._previous.clear()        # after a gap (a new future): no transitions across it
+            self._forget_previous()       # after a gap (a new future): no transitions across it
         self.until = sim.frame
         control = sim.modules["behavior_control"]
-        active = control.active
         for team in control.instances["xabsl"].teams:
-            counts, robots = self._counts(sim, team)
-            now = np.full((len(robots), len(counts.options)), -1, dtype=np.int64)
-            running = [i for i, r in enumerate(robots) if active[r] == "xabsl"]
-            if running:
-                paths = [team.engines[i].active_states() for i in running]
-                states = np.concatenate(paths)
-                now[np.repeat(running, [len(p) for p in paths]), states[:, 0]] = states[:, 1]
-            counts.count(self._previous.get(id(team)), now)
-            self._previous[id(team)] = now
+            self._frames(sim, team).read(control.active)
 
     def track(self, sim) -> None:
         """Every XABSL team of `sim` gets its counts (all zero before its first frame)."""
         for team in sim.modules["behavior_control"].instances["xabsl"].teams:
-            self._counts(sim, team)
+            self._frames(sim, team)
 
     def restart_at(self, frame: int) -> None:
         """The run goes on from `frame` in another future: count again from there (the counts stay)."""
         self.until = min(self.until, frame)
-        self._previous.clear()
+        self._forget_previous()
 
-    def _counts(self, sim, team) -> tuple[TeamCoverage, list[int]]:
-        """The counts `team` (one team's engines) adds to, and its robots."""
+    def _forget_previous(self) -> None:
+        for frames in self._teams.values():
+            frames.flush()
+            frames.previous = None
+
+    def _frames(self, sim, team) -> _TeamFrames:
         known = self._teams.get(id(team))
-        if known is not None and known[0] is team:
-            return known[1], known[2]
+        if known is not None and known.team is team:
+            return known
+        if known is not None:         # another team's engines under a reused id
+            known.flush()
         behavior = team.behavior
         key = (Path(behavior.agents_file).resolve(), TEAMS[int(sim.world.team[team.robots[0]])])
-        counts = self.coverage.teams.get(key)
+        counts = self._coverage.teams.get(key)
         if counts is None or counts.options != team.option_names or counts.states != team.state_names:
-            counts = self.coverage.teams[key] = TeamCoverage(key[0], key[1], team.option_names, team.state_names)
+            counts = self._coverage.teams[key] = TeamCoverage(key[0], key[1], team.option_names, team.state_names)
         if not any(c is counts for c in self._used):
             counts.runs += 1
             self._used.append(counts)
         counts.agents.add(behavior.agent)
-        robots = [int(r) for r in team.robots]
-        self._teams[id(team)] = (team, counts, robots)
-        self._previous.pop(id(team), None)
-        return counts, robots
+        self._teams[id(team)] = _TeamFrames(team, counts)
+        return self._teams[id(team)]
 
 
 class CoverageFileError(Exception):

@@ -14,12 +14,16 @@ import json
 import subprocess
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from xabsl import __version__
 
 from .executors import OnDone, run_local, run_ray
 from .games import Entrant, schedule
 from .statistics import compare, summarize
+
+if TYPE_CHECKING:
+    from xabsl.sim.coverage import Coverage
 
 SCHEMA = "xabsl-tournament/1"
 
@@ -66,7 +70,7 @@ def git_revision(path: Path) -> dict | None:
 
 
 def run_tournament(config: TournamentConfig, on_done: OnDone | None = None,
-                   against: dict | None = None, coverage=None) -> dict:
+                   against: dict | None = None, coverage: "Coverage | None" = None) -> dict:
     """Runs the games and returns the result document; with `against` (an earlier result), adds
     the regression check of B against it; with `coverage` (a `xabsl.sim.coverage.Coverage`),
     adds every game's counts to it."""
