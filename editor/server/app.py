@@ -44,7 +44,7 @@ STATIC_DIR = Path(__file__).resolve().parent.parent / "static"
 # Refactoring requests of the protocol -> their plans (refactor.Plans), given the socket and fields.
 REFACTORINGS = {
     "rename_target": lambda s, f: s.plans.rename_target(s._path(f), f["offset"]),
-    "rename": lambda s, f: s.plans.rename(s._path(f), f["offset"], f["name"]),
+    "rename": lambda s, f: s.plans.rename(s._path(f), f["offset"], f["name"], f["rename_file"]),
     "add_state": lambda s, f: s.plans.add_state(s._path(f), f["name"]),
     "add_transition": lambda s, f: s.plans.add_transition(s._path(f), f["source"], f["target"]),
     "move_file": lambda s, f: s.plans.move_file(f["path"], f["to"]),

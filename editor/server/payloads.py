@@ -133,7 +133,7 @@ MESSAGES: dict[str, dict[str, Field]] = {
     "ping": {},
     # refactorings (refactor.Plans): each answers with edits for the browser to apply
     "rename_target": _POSITION,
-    "rename": {**_POSITION, "name": (_string, REQUIRED)},
+    "rename": {**_POSITION, "name": (_string, REQUIRED), "rename_file": (_flag, True)},
     "add_state": {"path": (_string, REQUIRED), "name": (_string, REQUIRED)},
     "add_transition": {"path": (_string, REQUIRED), "source": (_string, REQUIRED), "target": (_string, REQUIRED)},
     "move_file": {"path": (_string, REQUIRED), "to": (_string, REQUIRED)},

@@ -90,18 +90,20 @@ class Plans:
         """What F2 at the position renames: the current name and the kind of the declaration
         named there (by itself or by a reference), for the rename box."""
         _, _, target = self._rename_target(path, utf16_offset)
-        return {"name": target.name, "kind": kind_of(target)}
+        moves_file = isinstance(target, (M.Option, M.Namespace)) and target.file.stem == target.name
+        return {"name": target.name, "kind": kind_of(target),
+                "file": self.session.project.relative(target.file) if moves_file else None}
 
-    def rename(self, path: Path, utf16_offset: int, new_name: str) -> dict:
-        """The plan to rename what is named at the position (the compiler's rename planner):
-        every edit, and the file rename of an option or namespace that lives in `<name>.xabsl`
-        (with the includes that name that file)."""
+    def rename(self, path: Path, utf16_offset: int, new_name: str, rename_file: bool = True) -> dict:
+        """The plan to rename what is named at the position (the query layer's rename planner):
+        every edit and, with `rename_file`, the file rename of an option or namespace that lives
+        in `<name>.xabsl` (with the includes that name that file)."""
         analysis, offset, target = self._rename_target(path, utf16_offset)
         kind = kind_of(target)
         if new_name == target.name:
             raise RefactorError(f"the {kind} is already called `{new_name}`")
         try:
-            planned = plan_rename(analysis, path, offset, new_name, self._text)
+            planned = plan_rename(analysis, path, offset, new_name, self._text, rename_file=rename_file)
         except RenameRefused as e:
             raise RefactorError(str(e)) from None
         edits = [_Edit(Path(e.path), e.start, e.end, e.new_text) for e in planned.edits]

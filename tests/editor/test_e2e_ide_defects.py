@@ -116,6 +116,27 @@ def test_an_option_rename_moves_the_file_and_changes_the_include(ide_page):
     page.wait_for_function("() => !document.querySelector('#panel-problems li.problem.error')")
 
 
+def test_an_option_rename_can_keep_the_file(ide_page):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    text = editor_text(page)
+    wait_for_graph(page, states_of(text)[0])
+    set_cursor(page, text.index("option go_to_ball") + len("option go_"))
+    page.keyboard.press("F2")
+    toggle = page.locator(".inline-box input.box-option")
+    assert toggle.is_checked() and f"also rename {OPTION_FILE}" in page.inner_text(".inline-box .box-option-label")
+    type_in_box(page, "walk_to_ball")
+    page.wait_for_selector(".inline-box .box-edit.file")
+    toggle.uncheck()                                     # the plan is asked for again, without the file
+    page.wait_for_function("() => document.querySelectorAll('.inline-box .box-edit').length > 0"
+                           " && !document.querySelector('.inline-box .box-edit.file')")
+    page.keyboard.press("Enter")
+    page.wait_for_function("() => window.xabslIde.pane.text('Options/go_to_ball.xabsl')?.includes('option walk_to_ball')")
+    assert page.locator(f'.tab[data-path="{OPTION_FILE}"]').count() == 1
+    agents = page.evaluate("() => window.xabslIde.pane.text('agents.xabsl')")
+    assert agents is None or "go_to_ball.xabsl" in agents   # the include still names the kept file
+
+
 def test_clicking_a_called_option_in_the_option_graph_opens_it(ide_page):
     page = ide_page
     open_file(page, "Options/playing_striker.xabsl")

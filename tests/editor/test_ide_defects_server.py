@@ -93,6 +93,20 @@ def test_an_option_rename_moves_its_file_and_the_include(client, behavior):
     assert callers == {"Options/play_soccer.xabsl", "Options/play_striker.xabsl"}
 
 
+def test_an_option_rename_keeps_its_file_when_asked_to(client, behavior):
+    text = (behavior / OPTION).read_text()
+    at = text.index("option go_to_ball") + 8
+    with client.websocket_connect("/ws") as ws:
+        _open(ws, OPTION, text)
+        target = _request(ws, "rename_target", path=OPTION, offset=at)
+        kept = _request(ws, "rename", path=OPTION, offset=at, name="walk_to_ball", rename_file=False)
+        state = _request(ws, "rename_target", path=OPTION, offset=text.index("state approach") + 7)
+    assert target == {"name": "go_to_ball", "kind": "option", "file": OPTION}   # the box offers to keep the file
+    assert kept["file"] is None and not [e for e in kept["edits"] if e["path"] == "agents.xabsl"]
+    assert {e["path"] for e in kept["edits"]} == {OPTION, "Options/play_soccer.xabsl", "Options/play_striker.xabsl"}
+    assert state["file"] is None                                                # a state has no file
+
+
 def test_states_and_transitions_are_added_to_the_text(client, behavior):
     text = (behavior / OPTION).read_text()
     first = re.findall(r"\bstate\s+(\w+)", text)[0]

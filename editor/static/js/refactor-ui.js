@@ -22,7 +22,9 @@ import { h } from "./dom.js";
  *   notice: (text: string) => void,
  * }} RefactorDeps
  * @typedef {{title: string, value?: string, placeholder?: string, anchor?: {left: number, top: number},
- *            plan: (value: string) => Promise<Plan>, apply: (plan: Plan, value: string) => Promise<string>}} BoxOptions
+ *            option?: string, plan: (value: string, option: boolean) => Promise<Plan>,
+ *            apply: (plan: Plan, value: string) => Promise<string>}} BoxOptions
+ * `option`: the label of a checkbox (checked at first) whose state the plan depends on.
  */
 
 const PLAN_DEBOUNCE_MS = 120;
@@ -46,12 +48,16 @@ export class InlineBox {
     let asked = 0;
     const input = options.value === undefined ? null
       : /** @type {HTMLInputElement} */ (h("input", { class: "box-input", value: options.value, placeholder: options.placeholder ?? "", spellcheck: "false" }));
+    const toggle = options.option === undefined ? null
+      : /** @type {HTMLInputElement} */ (h("input", { type: "checkbox", class: "box-option", checked: true }));
     const message = h("div", { class: "box-message" });
     const list = h("ul", { class: "box-edits" });
     const apply = /** @type {HTMLButtonElement} */ (h("button", { class: "box-apply", disabled: true }, "Apply"));
     const cancel = h("button", { class: "box-cancel" }, "Cancel");
     const box = h("div", { class: "inline-box", role: "dialog", "aria-label": options.title },
-      h("div", { class: "box-title" }, options.title), input, message, list, h("div", { class: "box-buttons" }, apply, cancel));
+      h("div", { class: "box-title" }, options.title), input,
+      toggle ? h("label", { class: "box-option-label" }, toggle, ` ${options.option}`) : null,
+      message, list, h("div", { class: "box-buttons" }, apply, cancel));
     if (options.anchor) Object.assign(box.style, { left: `${Math.max(8, options.anchor.left)}px`, top: `${Math.max(8, options.anchor.top)}px` });
     else box.classList.add("centered");
     const ask = async () => {
@@ -61,7 +67,7 @@ export class InlineBox {
       const value = input ? input.value.trim() : "";
       if (input && !value) { message.textContent = ""; list.replaceChildren(); return; }
       try {
-        const answer = await options.plan(value);
+        const answer = await options.plan(value, toggle ? toggle.checked : false);
         if (number !== asked) return;
         plan = answer;
         message.textContent = describe(answer);
@@ -85,6 +91,7 @@ export class InlineBox {
         (error) => this.notice(/** @type {Error} */ (error).message));
     };
     input?.addEventListener("input", () => { clearTimeout(timer); timer = window.setTimeout(ask, PLAN_DEBOUNCE_MS); });
+    toggle?.addEventListener("change", () => { clearTimeout(timer); if (!input || input.value.trim()) ask(); });
     box.addEventListener("keydown", (event) => {
       if (event.key === "Escape") { event.preventDefault(); this.close(); }
       else if (event.key === "Enter") { event.preventDefault(); clearTimeout(timer); if (plan) run(); else ask().then(() => plan && run()); }
@@ -166,7 +173,7 @@ export class Refactorings {
    * @param {string} path @param {number} offset @param {{left: number, top: number}} [anchor]
    */
   async rename(path, offset, anchor) {
-    /** @type {{name: string, kind: string}} */
+    /** @type {{name: string, kind: string, file: string|null}} */
     let target;
     try {
       this.deps.flush();
@@ -175,10 +182,11 @@ export class Refactorings {
       this.deps.notice(/** @type {Error} */ (error).message);
       return;
     }
-    const { name, kind } = target;
+    const { name, kind, file } = target;
     this.box.open({
       title: `Rename ${kind} ${name}`, value: name, anchor,
-      plan: (value) => this._plan("rename", { path, offset, name: value }),
+      option: file ? `also rename ${file} and the includes that name it` : undefined,
+      plan: (value, renameFile) => this._plan("rename", { path, offset, name: value, rename_file: renameFile }),
       apply: async (plan) => {
         const applied = await this.applyEdits(plan.edits);
         if (plan.file) await this._move(plan.file.from, plan.file.to);
