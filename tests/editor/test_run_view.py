@@ -500,3 +500,11 @@ def test_the_activation_tree_shows_the_time_each_option_took(ide_page):
     assert all(re.fullmatch(r"\d+\.\d \u00b5s \d+%", t) for t in texts), texts
     assert texts[0].endswith("100%")   # the root option is the robot's whole behavior time
     assert float(texts[0].split()[0]) > 0
+    # another tab of the bottom panel hides the inspector: the engines stop timing
+    page.click("button[data-panel=problems]")
+    page.wait_for_function("() => !window.xabslRun._inspectorShown")
+    page.evaluate("() => window.xabslRun.command('step', {frames: 1})")
+    page.wait_for_function("() => window.xabslRun.frame.detail['1'] && !('tree_us' in window.xabslRun.frame.detail['1'])")
+    page.click("button[data-panel=simulation]")
+    page.click("[data-testid=sim-step]")
+    page.wait_for_function("() => (window.xabslRun.frame.detail['1']?.tree_us ?? []).length > 0")

@@ -150,6 +150,15 @@ class RunView {
       h("div", { class: "pane-title" }, "Watches"), h("div", { class: "watch-bar" }, this.watchInput, this.symbols), this.watchList,
       h("div", { class: "pane-title" }, "Breakpoints"), this.bpRoot, this.coverageList,
       h("div", { class: "pane-title" }, "Solutions"), this.solutions, repsBox);
+    // The engines time their options only while the inspector is on screen (the bottom panel
+    // may show another tab): profiling follows its visibility.
+    this._inspectorShown = false;
+    new IntersectionObserver((entries) => {
+      const shown = entries[entries.length - 1].isIntersecting;
+      if (shown === this._inspectorShown) return;
+      this._inspectorShown = shown;
+      this._sendSelection();
+    }).observe(inspector);
     this.timeline = /** @type {HTMLInputElement} */ (hook("input", "sim-timeline", { type: "range", min: "0", max: "0", value: "0",
       class: "run-timeline-range", "aria-label": "timeline" }));
     this.timeline.addEventListener("input", () => this._seek());
@@ -296,7 +305,7 @@ class RunView {
     if (!this.channel.isOpen || !this.table) return;
     this.command("select", { robots: this.robot === null ? [] : [this.robot], inputs: this.watches.inputs(),
       outputs: this.watches.outputs(), reps: this.showReps, why: this.whyOption,
-      particles: this.particles.checked, profile: this.robot !== null });
+      particles: this.particles.checked, profile: this.robot !== null && this._inspectorShown });
   }
 
   _addWatch() {
