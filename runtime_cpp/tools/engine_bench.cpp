@@ -2,7 +2,10 @@
 // driven by the trace input model (the input getters run inside execute(), as
 // a real host's would). Used by bench/engine_speed.py.
 //
-//   engine_bench --ic F [--syms S] [--agent A] [--ticks N] [--seed S] [--hold H]
+//   engine_bench --ic F [--syms S] [--agent A] [--ticks N] [--seed S] [--hold H] [--profile 1]
+//
+// --profile 1 measures one run with the activation tree recorded and profiling on
+// (Engine::setProfiling) instead of the two runs with the tree recorded and not.
 #include <algorithm>
 #include <chrono>
 #include <ctime>
@@ -27,6 +30,7 @@ std::string readFile(const std::string& p) {
 int main(int argc, char** argv) {
   std::string ic, syms, agent;
   long ticks = 200000, seed = 1, hold = 1;
+  bool profile = false;
   for (int i = 1; i + 1 < argc; i += 2) {
     std::string a = argv[i], v = argv[i + 1];
     if (a == "--ic") ic = v;
@@ -35,13 +39,14 @@ int main(int argc, char** argv) {
     else if (a == "--ticks") ticks = std::stol(v);
     else if (a == "--seed") seed = std::stol(v);
     else if (a == "--hold") hold = std::stol(v);
+    else if (a == "--profile") profile = v == "1";
     else {
       std::fprintf(stderr, "engine_bench: bad argument %s\n", a.c_str());
       return 2;
     }
   }
   if (ic.empty()) {
-    std::fprintf(stderr, "usage: engine_bench --ic F [--syms S] [--agent A] [--ticks N] [--seed S] [--hold H]\n");
+    std::fprintf(stderr, "usage: engine_bench --ic F [--syms S] [--agent A] [--ticks N] [--seed S] [--hold H] [--profile 1]\n");
     return 2;
   }
   if (syms.empty()) syms = ic.substr(0, ic.find_last_of('.')) + ".syms";
@@ -52,6 +57,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   for (bool record : {true, false}) {
+    if (profile && !record) break;
     xabsl::Engine engine;
     xabsl::trace::RandomHost host(table, static_cast<std::uint64_t>(seed), static_cast<int>(hold));
     host.registerWith(engine);
@@ -64,6 +70,7 @@ int main(int argc, char** argv) {
     }
     if (!agent.empty() && !engine.selectAgent(agent)) return 4;
     engine.setRecordActivation(record);
+    engine.setProfiling(profile);
     // Warm up, and count the activation tree size with recording on.
     double nodes = 0, optionNodes = 0;
     {
@@ -106,9 +113,9 @@ int main(int argc, char** argv) {
     }
     double inExecute = std::max(1e-12, bestLoop - bestDraw);
     double total = bestLoop;
-    std::printf("options=%d record=%d ticks=%ld load_ms=%.3f active_options_per_tick=%.1f nodes_per_tick=%.1f "
+    std::printf("options=%d record=%d%s ticks=%ld load_ms=%.3f active_options_per_tick=%.1f nodes_per_tick=%.1f "
                 "execute_us_per_tick=%.3f ticks_per_s=%.0f loop_ticks_per_s=%.0f\n",
-                engine.optionCount(), record ? 1 : 0, ticks,
+                engine.optionCount(), record ? 1 : 0, profile ? " profile=1" : "", ticks,
                 std::chrono::duration<double, std::milli>(l1 - l0).count(), optionNodes, nodes,
                 inExecute / static_cast<double>(ticks) * 1e6, static_cast<double>(ticks) / inExecute,
                 static_cast<double>(ticks) / total);
