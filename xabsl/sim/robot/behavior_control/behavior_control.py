@@ -245,7 +245,7 @@ class XabslBehavior(Solution):
             t.outputs[i, :len(outputs)] = outputs
         self.input_overrides, self.output_overrides = ({r: dict(v) for r, v in x.items()}
                                                        for x in state["overrides"])
-        self.root_overrides = {r: (o, dict(p)) for r, (o, p) in state.get("root_options", {}).items()}
+        self.root_overrides = {r: (o, dict(p)) for r, (o, p) in state["root_options"].items()}
 
 
 class WalkToBall(Solution):
