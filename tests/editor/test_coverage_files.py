@@ -75,7 +75,9 @@ def test_a_coverage_file_of_the_project_answers_the_entry_of_its_behavior(run, p
     ("RUNS", "`coverage[0].runs`: expected a whole number of at least 0, got -3"),
     ("STATE", "`coverage[0].options.play_soccer.states.playing`: expected a whole number of at least 0, got \"many\""),
     ("TRANSITION", "`coverage[0].options.play_soccer.transitions[0]`: expected [from state, to state, times]"),
+    ("LISTED", "`coverage[0].options.play_soccer.transitions[0]`: expected [from state, to state, times]"),
     ("NEVER", "`coverage[0].never[0]`: expected [option, state] of the entry's options"),
+    ("NAMES", "`coverage[0].never[0]`: expected [option, state] of the entry's options"),
     ("\udcff", "not a coverage file (not UTF-8 text"),
 ])
 def test_a_malformed_coverage_file_is_refused_naming_the_key(run, project, content, message):
@@ -87,8 +89,13 @@ def test_a_malformed_coverage_file_is_refused_naming_the_key(run, project, conte
         entry["options"]["play_soccer"]["states"]["playing"] = "many"
     elif content == "TRANSITION":
         entry["options"]["play_soccer"]["transitions"] = [["playing", "no_such_state", 1]]
+    elif content == "LISTED":
+        entry["options"]["play_soccer"]["transitions"] = [[["playing"], "playing", 1]]
     elif content == "NEVER":
         entry["never"] = [["no_such_option", "x"]]
+    elif content == "NAMES":      # names that are not names (a list cannot be looked up)
+        entry["options"]["play_soccer"]["transitions"] = []
+        entry["never"] = [[["play_soccer"], "playing"]]
     data = (json.dumps({"schema": SCHEMA, "coverage": [entry]}) if content.isupper() else content)
     (root / "bad.json").write_bytes(data.encode("utf-8", "surrogateescape"))
     status, error = _error(run.request("coverage_file", path="bad.json"))

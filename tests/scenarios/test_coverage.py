@@ -5,11 +5,13 @@ from __future__ import annotations
 from collections import Counter
 
 import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from xabsl.cli import main
 from xabsl.scenarios import load_scenario, run_scenario
 from xabsl.scenarios.runner import build_simulation, run_seed
-from xabsl.sim.coverage import SCHEMA, Coverage, CoverageRecorder, read_document
+from xabsl.sim.coverage import SCHEMA, Coverage, CoverageFileError, CoverageRecorder, check_document, read_document
 
 from .conftest import ROLLING_INTO_GOAL, SHIPPED, SOCCER, write
 
@@ -128,3 +130,24 @@ def test_an_unwritable_coverage_file_is_a_usage_error_before_anything_runs(tmp_p
     assert main(["test", str(walk), "--coverage", str(tmp_path / "no" / "c.json")]) == 2
     captured = capsys.readouterr()
     assert "cannot write" in captured.err and "no directory" in captured.err and captured.out == ""
+
+
+_JSON = st.recursive(st.none() | st.booleans() | st.integers(-3, 3) | st.floats(allow_nan=False) | st.text(max_size=4),
+                     lambda inner: st.lists(inner, max_size=3) | st.dictionaries(st.text(max_size=4), inner, max_size=3),
+                     max_leaves=12)
+_ENTRY = st.fixed_dictionaries({
+    "behavior": _JSON | st.just("agents.xabsl"), "team": _JSON | st.just("blue"), "runs": _JSON | st.just(1),
+    "frames": _JSON | st.just(2),
+    "options": _JSON | st.dictionaries(st.sampled_from(["a", "b"]), st.fixed_dictionaries(
+        {"states": _JSON | st.dictionaries(st.sampled_from(["x", "y"]), _JSON | st.integers(0, 3)),
+         "transitions": _JSON | st.lists(st.lists(_JSON | st.sampled_from(["x", "y", 1]), max_size=3), max_size=2)})),
+    "never": _JSON | st.lists(st.lists(_JSON | st.sampled_from(["a", "x"]), max_size=2), max_size=2)})
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.one_of(_JSON, st.fixed_dictionaries({"schema": st.just(SCHEMA), "coverage": _JSON | st.lists(_ENTRY, max_size=2)})))
+def test_any_json_is_a_coverage_file_or_a_clear_error(data):
+    try:
+        check_document(data, "c.json")
+    except CoverageFileError as e:
+        assert str(e).startswith("c.json: ")

@@ -320,12 +320,12 @@ def check_document(data, name: str) -> None:
             for state, visits in o["states"].items():
                 count(visits, f"{where}.states.{state}")
             for k, t in enumerate(o["transitions"]):
-                if not (isinstance(t, list) and len(t) == 3 and t[0] in o["states"] and t[1] in o["states"]):
+                if not (isinstance(t, list) and len(t) == 3 and all(isinstance(x, str) and x in o["states"] for x in t[:2])):
                     fail(f"{where}.transitions[{k}]", "expected [from state, to state, times] of the option's states")
                 count(t[2], f"{where}.transitions[{k}]")
         if not isinstance(e["never"], list):
             fail(f"{at}.never", "expected a list of [option, state]")
         for k, p in enumerate(e["never"]):
-            if not (isinstance(p, list) and len(p) == 2 and p[0] in e["options"]
-                    and p[1] in e["options"][p[0]]["states"]):
+            if not (isinstance(p, list) and len(p) == 2 and all(isinstance(x, str) for x in p)
+                    and p[0] in e["options"] and p[1] in e["options"][p[0]]["states"]):
                 fail(f"{at}.never[{k}]", "expected [option, state] of the entry's options")
