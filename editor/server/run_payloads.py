@@ -124,7 +124,7 @@ MESSAGES: dict[str, dict[str, Field]] = {
     "override": {"robot": (_ROBOT, REQUIRED), "kind": (_name, REQUIRED), "symbol": (_name, REQUIRED),
                  "value": (_nullable_number(-1e12, 1e12), None)},
     "root_option": {"robot": (_ROBOT, REQUIRED), "option": (_optional_name, None),
-                    "parameters": (_parameters, {})},
+                    "parameters": (_parameters, {}), "team": (_flag, False)},
     "save_log": {"path": (_name, REQUIRED)},
     "load_log": {"path": (_name, REQUIRED)},
     "breakpoints": {"items": (_list_of(_breakpoint), [])},

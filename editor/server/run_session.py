@@ -550,17 +550,20 @@ class RunSession:
             raise RunError("an override's kind is input or output")
         return self._intervention(lambda sim: (sim.set_input if kind == "input" else sim.set_output)(r, symbol, value))
 
-    def _cmd_root_option(self, robot: int, option: str | None, parameters: dict) -> dict:
+    def _cmd_root_option(self, robot: int, option: str | None, parameters: dict, team: bool) -> dict:
         """Run `option` with `parameters` as the robot's root instead of its agent's (None: back
-        to the agent's). Checked before anything changes."""
+        to the agent's); with `team`, on every robot of its team that runs XABSL. Checked before
+        anything changes (the robots of a team have the same engine)."""
         r = self._robot(robot)
 
         def change(sim: Simulation) -> None:
             control = sim.modules["behavior_control"].instances["xabsl"]
             if r not in control.row_of:
                 raise RunError(f"robot {r} runs no XABSL behavior")
+            robots = [int(x) for x in control.row_of[r][0].robots] if team else [r]
             try:
-                control.set_root_option(r, option, parameters)
+                for x in robots:
+                    control.set_root_option(x, option, parameters)
             except RootActionError as exc:
                 raise RunError(str(exc)) from None
         return self._intervention(change)

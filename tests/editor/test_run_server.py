@@ -479,6 +479,16 @@ def test_a_chosen_option_runs_as_the_root_and_is_part_of_the_run_state(run):
     assert _root(run.frame_after("step"))[0] == "play_soccer"
 
 
+def test_a_root_option_for_the_whole_team(run):
+    options = run.table["teams"][0]["options"]
+    run.frame_after("root_option", robot=2, option="look_forward", team=True)
+    active = run.frame_after("step")["active"]
+    assert active[:4] == [[options.index("look_forward"), 0]] * 4
+    assert run.table["teams"][1]["options"][active[4][0]] == "ball_chaser"   # team red plays on
+    run.frame_after("root_option", robot=0, option=None, team=True)
+    assert {options[a[0]] for a in run.frame_after("step")["active"][:4]} == {"play_soccer"}
+
+
 def test_the_table_says_which_parameters_each_option_takes(run):
     parameters = run.table["teams"][0]["option_parameters"]
     assert parameters["go_to_point"] == [["x", "decimal", None], ["y", "decimal", None],

@@ -484,6 +484,17 @@ def test_a_chosen_option_runs_as_the_root_with_its_parameters_and_the_override_i
     page.wait_for_function("() => document.querySelector('[data-testid=activation-tree] .tree-node')"
                            "?.dataset.name === 'play_soccer'")
     assert not badge.is_visible()
+    # the whole team: every robot of team blue runs it
+    page.select_option("[data-testid=sim-root-option]", "look_forward")
+    page.check("[data-testid=sim-root-team]")
+    page.click("[data-testid=sim-root-run]")
+    page.click("[data-testid=sim-step]")
+    page.wait_for_function("""() => { const f = window.xabslRun.frame, t = window.xabslRun.table.teams[0];
+        return f.active.slice(0, 4).every((a) => t.options[a[0]] === 'look_forward'); }""")
+    badge.click()
+    page.click("[data-testid=sim-step]")
+    page.wait_for_function("""() => { const f = window.xabslRun.frame, t = window.xabslRun.table.teams[0];
+        return f.active.slice(0, 4).every((a) => t.options[a[0]] === 'play_soccer'); }""")
 
 
 def test_the_activation_tree_shows_the_time_each_option_took(ide_page):

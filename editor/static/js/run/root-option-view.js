@@ -1,7 +1,8 @@
 // @ts-check
 // The root-option override of the run view: pick an option of the selected robot's behavior,
 // fill its parameters by type (a number, a check box, an element), and run it as the robot's
-// root instead of its agent's; while it runs, a badge names it and removes it.
+// root instead of its agent's (or on its whole team); while it runs, a badge names it and
+// removes it.
 import { h } from "../dom.js";
 
 /** @typedef {[string, "decimal"|"boolean"|"enumerated", string[]|null]} ParameterInfo  name, type, elements */
@@ -9,7 +10,8 @@ import { h } from "../dom.js";
 export class RootOptionView {
   /**
    * @param {HTMLElement} root
-   * @param {{onRun: (option: string, parameters: Record<string, number|boolean|string>) => void, onRemove: () => void}} handlers
+   * @param {{onRun: (option: string, parameters: Record<string, number|boolean|string>, team: boolean) => void,
+   *   onRemove: (team: boolean) => void}} handlers
    */
   constructor(root, handlers) {
     this.root = root;
@@ -22,9 +24,13 @@ export class RootOptionView {
     this.fields = h("span", { class: "root-option-fields" });
     this.run = h("button", { "data-testid": "sim-root-run", title: "run this option as the robot's root, with these parameters",
       onclick: () => this._run() }, "Run as root");
+    this.team = /** @type {HTMLInputElement} */ (h("input", { type: "checkbox", "data-testid": "sim-root-team" }));
     this.badge = h("button", { class: "override-badge", "data-testid": "sim-root-badge", hidden: true,
-      title: "remove the override: back to the agent's root option", onclick: () => this.handlers.onRemove() }, "");
-    root.replaceChildren(h("div", { class: "watch-bar" }, this.choice, this.run), this.fields, this.badge);
+      title: "remove the override: back to the agent's root option (with 'whole team': on every robot of the team)",
+      onclick: () => this.handlers.onRemove(this.team.checked) }, "");
+    root.replaceChildren(h("div", { class: "watch-bar" }, this.choice, this.run,
+      h("label", { title: "run it on every robot of the selected robot's team" }, this.team, " whole team")),
+    this.fields, this.badge);
     /** @type {string} what the badge shows, to redraw only on change */
     this._shown = "";
   }
@@ -74,7 +80,7 @@ export class RootOptionView {
         parameters[name] = value;
       }
     }
-    this.handlers.onRun(option, parameters);
+    this.handlers.onRun(option, parameters, this.team.checked);
   }
 
   /** The robot's root override of the frame (detail.overrides.root), or none. @param {{option: string, parameters: Record<string, any>}|null|undefined} override */

@@ -120,10 +120,10 @@ class RunView {
     });
     this.rootOptionRoot = hook("div", "sim-root-override", { class: "run-root-option" });
     this.rootOption = new RootOptionView(this.rootOptionRoot, {
-      onRun: (option, parameters) => {
-        if (this.robot !== null) this.command("root_option", { robot: this.robot, option, parameters });
+      onRun: (option, parameters, team) => {
+        if (this.robot !== null) this.command("root_option", { robot: this.robot, option, parameters, team });
       },
-      onRemove: () => { if (this.robot !== null) this.command("root_option", { robot: this.robot, option: null }); },
+      onRemove: (team) => { if (this.robot !== null) this.command("root_option", { robot: this.robot, option: null, team }); },
     });
     this.watchInput = /** @type {HTMLInputElement} */ (h("input", { type: "text", list: "run-symbols", class: "watch-add",
       placeholder: "watch a symbol", "aria-label": "watch a symbol", "data-testid": "sim-watch-add" }));
