@@ -1,6 +1,7 @@
 """The documented Python facade over the ``_engine`` binding module."""
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Any, Callable, Iterable, Mapping, Sequence
 
@@ -174,7 +175,7 @@ class Engine:
 
     def __init__(self) -> None:
         self._core = _engine.Engine()
-        self._enum_names: dict[str, int] = {}
+        self._enum_names: dict[str, int] = {}  # enumeration name -> index, filled on first use
         self._outputs: dict[tuple[str, Any], tuple[int, Any, int]] = {}  # (name, type) -> (index, type, enumeration)
         self._input_view: Any = None
         self._output_view: Any = None
@@ -507,8 +508,7 @@ class Engine:
                 if not isinstance(value, bool):
                     raise RootActionError(f"parameter '{name}' is boolean: true or false, not {value!r}")
             elif type_ == SymbolType.DECIMAL:
-                if isinstance(value, bool) or not isinstance(value, (int, float)) or value != value \
-                        or value in (float("inf"), float("-inf")):
+                if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
                     raise RootActionError(f"parameter '{name}' is decimal: a finite number, not {value!r}")
                 value = float(value)
             else:
