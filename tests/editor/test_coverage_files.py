@@ -142,7 +142,7 @@ def test_load_coverage_paints_the_file_on_the_option_graph_and_lists_never_visit
     page.wait_for_selector("[data-testid=sim-never] .coverage-never[data-option=handle_game_state][data-state=game_over]")
     summary = page.text_content("[data-testid=sim-never] .coverage-summary")
     assert summary == (f"{len(blue['never'])} state(s) never visited in {blue['frames']} frames "
-                       "of 1 runs in coverage.json (team blue)")
+                       "of 1 run in coverage.json (team blue)")
     assert "active" in page.get_attribute("[data-testid=sim-coverage]", "class")
     page.click(".tree li.file >> text=grab_ball_with_head.xabsl")
     page.wait_for_selector("#option-graph g.node#state_holding[data-visits]")

@@ -120,8 +120,8 @@ export class CoverageView {
   _renderNever() {
     const r = this.report;
     const never = /** @type {[string, string][]} */ (r.never);
-    const where = this.loaded ? ` of ${r.runs} runs in ${r.file} (team ${r.team})` : "";
-    this.list.replaceChildren(h("div", { class: "coverage-summary", dataset: { file: this.loaded ? r.file : "" } },
+    const where = this.loaded ? ` of ${r.runs} run${r.runs === 1 ? "" : "s"} in ${r.file} (team ${r.team})` : "";
+    this.list.replaceChildren(h("div", { class: "coverage-summary" },
       `${never.length} state(s) never visited in ${r.frames} frames${where}`),
     ...never.map(([option, state]) => h("div", { class: "coverage-never", dataset: { option, state },
       onclick: () => this.handlers.reveal(option, state) }, `${option}: ${state}`)));
