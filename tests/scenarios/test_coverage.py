@@ -15,7 +15,7 @@ from xabsl.sim.coverage import SCHEMA, Coverage, CoverageFileError, CoverageReco
 
 from .conftest import ROLLING_INTO_GOAL, SHIPPED, SOCCER, write
 
-# Four robots walk about for two seconds: the states they pass through, and some transitions.
+# Three robots walk about for two seconds: the states they pass through, and some transitions.
 WALKING = ROLLING_INTO_GOAL.replace("seconds = 4", "seconds = 2").replace("[ball]\nx = 2300.0", "[ball]\nx = 0.0").replace(
     "[expect]\n", """
 [[robot]]
@@ -67,6 +67,31 @@ def test_counts_are_the_robot_frames_of_each_active_state_and_the_changes_betwee
     never = [tuple(p) for p in entry["never"]]
     assert never == [(o, s) for o, d in entry["options"].items() for s, n in d["states"].items() if n == 0]
     assert ("play_soccer", "removed") in never
+
+
+def test_frames_run_again_after_going_back_are_not_counted_twice(tmp_path):
+    scenario = load_scenario(write(tmp_path, "walk.toml", WALKING + 'goal_by = "red"\n'))
+    once, again = CoverageRecorder(), CoverageRecorder()
+    straight, replayed = build_simulation(scenario, 1), build_simulation(scenario, 1)
+    straight.add_observer(once)
+    replayed.add_observer(again)
+
+    def steps(sim, n: int) -> None:
+        for _ in range(n):
+            sim.step()
+
+    steps(straight, 130)
+    steps(replayed, 30)
+    back = replayed.snapshot()
+    steps(replayed, 100)
+    replayed.restore(back)          # the timeline's seek: the same frames once more
+    steps(replayed, 100)
+    assert _entry(again.coverage, tmp_path) == _entry(once.coverage, tmp_path)
+    # an intervention cuts the timeline: from there, the new future counts (the counts stay)
+    replayed.restore(back)
+    again.restart_at(30)
+    steps(replayed, 20)
+    assert _entry(again.coverage, tmp_path)["frames"] == 130 + 20
 
 
 def test_merged_runs_are_the_sums_of_the_single_runs_in_any_order(tmp_path):
