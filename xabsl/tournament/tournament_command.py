@@ -109,9 +109,9 @@ def run(args, stdout=None, stderr=None) -> int:
         stdout.write(json.dumps(result, indent=1) + "\n")
     else:
         stdout.write(summary_text(result, args.out, args.against))
-        for team in coverage.ordered() if coverage is not None else []:
-            stdout.write(team.summary(relative_to=Path.cwd()) + "\n")
         if coverage is not None:
+            for team in coverage.ordered():
+                stdout.write(team.summary(relative_to=Path.cwd()) + "\n")
             stdout.write(f"coverage: {args.coverage}\n")
     return EXIT_ERRORS if result.get("against", {}).get("worse") else EXIT_OK
 
