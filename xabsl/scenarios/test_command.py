@@ -108,9 +108,7 @@ def run(args, stdout=None, stderr=None) -> int:
             stderr.write(f"xabsl: error: cannot write {args.coverage}: {e.strerror or e}\n")
             return EXIT_USAGE
         if args.format == "text":
-            for team in coverage.ordered():
-                stdout.write(team.summary(relative_to=Path.cwd()) + "\n")
-            stdout.write(f"coverage: {args.coverage}\n")
+            stdout.write(coverage.summary(relative_to=Path.cwd()) + f"coverage: {args.coverage}\n")
     return EXIT_ERRORS if failed else EXIT_OK
 
 

@@ -147,6 +147,10 @@ class Coverage:
         """Every behavior's and side's counts, by agents file and side."""
         return [self.teams[k] for k in sorted(self.teams, key=lambda k: (str(k[0]), k[1]))]
 
+    def summary(self, relative_to: Path) -> str:
+        """Each behavior's and side's summary (`TeamCoverage.summary`), a line break after each."""
+        return "".join(t.summary(relative_to) + "\n" for t in self.ordered())
+
     def document(self, relative_to: Path) -> dict:
         """The coverage file's contents; behavior paths relative to `relative_to` (the file's directory)."""
         from xabsl import __version__

@@ -110,9 +110,7 @@ def run(args, stdout=None, stderr=None) -> int:
     else:
         stdout.write(summary_text(result, args.out, args.against))
         if coverage is not None:
-            for team in coverage.ordered():
-                stdout.write(team.summary(relative_to=Path.cwd()) + "\n")
-            stdout.write(f"coverage: {args.coverage}\n")
+            stdout.write(coverage.summary(relative_to=Path.cwd()) + f"coverage: {args.coverage}\n")
     return EXIT_ERRORS if result.get("against", {}).get("worse") else EXIT_OK
 
 
