@@ -92,13 +92,19 @@ def test_rename_refuses_a_clash_then_previews_and_applies(ide_page):
     assert page.evaluate("() => window.prompt.toString()").find("native") >= 0  # no prompt replaced, none used
 
 
-def test_an_option_rename_moves_the_file_and_changes_the_include(ide_page):
-    page = ide_page
+def _rename_go_to_ball(page) -> str:
+    """Opens the option file and presses F2 on the option's name; returns the file's text."""
     open_file(page, OPTION_FILE)
     text = editor_text(page)
     wait_for_graph(page, states_of(text)[0])
     set_cursor(page, text.index("option go_to_ball") + len("option go_"))
     page.keyboard.press("F2")
+    return text
+
+
+def test_an_option_rename_moves_the_file_and_changes_the_include(ide_page):
+    page = ide_page
+    text = _rename_go_to_ball(page)
     type_in_box(page, "walk_to_ball")
     page.wait_for_selector(".inline-box .box-edit.file")
     page.keyboard.press("Enter")
@@ -118,11 +124,7 @@ def test_an_option_rename_moves_the_file_and_changes_the_include(ide_page):
 
 def test_an_option_rename_can_keep_the_file(ide_page):
     page = ide_page
-    open_file(page, OPTION_FILE)
-    text = editor_text(page)
-    wait_for_graph(page, states_of(text)[0])
-    set_cursor(page, text.index("option go_to_ball") + len("option go_"))
-    page.keyboard.press("F2")
+    _rename_go_to_ball(page)
     toggle = page.locator(".inline-box input.box-option")
     assert toggle.is_checked() and f"also rename {OPTION_FILE}" in page.inner_text(".inline-box .box-option-label")
     type_in_box(page, "walk_to_ball")
