@@ -2,7 +2,7 @@
 
 `declarations` runs the passes over a compilation (and re-runs one option's body after an edit),
 `resolution` resolves and types what is inside an option, `common` holds what both share.
-Every resolved name is recorded as a `Reference`, which the analysis service turns into
+Every resolved name is recorded as a `Reference`, which the query layer (`xabsl.lang`) turns into
 go-to-definition and find-references.
 """
 from .common import Reference
