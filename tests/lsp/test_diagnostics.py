@@ -71,6 +71,7 @@ def test_related_information_points_at_the_first_declaration(server, behavior):
     assert related["location"]["uri"] == uri
     assert text_at(doubled, related["location"]["range"]) == "arrived"
     assert related["location"]["range"]["start"]["line"] < duplicate["range"]["start"]["line"]
+    assert related["message"] == "first declared here" and "declared at" not in duplicate["message"]
 
 
 def test_closing_a_document_goes_back_to_the_disk(server, behavior):
