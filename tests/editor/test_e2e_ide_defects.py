@@ -330,3 +330,26 @@ def test_typing_in_a_condition_description_updates_the_shown_label_at_once(ide_p
     assert page.evaluate("() => performance.getEntriesByName('xabsl:labels-patched').length") >= 1
     page.wait_for_function("() => performance.getEntriesByName('xabsl:graph-shown').length > 0", timeout=10000)
     assert "away quickly" in edge.text_content()
+
+
+def test_a_problem_names_its_related_place_and_jumps_there(ide_page):
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    text = editor_text(page)
+    wait_for_graph(page, "arrived")
+    first = text.index("state approach")
+    at = text.index("target state arrived") + len("target state ")
+    select(page, at, at + len("arrived"))
+    page.keyboard.type("approach")                       # a second state `approach`
+    problem = page.locator("#panel-problems li.problem.error", has_text="is declared twice")
+    problem.wait_for(timeout=10000)
+    place = problem.locator(".related-place")
+    line = text[:first].count("\n") + 1
+    assert place.text_content() == f"first declared here: {OPTION_FILE}:{line}:{first - text.rfind(chr(10), 0, first) + 6}"
+    page.locator(".cm-lintRange-error", has_text="approach").first.hover()   # the squiggle says it too
+    page.wait_for_selector(".cm-tooltip-lint", timeout=10000)
+    assert f"first declared here: {OPTION_FILE}:{line}:" in page.inner_text(".cm-tooltip-lint")
+    set_cursor(page, 0)
+    place.click()
+    page.wait_for_function(f"() => window.xabslIde.pane.view.state.doc.lineAt("
+                           f"window.xabslIde.pane.view.state.selection.main.head).number === {line}")

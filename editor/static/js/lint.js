@@ -1,7 +1,7 @@
 // @ts-check
 // Server diagnostics as CodeMirror lint diagnostics. Offsets arrive already converted to UTF-16
-// by the server (editor/server/positions.py); this module only clamps them to the document and
-// maps one shape onto the other (`toCmDiagnostic`).
+// by the server (xabsl.lang.positions); this module only clamps them to the document and maps one
+// shape onto the other (`toCmDiagnostic`).
 import { setDiagnostics, lintGutter } from "../vendor/codemirror.js";
 import { quickFixes } from "./quick-fixes.js";
 
@@ -17,7 +17,8 @@ export function toCmDiagnostic(diag, length, onFix) {
   let from = span ? Math.min(span.from, length) : 0;
   let to = span ? Math.min(Math.max(span.to, from), length) : 0;
   if (to === from && from < length) to = from + 1;
-  const hints = diag.hints?.length ? `\n${diag.hints.join("\n")}` : "";
+  const related = (diag.related ?? []).map((r) => `${r.message}: ${r.path}:${r.line}:${r.col}`);
+  const hints = [...related, ...(diag.hints ?? [])].map((line) => `\n${line}`).join("");
   // The squiggle's quick fixes; a replacement goes where the squiggle is now (mapped by CodeMirror).
   const actions = quickFixes(diag).map((fix) => ({
     name: fix.label,

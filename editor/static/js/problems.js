@@ -25,6 +25,9 @@ export function renderProblems(root, state, handlers) {
   h("span", { class: "message" }, d.message),
   h("span", { class: "code" }, d.code),
   h("span", { class: "where" }, d.path ? `${d.path}${d.span ? `:${d.span.line}:${d.span.col}` : ""}` : ""),
+  d.related?.length ? h("ul", { class: "related" }, ...d.related.map((r) => h("li", {
+    class: "related-place", onclick: (/** @type {Event} */ e) => { e.stopPropagation(); handlers.jump({ path: r.path, from: r.from, line: r.line, col: r.col }); },
+  }, `${r.message}: `, h("span", { class: "where" }, `${r.path}:${r.line}:${r.col}`)))) : null,
   d.hints?.length ? h("ul", { class: "hints" }, ...d.hints.map((hint) => h("li", { class: "hint" }, hint))) : null,
   ...quickFixes(d).map((fix) => h("button", { class: "quick-fix", onclick: (/** @type {Event} */ e) => { e.stopPropagation(); handlers.fix(d, fix); } }, fix.label))))));
 }

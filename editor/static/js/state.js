@@ -9,7 +9,8 @@
  * @typedef {{path: string|null, from: number, to: number, line: number, col: number,
  *            end_line: number, end_col: number}} SpanJson
  * @typedef {{code: string, severity: "error"|"warning", message: string, hints: string[],
- *            span: SpanJson|null, path: string|null}} DiagnosticJson
+ *            span: SpanJson|null, path: string|null, related?: (SpanJson & {message: string})[],
+ *            unnecessary?: boolean}} DiagnosticJson  `related`: the other places it points at
  * @typedef {{name: string, id: string, span: SpanJson|null, initial: boolean, target: boolean}} GraphState
  * @typedef {{id: string, leaf: boolean, common: boolean, implicit: boolean, leaf_index: number|null,
  *            target: string|null, target_node: string|null}} DecisionNodeJson
