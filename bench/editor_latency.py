@@ -15,17 +15,16 @@ from __future__ import annotations
 
 import argparse
 import os
-import socket
 import statistics
-import subprocess
 import sys
 import tempfile
 import time
-import urllib.request
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
+from bench.ide_server import IdeServer  # noqa: E402
+
 CHROMIUM_ARGS = ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
                  "--disable-component-update", "--no-first-run", "--disable-sync"]
 
@@ -104,31 +103,12 @@ def server_share(root: Path, runs: int = 15) -> list[float]:
     return times
 
 
-def free_port() -> int:
-    with socket.socket() as probe:
-        probe.bind(("127.0.0.1", 0))
-        return probe.getsockname()[1]
-
-
 def browser_latency(root: Path, keys: int, bursts: int) -> dict:
     from playwright.sync_api import sync_playwright
 
-    port = free_port()
-    url = f"http://127.0.0.1:{port}/"
-    log = open(root.parent / "server.log", "w")
-    server = subprocess.Popen([sys.executable, "-m", "editor.server.edit_command", str(root), "--port",
-                               str(port), "--no-browser"], cwd=REPO, stdout=log, stderr=subprocess.STDOUT,
-                              env={**os.environ, "PYTHONPATH": str(REPO)})
+    server = IdeServer(root, root.parent / "server.log")
+    url = server.url
     try:
-        deadline = time.monotonic() + 20
-        while True:
-            try:
-                urllib.request.urlopen(url + "api/project", timeout=1).read()
-                break
-            except OSError:
-                if server.poll() is not None or time.monotonic() > deadline:
-                    raise RuntimeError("xabsl edit did not start")
-                time.sleep(0.1)
         with sync_playwright() as playwright:
             browser = playwright.chromium.launch(executable_path="/usr/bin/chromium", args=CHROMIUM_ARGS)
             page = browser.new_page(viewport={"width": 1400, "height": 900})
@@ -183,9 +163,7 @@ def browser_latency(root: Path, keys: int, bursts: int) -> dict:
             nodes = page.locator("#option-graph g.node").count()
             browser.close()
     finally:
-        server.terminate()
-        server.wait(timeout=10)
-        log.close()
+        server.stop()
     stages: dict[str, list[float]] = {}
     for r in isolated:
         for name, at in r[2].items():

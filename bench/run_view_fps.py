@@ -15,25 +15,17 @@ from __future__ import annotations
 
 import argparse
 import os
-import shutil
-import socket
-import subprocess
 import sys
 import tempfile
 import time
-import urllib.request
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
-EXAMPLE = REPO / "examples" / "behaviors" / "soccer"
+sys.path.insert(0, str(REPO))
+from bench.ide_server import IdeServer, copy_example  # noqa: E402
+
 CHROMIUM_ARGS = ["--headless=new", "--no-sandbox", "--disable-background-networking",
                  "--disable-component-update", "--no-first-run", "--disable-sync"]
-
-
-def free_port() -> int:
-    with socket.socket() as probe:
-        probe.bind(("127.0.0.1", 0))
-        return probe.getsockname()[1]
 
 
 def measure(page, seconds: float) -> dict:
@@ -61,24 +53,10 @@ def main() -> int:
     from playwright.sync_api import sync_playwright
 
     with tempfile.TemporaryDirectory() as tmp:
-        root = Path(tmp) / "soccer"
-        shutil.copytree(EXAMPLE, root, ignore=shutil.ignore_patterns("expected", "build"))
-        port = free_port()
-        url = f"http://127.0.0.1:{port}/"
-        env = {**os.environ, "PYTHONPATH": str(REPO)}
-        server = subprocess.Popen([sys.executable, "-m", "editor.server.edit_command", str(root), "--port",
-                                   str(port), "--no-browser"], cwd=REPO, env=env,
-                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        root = copy_example(Path(tmp) / "soccer")
+        server = IdeServer(root, Path(tmp) / "server.log", start_timeout=30)
+        url = server.url
         try:
-            deadline = time.monotonic() + 30
-            while True:
-                try:
-                    urllib.request.urlopen(url + "api/project", timeout=1).read()
-                    break
-                except OSError:
-                    if time.monotonic() > deadline:
-                        raise SystemExit("xabsl edit did not start")
-                    time.sleep(0.1)
             with sync_playwright() as playwright:
                 browser = playwright.chromium.launch(executable_path="/usr/bin/chromium", args=CHROMIUM_ARGS)
                 page = browser.new_page(viewport={"width": 1600, "height": 1000})
@@ -120,8 +98,7 @@ def main() -> int:
                 print(f"{'log 1x':>6} {m['fps']:7.1f} {m['gap_ms']:6.0f}ms {m['kBps']:8.1f} {m['sim_x']:7.1f}")
                 browser.close()
         finally:
-            server.terminate()
-            server.wait(timeout=10)
+            server.stop()
     return 0
 
 

@@ -9,28 +9,17 @@ graph and inline in the editor, with coverage on. The images are written atomica
 from __future__ import annotations
 
 import argparse
-import shutil
-import socket
-import subprocess
 import sys
 import tempfile
-import time
-import urllib.request
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
+from bench.ide_server import IdeServer, copy_example  # noqa: E402
 from xabsl.atomic import write_atomic  # noqa: E402
 
-EXAMPLE = REPO / "examples" / "behaviors" / "soccer"
 CHROMIUM = "/usr/bin/chromium"
 ARGS = ["--headless=new", "--no-sandbox", "--disable-background-networking", "--no-first-run", "--disable-sync"]
-
-
-def free_port() -> int:
-    with socket.socket() as probe:
-        probe.bind(("127.0.0.1", 0))
-        return probe.getsockname()[1]
 
 
 def robot_point(page, robot: int) -> tuple[float, float]:
@@ -45,20 +34,11 @@ def main() -> int:
     from playwright.sync_api import sync_playwright
 
     with tempfile.TemporaryDirectory() as tmp:
-        root = Path(tmp) / "soccer"
-        shutil.copytree(EXAMPLE, root, ignore=shutil.ignore_patterns("expected", "build"))
-        port = free_port()
-        url = f"http://127.0.0.1:{port}/"
-        server = subprocess.Popen([sys.executable, "-m", "editor.server.edit_command", str(root), "--port", str(port),
-                                   "--no-browser"], cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                                  env={"PYTHONPATH": str(REPO), "PATH": "/usr/bin:/bin"})
+        root = copy_example(Path(tmp) / "soccer")
+        # a plain environment, so nothing of the caller's shell changes the pictures
+        server = IdeServer(root, Path(tmp) / "server.log", start_timeout=30, environment={"PATH": "/usr/bin:/bin"})
+        url = server.url
         try:
-            for _ in range(300):
-                try:
-                    urllib.request.urlopen(url + "api/project", timeout=1).read()
-                    break
-                except OSError:
-                    time.sleep(0.1)
             with sync_playwright() as playwright:
                 browser = playwright.chromium.launch(executable_path=CHROMIUM, args=ARGS)
                 page = browser.new_page(viewport={"width": 1600, "height": 1000})
@@ -103,8 +83,7 @@ def main() -> int:
                 write_atomic(args.out / "run-view-why.png", page.screenshot())
                 browser.close()
         finally:
-            server.terminate()
-            server.wait(timeout=10)
+            server.stop()
     print("wrote run-view.png and run-view-why.png")
     return 0
 

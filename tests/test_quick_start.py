@@ -6,11 +6,12 @@ from __future__ import annotations
 import json
 import os
 import signal
-import socket
 import subprocess
 import time
 import urllib.request
 from pathlib import Path
+
+from bench.ide_server import free_port
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -33,12 +34,6 @@ def test_scripts_share_the_setup():
         text = (REPO / script).read_text()
         assert "bash scripts/setup" in text or "bash scripts/test" in text, script
     assert "scripts/ide" in (REPO / "README.md").read_text()
-
-
-def free_port() -> int:
-    with socket.socket() as probe:
-        probe.bind(("127.0.0.1", 0))
-        return probe.getsockname()[1]
 
 
 def test_ide_script_serves_the_bundled_example():

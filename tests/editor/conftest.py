@@ -5,71 +5,19 @@ are marked `browser` and fail when it or the front-end bundle is missing (script
 """
 from __future__ import annotations
 
-import os
-import shutil
-import socket
-import subprocess
-import sys
-import time
-import urllib.request
 from pathlib import Path
 
 import pytest
 
+from bench.ide_server import IdeServer, copy_example
+
 REPO = Path(__file__).resolve().parents[2]
-EXAMPLE = REPO / "examples" / "behaviors" / "soccer"
 BUNDLE = REPO / "editor" / "static" / "vendor" / "codemirror.js"
-
-
-def free_port() -> int:
-    with socket.socket() as probe:
-        probe.bind(("127.0.0.1", 0))
-        return probe.getsockname()[1]
-
-
-class IdeServer:
-    """`xabsl edit DIR` as a child process on a loopback port (a free one unless given)."""
-
-    def __init__(self, root: Path, log: Path, port: int | None = None):
-        self.root = root
-        self.log_path = log
-        self._log = open(log, "w")
-        self.port = port or free_port()
-        self.url = f"http://127.0.0.1:{self.port}/"
-        env = {**os.environ, "PYTHONPATH": str(REPO) + os.pathsep + os.environ.get("PYTHONPATH", "")}
-        self.process = subprocess.Popen(
-            [sys.executable, "-m", "editor.server.edit_command", str(root), "--port", str(self.port),
-             "--no-browser"], cwd=REPO, env=env, stdout=self._log, stderr=subprocess.STDOUT)
-        deadline = time.monotonic() + 20
-        while True:
-            try:
-                urllib.request.urlopen(self.url + "api/project", timeout=1).read()
-                return
-            except OSError:
-                if self.process.poll() is not None or time.monotonic() > deadline:
-                    self.stop()
-                    raise RuntimeError(f"xabsl edit did not start: {self.log_path.read_text()}")
-                time.sleep(0.1)
-
-    def stop(self) -> None:
-        if self.process.poll() is None:
-            self.process.terminate()
-            try:
-                self.process.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                self.process.kill()
-                self.process.wait()
-        self._log.close()
-
-
-def copy_behavior(target: Path) -> Path:
-    shutil.copytree(EXAMPLE, target, ignore=shutil.ignore_patterns("expected", "build"))
-    return target
 
 
 @pytest.fixture
 def behavior_copy(tmp_path) -> Path:
-    return copy_behavior(tmp_path / "behavior")
+    return copy_example(tmp_path / "behavior")
 
 
 @pytest.fixture

@@ -6,23 +6,18 @@ from __future__ import annotations
 
 import json
 import os
-import shutil
 
 import pytest
 from starlette.testclient import TestClient
 
+from bench.ide_server import copy_example
 from editor.server.app import create_app
 from editor.server.project import Project
 from xabsl.scenarios import run_scenario
 from xabsl.sim.coverage import SCHEMA
 
-from test_run_server import EXAMPLE, Run
+from test_run_server import Run
 from test_run_view import open_run_view
-
-
-def copy_behavior(target):
-    shutil.copytree(EXAMPLE, target, ignore=shutil.ignore_patterns("expected", "build"))
-    return target
 
 
 def write_coverage(root, name: str = "coverage.json") -> dict:
@@ -35,7 +30,7 @@ def write_coverage(root, name: str = "coverage.json") -> dict:
 
 @pytest.fixture(scope="module")
 def project(tmp_path_factory):
-    root = copy_behavior(tmp_path_factory.mktemp("coverage") / "soccer")
+    root = copy_example(tmp_path_factory.mktemp("coverage") / "soccer")
     document = write_coverage(root)
     (root / "runs").mkdir()
     return root, document

@@ -3,25 +3,20 @@ frames, the timeline, interventions, and hostile messages (an error reply, never
 from __future__ import annotations
 
 import json
-import shutil
 import time
 from pathlib import Path
 
 import pytest
 from starlette.testclient import TestClient
 
+from bench.ide_server import copy_example
 from editor.server.app import create_app
 from editor.server.project import Project
 from editor.server.run_payloads import MAX_RUN_MESSAGE_BYTES
 
-EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "behaviors" / "soccer"
-
-
 @pytest.fixture
 def behavior(tmp_path) -> Path:
-    root = tmp_path / "soccer"
-    shutil.copytree(EXAMPLE, root, ignore=shutil.ignore_patterns("expected", "build"))
-    return root
+    return copy_example(tmp_path / "soccer")
 
 
 @pytest.fixture

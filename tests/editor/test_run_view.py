@@ -445,18 +445,12 @@ def test_the_agents_of_both_teams_and_the_opponent_are_chosen_for_a_new_run(ide_
     page.wait_for_function("() => window.xabslRun.table.teams[1].controller === 'stand'")
 
 
-def _select_robot(page, robot: int) -> None:
-    rx, ry = robot_xy(page, robot)
-    page.mouse.click(*field_point(page, rx, ry))
-    page.wait_for_function(f"() => window.xabslRun.robot === {robot}")
-
-
 def test_a_chosen_option_runs_as_the_root_with_its_parameters_and_the_override_is_removable(ide_page):
     page = ide_page
     open_run_view(page)
     page.click("[data-testid=sim-gc-playing]")
     page.click("[data-testid=sim-step]")
-    _select_robot(page, 1)
+    select_robot(page, 1)
     tree = page.locator("[data-testid=activation-tree] .tree-node")
     tree.first.wait_for()
     assert tree.first.get_attribute("data-name") == "play_soccer"
@@ -501,7 +495,7 @@ def test_the_activation_tree_shows_the_time_each_option_took(ide_page):
     page = ide_page
     open_run_view(page)
     page.click("[data-testid=sim-gc-playing]")
-    _select_robot(page, 1)
+    select_robot(page, 1)
     page.click("[data-testid=sim-step]")
     page.wait_for_function("() => (window.xabslRun.frame.detail['1']?.tree_us ?? []).length > 0")
     nodes = page.locator("[data-testid=activation-tree] .tree-node")
