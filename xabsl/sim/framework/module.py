@@ -14,11 +14,13 @@ class Solution:
     """One implementation of a module. ``run(robots)`` updates the rows of those robots.
 
     A solution keeps whatever internal state it needs in arrays with a row per robot, returns it
-    from ``state()`` and takes it back in ``set_state()`` (snapshots). ``reset(robots)`` is called
+    from ``state()`` and takes it back in ``set_state()`` (snapshots); a solution whose state is
+    just such arrays names them in ``state_arrays`` and needs neither. ``reset(robots)`` is called
     for robots that switch to this solution while the game runs."""
 
     name: ClassVar[str] = ""
     description: ClassVar[str] = ""
+    state_arrays: ClassVar[tuple[str, ...]] = ()   # attributes whose copies are the state
 
     def __init__(self, sim: Any) -> None:
         self.sim = sim
@@ -34,10 +36,14 @@ class Solution:
         pass
 
     def state(self) -> Any:
-        return None
+        if not self.state_arrays:
+            return None
+        return {name: getattr(self, name).copy() for name in self.state_arrays}
 
     def set_state(self, state: Any) -> None:
-        pass
+        # In place: compiled kernels were bound to these very arrays in bind().
+        for name in self.state_arrays:
+            getattr(self, name)[...] = state[name]
 
 
 class Module:

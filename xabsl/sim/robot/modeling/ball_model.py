@@ -42,6 +42,7 @@ class KalmanBallModel(BallModelSolution):
     name = "kalman"
     description = ("one constant-velocity Kalman filter per robot with the rolling deceleration, "
                    "in robot coordinates; re-initialised on a percept it cannot explain")
+    state_arrays = ("mean", "cov")
 
     def __init__(self, sim) -> None:
         super().__init__(sim)
@@ -52,13 +53,6 @@ class KalmanBallModel(BallModelSolution):
     def reset(self, robots: np.ndarray) -> None:
         self.mean[robots] = 0.0
         self.cov[robots] = np.diag([1e6, 1e6, 1e6, 1e6])
-
-    def state(self):
-        return {"mean": self.mean.copy(), "cov": self.cov.copy()}
-
-    def set_state(self, state) -> None:
-        self.mean[...] = state["mean"]
-        self.cov[...] = state["cov"]
 
     def bind(self) -> None:
         sim = self.sim

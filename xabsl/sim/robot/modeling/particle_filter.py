@@ -94,6 +94,7 @@ class ParticleBallModel(BallModelSolution):
     name = "particle"
     description = ("a plain particle filter: 30 point particles (x, y, vx, vy) per robot, sensor "
                    "resetting at percepts, low-variance resampling, no motion modes")
+    state_arrays = ("states", "weights")
 
     position_noise = 5.0        # mm per frame, random walk of every particle
     velocity_noise = 40.0       # mm/s per frame: random accelerations (kicks, bounces)
@@ -109,13 +110,6 @@ class ParticleBallModel(BallModelSolution):
     def reset(self, robots: np.ndarray) -> None:
         self.states[robots] = 0.0
         self.weights[robots] = 0.0
-
-    def state(self):
-        return {"states": self.states.copy(), "weights": self.weights.copy()}
-
-    def set_state(self, state) -> None:
-        self.states[...] = state["states"]
-        self.weights[...] = state["weights"]
 
     def run(self, robots: np.ndarray) -> None:
         sim = self.sim

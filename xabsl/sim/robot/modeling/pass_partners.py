@@ -31,6 +31,7 @@ class MessagePassPartners(Solution):
     name = "messages"
     description = ("the receiver: the nearest field player, kept while nearly as near, not the last sender; the "
                    "sender: a mate with the ball that names this robot as its receiver")
+    state_arrays = ("receiver", "last_sender")
 
     keep_margin = 300.0           # mm: the receiver is kept while at most this much farther than the nearest
     has_ball_distance = 300.0     # mm between a mate and its reported ball
@@ -44,13 +45,6 @@ class MessagePassPartners(Solution):
     def reset(self, robots: np.ndarray) -> None:
         self.receiver[robots] = -1
         self.last_sender[robots] = -1
-
-    def state(self):
-        return {"receiver": self.receiver.copy(), "last_sender": self.last_sender.copy()}
-
-    def set_state(self, state) -> None:
-        self.receiver[...] = state["receiver"]
-        self.last_sender[...] = state["last_sender"]
 
     def run(self, robots: np.ndarray) -> None:
         sim = self.sim

@@ -70,6 +70,7 @@ class RbpfBallModel(BallModelSolution):
     name = "rbpf"
     description = ("the seed's Rao-Blackwellised particle filter: up to 30 particles per robot, each a "
                    "motion mode (none, grabbed, kicked, stopped, manipulated) with a Kalman filter")
+    state_arrays = ("mode", "mean", "cov", "weight", "p_lost", "last_z", "last_z_ms")
 
     def __init__(self, sim, params: RbpfParameters | None = None) -> None:
         super().__init__(sim)
@@ -87,14 +88,6 @@ class RbpfBallModel(BallModelSolution):
         for empty in (self.mode, self.mean, self.cov, self.weight, self.p_lost, self.last_z):
             empty[robots] = 0
         self.last_z_ms[robots] = -10 ** 9
-
-    def state(self):
-        return {k: getattr(self, k).copy() for k in ("mode", "mean", "cov", "weight", "p_lost", "last_z",
-                                                      "last_z_ms")}
-
-    def set_state(self, state) -> None:
-        for k, v in state.items():
-            getattr(self, k)[...] = v
 
     def bind(self) -> None:
         sim = self.sim

@@ -24,6 +24,8 @@ SPECIAL = {MOTION[k] for k in ("kick_k", "head_kick_left", "head_kick_right", "c
 class AiboMotion(Solution):
     name = "aibo"
     description = "the ERS-7 walk limits and accelerations, special actions with durations, head joints"
+    state_arrays = ("target", "speed", "action", "action_start", "action_end", "contact_done", "contact_at",
+                    "last_request", "head", "head_speed")
 
     def __init__(self, sim) -> None:
         super().__init__(sim)
@@ -53,15 +55,6 @@ class AiboMotion(Solution):
             timing = (spec.duration_ms, spec.contact_ms) if spec else p.special_actions.get(name)
             if MOTION[name] in SPECIAL and timing:
                 self.actions[code] = (1.0, *timing)
-
-    def state(self):
-        return {k: getattr(self, k).copy() for k in ("target", "speed", "action", "action_start", "action_end",
-                                                      "contact_done", "contact_at", "last_request", "head",
-                                                      "head_speed")}
-
-    def set_state(self, s) -> None:
-        for k, v in s.items():
-            getattr(self, k)[...] = v
 
     def reset(self, robots: np.ndarray) -> None:
         self.target[robots] = 0.0
