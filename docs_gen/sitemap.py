@@ -141,14 +141,12 @@ class SiteMap:
     # -- queries --------------------------------------------------------------------------------
 
     def location(self, obj: object) -> Location | None:
-        """Where an object is documented, or None (a call's option header: where its option is)."""
-        if isinstance(obj, M.OptionHeader):
-            obj = self.model.options.get(obj.name)
+        """Where an object is documented, or None."""
         return self._locations.get(id(obj))
 
     def url(self, obj: object) -> str | None:
         """Root-relative URL of an object, or None if it has no place in the site."""
-        loc = self.location(obj)
+        loc = self._locations.get(id(obj))
         return loc.url if loc else None
 
     def href(self, obj: object, from_page: str) -> str | None:

@@ -23,7 +23,7 @@ from ..diagnostics import Diagnostic, sorted_diagnostics
 from ..source import SourceFile, Span
 from . import model as M
 from .checks import check_graph, check_option
-from .project import ParseCache, load_project, read_disk
+from .project import ParseCache, load_project, normalise, read_disk
 from .semantics import IncrementalAnalysis, Reference
 
 Reader = Callable[[Path], "tuple[str, str] | None"]
@@ -100,8 +100,6 @@ def compile(root: Path, read: Reader = read_disk, memo: PipelineMemo | None = No
 
 def compile_project(root: Path, overlays: dict[Path, str] | None = None) -> CompileResult:
     """`compile` of the files on disk, with `overlays` (path -> text) instead of some of them."""
-    from .project import normalise
-
     texts = {normalise(p): t for p, t in (overlays or {}).items()}
 
     def read(path: Path):

@@ -1,8 +1,8 @@
 """The XABSL language server (pygls): LSP requests answered from the analysis service.
 
 Every answer comes from the snapshot `Workspace.analyze()` gives for the document's compilation
-(projects.py) and the queries of `xabsl.lang` over it, the same ones the IDE uses; this module only converts positions and
-values to the protocol. Diagnostics are published for every file of a compilation after each
+(projects.py) and the queries of `xabsl.lang` over it, the same ones the IDE uses; this module
+only converts positions and values to the protocol. Diagnostics are published for every file of a compilation after each
 change (debounced while typing). How malformed requests and failing handlers are answered is
 protocol.py's business.
 """
