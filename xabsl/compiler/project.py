@@ -16,6 +16,7 @@ from .. import diagnostics as D
 from ..diagnostics import Diagnostic
 from ..parser import ast as A
 from ..parser import parse
+from ..parser.incremental import reparse_state
 from ..source import SourceFile, decode
 
 SOURCE_SUFFIXES = (".xabsl", ".yabsl")
@@ -31,9 +32,11 @@ class ParsedFile:
 
 @dataclass
 class ParseCache:
-    """Parsed files keyed by path, re-parsed only when their text changes."""
+    """Parsed files keyed by path, re-parsed only when their text changes (and then, after an edit
+    inside one state of a file without errors, only that state: `reparse_state`)."""
     _entries: dict[Path, ParsedFile] = field(default_factory=dict)
     parse_count: int = 0   # how many parses were actually run (observable by tests)
+    state_reparse_count: int = 0   # how many of them parsed one edited state only
     resolved: dict[tuple[Path, str], Path] = field(default_factory=dict)   # include -> normalised path
 
     def get(self, path: Path, text: str, encoding: str = "utf-8") -> ParsedFile:
@@ -41,7 +44,16 @@ class ParseCache:
         if entry is not None and entry.source.text == text:
             return entry
         source = SourceFile(path, text, encoding)
-        tree, diags = parse(source)
+        # An edit inside one state of a file without errors (typing in the editor): only that
+        # state is parsed again.
+        tree = None
+        if entry is not None and not entry.diagnostics and entry.source.encoding == encoding:
+            tree = reparse_state(entry.source, entry.ast, source)
+        if tree is not None:
+            diags = []
+            self.state_reparse_count += 1
+        else:
+            tree, diags = parse(source)
         self.parse_count += 1
         entry = ParsedFile(path, source, tree, diags)
         self._entries[path] = entry

@@ -65,23 +65,25 @@ _IDENT_PREFIX = re.compile(r"[A-Za-z_][A-Za-z0-9_.]*")
 _COMMENT_KIND = {"/***": "INITIAL_COMMENT", "/**": "DOC_COMMENT", "/*": None}
 
 
-def tokenize(source: SourceFile, diags: list[Diagnostic],
-             comments: list[Span] | None = None) -> list[SpanToken]:
+def tokenize(source: SourceFile, diags: list[Diagnostic], comments: list[Span] | None = None, *,
+             start: int = 0, stop: int | None = None) -> list[SpanToken]:
     """Split a file into Lark tokens (terminal names as in the spec's Appendix B).
 
     Plain comments (`//` and `/* */`) are not tokens; with a `comments` list, their spans are
-    appended to it in source order (the formatter keeps them)."""
+    appended to it in source order (the formatter keeps them). `start` and `stop` lex only that
+    part of the text, as if nothing came after `stop` (spans stay those of the whole file)."""
     text = source.text
     path = source.path
-    n = len(text)
+    n = len(text) if stop is None else stop
     tokens: list[SpanToken] = []
     append = tokens.append
     match = _TOKEN.match
     new = str.__new__
     new_span = tuple.__new__  # Span(...) without the named tuple's Python-level __new__
-    pos = 0
-    line, line_start = 1, 0          # the line of `pos` and the offset where it starts
-    last_bracket = text.rfind("]")
+    pos = start
+    line, col = source.location(start) if start else (1, 1)
+    line_start = start - col + 1     # `line` is the line of `pos`, starting at `line_start`
+    last_bracket = text.rfind("]", 0, n)
 
     def emit_lines(kind: str, value: str, start: int, end: int) -> None:
         """A token that may span lines (comments, strings, ranges)."""
@@ -104,10 +106,10 @@ def tokenize(source: SourceFile, diags: list[Diagnostic],
         diags.append(D.error(code, message, source.span(start, end), *hints))
 
     while pos < n:
-        m = match(text, pos)
+        m = match(text, pos, n)
         if m is None:
             end = pos + 1
-            while end < n and match(text, end) is None:
+            while end < n and match(text, end, n) is None:
                 end += 1
             _illegal(text, pos, end, report)
             count = text.count("\n", pos, end)
@@ -148,7 +150,7 @@ def tokenize(source: SourceFile, diags: list[Diagnostic],
             emit_lines("STRING", text[pos + 1:end - 1], pos, end)
         elif kind == "comment":
             opener = m.group()
-            close = text.find("*/", end)
+            close = text.find("*/", end, n)
             if close < 0:
                 report(D.COMMENT_OPEN, "comment is never closed", pos, end, "close it with `*/`")
                 break
@@ -165,7 +167,7 @@ def tokenize(source: SourceFile, diags: list[Diagnostic],
                     line_start = text.rfind("\n", pos, end) + 1
         elif kind == "range":
             if last_bracket > pos:
-                end = text.find("]", pos + 1) + 1
+                end = text.find("]", pos + 1, n) + 1
                 emit_lines("RANGE", text[pos + 1:end - 1], pos, end)
             else:
                 emit_lines("LBRACK", "[", pos, end)
