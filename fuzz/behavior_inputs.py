@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Callable
 
 from xabsl.parser.lexer import KEYWORDS
+from xabsl.source import decode
 
 REPO = Path(__file__).resolve().parents[1]
 SEED_BEHAVIORS = {
@@ -75,6 +76,10 @@ class SeedBehaviors:
                 target.parent.mkdir(parents=True, exist_ok=True)
                 shutil.copyfile(path, target)
         self._changed: str | None = None
+
+    def original_text(self, path: Path) -> str:
+        """The seed's text of a file of the scratch copy."""
+        return decode(self.originals[path.relative_to(self.scratch).as_posix()])[0]
 
     def agents_file(self, key: str) -> Path:
         return self.scratch / key.split("/", 1)[0] / "agents.xabsl"

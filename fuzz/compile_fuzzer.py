@@ -7,8 +7,9 @@ analysis through the Workspace, as `xabsl check` does, with every diagnostic ren
 JSON; the graphs the editor and the documentation draw, from whatever the parser recovered;
 then, when there is no error, the intermediate code, the symbol table, the JSON model and the
 keyword list, and the intermediate code loaded into the C++ engine against that symbol table.
-A finding is any exception, a diagnostic that does not render, or compiled output that the
-engine refuses. With `--seeds DIR` it writes the seed inputs into DIR and exits.
+A finding is any exception, a diagnostic that does not render, compiled output that the engine
+refuses, or a re-parse of one edited state (the input read as an edit of the seed file) that
+differs from the whole parse. With `--seeds DIR` it writes the seed inputs into DIR and exits.
 """
 from __future__ import annotations
 
@@ -32,6 +33,9 @@ from xabsl.compiler.backends.model_json import emit_model_json  # noqa: E402
 from xabsl.compiler.backends.symtab import emit_symtab  # noqa: E402
 from xabsl.compiler.project import ParseCache  # noqa: E402
 from xabsl.compiler.workspace import Workspace  # noqa: E402
+from xabsl.parser.incremental import reparse_state  # noqa: E402
+from xabsl.parser.parse import parse  # noqa: E402
+from xabsl.source import SourceFile  # noqa: E402
 from behavior_inputs import Mutator, SeedBehaviors, seed_inputs  # noqa: E402
 from xabsl.runtime.engine import Engine  # noqa: E402  (C++: libFuzzer's own target covers it)
 
@@ -43,6 +47,10 @@ class CompiledOutputRefused(Exception):
     """The engine does not load intermediate code the compiler emitted without errors."""
 
 
+class StateReparseDiffers(Exception):
+    """Re-parsing one edited state gave another tree than parsing the whole file."""
+
+
 class Target:
     """One execution per input. Each seed behavior keeps one Workspace from input to input, as the
     editor keeps one while its user types, so an input is analysed incrementally against the
@@ -52,6 +60,7 @@ class Target:
         self.behaviors = SeedBehaviors(scratch)
         self.cache = ParseCache()
         self.workspaces: dict[Path, Workspace] = {}
+        self.original_trees: dict[Path, tuple[SourceFile, object] | None] = {}
 
     def __call__(self, data: bytes) -> None:
         self.run(data)
@@ -69,6 +78,7 @@ class Target:
         for diagnostic in result.diagnostics:
             D.render_text(diagnostic, result.sources.get, relative_to=agents.parent)
         json.loads(D.render_json(result.diagnostics))
+        self.check_state_reparse(changed, result.sources.get(changed))
         model = result.model
         self.draw(model, changed)
         if result.has_errors:
@@ -85,6 +95,19 @@ class Target:
         if not loaded.ok:
             raise CompiledOutputRefused(loaded.text())
         return "loaded"
+
+    def check_state_reparse(self, path: Path, source: SourceFile | None) -> None:
+        """The input as an edit of the seed file: when only one state of it changed, re-parsing
+        that state must give the tree the analysis parsed whole (or re-parsed) from the input."""
+        if path not in self.original_trees:
+            original = SourceFile(path, self.behaviors.original_text(path))
+            tree, diagnostics = parse(original)
+            self.original_trees[path] = None if diagnostics else (original, tree)
+        if source is None or self.original_trees[path] is None:
+            return
+        reparsed = reparse_state(*self.original_trees[path], source)
+        if reparsed is not None and reparsed != self.cache.get(path, source.text, source.encoding).ast:
+            raise StateReparseDiffers(str(path))
 
     @staticmethod
     def draw(model, changed: Path) -> None:
@@ -128,6 +151,9 @@ def main(argv: list[str]) -> None:
     # atheris.Mutate is looked up per call: Setup() rebinds it to the fuzzing core's.
     mutator = Mutator(target.behaviors.originals, lambda data, max_size: atheris.Mutate(data, max_size))
     instrument_xabsl()
+    # The modules, the seed behaviors and their parses live as long as the campaign: keep them out
+    # of the collector's passes, which every execution's garbage would otherwise make walk them all.
+    gc.freeze()
     atheris.Setup(argv, target, custom_mutator=mutator)
     atheris.Fuzz()
 

@@ -79,6 +79,28 @@ def test_a_compiler_exception_is_a_finding(target, monkeypatch):
         target(B.seed_inputs()[0])
 
 
+def test_an_input_that_edits_one_state_checks_the_state_reparse_against_the_whole_parse(target, monkeypatch):
+    import compile_fuzzer
+    from xabsl.parser import incremental
+
+    key = "tiny_soccer/Options/kick_ball.xabsl"
+    body = B.seed_files()[key]
+    assert b"state_time > 400" in body
+    edited = B.join(key, body.replace(b"state_time > 400", b"state_time > 4000"))
+    checked = []
+    monkeypatch.setattr(compile_fuzzer, "reparse_state",
+                        lambda *args: checked.append(incremental.reparse_state(*args)) or checked[-1])
+    assert target.run(edited) == "loaded"
+    assert checked and checked[-1] is not None  # the short way was taken, and agreed
+
+    def wrong(old, tree, new):  # the tree of the seed file, not of the edit
+        return tree
+
+    monkeypatch.setattr(compile_fuzzer, "reparse_state", wrong)
+    with pytest.raises(compile_fuzzer.StateReparseDiffers):
+        target.run(edited)
+
+
 def test_smoke_run_of_the_fuzzer(tmp_path):
     corpus, findings = tmp_path / "corpus", tmp_path / "findings"
     findings.mkdir()

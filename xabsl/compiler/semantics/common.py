@@ -1,6 +1,7 @@
 """What the semantic passes share: how they name types, point at places and suggest names."""
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 from ... import diagnostics as D
@@ -20,9 +21,17 @@ def type_word(t: M.ValueType | None) -> str:
 
 
 def did_you_mean(name: str, candidates) -> str:
+    """A hint naming up to three candidates close to `name`, or ""."""
+    return _suggestion(name, tuple(sorted(set(candidates))))
+
+
+@functools.lru_cache(maxsize=1024)
+def _suggestion(name: str, pool: tuple[str, ...]) -> str:
+    # Remembered because a broken declaration makes the same unknown names come back on every
+    # re-analysis (each keystroke in the editor), and difflib compares against the whole pool.
     import difflib  # only on errors
 
-    matches = difflib.get_close_matches(name, sorted(set(candidates)), n=3, cutoff=0.6)
+    matches = difflib.get_close_matches(name, pool, n=3, cutoff=0.6)
     if not matches:
         return ""
     return "did you mean " + " or ".join(f"`{m}`" for m in matches) + "?"
