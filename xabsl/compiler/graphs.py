@@ -22,6 +22,7 @@ the layout changes little. A rank hint puts the initial state on top.
 """
 from __future__ import annotations
 
+import functools
 import re
 import textwrap
 from dataclasses import dataclass
@@ -84,6 +85,13 @@ class Links:
 NO_LINKS = Links()
 
 LABEL_WIDTH = 32
+
+
+@functools.lru_cache(maxsize=4096)
+def _wrapped(label: str) -> str:
+    """An edge label broken into lines of LABEL_WIDTH (remembered: the editor draws the same
+    labels again after every keystroke, and textwrap is slow)."""
+    return textwrap.fill(label, LABEL_WIDTH, break_long_words=False)
 """Edge labels are wrapped at this many characters."""
 
 
@@ -338,7 +346,7 @@ def option_graph(model: M.Model, option_name: str, *, links: Links = NO_LINKS,
     def label_of(labels: list[str]) -> str | None:
         if not edge_labels or not labels:
             return None
-        return "\nor ".join(textwrap.fill(label, LABEL_WIDTH, break_long_words=False) for label in labels)
+        return "\nor ".join(_wrapped(label) for label in labels)
 
     def edge(src: str, dst: str, edge_id: str, **attrs: str | None) -> GraphElement:
         return GraphElement(edge_id, f"{dot_quote(src)} -> {dot_quote(dst)}", dict(id=edge_id, **attrs))

@@ -13,6 +13,7 @@ the whole file.
 from __future__ import annotations
 
 import dataclasses
+import enum
 from bisect import bisect_right
 
 from ..source import SourceFile, Span
@@ -98,15 +99,18 @@ class _Mover:
     def __call__(self, node):
         kind = type(node)
         if kind is Span:
-            if node.line > self.edited_line:
-                d, ld = self.delta, self.line_delta
-                return _new_span(Span, (node.file, node.start + d, node.end + d, node.line + ld, node.col,
-                                        node.end_line + ld, node.end_col))
-            return self.new.span(node.start + self.delta, node.end + self.delta)
+            return self.span(node)
         if kind is tuple:
             return tuple([self(item) for item in node])
         copy = _COPIERS.get(kind)
         return node if copy is None else copy(node, self)
+
+    def span(self, span: Span) -> Span:
+        if span.line > self.edited_line:
+            d, lines = self.delta, self.line_delta
+            return _new_span(Span, (span.file, span.start + d, span.end + d, span.line + lines, span.col,
+                                    span.end_line + lines, span.end_col))
+        return self.new.span(span.start + self.delta, span.end + self.delta)
 
     def end(self, span: Span) -> Span:
         """A span that contains the edit: only its end moves."""
@@ -114,16 +118,35 @@ class _Mover:
 
 
 _new_span = tuple.__new__  # a Span without the named tuple's Python-level __new__
+_KEPT = {"str", "str | None", "bool", "int", "float", "object"}  # field types copied as they are
 
 
 def _copier(cls):
-    """`copy(node, move)`: a new `cls` node of the moved fields (generated: a generic loop over
-    the fields is most of the time an edit near the top of a large file takes)."""
-    fields = [f.name for f in dataclasses.fields(cls)]
-    source = (f"def copy(node, move):\n    return cls(" +
-              ", ".join(f"move(node.{name})" for name in fields) + ")\n")
-    namespace = {"cls": cls}
-    exec(source, namespace)
+    """`copy(node, move)`: a new `cls` node of the moved fields. Generated from the field types,
+    so that spans are moved inline and texts are not visited: a generic walk over the fields is
+    most of the time an edit near the top of a large file takes."""
+    kept = _KEPT | {name for name, value in vars(A).items() if isinstance(value, type) and issubclass(value, enum.Enum)}
+    lines = ["def copy(node, move):"]
+    arguments = []
+    for number, f in enumerate(dataclasses.fields(cls)):
+        value = f"node.{f.name}"
+        if f.type in ("Span", "Span | None"):
+            lines.append(f"    s = {value}")
+            check = "s is None" if f.type == "Span | None" else "False"
+            lines.append(f"    if {check}: v{number} = None")
+            lines.append("    elif s.line > move.edited_line:")
+            lines.append("        d, n = move.delta, move.line_delta")
+            lines.append(f"        v{number} = new_span(Span, (s.file, s.start + d, s.end + d, s.line + n, s.col, "
+                         "s.end_line + n, s.end_col))")
+            lines.append(f"    else: v{number} = move.span(s)")
+            arguments.append(f"v{number}")
+        elif f.type in kept:
+            arguments.append(value)
+        else:
+            arguments.append(f"move({value})")
+    lines.append(f"    return cls({', '.join(arguments)})")
+    namespace = {"cls": cls, "Span": Span, "new_span": _new_span}
+    exec("\n".join(lines) + "\n", namespace)
     return namespace["copy"]
 
 
