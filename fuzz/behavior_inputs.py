@@ -39,10 +39,23 @@ def source_files(behavior: Path) -> list[Path]:
     return sorted(p for p in behavior.rglob("*" + SOURCE_SUFFIX) if p.is_file())
 
 
-def seed_files() -> dict[str, bytes]:
-    """Every source file of the seed behaviors by key."""
+def seed_behaviors(names: list[str] | None = None) -> dict[str, Path]:
+    """The seed behaviors by name: those named (all of them by default)."""
+    if names is None:
+        return dict(SEED_BEHAVIORS)
+    unknown = sorted(set(names) - set(SEED_BEHAVIORS))
+    if unknown:
+        raise ValueError(f"unknown seed behaviors {', '.join(unknown)}; there are {', '.join(SEED_BEHAVIORS)}")
+    if DEFAULT_KEY.split("/", 1)[0] not in names:
+        raise ValueError(f"the seed behaviors must include {DEFAULT_KEY.split('/', 1)[0]}: input without a known "
+                         f"key replaces {DEFAULT_KEY}")
+    return {name: SEED_BEHAVIORS[name] for name in names}
+
+
+def seed_files(names: list[str] | None = None) -> dict[str, bytes]:
+    """Every source file of the seed behaviors (those named) by key."""
     return {f"{name}/{path.relative_to(root).as_posix()}": path.read_bytes()
-            for name, root in SEED_BEHAVIORS.items() for path in source_files(root)}
+            for name, root in seed_behaviors(names).items() for path in source_files(root)}
 
 
 def split(data: bytes, known: dict[str, bytes]) -> tuple[str, bytes]:
@@ -58,19 +71,20 @@ def join(key: str, body: bytes) -> bytes:
     return key.encode("ascii") + b"\n" + body
 
 
-def seed_inputs() -> list[bytes]:
-    """The unmutated seeds: every file of every seed behavior."""
-    return [join(key, body) for key, body in seed_files().items()]
+def seed_inputs(names: list[str] | None = None) -> list[bytes]:
+    """The unmutated seeds: every file of every seed behavior (of those named)."""
+    return [join(key, body) for key, body in seed_files(names).items()]
 
 
 class SeedBehaviors:
     """Copies of the seed behaviors in a scratch directory; `apply` puts an input's bytes in place
-    (and the file of the previous input back), so the compiler reads them as `xabsl check` would."""
+    (and the file of the previous input back), so the compiler reads them as `xabsl check` would.
+    `names`: only these seed behaviors (an input for another one replaces the default file)."""
 
-    def __init__(self, scratch: Path) -> None:
+    def __init__(self, scratch: Path, names: list[str] | None = None) -> None:
         self.scratch = scratch
-        self.originals = seed_files()
-        for name, root in SEED_BEHAVIORS.items():
+        self.originals = seed_files(names)
+        for name, root in seed_behaviors(names).items():
             for path in source_files(root):
                 target = scratch / name / path.relative_to(root)
                 target.parent.mkdir(parents=True, exist_ok=True)

@@ -1,6 +1,7 @@
 """atheris target: `xabsl check`, `xabsl compile` and every back end on mutated behaviors.
 
-    .venv/bin/python fuzz/compile_fuzzer.py [libFuzzer options] CORPUS_DIR   (scripts/fuzz runs it)
+    .venv/bin/python fuzz/compile_fuzzer.py [--behaviors NAMES] [libFuzzer options] CORPUS_DIR
+                                                        (scripts/fuzz runs it)
 
 Each input replaces one source file of a seed behavior (see behavior_inputs.py). One execution:
 analysis through the Workspace, as `xabsl check` does, with every diagnostic rendered as text and
@@ -10,6 +11,9 @@ keyword list, and the intermediate code loaded into the C++ engine against that 
 A finding is any exception, a diagnostic that does not render, compiled output that the engine
 refuses, or a re-parse of one edited state (the input read as an edit of the seed file) that
 differs from the whole parse. With `--seeds DIR` it writes the seed inputs into DIR and exits.
+`--behaviors tiny_soccer` keeps to the fixture (comma-separated names of SEED_BEHAVIORS in
+behavior_inputs.py): a third of the time per execution of the whole seed set, whose options
+are many more.
 """
 from __future__ import annotations
 
@@ -56,8 +60,8 @@ class Target:
     editor keeps one while its user types, so an input is analysed incrementally against the
     previous one (only the options it touches are resolved again), through the same code path."""
 
-    def __init__(self, scratch: Path) -> None:
-        self.behaviors = SeedBehaviors(scratch)
+    def __init__(self, scratch: Path, names: list[str] | None = None) -> None:
+        self.behaviors = SeedBehaviors(scratch, names)
         self.cache = ParseCache()
         self.workspaces: dict[Path, Workspace] = {}
         self.original_trees: dict[Path, tuple[SourceFile, object] | None] = {}
@@ -133,21 +137,26 @@ def instrument_xabsl() -> None:
             atheris.instrument_func(obj)
 
 
-def write_seeds(directory: Path) -> None:
+def write_seeds(directory: Path, names: list[str] | None = None) -> None:
     """The seed corpus: every file of the seed behaviors, and the odd inputs of fuzz/seeds/."""
     directory.mkdir(parents=True, exist_ok=True)
-    for number, data in enumerate(seed_inputs()):
+    for number, data in enumerate(seed_inputs(names)):
         (directory / f"seed-{number:03d}").write_bytes(data)
     for odd in sorted(ODD_SEEDS.iterdir()):
         (directory / f"odd-{odd.name}").write_bytes(odd.read_bytes())
 
 
 def main(argv: list[str]) -> None:
+    names = None
+    if "--behaviors" in argv[:-1]:
+        at = argv.index("--behaviors")
+        names = argv[at + 1].split(",")
+        argv = argv[:at] + argv[at + 2:]
     if len(argv) == 3 and argv[1] == "--seeds":
-        write_seeds(Path(argv[2]))
+        write_seeds(Path(argv[2]), names)
         return
     scratch = tempfile.TemporaryDirectory(prefix="xabsl-fuzz-")
-    target = Target(Path(scratch.name))
+    target = Target(Path(scratch.name), names)
     # atheris.Mutate is looked up per call: Setup() rebinds it to the fuzzing core's.
     mutator = Mutator(target.behaviors.originals, lambda data, max_size: atheris.Mutate(data, max_size))
     instrument_xabsl()

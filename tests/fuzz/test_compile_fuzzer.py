@@ -34,6 +34,21 @@ def test_inputs_name_a_seed_file_or_replace_the_agents_file():
     assert B.split(b"\xff\x00", files) == (B.DEFAULT_KEY, b"\xff\x00")
 
 
+def test_the_seed_behaviors_can_be_narrowed_to_the_fixture(tmp_path):
+    files = B.seed_files(["tiny_soccer"])
+    assert files and all(key.startswith("tiny_soccer/") for key in files)
+    assert set(files) < set(B.seed_files())
+    seeds = B.SeedBehaviors(tmp_path, ["tiny_soccer"])
+    assert not (tmp_path / "soccer").exists()
+    # an input for a behavior left out replaces the fixture's agents file
+    agents, changed = seeds.apply(B.join("soccer/agents.xabsl", b"x"))
+    assert changed == tmp_path / "tiny_soccer" / "agents.xabsl"
+    with pytest.raises(ValueError, match="unknown seed behaviors nope"):
+        B.seed_files(["tiny_soccer", "nope"])
+    with pytest.raises(ValueError, match="must include tiny_soccer"):
+        B.seed_files(["soccer"])
+
+
 def test_structure_aware_mutations():
     files = B.seed_files()
     key = "tiny_soccer/Options/go_to_ball.xabsl"
@@ -101,11 +116,14 @@ def test_an_input_that_edits_one_state_checks_the_state_reparse_against_the_whol
         target.run(edited)
 
 
-def test_smoke_run_of_the_fuzzer(tmp_path):
+@pytest.mark.parametrize("behaviors", [[], ["--behaviors", "tiny_soccer"]], ids=["all seeds", "fixture"])
+def test_smoke_run_of_the_fuzzer(tmp_path, behaviors):
     corpus, findings = tmp_path / "corpus", tmp_path / "findings"
     findings.mkdir()
-    fuzzer = [sys.executable, str(REPO / "fuzz" / "compile_fuzzer.py")]
+    fuzzer = [sys.executable, str(REPO / "fuzz" / "compile_fuzzer.py"), *behaviors]
     subprocess.run([*fuzzer, "--seeds", str(corpus)], check=True)
+    seeds = [path.read_bytes().split(b"\n", 1)[0] for path in corpus.glob("seed-*")]
+    assert (b"soccer/agents.xabsl" in seeds) == (not behaviors)
     run = subprocess.run([*fuzzer, "-runs=300", "-seed=1", "-max_len=16384", "-print_final_stats=1",
                           f"-artifact_prefix={findings}/", str(corpus)],
                          capture_output=True, text=True, timeout=600)
