@@ -109,6 +109,10 @@ async () => {
   steps.overtaken = [...shown(), view.dot === dot('one')];
   await view.show(dot('four'));
   steps.newest = [...shown(), view.dot === dot('four')];
+  await view.show(dot('five'), { current: () => false });  // newer text was typed meanwhile
+  steps.typedOn = [...shown(), view.dot === dot('four')];
+  await view.show(dot('five'));                            // and its graph came: the same
+  steps.caughtUp = [...shown(), view.dot === dot('five')];
   return steps;
 }
 """
@@ -121,3 +125,6 @@ def test_the_graph_pane_lays_out_only_what_the_shown_layout_cannot_show(ide_page
     assert steps["back"] == [1, "one"]              # written back, no layout
     assert steps["overtaken"] == [1, "one", True]   # the layout of "three" is dropped
     assert steps["newest"] == [2, "four", True]
+    # a layout done after newer text was typed is not put in (the label is written in at once)
+    assert steps["typedOn"] == [2, "five", True]
+    assert steps["caughtUp"] == [3, "five", True]     # the graph of the newer text is laid out

@@ -149,9 +149,12 @@ export class GraphView {
   /**
    * Show `dot` (null: keep what is shown). `stale` dims it and shows `message` in the banner.
    * `superseded`: the graph of newer text follows, so `dot` is not laid out; only the labels it
-   * changes are written into the shown graph.
+   * changes are written into the shown graph. `current()`, asked once the layout is done: false
+   * when newer text was typed meanwhile, whose graph follows; the layout is then not put in (the
+   * main thread stays free for the typing, and the newest graph's layout is not kept waiting).
    * @param {string|null} dot
-   * @param {{stale?: boolean, message?: string, states?: number, labels?: boolean, superseded?: boolean}} [opts]
+   * @param {{stale?: boolean, message?: string, states?: number, labels?: boolean, superseded?: boolean,
+   *          current?: () => boolean}} [opts]
    */
   async show(dot, opts = {}) {
     this.container.classList.toggle("stale", !!opts.stale);
@@ -195,6 +198,7 @@ export class GraphView {
     }
     if (svgText == null || this._wanted !== prepared) return; // a newer graph is on its way
     this._wanted = null;
+    if (opts.current && !opts.current()) return;
     this.lastRenderMs = sharedLayout.lastMs;
     const scroll = { left: this.container.scrollLeft, top: this.container.scrollTop };
     // The HTML parser takes inline SVG directly (faster than DOMParser + importNode); the XML

@@ -510,22 +510,24 @@ function renderGraphs(state, prev) {
   $("doc-view").hidden = view !== "doc";
   $("agent-filter").hidden = view !== "agents";
   const g = state.graph;
+  // whether the graph still is of the newest text sent, once its layout is done
+  const current = () => g.version == null || g.path == null || g.version >= versionOf(g.path);
   $("graph-title").textContent = g.option ? `option ${g.option}` : "";
   if (view === "option") {
     const message = g.ok || !g.dot ? (g.ok ? "" : g.error ?? "")
       : g.recovered ? `${g.error ?? "errors"}: drawn from what the parser recovered`
         : `${g.error ?? "errors"}: showing the last good graph`;
     optionGraph.show(g.dot, { stale: !g.ok && !!g.dot && !g.recovered, message: g.dot || !g.error ? message : g.error,
-      states: g.states.length, labels: state.graphLabels, superseded: g.superseded });
+      states: g.states.length, labels: state.graphLabels, superseded: g.superseded, current });
     $("labels").classList.toggle("active", state.graphLabels);
   } else if (view === "agents") {
-    callGraph.show(g.callDot, { message: g.callDot ? "" : "no call graph yet", superseded: g.superseded });
+    callGraph.show(g.callDot, { message: g.callDot ? "" : "no call graph yet", superseded: g.superseded, current });
   } else if (view === "decision") {
     const message = g.decisionDot ? (g.ok ? "" : g.recovered ? `${g.error ?? "errors"}: drawn from what the parser recovered`
       : `${g.error ?? "errors"}: showing the last good tree`)
       : g.ok || g.recovered ? "Put the cursor into a state to see its decision tree." : g.error ?? "";
     decisionGraph.show(g.decisionDot, { stale: !g.ok && !!g.decisionDot && !g.recovered, message, labels: true,
-      superseded: g.superseded });
+      superseded: g.superseded, current });
     $("graph-title").textContent = g.decisionState ? `option ${g.option}, state ${g.decisionState}` : $("graph-title").textContent;
   } else if (view === "doc" && (prev.graphView !== "doc" || g.option !== prev.graph.option || (g.ok && g.version !== prev.graph.version))) {
     refreshDoc();
