@@ -4,7 +4,7 @@ Typing in the editor changes one place of a file at a time, and most of a large 
 its states. When the text changed only strictly inside one state of a file that parsed without
 a diagnostic, that state's text is lexed and parsed alone (with the grammar's `state` rule) and
 put in place of the old one; the states after it are the old nodes with their spans moved by the
-edit. The result equals what parsing the whole new text gives (tests/parser/test_incremental.py
+edit. The result equals what parsing the whole new text gives (tests/frontend/test_incremental_parse.py
 checks it node for node); whenever that cannot be guaranteed — a diagnostic anywhere, an edit
 touching a state's first or last character or reaching outside one state, a `[` or `]` in the
 edit (they decide range tokens elsewhere, spec 1.8) — it answers None and the caller parses
@@ -20,6 +20,7 @@ from ..source import SourceFile, Span
 from . import ast as A
 from .lalr import ParseError
 from .lexer import tokenize
+from .parse import _tables
 
 
 def reparse_state(old: SourceFile, tree: A.File, new: SourceFile) -> A.File | None:
@@ -47,7 +48,6 @@ def reparse_state(old: SourceFile, tree: A.File, new: SourceFile) -> A.File | No
     tokens = tokenize(new, diagnostics, start=state.span.start, stop=state.span.end + delta)
     if diagnostics or not tokens or tokens[-1].span.end != state.span.end + delta:
         return None
-    from .parse import _tables  # the parser's tables, built once
     try:
         replacement = _tables().parse(tokens, "state", None)
     except ParseError:
