@@ -4,11 +4,11 @@ Typing in the editor changes one place of a file at a time, and most of a large 
 its states. When the text changed only strictly inside one state of a file that parsed without
 a diagnostic, that state's text is lexed and parsed alone (with the grammar's `state` rule) and
 put in place of the old one; the states after it are the old nodes with their spans moved by the
-edit. The result equals what parsing the whole new text gives (tests/frontend/test_incremental_parse.py
-checks it node for node); whenever that cannot be guaranteed — a diagnostic anywhere, an edit
-touching a state's first or last character or reaching outside one state, a `[` or `]` in the
-edit (they decide range tokens elsewhere, spec 1.8) — it answers None and the caller parses
-the whole file.
+edit. The result equals what parsing the whole new text gives (checked node for node by
+tests/frontend/test_incremental_parse.py); whenever that cannot be guaranteed (a diagnostic
+anywhere, an edit touching a state's first or last character or reaching outside one state, a
+`[` or `]` in the edit: they decide range tokens elsewhere, spec 1.8) it answers None and the
+caller parses the whole file.
 """
 from __future__ import annotations
 
