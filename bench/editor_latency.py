@@ -17,7 +17,8 @@ in the DOM, and splits the latter into stages with probes the benchmark installs
     insert    layout result -> the SVG is in the DOM
 
 It also times the server's share (analysis + graph message) in-process, stably, over many
-repetitions. Prints figures; asserts nothing (budget: median <= 150 ms).
+repetitions, and the parse of the edited file in it (the edited state re-parsed alone, against
+the whole file). Prints figures; asserts nothing (budget: median <= 150 ms).
 
     python bench/editor_latency.py [--states 100] [--keys 20] [--bursts 20]
 """
@@ -154,6 +155,33 @@ def write_behavior(root: Path, states: int) -> Path:
     return root
 
 
+def parse_share(states: int, runs: int = 20) -> dict[str, list[float]]:
+    """Milliseconds to parse the big option after a keystroke in a label of its first state (the
+    benchmark's edit: every later state's spans move), of its middle one, and the whole file."""
+    from xabsl.parser.incremental import reparse_state
+    from xabsl.parser.parse import parse
+    from xabsl.source import SourceFile
+
+    path = Path("big.xabsl")
+    text = big_option(states)
+    old = SourceFile(path, text)
+    tree, _ = parse(old)
+    middle = states // 2
+    labels = {"state s0 (the first)": "selector says 1 */", f"state s{middle}": f"selector says {middle + 1} */"}
+    times: dict[str, list[float]] = {name: [] for name in [*labels, "whole file"]}
+    for i in range(runs):
+        for name, label in labels.items():
+            new = SourceFile(path, text.replace(label, f"{label[:-3]}{'x' * (i + 1)} */", 1))
+            start = time.perf_counter()
+            if reparse_state(old, tree, new) is None:
+                raise SystemExit(f"the edit of {name} was not re-parsed as one state")
+            times[name].append((time.perf_counter() - start) * 1000)
+        start = time.perf_counter()
+        parse(new)
+        times["whole file"].append((time.perf_counter() - start) * 1000)
+    return times
+
+
 def server_share(root: Path, runs: int = 40) -> dict[str, list[float]]:
     """Milliseconds per edit of the server's work, in-process: the analysis of the edited buffer,
     and the graph message (DOT, state table, node map) encoded as the websocket sends it."""
@@ -257,6 +285,7 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         root = write_behavior(Path(tmp) / "bench_behavior", args.states)
         share = server_share(root)
+        parses = parse_share(args.states)
         server = IdeServer(root, Path(tmp) / "server.log")
         try:
             records = measure(server.url, args.keys, args.bursts)
@@ -269,6 +298,9 @@ def main() -> int:
     print("server share in-process, per edit:")
     for name, values in share.items():
         print(f"  {name:14s} {describe(values)}")
+    print("  the parse of the edited file in it, re-parsing the edited state alone, or whole:")
+    for name, values in parses.items():
+        print(f"    {name:20s} {describe(values)}")
     laid_out = statistics.median(r["laid_out"] for r in records["burst"])
     print(f"target: last key of a burst -> new layout, median <= 150 ms: {laid_out:.1f} ms, "
           f"{'met' if laid_out <= 150 else 'NOT met'}")
