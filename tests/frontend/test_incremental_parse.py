@@ -44,11 +44,12 @@ def test_the_option_files_are_there_and_parse_without_errors():
         assert not parse(SourceFile(path, path.read_text()))[1], path
 
 
-def test_random_edits_give_the_tree_of_a_whole_parse():
+@pytest.mark.parametrize("line_end", ["\n", "\r\n"], ids=["LF", "CRLF"])
+def test_random_edits_give_the_tree_of_a_whole_parse(line_end):
     rng = random.Random(7)
     used = 0
     for path in OPTION_FILES:
-        text = path.read_text()
+        text = path.read_text().replace("\n", line_end)
         old = SourceFile(path, text)
         tree, _ = parse(old)
         for _ in range(40):
