@@ -33,8 +33,6 @@ from starlette.routing import Mount, Route, WebSocketRoute
 from starlette.staticfiles import StaticFiles
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
-from xabsl.gc_pause import paused_gc
-
 from . import payloads
 from .analysis import AnalysisSession
 from .project import Project, ProjectError, SOURCE_SUFFIXES, digest
@@ -288,34 +286,25 @@ class EditorSocket:
         """Analyse and send diagnostics and the graph of the focused file. `overtakable`: the
         analysis stops after the parse when a newer buffer came in meanwhile (never for requests,
         which are answered from the analysis of the texts they were asked about)."""
-        # The collector stays off until the graph is out: an analysis's garbage is collected
-        # while the browser lays the graph out, instead of before the graph is made.
-        with paused_gc():
-            if not await self._publish_graph(overtakable):
-                return
-        await self._send(self.session.analysis_message())
-
-    async def _publish_graph(self, overtakable: bool) -> bool:
-        """The analysis and the graph message of `_publish`; False when nothing is to be sent."""
         ran = await anyio.to_thread.run_sync(self._analyze, overtakable)
         if self._failure is not None:
             failure, self._failure = self._failure, None
             await self._send({"type": "error", "request": "analysis", "status": 500,
                               "error": f"internal error, please report: {failure}"})
         if self.session.stale:
-            return False  # overtaken by a buffer that came in meanwhile: analysed next, then sent
+            return  # overtaken by a buffer that came in meanwhile: analysed next, then sent
         if not ran and not self._unsent:
-            return False
+            return
         if not self.inbox.empty() and not self._unsent:
             # Newer input came in during the analysis (typing in a burst): its analysis follows at
             # once, so these results, already old, are not sent; every other one is, at least.
             self._unsent = True
-            return False
+            return
         self._unsent = False
         # The graph first: the browser lays it out in a worker while it applies the diagnostics.
         if self.focus is not None:
             await self._send(await anyio.to_thread.run_sync(self.session.graph_message, self.focus))
-        return True
+        await self._send(self.session.analysis_message())
 
     def _analyze(self, overtakable: bool) -> bool:
         try:
