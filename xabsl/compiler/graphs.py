@@ -85,6 +85,7 @@ class Links:
 NO_LINKS = Links()
 
 LABEL_WIDTH = 32
+"""Edge labels are wrapped at this many characters."""
 
 
 @functools.lru_cache(maxsize=4096)
@@ -92,7 +93,6 @@ def _wrapped(label: str) -> str:
     """An edge label broken into lines of LABEL_WIDTH (remembered: the editor draws the same
     labels again after every keystroke, and textwrap is slow)."""
     return textwrap.fill(label, LABEL_WIDTH, break_long_words=False)
-"""Edge labels are wrapped at this many characters."""
 
 
 # ---- node ids ------------------------------------------------------------------------------------
