@@ -294,7 +294,11 @@ def test_graph_title_is_whole_at_1600_px(chromium, ide):
         page.wait_for_function("() => document.querySelector('#graph-title').textContent.startsWith('option ')")
         for view in ("option", "decision"):
             page.click(f'.graph-toolbar button[data-view="{view}"]')
-            assert page.eval_on_selector("#graph-title", "e => e.scrollWidth <= e.clientWidth && e.clientWidth > 0")
+            # once the view is drawn (a cut-off title stays cut off: the wait then fails)
+            page.wait_for_function("v => document.querySelector(`.graph-toolbar button[data-view='${v}']`)"
+                                   ".classList.contains('active')", arg=view, timeout=10000)
+            page.wait_for_function("() => { const e = document.querySelector('#graph-title');"
+                                   " return e.clientWidth > 0 && e.scrollWidth <= e.clientWidth; }", timeout=5000)
     finally:
         context.close()
 
