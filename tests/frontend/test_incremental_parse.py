@@ -63,8 +63,8 @@ def test_random_edits_give_the_tree_of_a_whole_parse(line_end):
             whole, diagnostics = parse(new)
             assert not diagnostics, (path, at, new.text[at - 10:at + 10])
             assert difference(incremental, whole) is None, (path, at, difference(incremental, whole))
-    # a quarter: the others break the syntax (then the whole file is parsed, for its diagnostics)
-    # or lie outside states
+    # about a quarter; the others break the syntax (then the whole file is parsed, for its
+    # diagnostics) or lie outside states
     assert used > len(OPTION_FILES) * 40 // 5
 
 
@@ -84,7 +84,7 @@ def option_text(states: int) -> str:
     ("y = 1;\n    }\n  }", "y = 1;\n    }\n  "),    # its last one
     ("goto s2;", "goto s2; else"),                  # the state alone no longer parses
 ])
-def test_edits_it_cannot_take_the_short_way_with_are_left_to_a_whole_parse(old_part, new_part):
+def test_edits_the_state_reparse_cannot_vouch_for_are_left_to_a_whole_parse(old_part, new_part):
     path = Path("big.xabsl")
     text = option_text(4)
     assert old_part in text
@@ -115,13 +115,13 @@ def test_typing_in_a_state_reparses_that_state_and_analyses_as_a_fresh_workspace
     text = option.read_text()
     assert "state_time > 400" in text
     for typed in ("state_time > 4000", "state_time > 40001", "state_time >\n 40001 && unknown_name"):
-        ws.set_buffer(option, text.replace("state_time > 400", typed))
+        edited = text.replace("state_time > 400", typed)
+        ws.set_buffer(option, edited)
         result = ws.analyze()
         fresh = Workspace(agents)
-        fresh.set_buffer(option, text.replace("state_time > 400", typed))
+        fresh.set_buffer(option, edited)
         expected = fresh.analyze()
         assert [d.to_json() for d in result.diagnostics] == [d.to_json() for d in expected.diagnostics]
-        edited = text.replace("state_time > 400", typed)
         assert difference(ws.cache.get(option, edited).ast, parse(SourceFile(option, edited))[0]) is None
     assert ws.cache.state_reparse_count == 3
     assert result.has_errors  # an unknown name: the analysis's error, the parse has none
