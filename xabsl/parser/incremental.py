@@ -118,35 +118,28 @@ class _Mover:
 
 
 _new_span = tuple.__new__  # a Span without the named tuple's Python-level __new__
-_KEPT = {"str", "str | None", "bool", "int", "float", "object"}  # field types copied as they are
+# Field types copied as they are: texts, numbers, the path, the enumerations of the syntax tree.
+_KEPT = {"str", "str | None", "bool", "int", "float", "object"} | {
+    name for name, value in vars(A).items() if isinstance(value, type) and issubclass(value, enum.Enum)}
 
 
 def _copier(cls):
     """`copy(node, move)`: a new `cls` node of the moved fields. Generated from the field types,
-    so that spans are moved inline and texts are not visited: a generic walk over the fields is
-    most of the time an edit near the top of a large file takes."""
-    kept = _KEPT | {name for name, value in vars(A).items() if isinstance(value, type) and issubclass(value, enum.Enum)}
-    lines = ["def copy(node, move):"]
+    so that spans go straight to `move.span` and texts are not visited: a generic walk over the
+    fields is most of the time an edit near the top of a large file takes."""
     arguments = []
-    for number, f in enumerate(dataclasses.fields(cls)):
+    for f in dataclasses.fields(cls):
         value = f"node.{f.name}"
-        if f.type in ("Span", "Span | None"):
-            lines.append(f"    s = {value}")
-            check = "s is None" if f.type == "Span | None" else "False"
-            lines.append(f"    if {check}: v{number} = None")
-            lines.append("    elif s.line > move.edited_line:")
-            lines.append("        d, n = move.delta, move.line_delta")
-            lines.append(f"        v{number} = new_span(Span, (s.file, s.start + d, s.end + d, s.line + n, s.col, "
-                         "s.end_line + n, s.end_col))")
-            lines.append(f"    else: v{number} = move.span(s)")
-            arguments.append(f"v{number}")
-        elif f.type in kept:
+        if f.type == "Span":
+            arguments.append(f"move.span({value})")
+        elif f.type == "Span | None":
+            arguments.append(f"None if {value} is None else move.span({value})")
+        elif f.type in _KEPT:
             arguments.append(value)
         else:
             arguments.append(f"move({value})")
-    lines.append(f"    return cls({', '.join(arguments)})")
-    namespace = {"cls": cls, "Span": Span, "new_span": _new_span}
-    exec("\n".join(lines) + "\n", namespace)
+    namespace = {"cls": cls}
+    exec(f"def copy(node, move):\n    return cls({', '.join(arguments)})\n", namespace)
     return namespace["copy"]
 
 
