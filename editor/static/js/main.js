@@ -29,6 +29,13 @@ function versionOf(path) {
   return store.getState().tabs.find((t) => t.path === path)?.version ?? 1;
 }
 
+/** Whether a graph of `path` at `version` is of the newest text sent to the server: every edit
+ * has gone out by the time a message is handled (at the end of its task, or again on
+ * reconnecting), so the tab's version is the newest sent. @param {string|null} path @param {number|null} version */
+function ofNewestText(path, version) {
+  return version == null || path == null || version >= versionOf(path);
+}
+
 const channel = new Channel({
   onStatus: (status) => store.dispatch({ type: "connection", status }),
   onOpen: () => {
@@ -50,9 +57,7 @@ const channel = new Channel({
     } else if (message.type === "graph") {
       // A graph of text older than the newest sent: the graph of the newest follows, so this one
       // only updates the labels shown and is not laid out (bursts of typing cost one layout).
-      // Every edit has gone out by now (at the end of its task, or again on reconnecting), so the
-      // tab's version is the newest the server was sent.
-      const superseded = message.version != null && message.version < versionOf(message.path);
+      const superseded = !ofNewestText(message.path, message.version);
       if (message.path === store.getState().active) store.dispatch({ ...message, type: "graph", superseded });
       graphOptions.showChanges(store.getState().graphSwitches, message);
     } else if (message.type === "disk") {
@@ -510,8 +515,8 @@ function renderGraphs(state, prev) {
   $("doc-view").hidden = view !== "doc";
   $("agent-filter").hidden = view !== "agents";
   const g = state.graph;
-  // whether the graph still is of the newest text sent, once its layout is done
-  const current = () => g.version == null || g.path == null || g.version >= versionOf(g.path);
+  // asked once a layout is done: typing may have gone on meanwhile
+  const current = () => ofNewestText(g.path, g.version);
   $("graph-title").textContent = g.option ? `option ${g.option}` : "";
   if (view === "option") {
     const message = g.ok || !g.dot ? (g.ok ? "" : g.error ?? "")
