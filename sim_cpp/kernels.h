@@ -99,9 +99,11 @@ void check_columns(const CI64& cols, std::size_t expected, const Matrix& matrix)
 
 // What every ball model publishes (modeling.cpp): the BallModel row of robot r from a
 // robot-relative estimate, on a board of BALL_MODEL_COLUMNS with the values of
-// BALL_MODEL_PARAMS; mode < 0 for a filter without modes. check_ball validates both lists.
+// BALL_MODEL_PARAMS; mode < 0 for a filter without modes; seen_flag < 0 when a percept means seen,
+// else whether the filter took this frame's percept. check_ball validates both lists.
 void publish_ball(const Board& b, std::int64_t r, double x, double y, double vx, double vy,
-                  double variance, double mode, bool kicked, double now, const double* params);
+                  double variance, double mode, bool kicked, double now, const double* params,
+                  int seen_flag = -1);
 void check_ball(const Matrix& matrix, const CI64& cols, const CF64& params);
 
 // Registration of each kernel group with the module (one function per source file).

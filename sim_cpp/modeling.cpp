@@ -75,9 +75,11 @@ enum BallMode { kModeNone = 0, kModeGrabbed = 1, kModeKicked = 2 };   // BALL_MO
 // What the behavior reads of one robot's estimate (robot-relative x, y, vx, vy): distance,
 // angle, speed, where the ball comes to rest, the field position, the grab zone, the mode.
 // mode < 0: a filter without modes (grabbed from the chin, kicked in the frame of own kick).
+// seen_flag < 0: seen when there is a percept; 0 or 1 from a filter that may leave a percept
+// out, so that seen, time_since_last_seen and valid are of the estimate.
 void publish_ball(const Board& b, std::int64_t r, double x, double y, double vx, double vy,
-                  double variance, double mode, bool kicked, double now, const double* p) {
-  bool seen = b(r, kPerceptSeen) > 0;
+                  double variance, double mode, bool kicked, double now, const double* p, int seen_flag) {
+  bool seen = seen_flag < 0 ? b(r, kPerceptSeen) > 0 : seen_flag > 0;
   if (seen) b(r, kBLastSeen) = now;
   b(r, kBSeen) = seen;
   double since = std::min(now - b(r, kBLastSeen), 1e7);
@@ -127,26 +129,53 @@ void ball_publish(Matrix matrix, CI64 cols, CI64 robots, CF64 estimate, CBool ki
   }
 }
 
+// Which percepts the Kalman filter takes. It explains a percept when it has not lost the ball
+// (position standard deviation at most 700 mm per axis), the Mahalanobis distance is within
+// kGate and the update would change the velocity by at most kSpeedJump. A percept it cannot
+// explain waits: it is taken only when the next such percept, within kConfirmMs, lies near it
+// (the chi-square bound of 2 degrees of freedom at 0.999 over both percepts' noise plus
+// kConfirmSpeed times the time between them); the filter then restarts from the two. A kicked or
+// moved ball is seen again in the next frames, a false positive (uniform in view, one frame in
+// 200) almost never. Before, a single false positive after a second or so unseen was explained
+// by the grown uncertainty and became a ball rolling off at over 1 m/s, valid for seconds.
+constexpr double kGate = 60.0;
+constexpr double kLostVariance = 2 * 700.0 * 700.0;  // P00 + P11
+constexpr double kSpeedJump = 1000.0;                 // mm/s
+constexpr double kConfirmGate = 13.8;
+constexpr double kConfirmMs = 300.0;
+constexpr double kConfirmSpeed = 1000.0;    // mm/s
+constexpr double kRestartSpeedSd = 500.0;   // mm/s, the velocity prior of a restart
+
+// d^T S^-1 d for the symmetric 2 x 2 matrix S = (s00 s01; s01 s11).
+double mahalanobis2(double dx, double dy, double s00, double s01, double s11) {
+  return (dx * (s11 * dx - s01 * dy) + dy * (s00 * dy - s01 * dx)) / (s00 * s11 - s01 * s01);
+}
+
 // One constant-velocity Kalman filter per robot with the rolling deceleration, in robot
-// coordinates: odometry, prediction, update with the percept (restarted when the percept is far
-// outside the prediction: the ball was kicked or moved); then the published outputs.
-void kalman_ball_model(Matrix matrix, CI64 cols, CI64 robots, F64 mean, F64 cov, CBool kicked,
-                       double now, double dt, CF64 params) {
+// coordinates: odometry, prediction, update with the percept it takes (above); then the published
+// outputs, seen only when the percept was taken. `last_z` (n, 2, robot frame) and `last_z_ms` (n)
+// hold the percept waiting for confirmation (-1e9: none).
+void kalman_ball_model(Matrix matrix, CI64 cols, CI64 robots, F64 mean, F64 cov, F64 last_z,
+                       F64 last_z_ms, CBool kicked, double now, double dt, CF64 params) {
   check_ball(matrix, cols, params);
   std::size_t n = matrix.shape(0);
   check_robots(robots, n);
-  if (mean.size() != 4 * n || cov.size() != 16 * n || kicked.size() != n)
-    throw nb::value_error("kalman_ball_model: mean (n, 4) and cov (n, 4, 4)");
+  if (mean.size() != 4 * n || cov.size() != 16 * n || last_z.size() != 2 * n || last_z_ms.size() != n ||
+      kicked.size() != n)
+    throw nb::value_error("kalman_ball_model: mean (n, 4), cov (n, 4, 4), last_z (n, 2), last_z_ms (n)");
   Board b(matrix, cols);
   const double a = params.data()[kDecel];
   for (std::size_t i = 0; i < robots.size(); ++i) {
     std::int64_t r = robots.data()[i];
     double* m = mean.data() + 4 * r;
     double(*P)[4] = reinterpret_cast<double(*)[4]>(cov.data() + 16 * r);
+    double* lz = last_z.data() + 2 * r;
     // 1. Odometry: the robot moved by (ox, oy) and turned by orot since the last frame.
     double ox = b(r, kOdoX), oy = b(r, kOdoY), orot = b(r, kOdoRot);
     double c = std::cos(-orot), s = std::sin(-orot);
     double px = m[0] - ox, py = m[1] - oy;
+    double qx = lz[0] - ox, qy = lz[1] - oy;
+    lz[0] = c * qx - s * qy, lz[1] = s * qx + c * qy;
     double R[4][4] = {{c, -s, 0, 0}, {s, c, 0, 0}, {0, 0, c, -s}, {0, 0, s, c}};
     double v[4] = {px, py, m[2], m[3]};
     for (int k = 0; k < 4; ++k) m[k] = R[k][0] * v[0] + R[k][1] * v[1] + R[k][2] * v[2] + R[k][3] * v[3];
@@ -184,6 +213,7 @@ void kalman_ball_model(Matrix matrix, CI64 cols, CI64 robots, F64 mean, F64 cov,
     P[2][2] += 40.0 * 40.0;
     P[3][3] += 40.0 * 40.0;
     // 3. Update with the percept, if any.
+    bool took = false;
     if (b(r, kPerceptSeen) > 0) {
       double zx = b(r, kPX), zy = b(r, kPY);
       double d = std::max(b(r, kPDistance), 1.0), bear = b(r, kPBearing);
@@ -191,32 +221,54 @@ void kalman_ball_model(Matrix matrix, CI64 cols, CI64 robots, F64 mean, F64 cov,
       double cb = std::cos(bear), sb = std::sin(bear);
       double R00 = cb * cb * sr * sr + sb * sb * st * st, R11 = sb * sb * sr * sr + cb * cb * st * st;
       double R01 = cb * sb * (sr * sr - st * st);
-      double S00 = P[0][0] + R00, S01 = P[0][1] + R01, S10 = P[1][0] + R01, S11 = P[1][1] + R11;
-      double det = S00 * S11 - S01 * S10;
-      double I00 = S11 / det, I01 = -S01 / det, I10 = -S10 / det, I11 = S00 / det;
-      double nx = zx - m[0], ny = zy - m[1];
-      double maha = nx * (I00 * nx + I01 * ny) + ny * (I10 * nx + I11 * ny);
-      if (maha > 60.0) {
-        m[0] = zx, m[1] = zy, m[2] = 0, m[3] = 0;
-        for (int x = 0; x < 4; ++x)
-          for (int y = 0; y < 4; ++y) P[x][y] = 0;
-        P[0][0] = R00, P[0][1] = R01, P[1][0] = R01, P[1][1] = R11;
-        P[2][2] = P[3][3] = 500.0 * 500.0;
-      } else {
-        double K[4][2];
+      // The gain and the innovation for the current P and m.
+      double K[4][2], nx = 0, ny = 0, maha = 0;
+      auto gain = [&] {
+        double S00 = P[0][0] + R00, S01 = P[0][1] + R01, S11 = P[1][1] + R11;
+        double det = S00 * S11 - S01 * S01;
+        double I00 = S11 / det, I01 = -S01 / det, I11 = S00 / det;
         for (int x = 0; x < 4; ++x) {
-          K[x][0] = P[x][0] * I00 + P[x][1] * I10;
+          K[x][0] = P[x][0] * I00 + P[x][1] * I01;
           K[x][1] = P[x][0] * I01 + P[x][1] * I11;
         }
+        nx = zx - m[0], ny = zy - m[1];
+        maha = mahalanobis2(nx, ny, S00, S01, S11);
+      };
+      gain();
+      bool lost = P[0][0] + P[1][1] > kLostVariance;
+      took = !lost && maha <= kGate &&
+             std::hypot(K[2][0] * nx + K[2][1] * ny, K[3][0] * nx + K[3][1] * ny) <= kSpeedJump;
+      double since = now - last_z_ms.data()[r];
+      double q = kConfirmSpeed * since / 1000.0;
+      if (!took && since <= kConfirmMs &&
+          mahalanobis2(zx - lz[0], zy - lz[1], 2 * R00 + q * q, 2 * R01, 2 * R11 + q * q) <= kConfirmGate) {
+        // Restart at the previous percept, the ball at rest there with a velocity prior of
+        // kRestartSpeedSd, moved on by the time between the two; the update adds this one.
+        double t = since / 1000.0, pv = kRestartSpeedSd * kRestartSpeedSd;
+        m[0] = lz[0], m[1] = lz[1], m[2] = 0, m[3] = 0;
+        for (int x = 0; x < 4; ++x)
+          for (int y = 0; y < 4; ++y) P[x][y] = 0;
+        P[0][0] = R00 + t * t * pv, P[1][1] = R11 + t * t * pv, P[0][1] = P[1][0] = R01;
+        P[0][2] = P[2][0] = P[1][3] = P[3][1] = t * pv;
+        P[2][2] = P[3][3] = pv;
+        gain();
+        took = true;
+      } else if (!took && lost) {
+        m[0] = zx, m[1] = zy, m[2] = 0, m[3] = 0;  // where to look; still lost until confirmed
+      }
+      if (took) {
         for (int x = 0; x < 4; ++x) m[x] += K[x][0] * nx + K[x][1] * ny;
         double top[2][4];
         for (int y = 0; y < 4; ++y) top[0][y] = P[0][y], top[1][y] = P[1][y];
         for (int x = 0; x < 4; ++x)
           for (int y = 0; y < 4; ++y) P[x][y] -= K[x][0] * top[0][y] + K[x][1] * top[1][y];
       }
+      // Only a percept the filter could not explain waits for confirmation.
+      lz[0] = zx, lz[1] = zy;
+      last_z_ms.data()[r] = took ? -1e9 : now;
     }
     publish_ball(b, r, m[0], m[1], m[2], m[3], P[0][0] + P[1][1], -1.0, kicked.data()[r], now,
-                 params.data());
+                 params.data(), took);
   }
 }
 
@@ -290,8 +342,10 @@ struct SelfLocator {
   void run(CI64 robots) { self_locate(matrix, cols, robots, pose, error, streams, params); }
 };
 struct KalmanBallModel {
-  Matrix matrix; CI64 cols; F64 mean, cov; CBool kicked; double dt; CF64 params;
-  void run(CI64 robots, double now) { kalman_ball_model(matrix, cols, robots, mean, cov, kicked, now, dt, params); }
+  Matrix matrix; CI64 cols; F64 mean, cov, last_z, last_z_ms; CBool kicked; double dt; CF64 params;
+  void run(CI64 robots, double now) {
+    kalman_ball_model(matrix, cols, robots, mean, cov, last_z, last_z_ms, kicked, now, dt, params);
+  }
 };
 struct TeamModel {
   Matrix matrix; CI64 cols; CF64 inbox; CBool mates; CI64 numbers;
@@ -310,7 +364,7 @@ void bind_modeling(nb::module_& m) {
       .def(nb::init<Matrix, CI64, CF64, F64, CU64, CF64>())
       .def("run", &SelfLocator::run);
   nb::class_<KalmanBallModel>(m, "KalmanBallModel", "a Kalman filter step per robot, then BallModel")
-      .def(nb::init<Matrix, CI64, F64, F64, CBool, double, CF64>())
+      .def(nb::init<Matrix, CI64, F64, F64, F64, F64, CBool, double, CF64>())
       .def("run", &KalmanBallModel::run);
   nb::class_<TeamModel>(m, "TeamModel", "TeamInfo rows from the robots' inboxes")
       .def(nb::init<Matrix, CI64, CF64, CBool, CI64>())

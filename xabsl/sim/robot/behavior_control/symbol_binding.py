@@ -67,7 +67,7 @@ INPUTS: tuple[SymbolBinding, ...] = (
     _in("ball.x", "BallModel.x", "decimal", "mm", doc="ball ahead of the robot"),
     _in("ball.y", "BallModel.y", "decimal", "mm", doc="ball to the left of the robot"),
     _in("ball.speed", "BallModel.speed", "decimal", "mm/s", doc="estimated ball speed"),
-    _in("ball.seen", "BallModel.seen", "boolean", doc="a ball percept in this frame"),
+    _in("ball.seen", "BallModel.seen", "boolean", doc="a ball percept in this frame, taken by the ball model"),
     _in("ball.time_since_last_seen", "BallModel.time_since_last_seen", "decimal", "ms"),
     _in("ball.mode", "BallModel.mode", "enumerated", enumeration="ball.mode",
         doc="most probable motion mode of the ball"),

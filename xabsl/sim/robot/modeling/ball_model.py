@@ -41,22 +41,28 @@ class BallOracle(BallModelSolution):
 class KalmanBallModel(BallModelSolution):
     name = "kalman"
     description = ("one constant-velocity Kalman filter per robot with the rolling deceleration, "
-                   "in robot coordinates; re-initialised on a percept it cannot explain")
-    state_arrays = ("mean", "cov")
+                   "in robot coordinates; a percept it cannot explain is taken once the next one "
+                   "confirms it")
+    state_arrays = ("mean", "cov", "last_z", "last_z_ms")
 
     def __init__(self, sim) -> None:
         super().__init__(sim)
         n = sim.world.robots
         self.mean = np.zeros((n, 4))
         self.cov = np.tile(np.diag([1e6, 1e6, 1e6, 1e6]), (n, 1, 1))
+        self.last_z = np.zeros((n, 2))        # the unconfirmed percept, in the robot's current frame
+        self.last_z_ms = np.full(n, -1e9)
 
     def reset(self, robots: np.ndarray) -> None:
         self.mean[robots] = 0.0
         self.cov[robots] = np.diag([1e6, 1e6, 1e6, 1e6])
+        self.last_z[robots] = 0.0
+        self.last_z_ms[robots] = -1e9
 
     def bind(self) -> None:
         sim = self.sim
-        self.kernel = kernels.KalmanBallModel(sim.board.matrix, self.cols, self.mean, self.cov, sim.motion_kicked,
+        self.kernel = kernels.KalmanBallModel(sim.board.matrix, self.cols, self.mean, self.cov, self.last_z,
+                                              self.last_z_ms, sim.motion_kicked,
                                               sim.profile.timing.frame_ms / 1000.0, self.params)
 
     def run(self, robots: np.ndarray) -> None:
