@@ -9,8 +9,11 @@ JSON; the graphs the editor and the documentation draw, from whatever the parser
 then, when there is no error, the intermediate code, the symbol table, the JSON model and the
 keyword list, and the intermediate code loaded into the C++ engine against that symbol table.
 A finding is any exception, a diagnostic that does not render, compiled output that the engine
-refuses, or a re-parse of one edited state (the input read as an edit of the seed file) that
-differs from the whole parse. With `--seeds DIR` it writes the seed inputs into DIR and exits.
+refuses, a re-parse of one edited state (the input read as an edit of the seed file) that
+differs from the whole parse, or an incremental analysis (only the option bodies changed since
+the previous input resolved again, as in the editor) whose diagnostics, JSON model or
+intermediate code differ from a fresh analysis of the same files. With `--seeds DIR` it writes
+the seed inputs into DIR and exits.
 `--behaviors tiny_soccer` keeps to the fixture (comma-separated names of SEED_BEHAVIORS in
 behavior_inputs.py): a third of the time per execution of the whole seed set, whose options
 are many more.
@@ -55,6 +58,10 @@ class StateReparseDiffers(Exception):
     """Re-parsing one edited state gave another tree than parsing the whole file."""
 
 
+class IncrementalAnalysisDiffers(Exception):
+    """Analysing only the changed option bodies gave other results than analysing everything."""
+
+
 class Target:
     """One execution per input. Each seed behavior keeps one Workspace from input to input, as the
     editor keeps one while its user types, so an input is analysed incrementally against the
@@ -83,6 +90,8 @@ class Target:
             D.render_text(diagnostic, result.sources.get, relative_to=agents.parent)
         json.loads(D.render_json(result.diagnostics))
         self.check_state_reparse(changed, result.sources.get(changed))
+        if result.reanalysed_options is not None:
+            self.check_incremental(agents, result)
         model = result.model
         self.draw(model, changed)
         if result.has_errors:
@@ -112,6 +121,20 @@ class Target:
         reparsed = reparse_state(*self.original_trees[path], source)
         if reparsed is not None and reparsed != self.cache.get(path, source.text, source.encoding).ast:
             raise StateReparseDiffers(str(path))
+
+    def check_incremental(self, agents: Path, result) -> None:
+        """An incremental result must equal a fresh analysis of the same files (a new Workspace
+        with the shared parse cache: the parses are the same, the semantic analysis is new)."""
+        fresh = Workspace(agents, parse_cache=self.cache).analyze()
+
+        def outputs(r) -> tuple:
+            if r.has_errors:  # the back ends refuse a Model with errors
+                return r.diagnostics, None
+            ic = (emit_ic(r.model), emit_symtab(r.model)) if r.model.agents else None
+            return r.diagnostics, (emit_model_json(r.model), ic)
+
+        if outputs(result) != outputs(fresh):
+            raise IncrementalAnalysisDiffers(f"{sorted(result.reanalysed_options)} in {agents}")
 
     @staticmethod
     def draw(model, changed: Path) -> None:

@@ -139,6 +139,7 @@ def _summary(analysis):
     ("stand_still();", "kick_ball(foot = left);"),           # a new call
     ("walk(x = 0,", "walk(x = 0, x = 1,"),                   # duplicate argument
     ("if (ball.seen)", "if (ball.seen && ball.seen)"),      # no diagnostic at all
+    ("if (ball.seen)", "if (ball.seen && decision-1 > 0)"),  # a keyword glued to `-`: read in the new text
     ("goto approach;\n      else\n        stay;", "goto approach;\n      else\n        goto approach;"),
 ])
 def test_incremental_result_equals_a_fresh_analysis(project, old, new):

@@ -116,6 +116,34 @@ def test_an_input_that_edits_one_state_checks_the_state_reparse_against_the_whol
         target.run(edited)
 
 
+def test_an_incremental_analysis_is_checked_against_a_fresh_one(tmp_path, monkeypatch):
+    import compile_fuzzer
+    from xabsl.compiler.semantics import declarations
+
+    target = compile_fuzzer.Target(tmp_path, ["tiny_soccer"])
+    key = "tiny_soccer/Options/kick_ball.xabsl"
+    body = B.seed_files()[key]
+    checked = []
+    check = compile_fuzzer.Target.check_incremental
+    monkeypatch.setattr(compile_fuzzer.Target, "check_incremental",
+                        lambda self, agents, result: checked.append(result.reanalysed_options) or
+                        check(self, agents, result))
+    assert target.run(B.join(key, body)) == "loaded"
+    assert checked == []                                     # the first analysis resolves everything
+    edit = B.join(key, body.replace(b"state_time > 400", b"state_time > 4000"))   # inside a body
+    assert target.run(edit) == "loaded"
+    assert checked == [{"kick_ball"}]                        # only that option again, and it agreed
+
+    def stale(self, files):  # claims to have re-resolved the option, keeps its old body
+        if [f.path for f in files] != self.model.files:
+            return None
+        return self.result({"kick_ball"})
+
+    monkeypatch.setattr(declarations.Analyzer, "update", stale)
+    with pytest.raises(compile_fuzzer.IncrementalAnalysisDiffers, match="kick_ball"):
+        target.run(B.join(key, body))
+
+
 @pytest.mark.parametrize("behaviors", [[], ["--behaviors", "tiny_soccer"]], ids=["all seeds", "fixture"])
 def test_smoke_run_of_the_fuzzer(tmp_path, behaviors):
     corpus, findings = tmp_path / "corpus", tmp_path / "findings"

@@ -67,7 +67,10 @@ class Analyzer:
         self.outputs: dict[str, list[M.OutputSymbol]] = {}
         self.elements_by_name: dict[str, list[M.EnumElement]] = {}
         self._option_asts: list[tuple[M.Option, A.Option]] = []
-        self._text_of = {f.path: f.source.text for f in files}
+
+    def text_of(self, path: Path) -> str:
+        """The source text of one of the files analysed now (an incremental run replaces them)."""
+        return next((f.source.text for f in self.files if f.path == path), "")
 
     # ---- diagnostics helpers
     def error(self, code, message, span, *hints, related=()):

@@ -261,7 +261,7 @@ class OptionScope:
         text = name.text
         hints = []
         elements = self.a.elements_by_name.get(text, [])
-        if text in KEYWORDS and self.a._text_of.get(name.span.file, "").startswith("-", name.span.end):
+        if text in KEYWORDS and self.a.text_of(name.span.file).startswith("-", name.span.end):
             msg = f"`{text}` directly followed by `-` is read as a name, not as the keyword"
             hints.append(f"put a space before the `-`: `{text} - ...`")
         elif elements:
