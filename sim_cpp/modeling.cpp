@@ -130,7 +130,7 @@ void ball_publish(Matrix matrix, CI64 cols, CI64 robots, CF64 estimate, CBool ki
 }
 
 // Which percepts the Kalman filter takes. It explains a percept when it has not lost the ball
-// (position standard deviation at most 700 mm per axis), the Mahalanobis distance is within
+// (position standard deviation at most 700 mm per axis), the squared Mahalanobis distance is within
 // kGate and the update would change the velocity by at most kSpeedJump. A percept it cannot
 // explain waits: it is taken only when the next such percept, within kConfirmMs, lies near it
 // (the chi-square bound of 2 degrees of freedom at 0.999 over both percepts' noise plus
