@@ -11,8 +11,10 @@ keyword list, and the intermediate code loaded into the C++ engine against that 
 A finding is any exception, a diagnostic that does not render, compiled output that the engine
 refuses, a re-parse of one edited state (the input read as an edit of the seed file) that
 differs from the whole parse, or an incremental analysis (only the option bodies changed since
-the previous input resolved again, as in the editor) whose diagnostics, JSON model or
-intermediate code differ from a fresh analysis of the same files. With `--seeds DIR` it writes
+the previous analysis resolved again, as in the editor) whose diagnostics, JSON model or
+intermediate code differ from a fresh analysis of the same files. An input that changes only
+option bodies of the seed file is also analysed that way, in a second Workspace that has seen
+only such inputs since the seed, so that most inputs exercise the editor's incremental path. With `--seeds DIR` it writes
 the seed inputs into DIR and exits.
 `--behaviors tiny_soccer` keeps to the fixture (comma-separated names of SEED_BEHAVIORS in
 behavior_inputs.py): a third of the time per execution of the whole seed set, whose options
@@ -39,6 +41,7 @@ from xabsl.compiler.backends.keywords import emit_keywords  # noqa: E402
 from xabsl.compiler.backends.model_json import emit_model_json  # noqa: E402
 from xabsl.compiler.backends.symtab import emit_symtab  # noqa: E402
 from xabsl.compiler.project import ParseCache  # noqa: E402
+from xabsl.compiler.semantics.declarations import same_declarations  # noqa: E402
 from xabsl.compiler.workspace import Workspace  # noqa: E402
 from xabsl.parser.incremental import reparse_state  # noqa: E402
 from xabsl.parser.parse import parse  # noqa: E402
@@ -71,6 +74,7 @@ class Target:
         self.behaviors = SeedBehaviors(scratch, names)
         self.cache = ParseCache()
         self.workspaces: dict[Path, Workspace] = {}
+        self.seed_edit_workspaces: dict[Path, Workspace] = {}
         self.original_trees: dict[Path, tuple[SourceFile, object] | None] = {}
 
     def __call__(self, data: bytes) -> None:
@@ -92,6 +96,7 @@ class Target:
         self.check_state_reparse(changed, result.sources.get(changed))
         if result.reanalysed_options is not None:
             self.check_incremental(agents, result)
+        self.check_seed_edit(agents, changed, result)
         model = result.model
         self.draw(model, changed)
         if result.has_errors:
@@ -125,16 +130,36 @@ class Target:
     def check_incremental(self, agents: Path, result) -> None:
         """An incremental result must equal a fresh analysis of the same files (a new Workspace
         with the shared parse cache: the parses are the same, the semantic analysis is new)."""
-        fresh = Workspace(agents, parse_cache=self.cache).analyze()
+        self.compare(result, Workspace(agents, parse_cache=self.cache).analyze(), agents)
 
+    def check_seed_edit(self, agents: Path, path: Path, result) -> None:
+        """An input that edits only option bodies of the seed file, analysed incrementally in a
+        Workspace that has seen only such inputs, must give what `result` (the main analysis,
+        nearly always a whole one) gave."""
+        source = result.sources.get(path)
+        if source is None:
+            return
+        seed = self.cache.get(path, self.behaviors.original_text(path), "utf-8").ast
+        if not same_declarations(seed, self.cache.get(path, source.text, source.encoding).ast):
+            return
+        workspace = self.seed_edit_workspaces.get(agents)
+        if workspace is None:  # its own parse cache: the main one keeps only the last text of a file
+            workspace = self.seed_edit_workspaces[agents] = Workspace(agents)
+        workspace.invalidate()
+        incremental = workspace.analyze()
+        if incremental.reanalysed_options is not None:
+            self.compare(incremental, result, agents)
+
+    @staticmethod
+    def compare(incremental, whole, agents: Path) -> None:
         def outputs(r) -> tuple:
             if r.has_errors:  # the back ends refuse a Model with errors
                 return r.diagnostics, None
             ic = (emit_ic(r.model), emit_symtab(r.model)) if r.model.agents else None
             return r.diagnostics, (emit_model_json(r.model), ic)
 
-        if outputs(result) != outputs(fresh):
-            raise IncrementalAnalysisDiffers(f"{sorted(result.reanalysed_options)} in {agents}")
+        if outputs(incremental) != outputs(whole):
+            raise IncrementalAnalysisDiffers(f"{sorted(incremental.reanalysed_options)} in {agents}")
 
     @staticmethod
     def draw(model, changed: Path) -> None:

@@ -144,6 +144,39 @@ def test_an_incremental_analysis_is_checked_against_a_fresh_one(tmp_path, monkey
         target.run(B.join(key, body))
 
 
+def test_a_body_edit_of_the_seed_is_also_analysed_incrementally_and_compared(tmp_path, monkeypatch):
+    """The main analysis is nearly always a whole one (the previous input changed declarations);
+    a body edit of the seed is analysed once more in a Workspace that has seen only such edits."""
+    import compile_fuzzer
+    from xabsl.compiler.semantics import declarations
+
+    target = compile_fuzzer.Target(tmp_path, ["tiny_soccer"])
+    files = B.seed_files(["tiny_soccer"])
+    kick, symbols = "tiny_soccer/Options/kick_ball.xabsl", "tiny_soccer/Symbols/soccer_symbols.xabsl"
+    compared = []
+    compare = compile_fuzzer.Target.compare
+    monkeypatch.setattr(compile_fuzzer.Target, "compare", staticmethod(
+        lambda incremental, whole, agents: compared.append(incremental.reanalysed_options) or
+        compare(incremental, whole, agents)))
+    body_edit = B.join(kick, files[kick].replace(b"state_time > 400", b"state_time > 4000"))
+    declaration_edit = B.join(symbols, files[symbols].replace(b"ball.seen", b"ball.visible"))
+    assert target.run(body_edit) == "loaded"                 # both workspaces analyse it whole
+    assert target.run(declaration_edit) == "errors"          # not an edit of option bodies: skipped
+    assert compared == []
+    assert target.run(B.join(kick, files[kick])) == "loaded"   # the main one whole again, the other not
+    assert compared == [{"kick_ball"}]
+
+    def stale(self, files):  # claims to have re-resolved the option, keeps its old body
+        if [f.path for f in files] != self.model.files:
+            return None
+        return self.result({"kick_ball"})
+
+    assert target.run(declaration_edit) == "errors"
+    monkeypatch.setattr(declarations.Analyzer, "update", stale)
+    with pytest.raises(compile_fuzzer.IncrementalAnalysisDiffers, match="kick_ball"):
+        target.run(body_edit)
+
+
 @pytest.mark.parametrize("behaviors", [[], ["--behaviors", "tiny_soccer"]], ids=["all seeds", "fixture"])
 def test_smoke_run_of_the_fuzzer(tmp_path, behaviors):
     corpus, findings = tmp_path / "corpus", tmp_path / "findings"

@@ -174,11 +174,9 @@ class Analyzer:
         for old, new in zip(self.files, files):
             if old.ast is new.ast:
                 continue
-            o_old, o_new = old.ast.option, new.ast.option
-            if (o_old is None or o_new is None or new.ast.namespace is not None or new.ast.agents
-                    or old.ast.includes != new.ast.includes or o_old.name != o_new.name
-                    or o_old.params != o_new.params):
+            if not same_declarations(old.ast, new.ast):
                 return None
+            o_old, o_new = old.ast.option, new.ast.option
             option = self.model.options.get(o_new.name.text)
             if option is None or self.parts.get(option.name) is None or self.parts[option.name].tree is not o_old:
                 return None
@@ -509,6 +507,14 @@ class Analyzer:
                 seen[name] = action.span
 
 
+
+
+def same_declarations(old: A.File, new: A.File) -> bool:
+    """Both are option files that declare the same option with the same parameters at the same
+    places and include the same files: an edit between them changed option bodies only."""
+    o_old, o_new = old.option, new.option
+    return not (o_old is None or o_new is None or new.namespace is not None or new.agents
+                or old.includes != new.includes or o_old.name != o_new.name or o_old.params != o_new.params)
 
 
 def _member_name_span(member) -> Span:
