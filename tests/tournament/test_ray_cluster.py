@@ -15,7 +15,7 @@ import pytest
 
 from xabsl.compiler.workspace import Workspace
 from xabsl.tournament import run_tournament
-from xabsl.tournament.executors import ExecutorError, check_reachable, stage_behaviors
+from xabsl.tournament.executors import CLIENT_ATTEMPTS, ExecutorError, _connect, check_reachable, stage_behaviors
 from xabsl.tournament.games import schedule
 
 from .conftest import BALL_CHASER, SMALL, SOCCER, without_wall_time
@@ -93,6 +93,34 @@ def test_a_ray_client_address_runs_the_games_too(ray_head, tmp_path):
                      "--address", f"ray://127.0.0.1:{ray_head.client_port}", "--json")
     assert run.returncode == 0, run.stderr
     assert without_wall_time(json.loads(run.stdout)["games"]) == without_wall_time(run_tournament(short)["games"])
+
+
+class FlakyClient:
+    """`ray` whose first `failures` connections fail as a Ray Client server dying at its start does
+    (ray-project/ray issue 63202), which a real cluster does now and then but not on demand."""
+
+    def __init__(self, failures: int, message: str = "Initialization failure from server:\n") -> None:
+        self.failures, self.message, self.calls = failures, message, []
+
+    def init(self, address, **options):
+        self.calls.append("init")
+        if self.calls.count("init") <= self.failures:
+            raise ConnectionAbortedError(self.message)
+
+    def shutdown(self):
+        self.calls.append("shutdown")
+
+
+def test_a_ray_client_server_that_dies_at_its_start_is_connected_to_again():
+    ray = FlakyClient(failures=CLIENT_ATTEMPTS - 1)
+    _connect(ray, "ray://127.0.0.1:1", {})
+    assert ray.calls == ["init", "shutdown"] * (CLIENT_ATTEMPTS - 1) + ["init"]
+    with pytest.raises(ConnectionAbortedError, match="Initialization failure"):
+        _connect(FlakyClient(failures=CLIENT_ATTEMPTS), "ray://127.0.0.1:1", {})
+    other = FlakyClient(failures=1, message="Ray Client connection timed out")   # not that race: no retry
+    with pytest.raises(ConnectionAbortedError, match="timed out"):
+        _connect(other, "ray://127.0.0.1:1", {})
+    assert other.calls == ["init"]
 
 
 def test_an_address_where_no_cluster_listens_is_a_clear_error_within_seconds(tmp_path):

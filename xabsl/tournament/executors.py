@@ -70,7 +70,7 @@ def run_ray(specs: list[GameSpec], address: str | None, jobs: int, on_done: OnDo
             options = dict(runtime_env={"working_dir": staging}, log_to_driver=False, configure_logging=False)
             try:
                 if address:
-                    ray.init(address=address, **options)
+                    _connect(ray, address, options)
                 else:
                     # A private local instance for one tournament needs no token authentication.
                     os.environ.setdefault("RAY_AUTH_MODE", "disabled")
@@ -97,6 +97,25 @@ def run_ray(specs: list[GameSpec], address: str | None, jobs: int, on_done: OnDo
         finally:
             if started:
                 ray.shutdown()
+
+
+CLIENT_ATTEMPTS = 3   # Ray Client connections (ray://); see _connect
+
+
+def _connect(ray, address: str, options: dict) -> None:
+    """`ray.init` at a cluster's address. Ray Client's proxy starts a server process per connection
+    by forking its multithreaded gRPC process, and that child dies now and then (ray-project/ray
+    issue 63202, about one connection in 15): the connection fails with "Initialization failure
+    from server" and nothing in the logs. A new connection gets a new server, so that failure is
+    tried again, up to CLIENT_ATTEMPTS times in all."""
+    for attempt in range(1, CLIENT_ATTEMPTS + 1):
+        try:
+            ray.init(address=address, **options)
+            return
+        except ConnectionError as e:
+            if attempt == CLIENT_ATTEMPTS or not str(e).startswith("Initialization failure from server"):
+                raise
+            ray.shutdown()
 
 
 def check_reachable(address: str, timeout_s: float = CONNECT_TIMEOUT_S) -> None:
