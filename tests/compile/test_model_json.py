@@ -97,3 +97,22 @@ def test_worked_example_golden():
     text = emit_model_json(compile_ok(case_paths("worked_example")[0]).model, indent=2)
     check_golden(GOLDEN / "worked_example" / "expected.json", text.encode("utf-8"), writable=True)
     assert json.loads(text) == json.loads(emit_model_json(compile_ok(case_paths("worked_example")[0]).model))
+
+
+def test_a_range_bound_with_a_tab_after_its_sign_is_a_number():
+    """`[-<tab>90..90]` is a valid range: the bound keeps no blank of any kind, in the JSON model
+    and in the symbol table (the engine reads the bound as a decimal)."""
+    from golden_cases import FIXTURE
+    from xabsl.compiler import compile_project
+    from xabsl.compiler.backends.symtab import emit_symtab
+
+    behaviors = FIXTURE / "BasicBehaviors" / "soccer_behaviors.xabsl"
+    text = behaviors.read_text()
+    assert "float rot [-90..90]" in text
+    result = compile_project(FIXTURE / "agents.xabsl", {behaviors: text.replace("[-90..90]", "[- \t90..90]")})
+    assert not result.has_errors
+    doc = json.loads(emit_model_json(result.model))
+    rot = [p for b in doc["basic_behaviors"] for p in b["parameters"] if p["name"] == "rot"]
+    assert rot and rot[0]["bounds"] == [-90.0, 90.0]
+    assert emit_symtab(result.model) == emit_symtab(compile_ok(FIXTURE / "agents.xabsl").model)
+

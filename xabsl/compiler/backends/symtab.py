@@ -17,6 +17,7 @@ from .. import model as m
 
 # A numeric range bound as the tokenizer writes it, with an optional sign.
 _BOUND = re.compile(r"\s*(-?\s*\d+(?:\.\d*)?)\s*")
+_BLANKS = re.compile(r"\s+")   # any between the sign and the digits: tabs and line breaks too
 
 
 def range_bounds(text: str | None) -> tuple[str, str] | None:
@@ -35,7 +36,7 @@ def range_bounds(text: str | None) -> tuple[str, str] | None:
     a, b = _BOUND.fullmatch(lo), _BOUND.fullmatch(hi)
     if a is None or b is None:
         return None
-    return a.group(1).replace(" ", ""), b.group(1).replace(" ", "")
+    return _BLANKS.sub("", a.group(1)), _BLANKS.sub("", b.group(1))
 
 
 def _param_lines(params: list[m.Parameter], out: list[str]) -> None:
