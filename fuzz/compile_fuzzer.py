@@ -14,8 +14,8 @@ differs from the whole parse, or an incremental analysis (only the option bodies
 the previous analysis resolved again, as in the editor) whose diagnostics, JSON model or
 intermediate code differ from a fresh analysis of the same files. An input that changes only
 option bodies of the seed file is also analysed that way, in a second Workspace that has seen
-only such inputs since the seed, so that most inputs exercise the editor's incremental path. With `--seeds DIR` it writes
-the seed inputs into DIR and exits.
+only such inputs since the seed, so that more inputs exercise the editor's incremental path.
+With `--seeds DIR` it writes the seed inputs into DIR and exits.
 `--behaviors tiny_soccer` keeps to the fixture (comma-separated names of SEED_BEHAVIORS in
 behavior_inputs.py): a third of the time per execution of the whole seed set, whose options
 are many more.
@@ -65,6 +65,16 @@ class IncrementalAnalysisDiffers(Exception):
     """Analysing only the changed option bodies gave other results than analysing everything."""
 
 
+def outputs(result) -> tuple:
+    """What an analysis gives: its diagnostics and, without errors, the JSON model and (when there
+    are agents) the intermediate code and the symbol table (the back ends refuse a Model with errors)."""
+    if result.has_errors:
+        return result.diagnostics, None
+    model = result.model
+    compiled = (emit_ic(model), emit_symtab(model)) if model.agents else None
+    return result.diagnostics, (emit_model_json(model), compiled)
+
+
 class Target:
     """One execution per input. Each seed behavior keeps one Workspace from input to input, as the
     editor keeps one while its user types, so an input is analysed incrementally against the
@@ -94,18 +104,19 @@ class Target:
             D.render_text(diagnostic, result.sources.get, relative_to=agents.parent)
         json.loads(D.render_json(result.diagnostics))
         self.check_state_reparse(changed, result.sources.get(changed))
+        produced = outputs(result)
         if result.reanalysed_options is not None:
-            self.check_incremental(agents, result)
-        self.check_seed_edit(agents, changed, result)
+            self.check_incremental(agents, result, produced)
+        self.check_seed_edit(agents, changed, result.sources.get(changed), produced)
         model = result.model
         self.draw(model, changed)
         if result.has_errors:
             return "errors"
-        if not model.agents:
+        compiled = produced[1][1]
+        if compiled is None:
             # `xabsl compile` refuses to write intermediate code for it (XB109).
             return "no agent"
-        ic, symbols = emit_ic(model), emit_symtab(model)
-        emit_model_json(model)
+        ic, symbols = compiled
         emit_keywords(model)
         engine = Engine()
         engine.use_random_host(symbols, 1, 1)
@@ -127,16 +138,16 @@ class Target:
         if reparsed is not None and reparsed != self.cache.get(path, source.text, source.encoding).ast:
             raise StateReparseDiffers(str(path))
 
-    def check_incremental(self, agents: Path, result) -> None:
+    def check_incremental(self, agents: Path, result, produced: tuple) -> None:
         """An incremental result must equal a fresh analysis of the same files (a new Workspace
         with the shared parse cache: the parses are the same, the semantic analysis is new)."""
-        self.compare(result, Workspace(agents, parse_cache=self.cache).analyze(), agents)
+        fresh = Workspace(agents, parse_cache=self.cache).analyze()
+        self.compare(result.reanalysed_options, produced, outputs(fresh), agents)
 
-    def check_seed_edit(self, agents: Path, path: Path, result) -> None:
+    def check_seed_edit(self, agents: Path, path: Path, source: SourceFile | None, produced: tuple) -> None:
         """An input that edits only option bodies of the seed file, analysed incrementally in a
-        Workspace that has seen only such inputs, must give what `result` (the main analysis,
-        nearly always a whole one) gave."""
-        source = result.sources.get(path)
+        Workspace that has seen only such inputs, must give what the main analysis (nearly always
+        a whole one) `produced`."""
         if source is None:
             return
         seed = self.cache.get(path, self.behaviors.original_text(path), "utf-8").ast
@@ -148,18 +159,14 @@ class Target:
         workspace.invalidate()
         incremental = workspace.analyze()
         if incremental.reanalysed_options is not None:
-            self.compare(incremental, result, agents)
+            self.compare(incremental.reanalysed_options, outputs(incremental), produced, agents)
 
     @staticmethod
-    def compare(incremental, whole, agents: Path) -> None:
-        def outputs(r) -> tuple:
-            if r.has_errors:  # the back ends refuse a Model with errors
-                return r.diagnostics, None
-            ic = (emit_ic(r.model), emit_symtab(r.model)) if r.model.agents else None
-            return r.diagnostics, (emit_model_json(r.model), ic)
-
-        if outputs(incremental) != outputs(whole):
-            raise IncrementalAnalysisDiffers(f"{sorted(incremental.reanalysed_options)} in {agents}")
+    def compare(reanalysed, incremental: tuple, whole: tuple, agents: Path) -> None:
+        """`outputs` of an incremental analysis (`reanalysed`: its options resolved again) against
+        those of a whole one."""
+        if incremental != whole:
+            raise IncrementalAnalysisDiffers(f"{sorted(reanalysed)} in {agents}")
 
     @staticmethod
     def draw(model, changed: Path) -> None:

@@ -126,8 +126,8 @@ def test_an_incremental_analysis_is_checked_against_a_fresh_one(tmp_path, monkey
     checked = []
     check = compile_fuzzer.Target.check_incremental
     monkeypatch.setattr(compile_fuzzer.Target, "check_incremental",
-                        lambda self, agents, result: checked.append(result.reanalysed_options) or
-                        check(self, agents, result))
+                        lambda self, agents, result, produced: checked.append(result.reanalysed_options) or
+                        check(self, agents, result, produced))
     assert target.run(B.join(key, body)) == "loaded"
     assert checked == []                                     # the first analysis resolves everything
     edit = B.join(key, body.replace(b"state_time > 400", b"state_time > 4000"))   # inside a body
@@ -156,8 +156,8 @@ def test_a_body_edit_of_the_seed_is_also_analysed_incrementally_and_compared(tmp
     compared = []
     compare = compile_fuzzer.Target.compare
     monkeypatch.setattr(compile_fuzzer.Target, "compare", staticmethod(
-        lambda incremental, whole, agents: compared.append(incremental.reanalysed_options) or
-        compare(incremental, whole, agents)))
+        lambda reanalysed, incremental, whole, agents: compared.append(reanalysed) or
+        compare(reanalysed, incremental, whole, agents)))
     body_edit = B.join(kick, files[kick].replace(b"state_time > 400", b"state_time > 4000"))
     declaration_edit = B.join(symbols, files[symbols].replace(b"ball.seen", b"ball.visible"))
     assert target.run(body_edit) == "loaded"                 # both workspaces analyse it whole
