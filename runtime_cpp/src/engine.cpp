@@ -65,7 +65,7 @@ void Engine::Impl::execute(TimeMs t) {
       Impl& e;
       ~EndOfTick() { e.endTick(); }
     } end{*this};
-    for (const RootAction& r : rootActions) runAction(r.kind, r.target, r.code, rootCode, 0, -1);
+    for (const RootAction& r : rootActions) runRootAction(r);
   }
   if (observer) observer->onTick(graph);
 }
@@ -88,103 +88,97 @@ void Engine::Impl::endTick() noexcept {
   ranBehaviors.clear();
 }
 
-void Engine::Impl::runAction(ActionKind kind, int target, std::uint32_t pc,
-                             const std::vector<Instr>& program, int depth, int parentNode) {
-  switch (kind) {
+void Engine::Impl::runRootAction(const RootAction& r) {
+  std::size_t base = sp;
+  evaluateArguments(r.code, rootCode);
+  sp = base;  // the callee copies the values before anything is pushed again
+  const double* args = stack.data() + base;
+  switch (r.kind) {
     case ActionKind::AssignD:
     case ActionKind::AssignB:
-    case ActionKind::AssignE: {
-      evaluateArguments(pc, program);
-      writeOutput(target, stack[--sp]);  // immediately; last assignment wins (§7)
-      return;
-    }
-    case ActionKind::CallOption: {
-      Option& o = options[target];
-      if (o.isActive) {
-        // Reached twice in one tick (§5.7): reported every time; the second call is skipped.
-        reportError("option-executed-twice", "option '" + o.info.name +
-                                                 "' was executed more than once in one tick; the repeated call is skipped");
-        return;
+    case ActionKind::AssignE: writeOutput(r.target, args[0]); return;
+    case ActionKind::CallOption: callOption(r.target, args, 0, -1); return;
+    case ActionKind::CallBB: callBehavior(r.target, args, 0, -1); return;
+  }
+}
+
+void Engine::Impl::callOption(int target, const double* args, int depth, int parentNode) {
+  Option& o = options[target];
+  if (o.isActive) {
+    // Reached twice in one tick (§5.7): reported every time; the second call is skipped.
+    reportError("option-executed-twice", "option '" + o.info.name +
+                                             "' was executed more than once in one tick; the repeated call is skipped");
+    return;
+  }
+  // Typed expressions already yield 0/1 for booleans and integers for enumerations.
+  // A plain loop: a handful of values, where std::copy calls memmove.
+  double* to = paramValues.data() + o.firstParam;
+  for (int i = 0; i < o.paramCount; ++i) to[i] = args[i];
+  if (!o.wasActive) o.timeActivated = now;
+  o.timeOfExecution = now - o.timeActivated;
+  if (profiling) executeOptionTimed(target, depth, parentNode);
+  else executeOption(target, depth, parentNode);
+  o.isActive = true;  // after the subtree ran (§4)
+  ranOptions.push_back(target);  // at most once per option and tick: no reallocation
+}
+
+void Engine::Impl::callBehavior(int target, const double* args, int depth, int parentNode) {
+  BasicBehavior& b = behaviors[target];
+  bool changed = false;
+  for (std::size_t i = 0; i < b.params.size(); ++i) {
+    double v = args[i];
+    const BBParam& p = b.params[i];
+    switch (p.type) {
+      case SymbolType::Decimal: {
+        double* x = static_cast<double*>(p.variable);
+        if (*x != v) changed = true;
+        *x = v;
+        break;
       }
-      std::size_t base = sp;
-      evaluateArguments(pc, program);  // every parameter in declaration order, caller's context
-      // Typed expressions already yield 0/1 for booleans and integers for enumerations.
-      // A plain loop: a handful of values, where std::copy calls memmove.
-      const double* from = stack.data() + base;
-      double* to = paramValues.data() + o.firstParam;
-      for (int i = 0; i < o.paramCount; ++i) to[i] = from[i];
-      sp = base;
-      if (!o.wasActive) o.timeActivated = now;
-      o.timeOfExecution = now - o.timeActivated;
-      if (profiling) executeOptionTimed(target, depth, parentNode);
-      else executeOption(target, depth, parentNode);
-      o.isActive = true;  // after the subtree ran (§4)
-      ranOptions.push_back(target);  // at most once per option and tick: no reallocation
-      return;
-    }
-    case ActionKind::CallBB: {
-      BasicBehavior& b = behaviors[target];
-      std::size_t base = sp;
-      evaluateArguments(pc, program);
-      bool changed = false;
-      for (std::size_t i = 0; i < b.params.size(); ++i) {
-        double v = stack[base + i];
-        const BBParam& p = b.params[i];
-        switch (p.type) {
-          case SymbolType::Decimal: {
-            double* x = static_cast<double*>(p.variable);
-            if (*x != v) changed = true;
-            *x = v;
-            break;
-          }
-          case SymbolType::Boolean: {
-            bool* x = static_cast<bool*>(p.variable);
-            if (*x != (v != 0)) changed = true;
-            *x = v != 0;
-            break;
-          }
-          case SymbolType::Enumerated: {
-            int* x = static_cast<int*>(p.variable);
-            if (*x != static_cast<int>(v)) changed = true;
-            *x = static_cast<int>(v);
-            break;
-          }
-        }
+      case SymbolType::Boolean: {
+        bool* x = static_cast<bool*>(p.variable);
+        if (*x != (v != 0)) changed = true;
+        *x = v != 0;
+        break;
       }
-      sp = base;
-      if (changed && b.parametersChanged) b.parametersChanged();
-      if (!b.wasActive) b.timeActivated = now;
-      b.timeOfExecution = now - b.timeActivated;
-      if (recordActivation) {
-        ActivationNode n;
-        n.kind = ActivationNode::Kind::BasicBehavior;
-        n.index = target;
-        n.depth = depth;
-        n.parent = parentNode;
-        n.behaviorTime = b.timeOfExecution;
-        n.firstValue = static_cast<std::uint32_t>(graph.values.size());
-        n.valueCount = static_cast<std::uint32_t>(b.params.size());
-        for (std::size_t i = 0; i < b.params.size(); ++i) {
-          double v = stack[base + i];
-          if (b.params[i].type == SymbolType::Boolean) v = v != 0 ? 1 : 0;
-          else if (b.params[i].type == SymbolType::Enumerated) v = static_cast<int>(v);
-          graph.values.push_back(v);
-        }
-        graph.nodes.push_back(n);
+      case SymbolType::Enumerated: {
+        int* x = static_cast<int*>(p.variable);
+        if (*x != static_cast<int>(v)) changed = true;
+        *x = static_cast<int>(v);
+        break;
       }
-      if (profiling) {
-        std::size_t node = graph.nodes.size() - 1;  // pushed just above
-        auto start = std::chrono::steady_clock::now();
-        callBasicBehavior(b);
-        graph.nodes[node].timeNs = elapsedNs(start);
-      } else {
-        callBasicBehavior(b);
-      }
-      if (!b.isActive) ranBehaviors.push_back(target);
-      b.isActive = true;
-      return;
     }
   }
+  if (changed && b.parametersChanged) b.parametersChanged();  // host code: it cannot touch the stack
+  if (!b.wasActive) b.timeActivated = now;
+  b.timeOfExecution = now - b.timeActivated;
+  if (recordActivation) {
+    ActivationNode n;
+    n.kind = ActivationNode::Kind::BasicBehavior;
+    n.index = target;
+    n.depth = depth;
+    n.parent = parentNode;
+    n.behaviorTime = b.timeOfExecution;
+    n.firstValue = static_cast<std::uint32_t>(graph.values.size());
+    n.valueCount = static_cast<std::uint32_t>(b.params.size());
+    for (std::size_t i = 0; i < b.params.size(); ++i) {
+      double v = args[i];
+      if (b.params[i].type == SymbolType::Boolean) v = v != 0 ? 1 : 0;
+      else if (b.params[i].type == SymbolType::Enumerated) v = static_cast<int>(v);
+      graph.values.push_back(v);
+    }
+    graph.nodes.push_back(n);
+  }
+  if (profiling) {
+    std::size_t node = graph.nodes.size() - 1;  // pushed just above
+    auto start = std::chrono::steady_clock::now();
+    callBasicBehavior(b);
+    graph.nodes[node].timeNs = elapsedNs(start);
+  } else {
+    callBasicBehavior(b);
+  }
+  if (!b.isActive) ranBehaviors.push_back(target);
+  b.isActive = true;
 }
 
 void Engine::Impl::callBasicBehavior(BasicBehavior& b) {
@@ -247,15 +241,15 @@ void Engine::Impl::executeOption(int oi, int depth, int parentNode) {
                         paramValues.begin() + o.firstParam + o.paramCount);
   }
   const State& st = states[o.activeState];
-  const Action* act = actions.data() + st.firstAction;
-  for (const Action* end = act + st.actionCount; act != end; ++act) {
-    if (act->kind <= ActionKind::AssignE) {  // the most common action, without runAction's frame
-      evaluateArguments(act->code, code);
-      writeOutput(act->target, stack[--sp]);
-    } else {
-      runAction(act->kind, act->target, act->code, code, depth + 1, node);
-    }
-  }
+  if (st.actionCount == 0) return;
+  // The body's option and basic-behavior calls are this node's children; a called option
+  // runs its own body, so the caller's depth and node are restored after.
+  int outerDepth = bodyDepth, outerNode = bodyNode;
+  bodyDepth = depth + 1;
+  bodyNode = node;
+  run(st.body, code);
+  bodyDepth = outerDepth;
+  bodyNode = outerNode;
 }
 
 // ------------------------------------------------------------------ root actions
@@ -542,9 +536,11 @@ double Engine::outputSymbolValue(int s) const {
   return impl_->readOutput(s);
 }
 void Engine::outputSymbolValues(const int* symbols, std::size_t count, double* values) const {
-  const std::size_t n = impl_->outputs.size();
+  // Host getters may not re-enter the engine: the registry stays put during the loop.
+  const Impl& e = *impl_;
+  const std::size_t n = e.outputs.size();
   for (std::size_t i = 0; i < count; ++i)
-    values[i] = symbols[i] >= 0 && static_cast<std::size_t>(symbols[i]) < n ? impl_->readOutput(symbols[i]) : 0;
+    values[i] = static_cast<std::size_t>(symbols[i]) < n ? e.readOutput(symbols[i]) : 0;  // negative: huge
 }
 bool Engine::outputSymbolWasSet(int s) const {
   return s >= 0 && s < outputSymbolCount() && impl_->outputs[s].activeValueWasSet;

@@ -36,6 +36,11 @@ enum class Op : std::uint8_t {
   InputVarD,    // a = input symbol without parameters bound to a variable: push *variable
   InputVarB,
   InputVarE,
+  // An input function whose parameters are all decimal and that has no
+  // parameters-changed callback: the values go straight into the host's
+  // variables and the getter is called without readInput(). ptr = the InputSymbol.
+  InputFnD,
+  InputFnB,
   OutputD,      // a = output symbol; push current value
   OutputB,
   OutputE,
@@ -59,7 +64,15 @@ enum class Op : std::uint8_t {
   JumpIfTruePop,    // `! c` as a condition: pop; jump if it was true
   JumpUnlessVarB,   // a boolean input variable (ptr) as a condition: jump if false
   Goto,             // decision leaf: a = state, b = leaf id; ends the program
-  End,              // ends an expression / parameter list
+  // A state's actions run as one program (State::body): each action's expression or
+  // parameter list, then one of these.
+  Assign,           // a = output symbol; pops the value
+  // Assign to an output bound to a host variable of the type (set at the end of load());
+  // ptr = the OutputSymbol.
+  AssignVarD, AssignVarB, AssignVarE,
+  CallOption,       // a = option, b = parameter count; pops the parameter values
+  CallBB,           // a = basic behavior, b = parameter count; pops the parameter values
+  End,              // ends an expression / parameter list / state body
 };
 
 struct Instr {
@@ -94,6 +107,7 @@ struct InputSymbol {
   void* context = nullptr;
   std::vector<InputParam> params;
   bool decimalParamsOnly = true;  // readInput() writes them without a type switch
+  std::vector<double*> decimalParams;  // decimalParamsOnly: the parameters' variables (set at load)
   std::function<void()> parametersChanged;
   InputSymbolInfo info;
   /// Out-of-range values already reported (enumerated inputs; kept short, see eval.cpp).
@@ -151,15 +165,17 @@ struct Enumeration {
 // ORDER ACTION: the assignments first (executeOption tests `kind <= AssignE`).
 enum class ActionKind : std::uint8_t { AssignD, AssignB, AssignE, CallOption, CallBB };
 
+/// What an action is, for the load-time analyses (the option graph, activation
+/// capacity); its code is part of its state's body.
 struct Action {
   ActionKind kind;
   std::int32_t target;   // output symbol, option or basic behavior
-  std::uint32_t code;    // expression or parameter list (pushes every callee parameter)
 };
 
 struct State {
   int option = -1;
   std::uint32_t firstAction = 0, actionCount = 0;
+  std::uint32_t body = 0;  // the actions as one program (code of actionCount > 0)
   std::uint32_t decision = 0;
   /// Options called from this state's actions (for action_done), into Impl::stateChildren.
   std::uint32_t firstChild = 0, childCount = 0;
@@ -252,6 +268,8 @@ struct Engine::Impl {
   std::vector<double> stack;
   std::size_t sp = 0;
   int gotoState = -1, gotoLeaf = -1;  // result of the last decision program
+  // Depth and activation node of the options and basic behaviors that the running state body calls.
+  int bodyDepth = 0, bodyNode = -1;
   TimeMs now = 0;
   int selectedAgent = -1;
   std::vector<RootAction> rootActions;
@@ -324,14 +342,25 @@ struct Engine::Impl {
   void indexEnumerationValues();
   double readOutput(int symbol) const;
   void writeOutput(int symbol, double value);
+  /// The first assignment of `s` (= outputs[symbol]) in this tick is remembered.
+  void markOutputSet(OutputSymbol& s, int symbol) {
+    if (!s.activeValueWasSet) {
+      s.activeValueWasSet = true;
+      setOutputs.push_back(symbol);  // once per symbol and tick: no reallocation
+    }
+  }
+  /// Turns Assign instructions to outputs bound to host variables into AssignVar* (after load).
+  void specializeAssignments();
   bool actionDone(int state) const;
 
   // engine.cpp
   void execute(TimeMs now);
   /// End-of-tick activity bookkeeping; also runs when a host callback throws.
   void endTick() noexcept;
-  void runAction(ActionKind kind, int target, std::uint32_t pc, const std::vector<Instr>& program,
-                 int depth, int parentNode);
+  void runRootAction(const RootAction& r);
+  /// Calls option `target` with the parameter values `args` (declaration order).
+  void callOption(int target, const double* args, int depth, int parentNode);
+  void callBehavior(int target, const double* args, int depth, int parentNode);
   void executeOption(int option, int depth, int parentNode);
   void executeOptionTimed(int option, int depth, int parentNode);
   static void callBasicBehavior(BasicBehavior& b);
@@ -366,10 +395,7 @@ inline double Engine::Impl::readOutput(int symbol) const {
 
 inline void Engine::Impl::writeOutput(int symbol, double value) {
   OutputSymbol& s = outputs[symbol];
-  if (!s.activeValueWasSet) {
-    s.activeValueWasSet = true;
-    setOutputs.push_back(symbol);  // once per symbol and tick: no reallocation
-  }
+  markOutputSet(s, symbol);
   // Normalised to the symbol's type, so internal storage holds what a host variable would.
   switch (s.store) {
     case OutputStore::VariableD: s.lastValue = value; *static_cast<double*>(s.variable) = value; return;

@@ -10,11 +10,11 @@
 // site, which predicts much better than the single jump of a switch).
 #if defined(__GNUC__) && !defined(XABSL_NO_COMPUTED_GOTO)
 #define XABSL_COMPUTED_GOTO 1
-#define vmdispatch(o) goto* dispatch[static_cast<int>(o)];
+#define vmdispatch(o) goto* table[static_cast<int>(o)];
 #define vmcase(l) L_##l:
-#define vmbreak            \
-  cur = ip++;              \
-  goto* dispatch[static_cast<int>(cur->op)]
+#define vmbreak \
+  ++ip;         \
+  goto* table[static_cast<int>(ip->op)]
 #pragma GCC diagnostic ignored "-Wpedantic"  // computed goto is a GNU extension
 #else
 #define XABSL_COMPUTED_GOTO 0
@@ -132,60 +132,84 @@ bool fitsInt(double v) {
 }
 }  // namespace
 
+void Engine::Impl::specializeAssignments() {
+  for (Instr& in : code) {
+    if (in.op != Op::Assign || in.a < 0) continue;  // < 0: unregistered, in an option that cannot run
+    OutputSymbol& o = outputs[in.a];
+    switch (o.store) {
+      case OutputStore::VariableD: in.op = Op::AssignVarD; break;
+      case OutputStore::VariableB: in.op = Op::AssignVarB; break;
+      case OutputStore::VariableE: in.op = Op::AssignVarE; break;
+      default: continue;  // setters and internal storage: writeOutput()
+    }
+    in.ptr = &o;  // the registry is complete: outputs do not move any more
+  }
+}
+
 void Engine::Impl::run(std::uint32_t pc, const std::vector<Instr>& program) {
   double* base = stack.data();
   double* s = base + sp;
-  const Instr* ip = program.data() + pc;
-  const Instr* cur;
+  const Instr* ip = program.data() + pc;  // the instruction being run; a jump adds its offset to it
 #if XABSL_COMPUTED_GOTO
   // ORDER OP: one label per Op member, in declaration order.
   static const void* const dispatch[] = {
       &&L_PushConst, &&L_InputD, &&L_InputB, &&L_InputE, &&L_InputVarD, &&L_InputVarB, &&L_InputVarE,
-      &&L_OutputD, &&L_OutputB, &&L_OutputE, &&L_Param, &&L_StateTime, &&L_OptionTime, &&L_ActionDone,
+      &&L_InputFnD, &&L_InputFnB, &&L_OutputD, &&L_OutputB, &&L_OutputE, &&L_Param, &&L_StateTime, &&L_OptionTime, &&L_ActionDone,
       &&L_Conflict, &&L_Add, &&L_Sub, &&L_Mul, &&L_Div, &&L_Mod, &&L_Eq, &&L_Ne, &&L_Lt, &&L_Le, &&L_Gt,
       &&L_Ge, &&L_AddK, &&L_SubK, &&L_MulK, &&L_DivK, &&L_EqK, &&L_NeK, &&L_LtK,
       &&L_LeK, &&L_GtK, &&L_GeK, &&L_EnumEq, &&L_Not, &&L_JumpIfFalseKeep, &&L_JumpIfTrueKeep, &&L_JumpIfFalsePop, &&L_Jump,
       &&L_JumpUnlessEqK, &&L_JumpUnlessNeK, &&L_JumpUnlessLtK, &&L_JumpUnlessLeK, &&L_JumpUnlessGtK,
       &&L_JumpUnlessGeK, &&L_JumpIfTruePop, &&L_JumpUnlessVarB,
-      &&L_Goto, &&L_End};
+      &&L_Goto, &&L_Assign, &&L_AssignVarD, &&L_AssignVarB, &&L_AssignVarE, &&L_CallOption, &&L_CallBB, &&L_End};
   static_assert(sizeof dispatch / sizeof dispatch[0] == static_cast<std::size_t>(Op::End) + 1,
                 "dispatch table out of ORDER OP");
+  const void* const* table = dispatch;
+  asm("" : "+r"(table));  // keeps the table's address in a register instead of recomputing it per instruction
 #endif
-  for (;;) {
-    cur = ip++;
-    vmdispatch(cur->op) {
-      vmcase(PushConst) *s++ = cur->k; vmbreak;
+  for (;; ++ip) {  // with computed goto each case dispatches the next instruction itself
+    vmdispatch(ip->op) {
+      vmcase(PushConst) *s++ = ip->k; vmbreak;
       vmcase(InputD)
       vmcase(InputB) {
-        s -= cur->b;
+        s -= ip->b;
         // Host getters may not re-enter the engine, so the stack is stable here.
-        double v = readInput(cur->a, s);
+        double v = readInput(ip->a, s);
         *s++ = v;
         vmbreak;
       }
       vmcase(InputE) {
-        s -= cur->b;
-        int v = static_cast<int>(readInput(cur->a, s));
-        if (!enumerations[inputs[cur->a].enumeration].contains(v)) reportEnumeratedOutOfRange(cur->a, v);
+        s -= ip->b;
+        int v = static_cast<int>(readInput(ip->a, s));
+        if (!enumerations[inputs[ip->a].enumeration].contains(v)) reportEnumeratedOutOfRange(ip->a, v);
         *s++ = v;
         vmbreak;
       }
-      vmcase(InputVarD) *s++ = *static_cast<const double*>(cur->ptr); vmbreak;
-      vmcase(InputVarB) *s++ = *static_cast<const bool*>(cur->ptr) ? 1 : 0; vmbreak;
+      vmcase(InputVarD) *s++ = *static_cast<const double*>(ip->ptr); vmbreak;
+      vmcase(InputVarB) *s++ = *static_cast<const bool*>(ip->ptr) ? 1 : 0; vmbreak;
       vmcase(InputVarE) {
-        int v = *static_cast<const int*>(cur->ptr);
-        if (!enumerations[inputs[cur->a].enumeration].contains(v)) reportEnumeratedOutOfRange(cur->a, v);
+        int v = *static_cast<const int*>(ip->ptr);
+        if (!enumerations[inputs[ip->a].enumeration].contains(v)) reportEnumeratedOutOfRange(ip->a, v);
         *s++ = v;
+        vmbreak;
+      }
+      vmcase(InputFnD)
+      vmcase(InputFnB) {
+        const InputSymbol& in = *static_cast<const InputSymbol*>(ip->ptr);
+        const std::size_t n = in.decimalParams.size();
+        s -= n;
+        for (std::size_t i = 0; i < n; ++i) *in.decimalParams[i] = s[i];  // no callback to tell of a change
+        *s++ = ip->op == Op::InputFnD ? reinterpret_cast<DecimalGetter>(in.getter)(in.context)
+                                       : reinterpret_cast<BooleanGetter>(in.getter)(in.context) ? 1 : 0;
         vmbreak;
       }
       vmcase(OutputD)
       vmcase(OutputB)
-      vmcase(OutputE) *s++ = readOutput(cur->a); vmbreak;
-      vmcase(Param) *s++ = paramValues[cur->a]; vmbreak;
-      vmcase(StateTime) *s++ = static_cast<double>(states[cur->a].stateTime); vmbreak;
-      vmcase(OptionTime) *s++ = static_cast<double>(options[cur->a].timeOfExecution); vmbreak;
-      vmcase(ActionDone) *s++ = actionDone(cur->a) ? 1 : 0; vmbreak;
-      vmcase(Conflict) *s++ = states[cur->a].conflict ? 1 : 0; vmbreak;
+      vmcase(OutputE) *s++ = readOutput(ip->a); vmbreak;
+      vmcase(Param) *s++ = paramValues[ip->a]; vmbreak;
+      vmcase(StateTime) *s++ = static_cast<double>(states[ip->a].stateTime); vmbreak;
+      vmcase(OptionTime) *s++ = static_cast<double>(options[ip->a].timeOfExecution); vmbreak;
+      vmcase(ActionDone) *s++ = actionDone(ip->a) ? 1 : 0; vmbreak;
+      vmcase(Conflict) *s++ = states[ip->a].conflict ? 1 : 0; vmbreak;
       vmcase(Add) s[-2] = s[-2] + s[-1]; --s; vmbreak;
       vmcase(Sub) s[-2] = s[-2] - s[-1]; --s; vmbreak;
       vmcase(Mul) s[-2] = s[-2] * s[-1]; --s; vmbreak;
@@ -198,8 +222,8 @@ void Engine::Impl::run(std::uint32_t pc, const std::vector<Instr>& program) {
           s[-1] = ib == -1 ? 0.0 : static_cast<double>(ia % ib);  // INT_MIN % -1 overflows
         } else {
           s[-1] = 0;
-          if (!modReported[cur->b]) {
-            modReported[cur->b] = 1;
+          if (!modReported[ip->b]) {
+            modReported[ip->b] = 1;
             sp = static_cast<std::size_t>(s - base);
             reportMessage("modulo-by-zero",
                           "modulo with a divisor that truncates to 0 (or an operand outside the int range); the result is 0");
@@ -213,43 +237,77 @@ void Engine::Impl::run(std::uint32_t pc, const std::vector<Instr>& program) {
       vmcase(Le) s[-2] = s[-2] <= s[-1] ? 1 : 0; --s; vmbreak;
       vmcase(Gt) s[-2] = s[-2] > s[-1] ? 1 : 0; --s; vmbreak;
       vmcase(Ge) s[-2] = s[-2] >= s[-1] ? 1 : 0; --s; vmbreak;
-      vmcase(AddK) s[-1] = s[-1] + cur->k; vmbreak;
-      vmcase(SubK) s[-1] = s[-1] - cur->k; vmbreak;
-      vmcase(MulK) s[-1] = s[-1] * cur->k; vmbreak;
-      vmcase(DivK) s[-1] = cur->k == 0 ? s[-1] / 1e-7 : s[-1] / cur->k; vmbreak;
-      vmcase(EqK) s[-1] = s[-1] == cur->k ? 1 : 0; vmbreak;
-      vmcase(NeK) s[-1] = s[-1] != cur->k ? 1 : 0; vmbreak;
-      vmcase(LtK) s[-1] = s[-1] < cur->k ? 1 : 0; vmbreak;
-      vmcase(LeK) s[-1] = s[-1] <= cur->k ? 1 : 0; vmbreak;
-      vmcase(GtK) s[-1] = s[-1] > cur->k ? 1 : 0; vmbreak;
-      vmcase(GeK) s[-1] = s[-1] >= cur->k ? 1 : 0; vmbreak;
+      vmcase(AddK) s[-1] = s[-1] + ip->k; vmbreak;
+      vmcase(SubK) s[-1] = s[-1] - ip->k; vmbreak;
+      vmcase(MulK) s[-1] = s[-1] * ip->k; vmbreak;
+      vmcase(DivK) s[-1] = ip->k == 0 ? s[-1] / 1e-7 : s[-1] / ip->k; vmbreak;
+      vmcase(EqK) s[-1] = s[-1] == ip->k ? 1 : 0; vmbreak;
+      vmcase(NeK) s[-1] = s[-1] != ip->k ? 1 : 0; vmbreak;
+      vmcase(LtK) s[-1] = s[-1] < ip->k ? 1 : 0; vmbreak;
+      vmcase(LeK) s[-1] = s[-1] <= ip->k ? 1 : 0; vmbreak;
+      vmcase(GtK) s[-1] = s[-1] > ip->k ? 1 : 0; vmbreak;
+      vmcase(GeK) s[-1] = s[-1] >= ip->k ? 1 : 0; vmbreak;
       vmcase(EnumEq) s[-2] = static_cast<int>(s[-2]) == static_cast<int>(s[-1]) ? 1 : 0; --s; vmbreak;
       vmcase(Not) s[-1] = s[-1] != 0 ? 0 : 1; vmbreak;
       vmcase(JumpIfFalseKeep)
-        if (s[-1] == 0) ip += cur->a;
+        if (s[-1] == 0) ip += ip->a;
         else --s;
         vmbreak;
       vmcase(JumpIfTrueKeep)
-        if (s[-1] != 0) ip += cur->a;
+        if (s[-1] != 0) ip += ip->a;
         else --s;
         vmbreak;
       vmcase(JumpIfFalsePop)
-        if (*--s == 0) ip += cur->a;
+        if (*--s == 0) ip += ip->a;
         vmbreak;
-      vmcase(Jump) ip += cur->a; vmbreak;
-      vmcase(JumpUnlessEqK) if (!(*--s == cur->k)) ip += cur->a; vmbreak;
-      vmcase(JumpUnlessNeK) if (!(*--s != cur->k)) ip += cur->a; vmbreak;
-      vmcase(JumpUnlessLtK) if (!(*--s < cur->k)) ip += cur->a; vmbreak;
-      vmcase(JumpUnlessLeK) if (!(*--s <= cur->k)) ip += cur->a; vmbreak;
-      vmcase(JumpUnlessGtK) if (!(*--s > cur->k)) ip += cur->a; vmbreak;
-      vmcase(JumpUnlessGeK) if (!(*--s >= cur->k)) ip += cur->a; vmbreak;
-      vmcase(JumpIfTruePop) if (*--s != 0) ip += cur->a; vmbreak;
-      vmcase(JumpUnlessVarB) if (!*static_cast<const bool*>(cur->ptr)) ip += cur->a; vmbreak;
+      vmcase(Jump) ip += ip->a; vmbreak;
+      vmcase(JumpUnlessEqK) if (!(*--s == ip->k)) ip += ip->a; vmbreak;
+      vmcase(JumpUnlessNeK) if (!(*--s != ip->k)) ip += ip->a; vmbreak;
+      vmcase(JumpUnlessLtK) if (!(*--s < ip->k)) ip += ip->a; vmbreak;
+      vmcase(JumpUnlessLeK) if (!(*--s <= ip->k)) ip += ip->a; vmbreak;
+      vmcase(JumpUnlessGtK) if (!(*--s > ip->k)) ip += ip->a; vmbreak;
+      vmcase(JumpUnlessGeK) if (!(*--s >= ip->k)) ip += ip->a; vmbreak;
+      vmcase(JumpIfTruePop) if (*--s != 0) ip += ip->a; vmbreak;
+      vmcase(JumpUnlessVarB) if (!*static_cast<const bool*>(ip->ptr)) ip += ip->a; vmbreak;
       vmcase(Goto)
-        gotoState = cur->a;
-        gotoLeaf = cur->b;
+        gotoState = ip->a;
+        gotoLeaf = ip->b;
         sp = static_cast<std::size_t>(s - base);
         return;
+      vmcase(Assign) writeOutput(ip->a, *--s); vmbreak;  // immediately; last assignment wins (§7)
+      // writeOutput() of the common stores, without looking the symbol and its store up.
+      vmcase(AssignVarD) {
+        OutputSymbol& o = *static_cast<OutputSymbol*>(const_cast<void*>(ip->ptr));
+        markOutputSet(o, ip->a);
+        o.lastValue = *static_cast<double*>(o.variable) = *--s;
+        vmbreak;
+      }
+      vmcase(AssignVarB) {
+        OutputSymbol& o = *static_cast<OutputSymbol*>(const_cast<void*>(ip->ptr));
+        markOutputSet(o, ip->a);
+        bool v = *--s != 0;
+        *static_cast<bool*>(o.variable) = v;
+        o.lastValue = v ? 1 : 0;
+        vmbreak;
+      }
+      vmcase(AssignVarE) {
+        OutputSymbol& o = *static_cast<OutputSymbol*>(const_cast<void*>(ip->ptr));
+        markOutputSet(o, ip->a);
+        int v = static_cast<int>(*--s);
+        *static_cast<int*>(o.variable) = v;
+        o.lastValue = v;
+        vmbreak;
+      }
+      vmcase(CallOption)
+        s -= ip->b;
+        sp = static_cast<std::size_t>(s - base);  // the callee's code runs above the caller's values
+        callOption(ip->a, s, bodyDepth, bodyNode);
+        vmbreak;
+      vmcase(CallBB)
+        s -= ip->b;
+        sp = static_cast<std::size_t>(s - base);
+        callBehavior(ip->a, s, bodyDepth, bodyNode);
+        vmbreak;
       vmcase(End) sp = static_cast<std::size_t>(s - base); return;
     }
   }

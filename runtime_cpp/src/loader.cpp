@@ -308,7 +308,7 @@ class Loader {
   void agents();
   void checkOptionGraph();
 
-  void action(std::size_t number);
+  void action(std::size_t number, Code& body);
   void parameterList(Code& out, const std::vector<ParameterInfo>* params, const std::string& callee,
                      bool hostCallee);
   void statement(Code& c);
@@ -512,7 +512,9 @@ void Loader::optionDefinition(int oi) {
     int ac = count("number of actions");
     E.states[state_].firstAction = static_cast<std::uint32_t>(E.actions.size());
     E.states[state_].firstChild = static_cast<std::uint32_t>(E.stateChildren.size());
-    for (int a = 0; a < ac; ++a) action(static_cast<std::size_t>(a) + 1);
+    Code body;
+    for (int a = 0; a < ac; ++a) action(static_cast<std::size_t>(a) + 1, body);
+    if (ac > 0) appendProgram(body, E.states[state_].body);
     E.states[state_].actionCount = static_cast<std::uint32_t>(ac);
     E.states[state_].childCount =
         static_cast<std::uint32_t>(E.stateChildren.size()) - E.states[state_].firstChild;
@@ -523,7 +525,7 @@ void Loader::optionDefinition(int oi) {
   }
 }
 
-void Loader::action(std::size_t number) {
+void Loader::action(std::size_t number, Code& body) {
   char k = code("action code (o, a, d, b or e)");
   Ctx c(*this, "action " + std::to_string(number));
   Action act{};
@@ -573,7 +575,14 @@ void Loader::action(std::size_t number) {
     default:
       fail("unknown-action-code", "unknown action code " + quoted() + " (expected o, a, d, b or e)");
   }
-  appendProgram(code, act.code);
+  // The action's code, then what consumes its values (all of them: the body's depth stays 0).
+  body.append(code);
+  if (act.kind == ActionKind::AssignD || act.kind == ActionKind::AssignB || act.kind == ActionKind::AssignE) {
+    body.emit(Op::Assign, -1, act.target);
+  } else {
+    std::size_t at = body.emit(act.kind == ActionKind::CallOption ? Op::CallOption : Op::CallBB, -code.depth, act.target);
+    body.ins[at].b = code.depth;
+  }
   E.actions.push_back(act);
 }
 
@@ -693,10 +702,14 @@ int Loader::inputSymbol(SymbolType type, Code& c) {
   const InputSymbol& s = E.inputs[it->second];
   parameterList(c, &s.info.parameters, "input symbol '" + sn + "'", true);
   Op op = type == SymbolType::Decimal ? Op::InputD : type == SymbolType::Boolean ? Op::InputB : Op::InputE;
+  bool fn = s.kind == BindingKind::Function && s.decimalParamsOnly && !s.parametersChanged;
   if (s.params.empty() && s.kind == BindingKind::Variable)  // the common case: one load, no call
     op = type == SymbolType::Decimal ? Op::InputVarD : type == SymbolType::Boolean ? Op::InputVarB : Op::InputVarE;
+  else if (fn && type != SymbolType::Enumerated)  // the next most common: a call without readInput()
+    op = type == SymbolType::Decimal ? Op::InputFnD : Op::InputFnB;
   std::size_t pos = c.emit(op, 1 - static_cast<int>(s.params.size()), it->second);
   if (op == Op::InputVarD || op == Op::InputVarB || op == Op::InputVarE) c.ins[pos].ptr = s.variable;
+  else if (op == Op::InputFnD || op == Op::InputFnB) c.ins[pos].ptr = &s;
   else c.ins[pos].b = static_cast<std::int32_t>(s.params.size());
   return it->second;
 }
@@ -1135,6 +1148,7 @@ LoadResult Engine::Impl::load(std::string_view ic, const LoadOptions& opts) {
   }
   markRunnableOptions();
   indexEnumerationValues();
+  specializeAssignments();
   for (Option& o : options)  // the public OptionInfo says -1 for an enumeration the host did not register
     for (ParameterInfo& p : o.info.parameters)
       if (p.enumeration == kUnresolved) p.enumeration = -1;

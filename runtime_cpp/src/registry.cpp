@@ -124,7 +124,8 @@ bool Engine::Impl::addInputParam(std::string_view symbol, std::string_view param
   if (type == SymbolType::Enumerated) p.enumeration = enumerationFor(enumeration, true);
   inputs[s].info.parameters.push_back({p.name, type, p.enumeration});
   inputs[s].params.push_back(std::move(p));
-  if (type != SymbolType::Decimal) inputs[s].decimalParamsOnly = false;
+  if (type == SymbolType::Decimal) inputs[s].decimalParams.push_back(static_cast<double*>(variable));
+  else inputs[s].decimalParamsOnly = false;
   return true;
 }
 

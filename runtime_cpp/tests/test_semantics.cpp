@@ -228,6 +228,50 @@ TEST(Semantics, InputsReadOnEveryUseAndSkippedWhenNotEvaluated) {
   EXPECT_EQ(changed, 4);  // 4 -> 3 -> 4
 }
 
+// The same without a parameters-changed callback (the engine then writes the parameters
+// and calls the function directly), and assignments to every kind of output storage.
+TEST(Semantics, InputFunctionsWithoutCallbackAndEveryOutputStore) {
+  Rig r;
+  int fCalls = 0, gCalls = 0;
+  double fa = -1, ga = -1;
+  r.engine.registerDecimalInputSymbol("f", [&] { ++fCalls; return fa * 2; });
+  r.engine.registerInputSymbolDecimalParameter("f", "f.a", &fa);
+  r.engine.registerBooleanInputSymbol("g", [&] { ++gCalls; return ga > 1; });
+  r.engine.registerInputSymbolDecimalParameter("g", "g.a", &ga);
+  r.engine.registerEnumElement("E", "E.a", 0);
+  r.engine.registerEnumElement("E", "E.b", 5);
+  r.engine.registerEnumeratedOutputSymbol("oe", "E", &r.ev("oe"));
+  r.decimalOutput("od");
+  r.decimalOutput("od2");
+  r.booleanOutput("ob");
+  std::vector<double> sets;
+  r.engine.registerDecimalOutputSymbol("os", std::function<void(double)>([&](double v) { sets.push_back(v); }),
+                                       std::function<double()>([&] { return sets.empty() ? 0 : sets.back(); }));
+  r.load("0 1 d kx 1 root 0 1 s n s 0 6 "
+         "d od i f 1 d f.a v 3 "
+         "b ob i g 1 d g.a v 2 "
+         "e oe v E.b "
+         "d os i f 1 d f.a v 4 "
+         "d kx + i f 1 d f.a v 1 v 1 "
+         "d od2 q i g 1 d g.a v 0 i f 1 d f.a v 9 v 7 "  // g(0) is false: f is not read
+         "t s 1 ag root");
+  r.engine.execute(0);
+  EXPECT_EQ(r.dv("od"), 6);
+  EXPECT_TRUE(r.bv("ob"));
+  EXPECT_EQ(r.ev("oe"), 5);
+  EXPECT_EQ(sets, (std::vector<double>{8}));
+  EXPECT_EQ(r.engine.outputSymbolValue(r.engine.findOutputSymbol("kx", SymbolType::Decimal)), 3);
+  EXPECT_EQ(r.dv("od2"), 7);
+  EXPECT_EQ(fCalls, 3);
+  EXPECT_EQ(gCalls, 2);
+  EXPECT_EQ(fa, 1);  // the parameters hold the last call's values
+  EXPECT_EQ(ga, 0);
+  for (auto [name, type] : {std::pair{"od", SymbolType::Decimal}, {"ob", SymbolType::Boolean},
+                            {"oe", SymbolType::Enumerated}, {"os", SymbolType::Decimal}, {"kx", SymbolType::Decimal}})
+    EXPECT_TRUE(r.engine.outputSymbolWasSet(r.engine.findOutputSymbol(name, type))) << name;
+  EXPECT_TRUE(r.rec.errors.empty());
+}
+
 TEST(Semantics, OrShortCircuitsOnTrueAndEmptyOperandLists) {
   Rig r;
   int calls = 0;

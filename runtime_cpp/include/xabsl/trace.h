@@ -56,6 +56,9 @@ class RandomHost {
   bool registerWith(Engine& engine);
   /// Draws new random words for tick `t` when `t % hold == 0`.
   void beginTick(std::int64_t t);
+  /// The variable registered for external output symbol `name` (a double, bool or int
+  /// by its type), or nullptr if there is none (unknown or internal symbol).
+  [[nodiscard]] const void* outputVariable(const std::string& name) const;
 
  private:
   struct Impl;
@@ -73,16 +76,21 @@ std::string traceLine(const Engine& engine, std::int64_t tick);
 /// string work.
 class SummaryChecksum {
  public:
-  explicit SummaryChecksum(const Engine& loaded);
+  /// With `host`, external outputs are read from the host's own variables (as a robot
+  /// program reads them) rather than through the engine; the checksum is the same.
+  explicit SummaryChecksum(const Engine& loaded, const RandomHost* host = nullptr);
   /// Folds the engine's last tick into `c` (start with 0xC0FFEE).
   [[nodiscard]] std::uint64_t fold(const Engine& engine, std::uint64_t c) const;
 
  private:
+  struct OutputRead {
+    const void* variable;  // the host's variable, or nullptr: ask the engine
+    int symbol;
+    SymbolType type;
+  };
   std::vector<std::uint64_t> optionHash_, stateHash_, behaviorHash_;  // behaviors: ^ 0x5bd1e995 included
   std::vector<std::uint32_t> firstState_;  // per option: its first entry in stateHash_
-  std::vector<int> outputs_;               // sorted by name
-  std::vector<SymbolType> outputTypes_;
-  mutable std::vector<double> values_;     // fold()'s scratch: the outputs' values of a tick
+  std::vector<OutputRead> outputs_;        // sorted by name
 };
 
 /// The whole xabsl-run program: parses `args` (without the program name),

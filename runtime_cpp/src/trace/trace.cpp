@@ -190,6 +190,7 @@ struct RandomHost::Impl {
   std::vector<PlainDraw> plainDecimal, plainBoolean, plainEnumerated;
   std::vector<InputState*> functions;
   std::vector<std::unique_ptr<Value>> storage;  // outputs and basic-behavior parameters
+  std::unordered_map<std::string, const void*> outputVariables;
 };
 
 RandomHost::RandomHost(const SymbolTable& table, std::uint64_t seed, int hold) : impl_(std::make_unique<Impl>()) {
@@ -256,9 +257,24 @@ bool RandomHost::registerWith(Engine& e) {
         impl_->inputs.push_back(std::move(s));
         break;
       }
-      case K::DecimalOutput: ok &= e.registerDecimalOutputSymbol(d.name, &value()->d); break;
-      case K::BooleanOutput: ok &= e.registerBooleanOutputSymbol(d.name, &value()->b); break;
-      case K::EnumOutput: ok &= e.registerEnumeratedOutputSymbol(d.name, d.enumeration, &value()->i); break;
+      case K::DecimalOutput: {
+        double* v = &value()->d;
+        if (e.registerDecimalOutputSymbol(d.name, v)) impl_->outputVariables[d.name] = v;
+        else ok = false;
+        break;
+      }
+      case K::BooleanOutput: {
+        bool* v = &value()->b;
+        if (e.registerBooleanOutputSymbol(d.name, v)) impl_->outputVariables[d.name] = v;
+        else ok = false;
+        break;
+      }
+      case K::EnumOutput: {
+        int* v = &value()->i;
+        if (e.registerEnumeratedOutputSymbol(d.name, d.enumeration, v)) impl_->outputVariables[d.name] = v;
+        else ok = false;
+        break;
+      }
       case K::BasicBehavior: {
         ok &= e.registerBasicBehavior(d.name, std::function<void()>([] {}));
         for (std::size_t i = 0; i < d.parameters.size(); ++i) {
@@ -282,6 +298,11 @@ void RandomHost::beginTick(std::int64_t t) {
   for (Impl::PlainDraw& p : impl_->plainBoolean) p.value->b = booleanFrom(nextWord(p.state));
   for (Impl::PlainDraw& p : impl_->plainEnumerated) p.value->i = enumeratedFrom(nextWord(p.state), p.elements);
   for (InputState* s : impl_->functions) s->advance();
+}
+
+const void* RandomHost::outputVariable(const std::string& name) const {
+  auto it = impl_->outputVariables.find(name);
+  return it == impl_->outputVariables.end() ? nullptr : it->second;
 }
 
 // ------------------------------------------------------------------ formatting
@@ -393,7 +414,7 @@ std::string traceLine(const Engine& e, std::int64_t tick) {
   return out;
 }
 
-SummaryChecksum::SummaryChecksum(const Engine& e) {
+SummaryChecksum::SummaryChecksum(const Engine& e, const RandomHost* host) {
   for (int o = 0; o < e.optionCount(); ++o) {
     const OptionInfo& info = e.optionInfo(o);
     optionHash_.push_back(fnv1a64(info.name));
@@ -402,8 +423,11 @@ SummaryChecksum::SummaryChecksum(const Engine& e) {
   }
   for (int b = 0; b < e.basicBehaviorCount(); ++b)
     behaviorHash_.push_back(fnv1a64(e.basicBehaviorInfo(b).name) ^ 0x5bd1e995ULL);
-  outputs_ = sortedOutputs(e);
-  for (int s : outputs_) outputTypes_.push_back(e.outputSymbolInfo(s).type);
+  for (int s : sortedOutputs(e)) {
+    const OutputSymbolInfo& info = e.outputSymbolInfo(s);
+    const void* variable = host && !info.internal ? host->outputVariable(info.name) : nullptr;
+    outputs_.push_back({variable, s, info.type});
+  }
 }
 
 std::uint64_t SummaryChecksum::fold(const Engine& e, std::uint64_t c) const {
@@ -416,15 +440,17 @@ std::uint64_t SummaryChecksum::fold(const Engine& e, std::uint64_t c) const {
       c = mix(c ^ behaviorHash_[n.index]);
     }
   }
-  values_.resize(outputs_.size());
-  e.outputSymbolValues(outputs_.data(), outputs_.size(), values_.data());
-  for (std::size_t i = 0; i < outputs_.size(); ++i) {
-    double v = values_[i];
-    std::uint64_t x = 0;
-    switch (outputTypes_[i]) {
-      case SymbolType::Decimal: std::memcpy(&x, &v, sizeof x); break;
-      case SymbolType::Boolean: x = v != 0 ? 1 : 0; break;
-      case SymbolType::Enumerated: x = static_cast<std::uint64_t>(static_cast<std::int64_t>(v)); break;
+  for (const OutputRead& o : outputs_) {
+    std::uint64_t x;
+    if (o.type == SymbolType::Decimal) {
+      double v = o.variable ? *static_cast<const double*>(o.variable) : e.outputSymbolValue(o.symbol);
+      std::memcpy(&x, &v, sizeof x);
+    } else if (!o.variable) {  // the engine reads booleans as 0/1 and enumerations as integers
+      x = static_cast<std::uint64_t>(static_cast<std::int64_t>(e.outputSymbolValue(o.symbol)));
+    } else if (o.type == SymbolType::Boolean) {
+      x = *static_cast<const bool*>(o.variable) ? 1 : 0;
+    } else {
+      x = static_cast<std::uint64_t>(static_cast<std::int64_t>(*static_cast<const int*>(o.variable)));
     }
     c = mix(c ^ x);
   }
@@ -544,7 +570,7 @@ int runDriver(const std::vector<std::string>& args, std::ostream& out, std::ostr
     out << "# xabsl-run ic=" << ic << " syms=" << syms << " agent=" << engine.selectedAgent()
         << " ticks=" << ticks << " seed=" << seed << " hold=" << hold << "\n";
   std::uint64_t checksum = 0xC0FFEE;
-  const SummaryChecksum folder(engine);  // names hashed and outputs sorted once, not per tick
+  const SummaryChecksum folder(engine, &host);  // names hashed and outputs sorted once, not per tick
   TeamMessage message;
   auto r0 = std::chrono::steady_clock::now();
   for (long long t = 0; t < ticks; ++t) {
