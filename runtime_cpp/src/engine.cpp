@@ -122,8 +122,10 @@ void Engine::Impl::callOption(int target, const double* args, int depth, int par
   ranOptions.push_back(target);  // at most once per option and tick: no reallocation
 }
 
-void Engine::Impl::callBehavior(int target, const double* args, int depth, int parentNode) {
-  BasicBehavior& b = behaviors[target];
+namespace {
+// Writes `args` into the variables of a basic behavior with boolean or enumerated
+// parameters, normalised to each type; true if one changed.
+bool writeMixedParameters(const BasicBehavior& b, const double* args) {
   bool changed = false;
   for (std::size_t i = 0; i < b.params.size(); ++i) {
     double v = args[i];
@@ -149,6 +151,23 @@ void Engine::Impl::callBehavior(int target, const double* args, int depth, int p
       }
     }
   }
+  return changed;
+}
+}  // namespace
+
+void Engine::Impl::callBehavior(int target, const double* args, int depth, int parentNode) {
+  BasicBehavior& b = behaviors[target];
+  const std::size_t count = b.params.size();
+  bool changed = false;
+  if (b.decimalParamsOnly) {  // the common case, without a type switch per parameter
+    for (std::size_t i = 0; i < count; ++i) {
+      double* x = static_cast<double*>(b.params[i].variable);
+      changed |= *x != args[i];
+      *x = args[i];
+    }
+  } else {
+    changed = writeMixedParameters(b, args);
+  }
   if (changed && b.parametersChanged) b.parametersChanged();  // host code: it cannot touch the stack
   if (!b.wasActive) b.timeActivated = now;
   b.timeOfExecution = now - b.timeActivated;
@@ -160,11 +179,13 @@ void Engine::Impl::callBehavior(int target, const double* args, int depth, int p
     n.parent = parentNode;
     n.behaviorTime = b.timeOfExecution;
     n.firstValue = static_cast<std::uint32_t>(graph.values.size());
-    n.valueCount = static_cast<std::uint32_t>(b.params.size());
-    for (std::size_t i = 0; i < b.params.size(); ++i) {
+    n.valueCount = static_cast<std::uint32_t>(count);
+    for (std::size_t i = 0; i < count; ++i) {
       double v = args[i];
-      if (b.params[i].type == SymbolType::Boolean) v = v != 0 ? 1 : 0;
-      else if (b.params[i].type == SymbolType::Enumerated) v = static_cast<int>(v);
+      if (!b.decimalParamsOnly) {
+        if (b.params[i].type == SymbolType::Boolean) v = v != 0 ? 1 : 0;
+        else if (b.params[i].type == SymbolType::Enumerated) v = static_cast<int>(v);
+      }
       graph.values.push_back(v);
     }
     graph.nodes.push_back(n);
@@ -195,7 +216,11 @@ void Engine::Impl::executeOptionTimed(int oi, int depth, int parentNode) {
   graph.nodes[node].timeNs = elapsedNs(start);
 }
 
-void Engine::Impl::executeOption(int oi, int depth, int parentNode) {
+// Inlined into callOption(), its hot caller: one call frame per option instead of two.
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+inline void Engine::Impl::executeOption(int oi, int depth, int parentNode) {
   Option& o = options[oi];
   int previous;
   if (!o.wasActive) {  // (re)activation: initial state, its decision runs in this tick too

@@ -144,6 +144,7 @@ struct BasicBehavior {
   void* executeContext = nullptr;
   std::function<void()> parametersChanged;
   std::vector<BBParam> params;
+  bool decimalParamsOnly = true;  // callBehavior() writes and records them without a type switch
   BasicBehaviorInfo info;
   bool isActive = false;
   bool wasActive = false;

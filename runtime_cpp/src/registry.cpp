@@ -206,6 +206,7 @@ bool Engine::Impl::addBBParam(std::string_view behavior, std::string_view param,
     *static_cast<bool*>(variable) = false;
   }
   bb.params.push_back({type, variable});
+  if (type != SymbolType::Decimal) bb.decimalParamsOnly = false;
   bb.info.parameters.push_back({std::string(param), type, e});
   return true;
 }

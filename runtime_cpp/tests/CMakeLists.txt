@@ -25,6 +25,21 @@ target_compile_definitions(engine_tests PRIVATE XABSL_TEST_DATA="${XABSL_TEST_DA
   XABSL_TINY_SOCCER="${XABSL_TINY_SOCCER}")
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 30)
 
+# The interpreter's portable form (a switch instead of computed goto, as compilers other than
+# GCC and Clang build it) against the semantics tests and the reference traces.
+get_target_property(XABSL_ENGINE_SOURCES xabsl_engine SOURCES)
+list(TRANSFORM XABSL_ENGINE_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/)
+add_library(xabsl_engine_switch STATIC ${XABSL_ENGINE_SOURCES} ${PROJECT_SOURCE_DIR}/src/trace/trace.cpp)
+target_compile_definitions(xabsl_engine_switch PUBLIC XABSL_NO_COMPUTED_GOTO)
+target_include_directories(xabsl_engine_switch PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(xabsl_engine_switch PRIVATE OpenSSL::Crypto)
+target_compile_features(xabsl_engine_switch PUBLIC cxx_std_17)
+add_executable(engine_tests_switch test_semantics.cpp test_fixture_traces.cpp test_worked_example.cpp)
+target_link_libraries(engine_tests_switch PRIVATE xabsl_engine_switch GTest::gtest_main Threads::Threads)
+target_compile_definitions(engine_tests_switch PRIVATE XABSL_TEST_DATA="${XABSL_TEST_DATA}"
+  XABSL_TINY_SOCCER="${XABSL_TINY_SOCCER}")
+gtest_discover_tests(engine_tests_switch DISCOVERY_TIMEOUT 30 TEST_PREFIX "switch.")
+
 # Separate binary: it replaces the global operator new to count allocations.
 add_executable(alloc_tests test_no_allocation.cpp)
 target_link_libraries(alloc_tests PRIVATE xabsl_trace GTest::gtest_main)
