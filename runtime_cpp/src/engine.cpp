@@ -55,8 +55,7 @@ void Engine::Impl::execute(TimeMs t) {
   graph.nodes.clear();   // keeps capacity: no allocation
   graph.values.clear();
   graph.now = t;
-  for (int o : setOutputs) outputs[o].activeValueWasSet = false;  // values are not reset (§7)
-  setOutputs.clear();
+  ++tickNumber;  // what was set is no longer "set in this tick"; values are not reset (§7)
   {
     // A host callback may throw: the exception leaves execute(), and the
     // bookkeeping still runs as it passes, so the next tick continues normally
@@ -248,7 +247,8 @@ inline void Engine::Impl::executeOption(int oi, int depth, int parentNode) {
   int node = -1;
   if (recordActivation) {
     node = static_cast<int>(graph.nodes.size());
-    ActivationNode& n = graph.nodes.emplace_back();  // capacity reserved at load: no allocation
+    // Capacity reserved at load: no allocation. Built whole, not defaulted and then overwritten.
+    ActivationNode n;
     n.kind = ActivationNode::Kind::Option;
     n.index = oi;
     n.depth = depth;
@@ -262,6 +262,7 @@ inline void Engine::Impl::executeOption(int oi, int depth, int parentNode) {
     n.transitioned = transitioned;
     n.firstValue = static_cast<std::uint32_t>(graph.values.size());
     n.valueCount = static_cast<std::uint32_t>(o.paramCount);
+    graph.nodes.push_back(n);
     graph.values.insert(graph.values.end(), paramValues.begin() + o.firstParam,
                         paramValues.begin() + o.firstParam + o.paramCount);
   }
@@ -332,7 +333,6 @@ void Engine::Impl::reserveActivationCapacity() {
   graph.values.reserve(values);
   for (auto* v : {&ranOptions, &prevOptions}) v->reserve(options.size());
   for (auto* v : {&ranBehaviors, &prevBehaviors}) v->reserve(behaviors.size());
-  setOutputs.reserve(outputs.size());
 }
 
 // ------------------------------------------------------------------ Engine public API
@@ -568,7 +568,7 @@ void Engine::outputSymbolValues(const int* symbols, std::size_t count, double* v
     values[i] = static_cast<std::size_t>(symbols[i]) < n ? e.readOutput(symbols[i]) : 0;  // negative: huge
 }
 bool Engine::outputSymbolWasSet(int s) const {
-  return s >= 0 && s < outputSymbolCount() && impl_->outputs[s].activeValueWasSet;
+  return s >= 0 && s < outputSymbolCount() && impl_->wasSet(impl_->outputs[s]);
 }
 int Engine::findOutputSymbol(std::string_view name, SymbolType t) const {
   auto& m = impl_->outputByName[static_cast<int>(t)];

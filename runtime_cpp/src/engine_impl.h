@@ -54,6 +54,7 @@ enum class Op : std::uint8_t {
   // The same with a constant right operand k (loader peephole for `op x v k`).
   AddK, SubK, MulK, DivK, EqK, NeK, LtK, LeK, GtK, GeK,
   EnumEq,
+  EnumEqK,          // EnumEq with a constant right operand k
   Not,
   JumpIfFalseKeep,  // a = offset; if top is false jump (keeping it), else pop
   JumpIfTrueKeep,   // a = offset; if top is true jump (keeping it), else pop
@@ -61,6 +62,7 @@ enum class Op : std::uint8_t {
   Jump,             // a = offset
   // Fused condition + JumpIfFalsePop (loader peephole); a = offset.
   JumpUnlessEqK, JumpUnlessNeK, JumpUnlessLtK, JumpUnlessLeK, JumpUnlessGtK, JumpUnlessGeK,  // pop x; jump unless x op k
+  JumpUnlessEnumEqK,  // pop x; jump unless int(x) == int(k)
   JumpIfTruePop,    // `! c` as a condition: pop; jump if it was true
   JumpUnlessVarB,   // a boolean input variable (ptr) as a condition: jump if false
   Goto,             // decision leaf: a = state, b = leaf id; ends the program
@@ -128,7 +130,8 @@ struct OutputSymbol {
   void* getter = nullptr;
   void* context = nullptr;
   double internalValue = 0;
-  bool activeValueWasSet = false;
+  /// The tick (Impl::tickNumber) of the last assignment; set in the current tick if equal.
+  std::uint64_t setInTick = 0;
   double lastValue = 0;
   OutputSymbolInfo info;
 };
@@ -269,6 +272,9 @@ struct Engine::Impl {
   std::vector<double> stack;
   std::size_t sp = 0;
   int gotoState = -1, gotoLeaf = -1;  // result of the last decision program
+  // Counts execute() calls from 1: a new tick makes every output's setInTick stale at once,
+  // instead of a loop clearing flags.
+  std::uint64_t tickNumber = 1;
   // Depth and activation node of the options and basic behaviors that the running state body calls.
   int bodyDepth = 0, bodyNode = -1;
   TimeMs now = 0;
@@ -282,7 +288,7 @@ struct Engine::Impl {
   std::size_t runtimeErrors = 0;
   // What ran / was set in this and the previous tick, so the end-of-tick
   // bookkeeping visits only those (capacity reserved at load).
-  std::vector<int> ranOptions, prevOptions, ranBehaviors, prevBehaviors, setOutputs;
+  std::vector<int> ranOptions, prevOptions, ranBehaviors, prevBehaviors;
 
   // ---- debugging
   bool recordActivation = true;
@@ -343,13 +349,10 @@ struct Engine::Impl {
   void indexEnumerationValues();
   double readOutput(int symbol) const;
   void writeOutput(int symbol, double value);
-  /// The first assignment of `s` (= outputs[symbol]) in this tick is remembered.
-  void markOutputSet(OutputSymbol& s, int symbol) {
-    if (!s.activeValueWasSet) {
-      s.activeValueWasSet = true;
-      setOutputs.push_back(symbol);  // once per symbol and tick: no reallocation
-    }
-  }
+  /// Whether `s` was assigned in the current (or, between ticks, the last) tick.
+  bool wasSet(const OutputSymbol& s) const { return s.setInTick == tickNumber; }
+  void setWasSet(OutputSymbol& s, bool set) { s.setInTick = set ? tickNumber : 0; }
+  void markOutputSet(OutputSymbol& s) { s.setInTick = tickNumber; }
   /// Turns Assign instructions to outputs bound to host variables into AssignVar* (after load).
   void specializeAssignments();
   bool actionDone(int state) const;
@@ -396,7 +399,7 @@ inline double Engine::Impl::readOutput(int symbol) const {
 
 inline void Engine::Impl::writeOutput(int symbol, double value) {
   OutputSymbol& s = outputs[symbol];
-  markOutputSet(s, symbol);
+  markOutputSet(s);
   // Normalised to the symbol's type, so internal storage holds what a host variable would.
   switch (s.store) {
     case OutputStore::VariableD: s.lastValue = value; *static_cast<double*>(s.variable) = value; return;

@@ -157,9 +157,9 @@ void Engine::Impl::run(std::uint32_t pc, const std::vector<Instr>& program) {
       &&L_InputFnD, &&L_InputFnB, &&L_OutputD, &&L_OutputB, &&L_OutputE, &&L_Param, &&L_StateTime, &&L_OptionTime, &&L_ActionDone,
       &&L_Conflict, &&L_Add, &&L_Sub, &&L_Mul, &&L_Div, &&L_Mod, &&L_Eq, &&L_Ne, &&L_Lt, &&L_Le, &&L_Gt,
       &&L_Ge, &&L_AddK, &&L_SubK, &&L_MulK, &&L_DivK, &&L_EqK, &&L_NeK, &&L_LtK,
-      &&L_LeK, &&L_GtK, &&L_GeK, &&L_EnumEq, &&L_Not, &&L_JumpIfFalseKeep, &&L_JumpIfTrueKeep, &&L_JumpIfFalsePop, &&L_Jump,
+      &&L_LeK, &&L_GtK, &&L_GeK, &&L_EnumEq, &&L_EnumEqK, &&L_Not, &&L_JumpIfFalseKeep, &&L_JumpIfTrueKeep, &&L_JumpIfFalsePop, &&L_Jump,
       &&L_JumpUnlessEqK, &&L_JumpUnlessNeK, &&L_JumpUnlessLtK, &&L_JumpUnlessLeK, &&L_JumpUnlessGtK,
-      &&L_JumpUnlessGeK, &&L_JumpIfTruePop, &&L_JumpUnlessVarB,
+      &&L_JumpUnlessGeK, &&L_JumpUnlessEnumEqK, &&L_JumpIfTruePop, &&L_JumpUnlessVarB,
       &&L_Goto, &&L_Assign, &&L_AssignVarD, &&L_AssignVarB, &&L_AssignVarE, &&L_CallOption, &&L_CallBB, &&L_End};
   static_assert(sizeof dispatch / sizeof dispatch[0] == static_cast<std::size_t>(Op::End) + 1,
                 "dispatch table out of ORDER OP");
@@ -248,6 +248,7 @@ void Engine::Impl::run(std::uint32_t pc, const std::vector<Instr>& program) {
       vmcase(GtK) s[-1] = s[-1] > ip->k ? 1 : 0; vmbreak;
       vmcase(GeK) s[-1] = s[-1] >= ip->k ? 1 : 0; vmbreak;
       vmcase(EnumEq) s[-2] = static_cast<int>(s[-2]) == static_cast<int>(s[-1]) ? 1 : 0; --s; vmbreak;
+      vmcase(EnumEqK) s[-1] = static_cast<int>(s[-1]) == static_cast<int>(ip->k) ? 1 : 0; vmbreak;
       vmcase(Not) s[-1] = s[-1] != 0 ? 0 : 1; vmbreak;
       vmcase(JumpIfFalseKeep)
         if (s[-1] == 0) ip += ip->a;
@@ -267,6 +268,7 @@ void Engine::Impl::run(std::uint32_t pc, const std::vector<Instr>& program) {
       vmcase(JumpUnlessLeK) if (!(*--s <= ip->k)) ip += ip->a; vmbreak;
       vmcase(JumpUnlessGtK) if (!(*--s > ip->k)) ip += ip->a; vmbreak;
       vmcase(JumpUnlessGeK) if (!(*--s >= ip->k)) ip += ip->a; vmbreak;
+      vmcase(JumpUnlessEnumEqK) if (static_cast<int>(*--s) != static_cast<int>(ip->k)) ip += ip->a; vmbreak;
       vmcase(JumpIfTruePop) if (*--s != 0) ip += ip->a; vmbreak;
       vmcase(JumpUnlessVarB) if (!*static_cast<const bool*>(ip->ptr)) ip += ip->a; vmbreak;
       vmcase(Goto)
@@ -278,13 +280,13 @@ void Engine::Impl::run(std::uint32_t pc, const std::vector<Instr>& program) {
       // writeOutput() of the common stores, without looking the symbol and its store up.
       vmcase(AssignVarD) {
         OutputSymbol& o = *static_cast<OutputSymbol*>(const_cast<void*>(ip->ptr));
-        markOutputSet(o, ip->a);
+        markOutputSet(o);
         o.lastValue = *static_cast<double*>(o.variable) = *--s;
         vmbreak;
       }
       vmcase(AssignVarB) {
         OutputSymbol& o = *static_cast<OutputSymbol*>(const_cast<void*>(ip->ptr));
-        markOutputSet(o, ip->a);
+        markOutputSet(o);
         bool v = *--s != 0;
         *static_cast<bool*>(o.variable) = v;
         o.lastValue = v ? 1 : 0;
@@ -292,7 +294,7 @@ void Engine::Impl::run(std::uint32_t pc, const std::vector<Instr>& program) {
       }
       vmcase(AssignVarE) {
         OutputSymbol& o = *static_cast<OutputSymbol*>(const_cast<void*>(ip->ptr));
-        markOutputSet(o, ip->a);
+        markOutputSet(o);
         int v = static_cast<int>(*--s);
         *static_cast<int*>(o.variable) = v;
         o.lastValue = v;

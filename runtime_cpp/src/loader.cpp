@@ -136,6 +136,7 @@ struct Code {
         case Op::LeK: fused = Op::JumpUnlessLeK; break;
         case Op::GtK: fused = Op::JumpUnlessGtK; break;
         case Op::GeK: fused = Op::JumpUnlessGeK; break;
+        case Op::EnumEqK: fused = Op::JumpUnlessEnumEqK; break;
         case Op::Not: fused = Op::JumpIfTruePop; break;
         case Op::InputVarB: fused = Op::JumpUnlessVarB; break;
         default: break;
@@ -796,7 +797,7 @@ void Loader::boolean(Code& c) {
     case 'c': {
       int left = enumerated(c, -1);
       enumerated(c, left);
-      c.emit(Op::EnumEq, -1);
+      c.emitBinary(Op::EnumEq, Op::EnumEqK);
       break;
     }
     case '&':

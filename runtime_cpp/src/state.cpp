@@ -304,7 +304,7 @@ std::string Engine::saveState() const {
   for (double v : e.paramValues) w.f64(v);
   w.count(e.outputs.size());
   for (const OutputSymbol& s : e.outputs) {
-    w.u8(s.activeValueWasSet);
+    w.u8(e.wasSet(s));
     w.f64(s.lastValue);
     w.f64(s.internalValue);
   }
@@ -319,8 +319,11 @@ std::string Engine::saveState() const {
   }
   w.count(e.modReported.size());
   for (std::uint8_t m : e.modReported) w.u8(m);
-  for (const auto* l : {&e.ranOptions, &e.prevOptions, &e.ranBehaviors, &e.prevBehaviors, &e.setOutputs})
-    w.list(*l);
+  std::vector<int> setOutputs;  // the outputs set in the last tick, listed like the activity lists
+  for (std::size_t i = 0; i < e.outputs.size(); ++i)
+    if (e.wasSet(e.outputs[i])) setOutputs.push_back(static_cast<int>(i));
+  const std::vector<int>* lists[] = {&e.ranOptions, &e.prevOptions, &e.ranBehaviors, &e.prevBehaviors, &setOutputs};
+  for (const std::vector<int>* l : lists) w.list(*l);
 
   w.count(e.rootActions.size());
   for (const RootAction& r : e.rootActions) {
@@ -580,7 +583,7 @@ bool Engine::restoreState(std::string_view blob) {
   e.paramValues = s.paramValues;
   for (int i = 0; i < nOutputs; ++i) {
     OutputSymbol& o = e.outputs[i];
-    o.activeValueWasSet = s.outputs[i].wasSet;
+    e.setWasSet(o, s.outputs[i].wasSet);
     o.lastValue = s.outputs[i].lastValue;
     if (o.kind == BindingKind::Internal) o.internalValue = s.outputs[i].internalValue;
   }
@@ -601,7 +604,6 @@ bool Engine::restoreState(std::string_view blob) {
   e.prevOptions.assign(s.prevOptions.begin(), s.prevOptions.end());
   e.ranBehaviors.assign(s.ranBehaviors.begin(), s.ranBehaviors.end());
   e.prevBehaviors.assign(s.prevBehaviors.begin(), s.prevBehaviors.end());
-  e.setOutputs.assign(s.setOutputs.begin(), s.setOutputs.end());
   e.rootActions = std::move(s.rootActions);
   e.rootCode = std::move(s.rootCode);
   e.graph.now = s.graph.now;
@@ -622,7 +624,7 @@ int Engine::adoptState(const Engine& from) {
   // As after reset(): nothing ran, every option starts in its initial state.
   for (Option& o : e.options) o.wasActive = o.isActive = false;
   for (BasicBehavior& b : e.behaviors) b.wasActive = b.isActive = false;
-  for (auto* l : {&e.ranOptions, &e.prevOptions, &e.ranBehaviors, &e.prevBehaviors, &e.setOutputs}) l->clear();
+  for (auto* l : {&e.ranOptions, &e.prevOptions, &e.ranBehaviors, &e.prevBehaviors}) l->clear();
   e.now = f.now;
   auto byName = [](const auto& items, std::string_view name) {
     for (std::size_t i = 0; i < items.size(); ++i)
@@ -663,14 +665,14 @@ int Engine::adoptState(const Engine& from) {
   }
   for (std::size_t i = 0; i < e.outputs.size(); ++i) {
     OutputSymbol& out = e.outputs[i];
-    out.activeValueWasSet = false;
+    bool set = false;
     for (const OutputSymbol& old : f.outputs) {
       if (old.info.name != out.info.name || old.type != out.type) continue;
       out.internalValue = old.internalValue;
       out.lastValue = old.lastValue;
-      out.activeValueWasSet = old.activeValueWasSet;
+      set = f.wasSet(old);
     }
-    if (out.activeValueWasSet) e.setOutputs.push_back(static_cast<int>(i));
+    e.setWasSet(out, set);
   }
   return carried;
 }
