@@ -187,7 +187,11 @@ struct RandomHost::Impl {
     std::uint64_t elements;   // enumerated
     Value* value;
   };
-  std::vector<PlainDraw> plainDecimal, plainBoolean, plainEnumerated;
+  std::vector<PlainDraw> plainBoolean, plainEnumerated;
+  // Plain decimal inputs, the most numerous, as arrays: one loop draws them all, vectorised.
+  // `value` is sized before registration (the engine keeps pointers into it).
+  std::vector<std::uint64_t> decimalState;
+  std::vector<double> decimalLo, decimalSpan, decimalValue;
   std::vector<InputState*> functions;
   std::vector<std::unique_ptr<Value>> storage;  // outputs and basic-behavior parameters
   std::unordered_map<std::string, const void*> outputVariables;
@@ -213,6 +217,10 @@ bool RandomHost::registerWith(Engine& e) {
     impl_->storage.push_back(std::make_unique<Value>());
     return impl_->storage.back().get();
   };
+  std::size_t plainDecimals = 0;
+  for (const auto& d : impl_->table.decls)
+    if (d.kind == SymbolDecl::Kind::DecimalInput && d.parameters.empty()) ++plainDecimals;
+  impl_->decimalValue.assign(plainDecimals, 0.0);  // never resized again: the engine points into it
   for (const auto& d : impl_->table.decls) {
     using K = SymbolDecl::Kind;
     switch (d.kind) {
@@ -230,9 +238,14 @@ bool RandomHost::registerWith(Engine& e) {
         InputState* p = s.get();
         // Without parameters the value depends only on the draw: a plain variable.
         bool plain = d.parameters.empty();
-        if (d.kind == K::DecimalInput)
-          ok &= plain ? e.registerDecimalInputSymbol(d.name, &p->current.d)
-                      : e.registerDecimalInputSymbol(d.name, &InputState::decimal, p);
+        if (d.kind == K::DecimalInput && plain) {
+          std::size_t j = impl_->decimalState.size();
+          impl_->decimalState.push_back(p->state);
+          impl_->decimalLo.push_back(p->lo);
+          impl_->decimalSpan.push_back(p->hi - p->lo);
+          ok &= e.registerDecimalInputSymbol(d.name, &impl_->decimalValue[j]);
+        } else if (d.kind == K::DecimalInput)
+          ok &= e.registerDecimalInputSymbol(d.name, &InputState::decimal, p);
         else if (d.kind == K::BooleanInput)
           ok &= plain ? e.registerBooleanInputSymbol(d.name, &p->current.b)
                       : e.registerBooleanInputSymbol(d.name, &InputState::boolean, p);
@@ -249,9 +262,8 @@ bool RandomHost::registerWith(Engine& e) {
         }
         if (!plain) {
           impl_->functions.push_back(p);
-        } else {
-          auto& group = d.kind == K::DecimalInput ? impl_->plainDecimal
-                        : d.kind == K::BooleanInput ? impl_->plainBoolean : impl_->plainEnumerated;
+        } else if (d.kind != K::DecimalInput) {
+          auto& group = d.kind == K::BooleanInput ? impl_->plainBoolean : impl_->plainEnumerated;
           group.push_back({p->state, p->lo, p->hi - p->lo, p->elements, &p->current});
         }
         impl_->inputs.push_back(std::move(s));
@@ -291,10 +303,29 @@ bool RandomHost::registerWith(Engine& e) {
   return ok;
 }
 
+namespace {
+// The next word of every generator in `state` and the decimal value it gives (decimalFrom).
+// The loop vectorises; on x86-64 with GCC or Clang it is also built for AVX2, which has
+// four 64-bit lanes, and the CPU picks the build when the program starts.
+#if defined(__x86_64__) && defined(__GNUC__) && defined(__linux__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void drawDecimals(std::uint64_t* __restrict state, const double* __restrict lo, const double* __restrict span,
+                  double* __restrict value, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t h = mix(state[i] += 0x9E3779B97F4A7C15ULL);
+    // (h >> 32) % 1001 in 32 bits, where it vectorises; the same integer.
+    std::uint32_t k = static_cast<std::uint32_t>(h >> 32) % 1001u;
+    value[i] = lo[i] + span[i] * static_cast<double>(k) / 1000.0;
+  }
+}
+}  // namespace
+
 void RandomHost::beginTick(std::int64_t t) {
   if (t % impl_->hold != 0) return;
   // Without parameters the hash is the word itself.
-  for (Impl::PlainDraw& p : impl_->plainDecimal) p.value->d = decimalFrom(nextWord(p.state), p.lo, p.span);
+  drawDecimals(impl_->decimalState.data(), impl_->decimalLo.data(), impl_->decimalSpan.data(),
+               impl_->decimalValue.data(), impl_->decimalState.size());
   for (Impl::PlainDraw& p : impl_->plainBoolean) p.value->b = booleanFrom(nextWord(p.state));
   for (Impl::PlainDraw& p : impl_->plainEnumerated) p.value->i = enumeratedFrom(nextWord(p.state), p.elements);
   for (InputState* s : impl_->functions) s->advance();
