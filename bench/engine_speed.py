@@ -11,7 +11,13 @@ The synthetic behavior comes from bench/synthetic.py compiled with `xabsl compil
 is missing, an equivalent 120-option intermediate code is generated directly. The realistic one
 (102 options, 26 agents, the symbol mix of a real team's behavior) from bench/realistic_behavior.py.
 
-    python bench/engine_speed.py [--ticks N] [--options N] [--callgrind]
+    python bench/engine_speed.py [--ticks N] [--options N] [--callgrind] [--reference-engine DIR]
+
+With --reference-engine DIR (a folder with the reference engine's sources, Xabsl*.cpp and
+Xabsl*.h, e.g. from the NaoTH or GermanTeam code releases), bench/reference_host.cpp is built
+against them and run on the realistic behavior with the same input model: the last tick's outputs
+must equal ours, then both are timed side by side (CPU time, best of 5) and, with --callgrind,
+their execute() is counted per tick.
 """
 from __future__ import annotations
 
@@ -158,12 +164,76 @@ def _callgrind_per_tick(ic: Path, hold: int, work: Path) -> dict[str, float] | N
     return {k: v / CALLGRIND_TICKS for k, v in counts.items()}
 
 
+def _output_values(line: str) -> dict[str, float]:
+    """name -> value of a trace line's OUT field; enumerated values as their element index."""
+    values = {}
+    for item in line.rsplit("|", 1)[1].split():
+        name, value = item.split("=", 1)
+        if value.startswith("#"):
+            values[name] = float(value[1:])
+        elif ".v" in value and not value[0].isdigit() and value[0] != "-":
+            values[name] = float(value.rsplit(".v", 1)[1])  # the benchmark's elements are E.vN, value N
+        else:
+            values[name] = float(value)
+    return values
+
+
+def _compare_with_reference(source: Path, ic: Path, work: Path, callgrind: bool) -> None:
+    """Builds bench/reference_host.cpp against the reference engine in `source` and compares."""
+    host = work / "reference_host"
+    sources = sorted(str(p) for p in source.glob("Xabsl*.cpp"))
+    if not sources:
+        print(f"  no Xabsl*.cpp in {source}")
+        return
+    subprocess.run(["g++", "-std=c++17", "-O3", "-w", f"-I{source}", str(REPO / "bench" / "reference_host.cpp"),
+                    *sources, "-o", str(host)], check=True)
+    syms = ic.with_suffix(".syms")
+    ticks = 5000
+    theirs = subprocess.run([str(host), str(ic), str(syms), str(ticks), "1"], check=True, capture_output=True,
+                            text=True).stdout
+    ours = subprocess.run([str(DRIVER), "--ic", str(ic), "--ticks", str(ticks)], check=True, capture_output=True,
+                          text=True).stdout.splitlines()[-1]
+    if _output_values(theirs) != _output_values(ours):
+        print(f"  the reference engine's outputs after {ticks} ticks differ from ours: not compared")
+        return
+    print(f"reference engine from {source} (same outputs after {ticks} ticks):")
+    for hold in (1, 30):
+        best = {}
+        for _ in range(5):
+            for name, cmd in (("reference", [str(host), str(ic), str(syms), "200000", str(hold)]),
+                              ("ours", [str(DRIVER), "--ic", str(ic), "--ticks", "200000", "--hold", str(hold), "--summary"])):
+                before = resource.getrusage(resource.RUSAGE_CHILDREN)
+                subprocess.run(cmd, check=True, capture_output=True)
+                after = resource.getrusage(resource.RUSAGE_CHILDREN)
+                cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+                best[name] = min(best.get(name, float("inf")), cpu)
+        line = (f"  hold={hold:<3d} ticks per CPU second: reference (engine + input model, no checksum) "
+                f"{200000 / best['reference']:,.0f}, ours (xabsl-run --summary) {200000 / best['ours']:,.0f}, "
+                f"{best['reference'] / best['ours']:.2f}x")
+        if callgrind and shutil.which("valgrind"):
+            profile = work / f"callgrind.reference.{hold}"
+            subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={profile}", str(host), str(ic),
+                            str(syms), str(CALLGRIND_TICKS), str(hold)], check=True, capture_output=True)
+            report = subprocess.run(["callgrind_annotate", "--inclusive=yes", str(profile)], check=True,
+                                    capture_output=True, text=True).stdout
+            theirs_execute = next((int(m.group(1).replace(",", "")) for m in
+                                   (re.match(r"\s*([0-9,]+)\s+\(.*xabsl::Engine::execute\(\)", row)
+                                    for row in report.splitlines()) if m), 0) / CALLGRIND_TICKS
+            ours_execute = (_callgrind_per_tick(ic, hold, work) or {}).get("execute()", 0)
+            if theirs_execute and ours_execute:
+                line += (f"; execute() instructions per tick: reference {theirs_execute:,.0f}, ours "
+                         f"{ours_execute:,.0f}, {theirs_execute / ours_execute:.2f}x fewer")
+        print(line)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--ticks", type=int, default=50000)
     parser.add_argument("--options", type=int, default=120)
     parser.add_argument("--generated", action="store_true", help="use the directly generated IC, not the compiler")
     parser.add_argument("--callgrind", action="store_true", help="also count instructions per tick with valgrind")
+    parser.add_argument("--reference-engine", type=Path, metavar="DIR",
+                        help="sources of the reference engine to build and compare with (see above)")
     args = parser.parse_args()
     bench = _ensure_bench()
     with tempfile.TemporaryDirectory() as tmp:
@@ -205,6 +275,8 @@ def main() -> None:
                     break
                 print(f"  realistic 102 options hold={hold:<3d} " + ", ".join(
                     f"{label} {counts.get(label, 0):,.0f}" for label in ("driver total", *CALLGRIND_FUNCTIONS)))
+        if args.reference_engine:
+            _compare_with_reference(args.reference_engine, realistic, work, args.callgrind)
         for label, ic in (("tiny_soccer", TINY), (f"synthetic {args.options} options", synthetic[0])):
             rate = _python_binding_rate(ic, min(args.ticks, 20000))
             if rate is not None:

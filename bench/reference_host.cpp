@@ -1,0 +1,282 @@
+// A host for the reference XABSL engine (xabsl::Engine of the NaoTH / GermanTeam sources), driven by
+// the input model of docs/engine-trace.md, so that bench/engine_speed.py --reference-engine DIR can
+// run it side by side with ours on the same intermediate code. Built by that script against the
+// engine sources in DIR; it needs nothing of this project.
+//
+//   reference_host IC SYMS TICKS HOLD     prints the last tick's outputs as "N | name=value ..."
+//
+// It understands what bench/realistic_behavior.py declares: enumerations, plain and decimal-
+// parameterised input symbols, outputs and basic behaviors with decimal parameters. The engine
+// calls host functions without a context argument, so each input function gets its own entry of a
+// table of instantiated trampolines.
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <deque>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "XabslEngine.h"
+
+namespace {
+
+std::uint64_t mix(std::uint64_t z) {
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+std::uint64_t nextWord(std::uint64_t& s) { return mix(s += 0x9E3779B97F4A7C15ULL); }
+std::uint64_t fnv1a64(const std::string& s) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : s) h = (h ^ c) * 0x100000001b3ULL;
+  return h;
+}
+double decimalFrom(std::uint64_t h, double lo, double span) {
+  return lo + span * static_cast<double>((h >> 32) % 1001) / 1000.0;
+}
+
+enum class Kind { Decimal, Boolean, Enumerated };
+
+struct PlainInput {
+  std::uint64_t state;
+  double lo, span;
+  std::uint64_t elements;
+  Kind kind;
+  void* value;
+};
+
+struct InputFunction {
+  std::uint64_t state = 0, r = 0;
+  double lo = -1000, span = 2000;
+  double params[8] = {};
+  int count = 0;
+  std::uint64_t hash() const {
+    std::uint64_t h = r;
+    for (int i = 0; i < count; ++i) {
+      std::uint64_t bits;
+      std::memcpy(&bits, &params[i], sizeof bits);
+      h = mix(h ^ bits);
+    }
+    return h;
+  }
+};
+
+// Stable addresses: the engine keeps pointers into these.
+std::deque<double> doubles;
+std::deque<bool> bools;
+std::deque<int> ints;
+std::deque<std::string> names;
+std::vector<PlainInput> plainInputs;
+std::vector<InputFunction> functions;  // reserved before registration
+std::vector<std::pair<std::string, std::pair<Kind, const void*>>> outputs;
+unsigned now = 0;
+
+constexpr int kMaxFunctions = 256;
+template <int I> double decimalFunction() {
+  const InputFunction& f = functions[I];
+  return decimalFrom(f.hash(), f.lo, f.span);
+}
+template <int I> bool booleanFunction() { return (functions[I].hash() >> 63) != 0; }
+template <int... I> constexpr auto decimalTable(std::integer_sequence<int, I...>) {
+  return std::array<double (*)(), sizeof...(I)>{&decimalFunction<I>...};
+}
+template <int... I> constexpr auto booleanTable(std::integer_sequence<int, I...>) {
+  return std::array<bool (*)(), sizeof...(I)>{&booleanFunction<I>...};
+}
+const auto kDecimalFunctions = decimalTable(std::make_integer_sequence<int, kMaxFunctions>{});
+const auto kBooleanFunctions = booleanTable(std::make_integer_sequence<int, kMaxFunctions>{});
+
+unsigned timeNow() { return now; }
+
+class Errors : public xabsl::ErrorHandler {
+ public:
+  void printError(const char* text) override { std::fprintf(stderr, "error: %s\n", text); }
+  void printMessage(const char*) override {}
+};
+
+// Whitespace-separated tokens; "//" starts a comment line.
+class TextInput : public xabsl::InputSource {
+ public:
+  explicit TextInput(std::string text) : text_(std::move(text)) {}
+  bool open() override {
+    pos_ = 0;
+    return true;
+  }
+  void close() override {}
+  double readValue() override { return std::strtod(token().c_str(), nullptr); }
+  bool readString(char* destination, int maxLength) override {  // maxLength characters and the terminator
+    std::string t = token();
+    std::strncpy(destination, t.c_str(), static_cast<std::size_t>(maxLength));
+    destination[maxLength] = 0;
+    return !t.empty();
+  }
+
+ private:
+  std::string token() {
+    for (;;) {
+      while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
+      if (text_.compare(pos_, 2, "//") != 0) break;
+      while (pos_ < text_.size() && text_[pos_] != '\n') ++pos_;
+    }
+    std::size_t start = pos_;
+    while (pos_ < text_.size() && !std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
+    return text_.substr(start, pos_ - start);
+  }
+  std::string text_;
+  std::size_t pos_ = 0;
+};
+
+class RecordingBehavior : public xabsl::BasicBehavior {
+ public:
+  RecordingBehavior(const char* name, xabsl::ErrorHandler& e) : xabsl::BasicBehavior(name, e) {}
+  std::vector<const char*> parameterNames;
+  std::deque<double> values;
+  void registerParameters() override {
+    for (std::size_t i = 0; i < parameterNames.size(); ++i) parameters->registerDecimal(parameterNames[i], values[i]);
+  }
+  void execute() override {}
+};
+
+std::string readFile(const char* path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+const char* keep(const std::string& s) {
+  names.push_back(s);
+  return names.back().c_str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 5) {
+    std::fprintf(stderr, "usage: reference_host IC SYMS TICKS HOLD\n");
+    return 2;
+  }
+  const std::string ic = readFile(argv[1]), syms = readFile(argv[2]);
+  const long ticks = std::atol(argv[3]);
+  const int hold = std::max(1, std::atoi(argv[4]));
+  const std::uint64_t seed = 1;
+  Errors errors;
+  xabsl::Engine engine(errors, &timeNow);
+  std::vector<std::vector<std::string>> lines;
+  for (std::istringstream s(syms); !s.eof();) {
+    std::string line, word;
+    std::getline(s, line);
+    std::istringstream w(line);
+    lines.emplace_back();
+    while (w >> word) lines.back().push_back(word);
+  }
+  functions.reserve(kMaxFunctions);
+  std::map<std::string, std::uint64_t> enumSize;
+  std::vector<std::unique_ptr<RecordingBehavior>> behaviors;
+  const char* symbol = nullptr;
+  InputFunction* function = nullptr;
+  RecordingBehavior* behavior = nullptr;
+  bool booleanFunctionOpen = false;
+  for (std::size_t l = 0; l < lines.size(); ++l) {
+    const std::vector<std::string>& w = lines[l];
+    if (w.empty()) continue;
+    const std::string& k = w[0];
+    if (k != "pd") function = nullptr, behavior = nullptr;
+    if (k == "enum") {
+      const char* e = keep(w[1]);
+      for (std::size_t j = 2; j < w.size(); ++j) engine.registerEnumElement(e, keep(w[j]), static_cast<int>(j - 2));
+      enumSize[w[1]] = w.size() - 2;
+    } else if (k == "din" || k == "bin") {
+      symbol = keep(w[1]);
+      double lo = -1000, hi = 1000;
+      if (k == "din" && w.size() > 3 && w[2] != "-") lo = std::atof(w[2].c_str()), hi = std::atof(w[3].c_str());
+      const std::uint64_t state = fnv1a64(w[1]) ^ (seed * 0x9E3779B97F4A7C15ULL);
+      const bool parameterised = l + 1 < lines.size() && !lines[l + 1].empty() && lines[l + 1][0] == "pd";
+      if (parameterised) {
+        if (functions.size() == kMaxFunctions) return std::fprintf(stderr, "too many input functions\n"), 2;
+        functions.emplace_back();
+        function = &functions.back();
+        function->state = state;
+        function->lo = lo;
+        function->span = hi - lo;
+        booleanFunctionOpen = k == "bin";
+        const int index = static_cast<int>(functions.size()) - 1;
+        if (k == "din") engine.registerDecimalInputSymbol(symbol, kDecimalFunctions[index]);
+        else engine.registerBooleanInputSymbol(symbol, kBooleanFunctions[index]);
+      } else if (k == "din") {
+        doubles.push_back(0);
+        engine.registerDecimalInputSymbol(symbol, &doubles.back());
+        plainInputs.push_back({state, lo, hi - lo, 1, Kind::Decimal, &doubles.back()});
+      } else {
+        bools.push_back(false);
+        engine.registerBooleanInputSymbol(symbol, &bools.back());
+        plainInputs.push_back({state, 0, 0, 1, Kind::Boolean, &bools.back()});
+      }
+    } else if (k == "ein") {
+      ints.push_back(0);
+      engine.registerEnumeratedInputSymbol(keep(w[2]), keep(w[1]), &ints.back());
+      plainInputs.push_back({fnv1a64(w[2]) ^ (seed * 0x9E3779B97F4A7C15ULL), 0, 0,
+                             std::max<std::uint64_t>(1, enumSize[w[1]]), Kind::Enumerated, &ints.back()});
+    } else if (k == "pd" && behavior) {
+      behavior->parameterNames.push_back(keep(w[1]));
+      behavior->values.push_back(0);
+    } else if (k == "pd" && function) {
+      double* p = &function->params[function->count++];
+      if (booleanFunctionOpen) engine.registerBooleanInputSymbolDecimalParameter(symbol, keep(w[1]), p);
+      else engine.registerDecimalInputSymbolDecimalParameter(symbol, keep(w[1]), p);
+    } else if (k == "dout") {
+      doubles.push_back(0);
+      engine.registerDecimalOutputSymbol(keep(w[1]), &doubles.back());
+      outputs.push_back({w[1], {Kind::Decimal, &doubles.back()}});
+    } else if (k == "bout") {
+      bools.push_back(false);
+      engine.registerBooleanOutputSymbol(keep(w[1]), &bools.back());
+      outputs.push_back({w[1], {Kind::Boolean, &bools.back()}});
+    } else if (k == "eout") {
+      ints.push_back(0);
+      engine.registerEnumeratedOutputSymbol(keep(w[2]), keep(w[1]), &ints.back());
+      outputs.push_back({w[2], {Kind::Enumerated, &ints.back()}});
+    } else if (k == "bb") {
+      behaviors.push_back(std::make_unique<RecordingBehavior>(keep(w[1]), errors));
+      behavior = behaviors.back().get();
+    } else {
+      std::fprintf(stderr, "unsupported declaration: %s\n", k.c_str());
+      return 2;
+    }
+  }
+  for (auto& b : behaviors) engine.registerBasicBehavior(*b);
+  TextInput input(ic);
+  engine.createOptionGraph(input);
+  if (errors.errorsOccurred) return 3;
+  for (long t = 0; t < ticks; ++t) {
+    now = static_cast<unsigned>(33 * t);
+    if (t % hold == 0) {
+      for (PlainInput& p : plainInputs) {
+        const std::uint64_t h = nextWord(p.state);
+        if (p.kind == Kind::Decimal) *static_cast<double*>(p.value) = decimalFrom(h, p.lo, p.span);
+        else if (p.kind == Kind::Boolean) *static_cast<bool*>(p.value) = (h >> 63) != 0;
+        else *static_cast<int*>(p.value) = static_cast<int>((h >> 32) % p.elements);
+      }
+      for (InputFunction& f : functions) f.r = nextWord(f.state);
+    }
+    engine.execute();
+  }
+  std::sort(outputs.begin(), outputs.end());
+  std::printf("%ld |", ticks - 1);
+  for (const auto& [name, variable] : outputs) {
+    if (variable.first == Kind::Decimal) std::printf(" %s=%.17g", name.c_str(), *static_cast<const double*>(variable.second));
+    else if (variable.first == Kind::Boolean) std::printf(" %s=%d", name.c_str(), *static_cast<const bool*>(variable.second) ? 1 : 0);
+    else std::printf(" %s=#%d", name.c_str(), *static_cast<const int*>(variable.second));
+  }
+  std::printf("\n");
+  return 0;
+}
