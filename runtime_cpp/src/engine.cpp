@@ -121,39 +121,6 @@ void Engine::Impl::callOption(int target, const double* args, int depth, int par
   ranOptions.push_back(target);  // at most once per option and tick: no reallocation
 }
 
-namespace {
-// Writes `args` into the variables of a basic behavior with boolean or enumerated
-// parameters, normalised to each type; true if one changed.
-bool writeMixedParameters(const BasicBehavior& b, const double* args) {
-  bool changed = false;
-  for (std::size_t i = 0; i < b.params.size(); ++i) {
-    double v = args[i];
-    const BBParam& p = b.params[i];
-    switch (p.type) {
-      case SymbolType::Decimal: {
-        double* x = static_cast<double*>(p.variable);
-        if (*x != v) changed = true;
-        *x = v;
-        break;
-      }
-      case SymbolType::Boolean: {
-        bool* x = static_cast<bool*>(p.variable);
-        if (*x != (v != 0)) changed = true;
-        *x = v != 0;
-        break;
-      }
-      case SymbolType::Enumerated: {
-        int* x = static_cast<int*>(p.variable);
-        if (*x != static_cast<int>(v)) changed = true;
-        *x = static_cast<int>(v);
-        break;
-      }
-    }
-  }
-  return changed;
-}
-}  // namespace
-
 void Engine::Impl::callBehavior(int target, const double* args, int depth, int parentNode) {
   BasicBehavior& b = behaviors[target];
   const std::size_t count = b.params.size();
@@ -165,7 +132,7 @@ void Engine::Impl::callBehavior(int target, const double* args, int depth, int p
       *x = args[i];
     }
   } else {
-    changed = writeMixedParameters(b, args);
+    changed = writeMixedParameters(b.params, args);
   }
   if (changed && b.parametersChanged) b.parametersChanged();  // host code: it cannot touch the stack
   if (!b.wasActive) b.timeActivated = now;
@@ -247,7 +214,8 @@ inline void Engine::Impl::executeOption(int oi, int depth, int parentNode) {
   int node = -1;
   if (recordActivation) {
     node = static_cast<int>(graph.nodes.size());
-    // Capacity reserved at load: no allocation. Built whole, not defaulted and then overwritten.
+    // Built in a local, where the compiler drops the defaults that are overwritten, then appended
+    // (capacity reserved at load: no allocation).
     ActivationNode n;
     n.kind = ActivationNode::Kind::Option;
     n.index = oi;

@@ -109,7 +109,7 @@ struct InputSymbol {
   void* context = nullptr;
   std::vector<InputParam> params;
   bool decimalParamsOnly = true;  // readInput() writes them without a type switch
-  std::vector<double*> decimalParams;  // decimalParamsOnly: the parameters' variables (set at load)
+  std::vector<double*> decimalParams;  // decimalParamsOnly: the parameters' variables (at registration)
   std::function<void()> parametersChanged;
   InputSymbolInfo info;
   /// Out-of-range values already reported (enumerated inputs; kept short, see eval.cpp).
@@ -140,6 +140,37 @@ struct BBParam {
   SymbolType type;
   void* variable;
 };
+
+/// Writes `args` into the variables of input-function or basic-behavior parameters of any
+/// type (InputParam, BBParam), each value normalised to its type; true if one changed.
+template <class Param>
+bool writeMixedParameters(const std::vector<Param>& params, const double* args) {
+  bool changed = false;
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    const double v = args[i];
+    switch (params[i].type) {
+      case SymbolType::Decimal: {
+        double* x = static_cast<double*>(params[i].variable);
+        changed |= *x != v;
+        *x = v;
+        break;
+      }
+      case SymbolType::Boolean: {
+        bool* x = static_cast<bool*>(params[i].variable);
+        changed |= *x != (v != 0);
+        *x = v != 0;
+        break;
+      }
+      case SymbolType::Enumerated: {
+        int* x = static_cast<int*>(params[i].variable);
+        changed |= *x != static_cast<int>(v);
+        *x = static_cast<int>(v);
+        break;
+      }
+    }
+  }
+  return changed;
+}
 
 struct BasicBehavior {
   std::function<void()> execute;
@@ -352,7 +383,6 @@ struct Engine::Impl {
   /// Whether `s` was assigned in the current (or, between ticks, the last) tick.
   bool wasSet(const OutputSymbol& s) const { return s.setInTick == tickNumber; }
   void setWasSet(OutputSymbol& s, bool set) { s.setInTick = set ? tickNumber : 0; }
-  void markOutputSet(OutputSymbol& s) { s.setInTick = tickNumber; }
   /// Turns Assign instructions to outputs bound to host variables into AssignVar* (after load).
   void specializeAssignments();
   bool actionDone(int state) const;
@@ -399,7 +429,7 @@ inline double Engine::Impl::readOutput(int symbol) const {
 
 inline void Engine::Impl::writeOutput(int symbol, double value) {
   OutputSymbol& s = outputs[symbol];
-  markOutputSet(s);
+  setWasSet(s, true);
   // Normalised to the symbol's type, so internal storage holds what a host variable would.
   switch (s.store) {
     case OutputStore::VariableD: s.lastValue = value; *static_cast<double*>(s.variable) = value; return;

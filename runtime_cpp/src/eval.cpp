@@ -25,40 +25,6 @@
 
 namespace xabsl {
 
-namespace {
-// Writes the parameter values `args` of an input function with boolean or
-// enumerated parameters into their variables; true if one changed.
-bool writeMixedParameters(const InputSymbol& s, const double* args) {
-  bool changed = false;
-  for (std::size_t i = 0; i < s.params.size(); ++i) {
-    const InputParam& p = s.params[i];
-    switch (p.type) {
-      case SymbolType::Decimal: {
-        double* v = static_cast<double*>(p.variable);
-        if (*v != args[i]) changed = true;
-        *v = args[i];
-        break;
-      }
-      case SymbolType::Boolean: {
-        bool* v = static_cast<bool*>(p.variable);
-        bool n = args[i] != 0;
-        if (*v != n) changed = true;
-        *v = n;
-        break;
-      }
-      case SymbolType::Enumerated: {
-        int* v = static_cast<int*>(p.variable);
-        int n = static_cast<int>(args[i]);
-        if (*v != n) changed = true;
-        *v = n;
-        break;
-      }
-    }
-  }
-  return changed;
-}
-}  // namespace
-
 double Engine::Impl::readInput(int symbol, const double* args) {
   InputSymbol& s = inputs[symbol];
   // Parameters are written on every read; the callback runs if one changed (§6.3).
@@ -70,7 +36,7 @@ double Engine::Impl::readInput(int symbol, const double* args) {
       *v = args[i];
     }
   } else {
-    changed = writeMixedParameters(s, args);
+    changed = writeMixedParameters(s.params, args);
   }
   if (changed && s.parametersChanged) s.parametersChanged();
   if (s.kind == BindingKind::Function) {  // input functions are the common case here
@@ -280,13 +246,13 @@ void Engine::Impl::run(std::uint32_t pc, const std::vector<Instr>& program) {
       // writeOutput() of the common stores, without looking the symbol and its store up.
       vmcase(AssignVarD) {
         OutputSymbol& o = *static_cast<OutputSymbol*>(const_cast<void*>(ip->ptr));
-        markOutputSet(o);
+        setWasSet(o, true);
         o.lastValue = *static_cast<double*>(o.variable) = *--s;
         vmbreak;
       }
       vmcase(AssignVarB) {
         OutputSymbol& o = *static_cast<OutputSymbol*>(const_cast<void*>(ip->ptr));
-        markOutputSet(o);
+        setWasSet(o, true);
         bool v = *--s != 0;
         *static_cast<bool*>(o.variable) = v;
         o.lastValue = v ? 1 : 0;
@@ -294,7 +260,7 @@ void Engine::Impl::run(std::uint32_t pc, const std::vector<Instr>& program) {
       }
       vmcase(AssignVarE) {
         OutputSymbol& o = *static_cast<OutputSymbol*>(const_cast<void*>(ip->ptr));
-        markOutputSet(o);
+        setWasSet(o, true);
         int v = static_cast<int>(*--s);
         *static_cast<int*>(o.variable) = v;
         o.lastValue = v;

@@ -120,7 +120,8 @@ std::uint64_t nextWord(std::uint64_t& state) {
   return mix(state);
 }
 double decimalFrom(std::uint64_t h, double lo, double span) {
-  return lo + span * static_cast<double>((h >> 32) % 1001) / 1000.0;
+  // (h >> 32) % 1001 in 32 bits, the same integer, so that drawDecimals() vectorises.
+  return lo + span * static_cast<double>(static_cast<std::uint32_t>(h >> 32) % 1001u) / 1000.0;
 }
 bool booleanFrom(std::uint64_t h) { return (h >> 63) != 0; }
 int enumeratedFrom(std::uint64_t h, std::uint64_t elements) { return static_cast<int>((h >> 32) % elements); }
@@ -312,12 +313,7 @@ __attribute__((target_clones("avx2", "default")))
 #endif
 void drawDecimals(std::uint64_t* __restrict state, const double* __restrict lo, const double* __restrict span,
                   double* __restrict value, std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint64_t h = mix(state[i] += 0x9E3779B97F4A7C15ULL);
-    // (h >> 32) % 1001 in 32 bits, where it vectorises; the same integer.
-    std::uint32_t k = static_cast<std::uint32_t>(h >> 32) % 1001u;
-    value[i] = lo[i] + span[i] * static_cast<double>(k) / 1000.0;
-  }
+  for (std::size_t i = 0; i < n; ++i) value[i] = decimalFrom(nextWord(state[i]), lo[i], span[i]);
 }
 }  // namespace
 
