@@ -88,10 +88,12 @@ void Engine::Impl::endTick() noexcept {
 }
 
 void Engine::Impl::runRootAction(const RootAction& r) {
-  std::size_t base = sp;
-  evaluateArguments(r.code, rootCode);
-  sp = base;  // the callee copies the values before anything is pushed again
-  const double* args = stack.data() + base;
+  // A root action's code is its values as constants (appendRootDefaults, setRoot*Parameter,
+  // restoreState), then End. They go on the stack above sp: the callee copies them before
+  // anything is pushed again.
+  double* args = stack.data() + sp;
+  std::size_t n = 0;
+  for (const Instr* in = rootCode.data() + r.code; in->op == Op::PushConst; ++in) args[n++] = in->k;
   switch (r.kind) {
     case ActionKind::AssignD:
     case ActionKind::AssignB:
@@ -200,7 +202,7 @@ inline void Engine::Impl::executeOption(int oi, int depth, int parentNode) {
   if (cur.coop >= 0 && coopStates[cur.coop].capacity)
     cur.conflict = coopStates[cur.coop].executing >= coopStates[cur.coop].number;
   cur.stateTime = now - cur.timeEntered;
-  run(cur.decision, code);
+  run(cur.decision);
   int candidate = gotoState;
   int leaf = gotoLeaf;
   // Cooperative candidates may refuse, also on "stay" (§5.6); normal states accept.
@@ -241,7 +243,7 @@ inline void Engine::Impl::executeOption(int oi, int depth, int parentNode) {
   int outerDepth = bodyDepth, outerNode = bodyNode;
   bodyDepth = depth + 1;
   bodyNode = node;
-  run(st.body, code);
+  run(st.body);
   bodyDepth = outerDepth;
   bodyNode = outerNode;
 }

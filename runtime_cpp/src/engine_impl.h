@@ -348,30 +348,8 @@ struct Engine::Impl {
   void markRunnableOptions();
 
   // eval.cpp
-  /// Runs code from `pc` until End (values stay on the stack) or Goto (sets gotoState/gotoLeaf).
-  void run(std::uint32_t pc, const std::vector<Instr>& program);
-  /// run() with a fast path for code made only of constants (literal arguments,
-  /// defaults of omitted parameters, constant assignments), plain decimal
-  /// inputs and option parameters: no dispatch at all.
-  void evaluateArguments(std::uint32_t pc, const std::vector<Instr>& program) {
-    const Instr* ip = program.data() + pc;
-    double* s = stack.data() + sp;
-    for (;; ++ip) {  // also plain decimal inputs and option parameters: no dispatch loop
-      if (ip->op == Op::PushConst) *s++ = ip->k;
-      else if (ip->op == Op::InputVarD) *s++ = *static_cast<const double*>(ip->ptr);
-      else if (ip->op == Op::Param) *s++ = paramValues[ip->a];
-      else break;
-    }
-    if (ip->op == Op::End) {
-      sp = static_cast<std::size_t>(s - stack.data());
-      return;
-    }
-    run(pc, program);  // general case: start over (what was pushed is overwritten)
-  }
-  double evaluate(std::uint32_t pc) {
-    run(pc, code);
-    return stack[--sp];
-  }
+  /// Runs `code` from `pc` until End (values stay on the stack) or Goto (sets gotoState/gotoLeaf).
+  void run(std::uint32_t pc);
   double readInput(int symbol, const double* args);
   /// Value `v` of enumerated input `symbol` is no element of its enumeration:
   /// a message, once per symbol and value.

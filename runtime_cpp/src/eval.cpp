@@ -112,10 +112,10 @@ void Engine::Impl::specializeAssignments() {
   }
 }
 
-void Engine::Impl::run(std::uint32_t pc, const std::vector<Instr>& program) {
+void Engine::Impl::run(std::uint32_t pc) {
   double* base = stack.data();
   double* s = base + sp;
-  const Instr* ip = program.data() + pc;  // the instruction being run; a jump adds its offset to it
+  const Instr* ip = code.data() + pc;  // the instruction being run; a jump adds its offset to it
 #if XABSL_COMPUTED_GOTO
   // ORDER OP: one label per Op member, in declaration order.
   static const void* const dispatch[] = {
