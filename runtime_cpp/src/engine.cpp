@@ -112,9 +112,8 @@ void Engine::Impl::callOption(int target, const double* args, int depth, int par
     return;
   }
   // Typed expressions already yield 0/1 for booleans and integers for enumerations.
-  // A plain loop: a handful of values, where std::copy calls memmove.
   double* to = paramValues.data() + o.firstParam;
-  for (int i = 0; i < o.paramCount; ++i) to[i] = args[i];
+  for (int i = 0; i < o.paramCount; ++i) writeDecimalParameter(to[i], args[i]);
   if (!o.wasActive) o.timeActivated = now;
   o.timeOfExecution = now - o.timeActivated;
   if (profiling) executeOptionTimed(target, depth, parentNode);
@@ -128,11 +127,8 @@ void Engine::Impl::callBehavior(int target, const double* args, int depth, int p
   const std::size_t count = b.params.size();
   bool changed = false;
   if (b.decimalParamsOnly) {  // the common case, without a type switch per parameter
-    for (std::size_t i = 0; i < count; ++i) {
-      double* x = static_cast<double*>(b.params[i].variable);
-      changed |= *x != args[i];
-      *x = args[i];
-    }
+    for (std::size_t i = 0; i < count; ++i)
+      changed |= writeDecimalParameter(*static_cast<double*>(b.params[i].variable), args[i]);
   } else {
     changed = writeMixedParameters(b.params, args);
   }
@@ -148,13 +144,12 @@ void Engine::Impl::callBehavior(int target, const double* args, int depth, int p
     n.behaviorTime = b.timeOfExecution;
     n.firstValue = static_cast<std::uint32_t>(graph.values.size());
     n.valueCount = static_cast<std::uint32_t>(count);
-    for (std::size_t i = 0; i < count; ++i) {
-      double v = args[i];
-      if (!b.decimalParamsOnly) {
-        if (b.params[i].type == SymbolType::Boolean) v = v != 0 ? 1 : 0;
-        else if (b.params[i].type == SymbolType::Enumerated) v = static_cast<int>(v);
-      }
-      graph.values.push_back(v);
+    for (std::size_t i = 0; i < count; ++i) {  // the values as stored, booleans 0/1
+      const void* x = b.params[i].variable;
+      const SymbolType type = b.decimalParamsOnly ? SymbolType::Decimal : b.params[i].type;
+      graph.values.push_back(type == SymbolType::Decimal   ? *static_cast<const double*>(x)
+                             : type == SymbolType::Boolean ? (*static_cast<const bool*>(x) ? 1 : 0)
+                                                           : *static_cast<const int*>(x));
     }
     graph.nodes.push_back(n);
   }

@@ -141,6 +141,17 @@ struct BBParam {
   void* variable;
 };
 
+/// Writes `v` into a decimal parameter unless it equals the stored value, as the reference
+/// engine's ParameterAssignment::set() does: so a zero keeps its sign when the other zero is
+/// passed (engine.md, "Parameters"). True if the value differed.
+inline bool writeDecimalParameter(double& stored, double v) {
+  const bool differs = stored != v;
+  // The same as writing when `differs`, except that the stored value is read only for a zero:
+  // the common case is one store.
+  if (v != 0 || stored != 0) stored = v;
+  return differs;
+}
+
 /// Writes `args` into the variables of input-function or basic-behavior parameters of any
 /// type (InputParam, BBParam), each value normalised to its type; true if one changed.
 template <class Param>
@@ -150,9 +161,7 @@ bool writeMixedParameters(const std::vector<Param>& params, const double* args) 
     const double v = args[i];
     switch (params[i].type) {
       case SymbolType::Decimal: {
-        double* x = static_cast<double*>(params[i].variable);
-        changed |= *x != v;
-        *x = v;
+        changed |= writeDecimalParameter(*static_cast<double*>(params[i].variable), v);
         break;
       }
       case SymbolType::Boolean: {

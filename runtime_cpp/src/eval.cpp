@@ -27,13 +27,11 @@ namespace xabsl {
 
 double Engine::Impl::readInput(int symbol, const double* args) {
   InputSymbol& s = inputs[symbol];
-  // Parameters are written on every read; the callback runs if one changed (§6.3).
+  // Parameters are passed on every read; the callback runs if one changed (§6.3).
   bool changed = false;
   if (s.decimalParamsOnly) {  // the common case, without a type switch per parameter
     for (std::size_t i = 0, n = s.params.size(); i < n; ++i) {
-      double* v = static_cast<double*>(s.params[i].variable);
-      changed |= *v != args[i];
-      *v = args[i];
+      changed |= writeDecimalParameter(*static_cast<double*>(s.params[i].variable), args[i]);
     }
   } else {
     changed = writeMixedParameters(s.params, args);
@@ -163,7 +161,7 @@ void Engine::Impl::run(std::uint32_t pc) {
         const InputSymbol& in = *static_cast<const InputSymbol*>(ip->ptr);
         const std::size_t n = in.decimalParams.size();
         s -= n;
-        for (std::size_t i = 0; i < n; ++i) *in.decimalParams[i] = s[i];  // no callback to tell of a change
+        for (std::size_t i = 0; i < n; ++i) writeDecimalParameter(*in.decimalParams[i], s[i]);  // no callback
         *s++ = ip->op == Op::InputFnD ? reinterpret_cast<DecimalGetter>(in.getter)(in.context)
                                        : reinterpret_cast<BooleanGetter>(in.getter)(in.context) ? 1 : 0;
         vmbreak;

@@ -3,6 +3,8 @@
 // layout, so each IC string lists its tokens separated by spaces.
 #include "test_support.h"
 
+#include <cmath>
+
 namespace xabsl::test {
 namespace {
 
@@ -380,6 +382,46 @@ TEST(Semantics, BasicBehaviorTwiceRunsTwiceWithItsParameters) {
   EXPECT_EQ(seen, (std::vector<double>{1, 2, 2}));
   EXPECT_EQ(changes, 2);
   EXPECT_FALSE(r.engine.errorsOccurred());
+}
+
+// A parameter is written only when its new value differs (!=) from the one stored, as the
+// reference engine's ParameterAssignment::set() does: a zero keeps its sign when the other zero
+// is passed, for option, basic-behavior and input-function parameters alike.
+TEST(Semantics, ParameterKeepsItsZeroWhenTheOtherZeroIsPassed) {
+  Rig r;
+  double bbp = 0, fa = 0;
+  r.engine.registerBasicBehavior("bb", [] {});
+  r.engine.registerBasicBehaviorDecimalParameter("bb", "bb.p", &bbp);
+  r.engine.registerDecimalInputSymbol("f", [&] { return fa; });
+  r.engine.registerInputSymbolDecimalParameter("f", "f.a", &fa);
+  r.decimalInput("z");
+  r.decimalOutput("seen");  // child.x as the child stored it
+  r.decimalOutput("fv");
+  r.load("0 0 2 child 1 d child.x root 0 "
+         "1 s n s 0 1 d seen p child.x t s "
+         "1 s n s 0 3 o child 1 d child.x * v -1 i z 0 a bb 1 d bb.p * v -1 i z 0 "
+         "d fv i f 1 d f.a * v -1 i z 0 t s "
+         "1 ag root");
+  auto signs = [&] {
+    return std::vector<bool>{std::signbit(r.dv("seen")), std::signbit(bbp), std::signbit(fa), std::signbit(r.dv("fv"))};
+  };
+  r.dv("z") = 0;  // -1 * 0 = -0 against the stored +0: nothing is written
+  r.engine.execute(0);
+  EXPECT_EQ(signs(), (std::vector<bool>{false, false, false, false}));
+  EXPECT_EQ(r.engine.activationGraph().values[0], 0);
+  EXPECT_FALSE(std::signbit(r.engine.activationGraph().values[0]));
+  r.dv("z") = 1;
+  r.engine.execute(10);
+  EXPECT_EQ(r.dv("seen"), -1);
+  EXPECT_EQ(bbp, -1);
+  EXPECT_EQ(fa, -1);
+  r.dv("z") = 0;  // -0 against -1: written
+  r.engine.execute(20);
+  EXPECT_EQ(signs(), (std::vector<bool>{true, true, true, true}));
+  r.dv("z") = -0.0;  // +0 against the stored -0: kept
+  r.engine.execute(30);
+  EXPECT_EQ(signs(), (std::vector<bool>{true, true, true, true}));
+  for (double v : r.engine.activationGraph().values) EXPECT_TRUE(std::signbit(v));  // what was stored, not passed
 }
 
 // Trap 13: internal symbols and enumerations are created by the loader and
