@@ -124,23 +124,22 @@ double decimalFrom(std::uint64_t h, double lo, double span) {
   return lo + span * static_cast<double>(static_cast<std::uint32_t>(h >> 32) % 1001u) / 1000.0;
 }
 bool booleanFrom(std::uint64_t h) { return (h >> 63) != 0; }
-int enumeratedFrom(std::uint64_t h, std::uint64_t elements) { return static_cast<int>((h >> 32) % elements); }
+// The 32-bit modulo gives the same integer as a 64-bit one (h >> 32 fits), and is cheaper.
+int enumeratedFrom(std::uint64_t h, std::uint32_t elements) {
+  return static_cast<int>(static_cast<std::uint32_t>(h >> 32) % elements);
+}
 
+// An input function: its value is made from its word of the tick, hashed with the parameters.
 struct InputState {
-  SymbolDecl::Kind kind;
   double lo = -1000, hi = 1000;
-  std::uint64_t elements = 1;
-  std::uint64_t state = 0;
-  std::uint64_t r = 0;
+  std::uint32_t elements = 1;
+  const std::uint64_t* r = nullptr;  // the word of this tick, in RandomHost::Impl::functionWord
   std::vector<SymbolType> paramTypes;
   bool decimalParamsOnly = true;
   std::vector<Value> params;
-  Value current;  // value of a symbol without parameters, updated at each draw
-
-  void advance() { r = nextWord(state); }
 
   std::uint64_t hash() const {
-    std::uint64_t h = r;
+    std::uint64_t h = *r;
     if (decimalParamsOnly) {  // the common case, without the type switch
       for (const Value& p : params) {
         std::uint64_t bits;
@@ -177,23 +176,17 @@ struct RandomHost::Impl {
   SymbolTable table;
   std::uint64_t seed;
   int hold;
-  std::vector<std::unique_ptr<InputState>> inputs;
-  // A plain symbol's value (its own type only) is the variable the engine
-  // reads, drawn in beginTick() from arrays of just what a draw needs (one
-  // generator per symbol, so the order of the draws does not matter); an input
-  // function computes its value when called.
-  struct PlainDraw {
-    std::uint64_t state;
-    double lo, span;          // decimal: lo + span * k / 1000
-    std::uint64_t elements;   // enumerated
-    Value* value;
-  };
-  std::vector<PlainDraw> plainBoolean, plainEnumerated;
-  // Plain decimal inputs, the most numerous, as arrays: one loop draws them all, vectorised.
-  // `value` is sized before registration (the engine keeps pointers into it).
-  std::vector<std::uint64_t> decimalState;
+  std::vector<std::unique_ptr<InputState>> functions;
+  // Every generator lives in an array of its kind, and beginTick() draws each kind in one loop
+  // that vectorises (one generator per symbol, so the order of the draws does not matter). A
+  // plain symbol's value (its own type only) is the array element the engine reads; an input
+  // function keeps its word of the tick and computes its value when called. The arrays are
+  // sized before registration and never resized: the engine points into them.
+  std::vector<std::uint64_t> decimalState, booleanState, booleanWord, enumeratedState, functionState, functionWord;
   std::vector<double> decimalLo, decimalSpan, decimalValue;
-  std::vector<InputState*> functions;
+  std::vector<std::uint32_t> enumeratedElements;
+  std::vector<int> enumeratedValue;
+  std::unique_ptr<bool[]> booleanValue;
   std::vector<std::unique_ptr<Value>> storage;  // outputs and basic-behavior parameters
   std::unordered_map<std::string, const void*> outputVariables;
 };
@@ -218,10 +211,21 @@ bool RandomHost::registerWith(Engine& e) {
     impl_->storage.push_back(std::make_unique<Value>());
     return impl_->storage.back().get();
   };
-  std::size_t plainDecimals = 0;
-  for (const auto& d : impl_->table.decls)
-    if (d.kind == SymbolDecl::Kind::DecimalInput && d.parameters.empty()) ++plainDecimals;
-  impl_->decimalValue.assign(plainDecimals, 0.0);  // never resized again: the engine points into it
+  std::size_t plainDecimals = 0, plainBooleans = 0, plainEnumerated = 0, functions = 0;
+  for (const auto& d : impl_->table.decls) {
+    using K = SymbolDecl::Kind;
+    bool input = d.kind == K::DecimalInput || d.kind == K::BooleanInput || d.kind == K::EnumInput;
+    if (input && !d.parameters.empty()) ++functions;
+    else if (d.kind == K::DecimalInput) ++plainDecimals;
+    else if (d.kind == K::BooleanInput) ++plainBooleans;
+    else if (d.kind == K::EnumInput) ++plainEnumerated;
+  }
+  Impl& h = *impl_;
+  h.decimalValue.assign(plainDecimals, 0.0);
+  h.booleanValue = std::make_unique<bool[]>(plainBooleans);
+  h.booleanWord.assign(plainBooleans, 0);
+  h.enumeratedValue.assign(plainEnumerated, 0);
+  h.functionWord.assign(functions, 0);
   for (const auto& d : impl_->table.decls) {
     using K = SymbolDecl::Kind;
     switch (d.kind) {
@@ -229,30 +233,38 @@ bool RandomHost::registerWith(Engine& e) {
       case K::DecimalInput:
       case K::BooleanInput:
       case K::EnumInput: {
-        auto s = std::make_unique<InputState>();
-        s->kind = d.kind;
-        s->lo = d.min;
-        s->hi = d.max;
-        if (d.kind == K::EnumInput) s->elements = std::max<std::size_t>(1, enumSize[d.enumeration]);
-        s->state = fnv1a64(d.name) ^ (impl_->seed * 0x9E3779B97F4A7C15ULL);
-        s->params.resize(d.parameters.size());
-        InputState* p = s.get();
-        // Without parameters the value depends only on the draw: a plain variable.
-        bool plain = d.parameters.empty();
-        if (d.kind == K::DecimalInput && plain) {
-          std::size_t j = impl_->decimalState.size();
-          impl_->decimalState.push_back(p->state);
-          impl_->decimalLo.push_back(p->lo);
-          impl_->decimalSpan.push_back(p->hi - p->lo);
-          ok &= e.registerDecimalInputSymbol(d.name, &impl_->decimalValue[j]);
-        } else if (d.kind == K::DecimalInput)
-          ok &= e.registerDecimalInputSymbol(d.name, &InputState::decimal, p);
-        else if (d.kind == K::BooleanInput)
-          ok &= plain ? e.registerBooleanInputSymbol(d.name, &p->current.b)
-                      : e.registerBooleanInputSymbol(d.name, &InputState::boolean, p);
-        else
-          ok &= plain ? e.registerEnumeratedInputSymbol(d.name, d.enumeration, &p->current.i)
-                      : e.registerEnumeratedInputSymbol(d.name, d.enumeration, &InputState::enumerated, p);
+        const std::uint64_t state = fnv1a64(d.name) ^ (h.seed * 0x9E3779B97F4A7C15ULL);
+        const std::size_t elements = d.kind == K::EnumInput ? std::max<std::size_t>(1, enumSize[d.enumeration]) : 1;
+        if (d.parameters.empty()) {  // the value depends only on the draw: a plain variable
+          if (d.kind == K::DecimalInput) {
+            std::size_t j = h.decimalState.size();
+            h.decimalState.push_back(state);
+            h.decimalLo.push_back(d.min);
+            h.decimalSpan.push_back(d.max - d.min);
+            ok &= e.registerDecimalInputSymbol(d.name, &h.decimalValue[j]);
+          } else if (d.kind == K::BooleanInput) {
+            std::size_t j = h.booleanState.size();
+            h.booleanState.push_back(state);
+            ok &= e.registerBooleanInputSymbol(d.name, &h.booleanValue[j]);
+          } else {
+            std::size_t j = h.enumeratedState.size();
+            h.enumeratedState.push_back(state);
+            h.enumeratedElements.push_back(static_cast<std::uint32_t>(elements));
+            ok &= e.registerEnumeratedInputSymbol(d.name, d.enumeration, &h.enumeratedValue[j]);
+          }
+          break;
+        }
+        h.functions.push_back(std::make_unique<InputState>());
+        InputState* p = h.functions.back().get();
+        p->lo = d.min;
+        p->hi = d.max;
+        p->elements = static_cast<std::uint32_t>(elements);
+        p->r = &h.functionWord[h.functionState.size()];
+        h.functionState.push_back(state);
+        p->params.resize(d.parameters.size());
+        if (d.kind == K::DecimalInput) ok &= e.registerDecimalInputSymbol(d.name, &InputState::decimal, p);
+        else if (d.kind == K::BooleanInput) ok &= e.registerBooleanInputSymbol(d.name, &InputState::boolean, p);
+        else ok &= e.registerEnumeratedInputSymbol(d.name, d.enumeration, &InputState::enumerated, p);
         for (std::size_t i = 0; i < d.parameters.size(); ++i) {
           const auto& pi = d.parameters[i];
           p->paramTypes.push_back(pi.type);
@@ -261,13 +273,6 @@ bool RandomHost::registerWith(Engine& e) {
           else if (pi.type == SymbolType::Boolean) ok &= e.registerInputSymbolBooleanParameter(d.name, pi.name, &p->params[i].b);
           else ok &= e.registerInputSymbolEnumeratedParameter(d.name, pi.name, d.parameterEnums[i], &p->params[i].i);
         }
-        if (!plain) {
-          impl_->functions.push_back(p);
-        } else if (d.kind != K::DecimalInput) {
-          auto& group = d.kind == K::BooleanInput ? impl_->plainBoolean : impl_->plainEnumerated;
-          group.push_back({p->state, p->lo, p->hi - p->lo, p->elements, &p->current});
-        }
-        impl_->inputs.push_back(std::move(s));
         break;
       }
       case K::DecimalOutput: {
@@ -305,26 +310,38 @@ bool RandomHost::registerWith(Engine& e) {
 }
 
 namespace {
-// The next word of every generator in `state` and the decimal value it gives (decimalFrom).
-// The loop vectorises; on x86-64 with GCC or Clang it is also built for AVX2, which has
-// four 64-bit lanes, and the CPU picks the build when the program starts.
+// The draws of one kind: the next word of every generator in `state`, and the value it gives.
+// The loops vectorise; on x86-64 with GCC or Clang they are also built for AVX2, which has four
+// 64-bit lanes, and the CPU picks the build when the program starts.
 #if defined(__x86_64__) && defined(__GNUC__) && defined(__linux__)
-__attribute__((target_clones("avx2", "default")))
+#define XABSL_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define XABSL_VECTOR_CLONES
 #endif
+XABSL_VECTOR_CLONES
 void drawDecimals(std::uint64_t* __restrict state, const double* __restrict lo, const double* __restrict span,
                   double* __restrict value, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) value[i] = decimalFrom(nextWord(state[i]), lo[i], span[i]);
+}
+XABSL_VECTOR_CLONES
+void drawWords(std::uint64_t* __restrict state, std::uint64_t* __restrict word, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) word[i] = nextWord(state[i]);
 }
 }  // namespace
 
 void RandomHost::beginTick(std::int64_t t) {
   if (t % impl_->hold != 0) return;
+  Impl& h = *impl_;
   // Without parameters the hash is the word itself.
-  drawDecimals(impl_->decimalState.data(), impl_->decimalLo.data(), impl_->decimalSpan.data(),
-               impl_->decimalValue.data(), impl_->decimalState.size());
-  for (Impl::PlainDraw& p : impl_->plainBoolean) p.value->b = booleanFrom(nextWord(p.state));
-  for (Impl::PlainDraw& p : impl_->plainEnumerated) p.value->i = enumeratedFrom(nextWord(p.state), p.elements);
-  for (InputState* s : impl_->functions) s->advance();
+  drawDecimals(h.decimalState.data(), h.decimalLo.data(), h.decimalSpan.data(), h.decimalValue.data(),
+               h.decimalState.size());
+  // Booleans in two loops: drawn as words (vectorised), then reduced to their top bit, because
+  // a single loop storing bytes vectorises badly.
+  drawWords(h.booleanState.data(), h.booleanWord.data(), h.booleanState.size());
+  for (std::size_t i = 0; i < h.booleanState.size(); ++i) h.booleanValue[i] = booleanFrom(h.booleanWord[i]);
+  for (std::size_t i = 0; i < h.enumeratedState.size(); ++i)  // an integer modulo per lane: not vectorised
+    h.enumeratedValue[i] = enumeratedFrom(nextWord(h.enumeratedState[i]), h.enumeratedElements[i]);
+  drawWords(h.functionState.data(), h.functionWord.data(), h.functionState.size());
 }
 
 const void* RandomHost::outputVariable(const std::string& name) const {
