@@ -55,36 +55,12 @@ void Engine::Impl::execute(TimeMs t) {
   graph.nodes.clear();   // keeps capacity: no allocation
   graph.values.clear();
   graph.now = t;
-  ++tickNumber;  // what was set is no longer "set in this tick"; values are not reset (§7)
-  {
-    // A host callback may throw: the exception leaves execute(), and the
-    // bookkeeping still runs as it passes, so the next tick continues normally
-    // (what ran before the throw counts as having run).
-    struct EndOfTick {
-      Impl& e;
-      ~EndOfTick() { e.endTick(); }
-    } end{*this};
-    for (const RootAction& r : rootActions) runRootAction(r);
-  }
+  // What was set or ran is no longer "in this tick"; values are not reset (§7). A host callback
+  // may throw: the exception leaves execute(), and the next tick continues normally (what ran
+  // before the throw counts as having run).
+  ++tickNumber;
+  for (const RootAction& r : rootActions) runRootAction(r);
   if (observer) observer->onTick(graph);
-}
-
-void Engine::Impl::endTick() noexcept {
-  // wasActive = isActive; isActive = false -- for everything that ran now or last tick.
-  for (int o : prevOptions) options[o].wasActive = false;
-  for (int o : ranOptions) {
-    options[o].wasActive = true;
-    options[o].isActive = false;
-  }
-  prevOptions.swap(ranOptions);
-  ranOptions.clear();
-  for (int b : prevBehaviors) behaviors[b].wasActive = false;
-  for (int b : ranBehaviors) {
-    behaviors[b].wasActive = true;
-    behaviors[b].isActive = false;
-  }
-  prevBehaviors.swap(ranBehaviors);
-  ranBehaviors.clear();
 }
 
 void Engine::Impl::runRootAction(const RootAction& r) {
@@ -105,7 +81,7 @@ void Engine::Impl::runRootAction(const RootAction& r) {
 
 void Engine::Impl::callOption(int target, const double* args, int depth, int parentNode) {
   Option& o = options[target];
-  if (o.isActive) {
+  if (ranInThisTick(o.activity)) {
     // Reached twice in one tick (§5.7): reported every time; the second call is skipped.
     reportError("option-executed-twice", "option '" + o.info.name +
                                              "' was executed more than once in one tick; the repeated call is skipped");
@@ -114,12 +90,12 @@ void Engine::Impl::callOption(int target, const double* args, int depth, int par
   // Typed expressions already yield 0/1 for booleans and integers for enumerations.
   double* to = paramValues.data() + o.firstParam;
   for (int i = 0; i < o.paramCount; ++i) writeDecimalParameter(to[i], args[i]);
-  if (!o.wasActive) o.timeActivated = now;
+  const bool wasActive = ranInPreviousTick(o.activity);
+  if (!wasActive) o.timeActivated = now;
   o.timeOfExecution = now - o.timeActivated;
-  if (profiling) executeOptionTimed(target, depth, parentNode);
-  else executeOption(target, depth, parentNode);
-  o.isActive = true;  // after the subtree ran (§4)
-  ranOptions.push_back(target);  // at most once per option and tick: no reallocation
+  if (profiling) executeOptionTimed(target, depth, parentNode, wasActive);
+  else executeOption(target, depth, parentNode, wasActive);
+  markRan(o.activity);  // after the subtree ran (§4)
 }
 
 void Engine::Impl::callBehavior(int target, const double* args, int depth, int parentNode) {
@@ -133,7 +109,7 @@ void Engine::Impl::callBehavior(int target, const double* args, int depth, int p
     changed = writeMixedParameters(b.params, args);
   }
   if (changed && b.parametersChanged) b.parametersChanged();  // host code: it cannot touch the stack
-  if (!b.wasActive) b.timeActivated = now;
+  if (!ranInPreviousTick(b.activity)) b.timeActivated = now;
   b.timeOfExecution = now - b.timeActivated;
   if (recordActivation) {
     ActivationNode n;
@@ -161,8 +137,7 @@ void Engine::Impl::callBehavior(int target, const double* args, int depth, int p
   } else {
     callBasicBehavior(b);
   }
-  if (!b.isActive) ranBehaviors.push_back(target);
-  b.isActive = true;
+  markRan(b.activity);
 }
 
 void Engine::Impl::callBasicBehavior(BasicBehavior& b) {
@@ -172,10 +147,10 @@ void Engine::Impl::callBasicBehavior(BasicBehavior& b) {
 
 // executeOption() with its node's timeNs: the node it adds is the next one, as
 // the decision before it calls nothing that records.
-void Engine::Impl::executeOptionTimed(int oi, int depth, int parentNode) {
+void Engine::Impl::executeOptionTimed(int oi, int depth, int parentNode, bool wasActive) {
   std::size_t node = graph.nodes.size();
   auto start = std::chrono::steady_clock::now();
-  executeOption(oi, depth, parentNode);
+  executeOption(oi, depth, parentNode, wasActive);
   graph.nodes[node].timeNs = elapsedNs(start);
 }
 
@@ -183,10 +158,10 @@ void Engine::Impl::executeOptionTimed(int oi, int depth, int parentNode) {
 #if defined(__GNUC__)
 __attribute__((always_inline))
 #endif
-inline void Engine::Impl::executeOption(int oi, int depth, int parentNode) {
+inline void Engine::Impl::executeOption(int oi, int depth, int parentNode, bool wasActive) {
   Option& o = options[oi];
   int previous;
-  if (!o.wasActive) {  // (re)activation: initial state, its decision runs in this tick too
+  if (!wasActive) {  // (re)activation: initial state, its decision runs in this tick too
     o.activeState = o.initialState;
     State& s = states[o.activeState];
     s.timeEntered = now;
@@ -296,8 +271,6 @@ void Engine::Impl::reserveActivationCapacity() {
   }
   graph.nodes.reserve(nodes);
   graph.values.reserve(values);
-  for (auto* v : {&ranOptions, &prevOptions}) v->reserve(options.size());
-  for (auto* v : {&ranBehaviors, &prevBehaviors}) v->reserve(behaviors.size());
 }
 
 // ------------------------------------------------------------------ Engine public API
@@ -451,12 +424,8 @@ bool Engine::setRootEnumeratedParameter(int root, std::string_view p, std::strin
 
 void Engine::execute(TimeMs now) { impl_->execute(now); }
 void Engine::Impl::clearActivity() {
-  for (auto& o : options) o.wasActive = o.isActive = false;
-  for (auto& b : behaviors) b.wasActive = b.isActive = false;
-  ranOptions.clear();
-  prevOptions.clear();
-  ranBehaviors.clear();
-  prevBehaviors.clear();
+  for (auto& o : options) o.activity = {};
+  for (auto& b : behaviors) b.activity = {};
 }
 
 void Engine::reset() {
@@ -500,7 +469,7 @@ int Engine::optionActiveState(int o) const {
   const Option& op = impl_->options.at(o);
   return op.activeState - op.firstState;
 }
-bool Engine::optionWasActive(int o) const { return impl_->options.at(o).wasActive; }
+bool Engine::optionWasActive(int o) const { return impl_->ranInLastTick(impl_->options.at(o).activity); }
 TimeMs Engine::optionTime(int o) const { return impl_->options.at(o).timeOfExecution; }
 TimeMs Engine::stateTime(int o) const { return impl_->states[impl_->options.at(o).activeState].stateTime; }
 

@@ -146,9 +146,7 @@ struct BBParam {
 /// passed (engine.md, "Parameters"). True if the value differed.
 inline bool writeDecimalParameter(double& stored, double v) {
   const bool differs = stored != v;
-  // The same as writing when `differs`, except that the stored value is read only for a zero:
-  // the common case is one store.
-  if (v != 0 || stored != 0) stored = v;
+  if (differs) stored = v;
   return differs;
 }
 
@@ -181,6 +179,13 @@ bool writeMixedParameters(const std::vector<Param>& params, const double* args) 
   return changed;
 }
 
+/// When an option or basic behavior ran, as tick numbers (Impl::tickNumber; 0 = never): whether it
+/// is active in this tick or was in the previous one follows without clearing flags at each tick.
+struct Activity {
+  std::uint64_t lastTick = 0;      // the last tick it ran in
+  std::uint64_t previousTick = 0;  // the tick it ran in before that
+};
+
 struct BasicBehavior {
   std::function<void()> execute;
   Callback executeFn = nullptr;
@@ -189,8 +194,7 @@ struct BasicBehavior {
   std::vector<BBParam> params;
   bool decimalParamsOnly = true;  // callBehavior() writes and records them without a type switch
   BasicBehaviorInfo info;
-  bool isActive = false;
-  bool wasActive = false;
+  Activity activity;
   TimeMs timeActivated = 0;
   TimeMs timeOfExecution = 0;
 };
@@ -238,8 +242,7 @@ struct Option {
   int firstParam = 0, paramCount = 0;
   // run-time
   int activeState = 0;  // global state index
-  bool isActive = false;
-  bool wasActive = false;
+  Activity activity;
   TimeMs timeActivated = 0;
   TimeMs timeOfExecution = 0;
   std::vector<SymbolType> paramTypes;
@@ -312,8 +315,8 @@ struct Engine::Impl {
   std::vector<double> stack;
   std::size_t sp = 0;
   int gotoState = -1, gotoLeaf = -1;  // result of the last decision program
-  // Counts execute() calls from 1: a new tick makes every output's setInTick stale at once,
-  // instead of a loop clearing flags.
+  // Counts execute() calls from 1: a new tick makes every output's setInTick and every
+  // option's and basic behavior's activity stale at once, instead of a loop clearing flags.
   std::uint64_t tickNumber = 1;
   // Depth and activation node of the options and basic behaviors that the running state body calls.
   int bodyDepth = 0, bodyNode = -1;
@@ -326,9 +329,6 @@ struct Engine::Impl {
   bool errorsOccurred = false;      // behavior errors (and failed loads)
   bool hostErrorsOccurred = false;  // host-API misuse
   std::size_t runtimeErrors = 0;
-  // What ran / was set in this and the previous tick, so the end-of-tick
-  // bookkeeping visits only those (capacity reserved at load).
-  std::vector<int> ranOptions, prevOptions, ranBehaviors, prevBehaviors;
 
   // ---- debugging
   bool recordActivation = true;
@@ -369,6 +369,18 @@ struct Engine::Impl {
   void writeOutput(int symbol, double value);
   /// Whether `s` was assigned in the current (or, between ticks, the last) tick.
   bool wasSet(const OutputSymbol& s) const { return s.setInTick == tickNumber; }
+  // Activity during a tick: ran in this tick already; ran in the previous tick (isActive and
+  // wasActive of engine.md §4). Between ticks, ranInLastTick() is what the previous tick ran.
+  bool ranInThisTick(const Activity& a) const { return a.lastTick == tickNumber; }
+  bool ranInPreviousTick(const Activity& a) const {
+    return (a.lastTick == tickNumber ? a.previousTick : a.lastTick) == tickNumber - 1;
+  }
+  bool ranInLastTick(const Activity& a) const { return a.lastTick == tickNumber; }
+  void markRan(Activity& a) const {
+    if (a.lastTick != tickNumber) a.previousTick = a.lastTick, a.lastTick = tickNumber;
+  }
+  // After a restore or an adoption, between ticks: `ran` in the last tick or not.
+  void setRanInLastTick(Activity& a, bool ran) const { a = {ran ? tickNumber : 0, 0}; }
   void setWasSet(OutputSymbol& s, bool set) { s.setInTick = set ? tickNumber : 0; }
   /// Turns Assign instructions to outputs bound to host variables into AssignVar* (after load).
   void specializeAssignments();
@@ -377,13 +389,13 @@ struct Engine::Impl {
   // engine.cpp
   void execute(TimeMs now);
   /// End-of-tick activity bookkeeping; also runs when a host callback throws.
-  void endTick() noexcept;
   void runRootAction(const RootAction& r);
   /// Calls option `target` with the parameter values `args` (declaration order).
   void callOption(int target, const double* args, int depth, int parentNode);
   void callBehavior(int target, const double* args, int depth, int parentNode);
-  void executeOption(int option, int depth, int parentNode);
-  void executeOptionTimed(int option, int depth, int parentNode);
+  // `wasActive`: the option ran in the previous tick (decided by callOption()).
+  void executeOption(int option, int depth, int parentNode, bool wasActive);
+  void executeOptionTimed(int option, int depth, int parentNode, bool wasActive);
   static void callBasicBehavior(BasicBehavior& b);
   void executeBasicBehavior(int behavior, int depth, int parentNode);
   void installAgentRoot();
@@ -454,7 +466,7 @@ inline bool Engine::Impl::actionDone(int state) const {
   const State& st = states[state];
   for (std::uint32_t i = st.firstChild; i < st.firstChild + st.childCount; ++i) {
     const Option& o = options[stateChildren[i]];
-    if (o.wasActive && states[o.activeState].target) return true;
+    if (ranInPreviousTick(o.activity) && states[o.activeState].target) return true;
   }
   return false;
 }

@@ -282,8 +282,8 @@ std::string Engine::saveState() const {
   w.count(e.options.size());
   for (const Option& o : e.options) {
     w.i32(o.activeState - o.firstState);
-    w.u8(o.isActive);
-    w.u8(o.wasActive);
+    w.u8(0);  // active in this tick: nothing is, between ticks
+    w.u8(e.ranInLastTick(o.activity));
     w.u32(o.timeActivated);
     w.u32(o.timeOfExecution);
   }
@@ -295,8 +295,8 @@ std::string Engine::saveState() const {
   }
   w.count(e.behaviors.size());
   for (const BasicBehavior& b : e.behaviors) {
-    w.u8(b.isActive);
-    w.u8(b.wasActive);
+    w.u8(0);
+    w.u8(e.ranInLastTick(b.activity));
     w.u32(b.timeActivated);
     w.u32(b.timeOfExecution);
   }
@@ -319,11 +319,20 @@ std::string Engine::saveState() const {
   }
   w.count(e.modReported.size());
   for (std::uint8_t m : e.modReported) w.u8(m);
-  std::vector<int> setOutputs;  // the outputs set in the last tick, listed like the activity lists
-  for (std::size_t i = 0; i < e.outputs.size(); ++i)
-    if (e.wasSet(e.outputs[i])) setOutputs.push_back(static_cast<int>(i));
-  const std::vector<int>* lists[] = {&e.ranOptions, &e.prevOptions, &e.ranBehaviors, &e.prevBehaviors, &setOutputs};
-  for (const std::vector<int>* l : lists) w.list(*l);
+  // The lists of what runs in this tick (nothing, between ticks), what ran in the last one and
+  // which outputs it set, in index order.
+  auto listOf = [](const auto& items, auto&& flagged) {
+    std::vector<int> l;
+    for (std::size_t i = 0; i < items.size(); ++i)
+      if (flagged(items[i])) l.push_back(static_cast<int>(i));
+    return l;
+  };
+  const std::vector<int> none;
+  w.list(none);
+  w.list(listOf(e.options, [&](const Option& o) { return e.ranInLastTick(o.activity); }));
+  w.list(none);
+  w.list(listOf(e.behaviors, [&](const BasicBehavior& b) { return e.ranInLastTick(b.activity); }));
+  w.list(listOf(e.outputs, [&](const OutputSymbol& o) { return e.wasSet(o); }));
 
   w.count(e.rootActions.size());
   for (const RootAction& r : e.rootActions) {
@@ -467,7 +476,9 @@ bool Engine::restoreState(std::string_view blob) {
     for (std::size_t i = 0; i < n; ++i) l->push_back(r.i32());
   }
   if (!r.ok()) return corrupt("a value is out of range for the loaded behavior");
-  // The bookkeeping lists are exactly the flagged items (engine.cpp relies on it).
+  // The lists repeat the flags (the format keeps both): they must agree. The "running in this
+  // tick" flags are 0 in every blob saveState() writes (nothing runs between ticks), and are not
+  // applied.
   if (!listMatches(s.ranOptions, nOptions, [&](int i) { return s.options[i].isActive; }) ||
       !listMatches(s.prevOptions, nOptions, [&](int i) { return s.options[i].wasActive; }) ||
       !listMatches(s.ranBehaviors, nBehaviors, [&](int i) { return s.behaviors[i].isActive; }) ||
@@ -563,8 +574,7 @@ bool Engine::restoreState(std::string_view blob) {
     Option& o = e.options[i];
     const Snapshot::Opt& so = s.options[i];
     o.activeState = o.firstState + so.activeState;
-    o.isActive = so.isActive;
-    o.wasActive = so.wasActive;
+    e.setRanInLastTick(o.activity, so.wasActive);
     o.timeActivated = so.timeActivated;
     o.timeOfExecution = so.timeOfExecution;
   }
@@ -575,8 +585,7 @@ bool Engine::restoreState(std::string_view blob) {
   }
   for (int i = 0; i < nBehaviors; ++i) {
     BasicBehavior& b = e.behaviors[i];
-    b.isActive = s.behaviors[i].isActive;
-    b.wasActive = s.behaviors[i].wasActive;
+    e.setRanInLastTick(b.activity, s.behaviors[i].wasActive);
     b.timeActivated = s.behaviors[i].timeActivated;
     b.timeOfExecution = s.behaviors[i].timeOfExecution;
   }
@@ -600,10 +609,6 @@ bool Engine::restoreState(std::string_view blob) {
   e.modReported = s.modReported;
   // Element-wise assignment keeps (or grows) capacity; reserveActivationCapacity
   // below restores every reservation execute() relies on.
-  e.ranOptions.assign(s.ranOptions.begin(), s.ranOptions.end());
-  e.prevOptions.assign(s.prevOptions.begin(), s.prevOptions.end());
-  e.ranBehaviors.assign(s.ranBehaviors.begin(), s.ranBehaviors.end());
-  e.prevBehaviors.assign(s.prevBehaviors.begin(), s.prevBehaviors.end());
   e.rootActions = std::move(s.rootActions);
   e.rootCode = std::move(s.rootCode);
   e.graph.now = s.graph.now;
@@ -622,9 +627,7 @@ int Engine::adoptState(const Engine& from) {
     return -1;
   }
   // As after reset(): nothing ran, every option starts in its initial state.
-  for (Option& o : e.options) o.wasActive = o.isActive = false;
-  for (BasicBehavior& b : e.behaviors) b.wasActive = b.isActive = false;
-  for (auto* l : {&e.ranOptions, &e.prevOptions, &e.ranBehaviors, &e.prevBehaviors}) l->clear();
+  e.clearActivity();
   e.now = f.now;
   auto byName = [](const auto& items, std::string_view name) {
     for (std::size_t i = 0; i < items.size(); ++i)
@@ -632,8 +635,8 @@ int Engine::adoptState(const Engine& from) {
     return -1;
   };
   int carried = 0;
-  for (int fo : f.prevOptions) {
-    const Option& old = f.options[fo];
+  for (const Option& old : f.options) {
+    if (!f.ranInLastTick(old.activity)) continue;
     int eo = byName(e.options, old.info.name);
     if (eo < 0) continue;
     Option& o = e.options[eo];
@@ -643,7 +646,7 @@ int Engine::adoptState(const Engine& from) {
       if (o.info.states[k].name == stateName) s = k;
     if (s < 0) continue;   // its state is gone: the option starts afresh
     o.activeState = o.firstState + s;
-    o.wasActive = true;
+    e.setRanInLastTick(o.activity, true);
     o.timeActivated = old.timeActivated;
     o.timeOfExecution = old.timeOfExecution;
     const State& oldState = f.states[old.activeState];
@@ -651,17 +654,16 @@ int Engine::adoptState(const Engine& from) {
     state.timeEntered = oldState.timeEntered;
     state.stateTime = oldState.stateTime;
     state.conflict = oldState.conflict;
-    e.prevOptions.push_back(eo);
     ++carried;
   }
-  for (int fb : f.prevBehaviors) {
-    int eb = byName(e.behaviors, f.behaviors[fb].info.name);
+  for (const BasicBehavior& old : f.behaviors) {
+    if (!f.ranInLastTick(old.activity)) continue;
+    int eb = byName(e.behaviors, old.info.name);
     if (eb < 0) continue;
     BasicBehavior& b = e.behaviors[eb];
-    b.wasActive = true;
-    b.timeActivated = f.behaviors[fb].timeActivated;
-    b.timeOfExecution = f.behaviors[fb].timeOfExecution;
-    e.prevBehaviors.push_back(eb);
+    e.setRanInLastTick(b.activity, true);
+    b.timeActivated = old.timeActivated;
+    b.timeOfExecution = old.timeOfExecution;
   }
   for (std::size_t i = 0; i < e.outputs.size(); ++i) {
     OutputSymbol& out = e.outputs[i];
