@@ -15,9 +15,10 @@ is missing, an equivalent 120-option intermediate code is generated directly. Th
 
 With --reference-engine DIR (a folder with the reference engine's sources, Xabsl*.cpp and
 Xabsl*.h, e.g. from the NaoTH or GermanTeam code releases), bench/reference_host.cpp is built
-against them and run on the realistic behavior with the same input model: the last tick's outputs
-must equal ours, then both are timed side by side (CPU time, best of 5) and, with --callgrind,
-their execute() is counted per tick.
+against them and run on the realistic behavior with the same input model and the same summary
+checksum: the last tick's outputs must equal ours, then both drivers are timed side by side (CPU
+time, best of 5) and their checksums over 200,000 ticks compared; with --callgrind, their
+execute() is counted per tick.
 """
 from __future__ import annotations
 
@@ -190,26 +191,29 @@ def _compare_with_reference(source: Path, ic: Path, work: Path, callgrind: bool)
     syms = ic.with_suffix(".syms")
     ticks = 5000
     theirs = subprocess.run([str(host), str(ic), str(syms), str(ticks), "1"], check=True, capture_output=True,
-                            text=True).stdout
+                            text=True).stdout.splitlines()[0]
     ours = subprocess.run([str(DRIVER), "--ic", str(ic), "--ticks", str(ticks)], check=True, capture_output=True,
                           text=True).stdout.splitlines()[-1]
     if _output_values(theirs) != _output_values(ours):
         print(f"  the reference engine's outputs after {ticks} ticks differ from ours: not compared")
         return
-    print(f"reference engine from {source} (same outputs after {ticks} ticks):")
+    print(f"reference engine from {source} (same outputs after {ticks} ticks); both drivers fold the summary "
+          "checksum every tick:")
     for hold in (1, 30):
-        best = {}
+        best, checksums = {}, {}
         for _ in range(5):
             for name, cmd in (("reference", [str(host), str(ic), str(syms), "200000", str(hold)]),
                               ("ours", [str(DRIVER), "--ic", str(ic), "--ticks", "200000", "--hold", str(hold), "--summary"])):
                 before = resource.getrusage(resource.RUSAGE_CHILDREN)
-                subprocess.run(cmd, check=True, capture_output=True)
+                out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
                 after = resource.getrusage(resource.RUSAGE_CHILDREN)
                 cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
                 best[name] = min(best.get(name, float("inf")), cpu)
-        line = (f"  hold={hold:<3d} ticks per CPU second: reference (engine + input model, no checksum) "
-                f"{200000 / best['reference']:,.0f}, ours (xabsl-run --summary) {200000 / best['ours']:,.0f}, "
-                f"{best['reference'] / best['ours']:.2f}x")
+                checksums[name] = re.search(r"checksum=([0-9a-f]+)", out).group(1)
+        same = "same checksum" if checksums["reference"] == checksums["ours"] else \
+            f"CHECKSUMS DIFFER: reference {checksums['reference']}, ours {checksums['ours']}"
+        line = (f"  hold={hold:<3d} 200,000 ticks, {same}; ticks per CPU second: reference {200000 / best['reference']:,.0f}, "
+                f"ours (xabsl-run --summary) {200000 / best['ours']:,.0f}, {best['reference'] / best['ours']:.2f}x")
         if callgrind and shutil.which("valgrind"):
             profile = work / f"callgrind.reference.{hold}"
             subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={profile}", str(host), str(ic),

@@ -4,6 +4,12 @@
 // engine sources in DIR; it needs nothing of this project.
 //
 //   reference_host IC SYMS TICKS HOLD     prints the last tick's outputs as "N | name=value ..."
+//                                         and the summary checksum of the run as "checksum=HEX"
+//
+// Each tick it folds the summary checksum of docs/engine-trace.md, as a trace driver's summary mode
+// does, through the engine's public activation data (root actions, an option's active state and
+// that state's actions); names are hashed once after loading, not per tick. The checksum must equal
+// `xabsl-run --summary`'s for the same run, which shows that both drivers do the same work.
 //
 // It understands what bench/realistic_behavior.py declares: enumerations, plain and decimal-
 // parameterised input symbols, outputs and basic behaviors with decimal parameters. The engine
@@ -22,6 +28,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -146,6 +153,46 @@ class RecordingBehavior : public xabsl::BasicBehavior {
   void execute() override {}
 };
 
+// The summary checksum's view of the loaded option graph: each action that calls an option or a
+// basic behavior, with its name's hash; output-symbol actions are not in the tree.
+struct TreeNode {
+  const xabsl::Option* option;  // nullptr: a basic behavior
+  std::uint64_t hash;           // fnv1a64(name), ^ 0x5bd1e995 for a basic behavior
+};
+std::unordered_map<const xabsl::Action*, TreeNode> treeNodes;
+std::unordered_map<const xabsl::State*, std::uint64_t> stateHashes;
+
+void indexTree(const xabsl::Engine& engine) {
+  const auto& options = engine.getOptions();
+  for (int o = 0; o < options.getSize(); ++o)
+    for (int s = 0; s < options[o]->states.getSize(); ++s) {
+      const xabsl::State* state = options[o]->states[s];
+      stateHashes[state] = fnv1a64(state->n);
+      for (int a = 0; a < state->actions.getSize(); ++a) {
+        const xabsl::Action* action = state->actions[a];
+        if (const xabsl::Option* option = action->getOption()) treeNodes[action] = {option, fnv1a64(option->n)};
+        else if (const xabsl::BasicBehavior* b = action->getBasicBehavior())
+          treeNodes[action] = {nullptr, fnv1a64(b->n) ^ 0x5bd1e995ULL};
+      }
+    }
+  const auto& roots = engine.getRootActions();
+  for (int r = 0; r < roots.getSize(); ++r)
+    if (const xabsl::Option* option = roots[r]->getOption()) treeNodes[roots[r]] = {option, fnv1a64(option->n)};
+}
+
+std::uint64_t foldTree(const xabsl::Action* action, std::uint64_t c) {
+  auto it = treeNodes.find(action);
+  if (it == treeNodes.end()) return c;
+  c = mix(c ^ it->second.hash);
+  const xabsl::Option* option = it->second.option;
+  if (option && option->activeState) {
+    const xabsl::State* state = option->activeState;
+    c = mix(c ^ stateHashes.at(state));
+    for (int a = 0; a < state->actions.getSize(); ++a) c = foldTree(state->actions[a], c);
+  }
+  return c;
+}
+
 std::string readFile(const char* path) {
   std::ifstream f(path, std::ios::binary);
   std::stringstream s;
@@ -257,6 +304,9 @@ int main(int argc, char** argv) {
   TextInput input(ic);
   engine.createOptionGraph(input);
   if (errors.errorsOccurred) return 3;
+  indexTree(engine);
+  std::sort(outputs.begin(), outputs.end());  // the OUT order: by name
+  std::uint64_t checksum = 0xC0FFEE;
   for (long t = 0; t < ticks; ++t) {
     now = static_cast<unsigned>(33 * t);
     if (t % hold == 0) {
@@ -269,14 +319,22 @@ int main(int argc, char** argv) {
       for (InputFunction& f : functions) f.r = nextWord(f.state);
     }
     engine.execute();
+    const auto& roots = engine.getRootActions();
+    for (int r = 0; r < roots.getSize(); ++r) checksum = foldTree(roots[r], checksum);
+    for (const auto& [name, variable] : outputs) {
+      std::uint64_t x;
+      if (variable.first == Kind::Decimal) std::memcpy(&x, variable.second, sizeof x);
+      else if (variable.first == Kind::Boolean) x = *static_cast<const bool*>(variable.second) ? 1 : 0;
+      else x = static_cast<std::uint64_t>(static_cast<std::int64_t>(*static_cast<const int*>(variable.second)));
+      checksum = mix(checksum ^ x);
+    }
   }
-  std::sort(outputs.begin(), outputs.end());
   std::printf("%ld |", ticks - 1);
   for (const auto& [name, variable] : outputs) {
     if (variable.first == Kind::Decimal) std::printf(" %s=%.17g", name.c_str(), *static_cast<const double*>(variable.second));
     else if (variable.first == Kind::Boolean) std::printf(" %s=%d", name.c_str(), *static_cast<const bool*>(variable.second) ? 1 : 0);
     else std::printf(" %s=#%d", name.c_str(), *static_cast<const int*>(variable.second));
   }
-  std::printf("\n");
+  std::printf("\nchecksum=%016llx\n", static_cast<unsigned long long>(checksum));
   return 0;
 }
