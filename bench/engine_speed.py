@@ -18,7 +18,8 @@ Xabsl*.h, e.g. from the NaoTH or GermanTeam code releases), bench/reference_host
 against them and run on the realistic behavior with the same input model and the same summary
 checksum: the last tick's outputs must equal ours, then both drivers are timed side by side (CPU
 time, best of 5) and their checksums over 200,000 ticks compared; with --callgrind, their
-execute() is counted per tick.
+execute() is counted per tick. Behaviors generated with 20 other seeds are run in both engines
+too, and their checksums compared (a conformance check).
 """
 from __future__ import annotations
 
@@ -179,6 +180,23 @@ def _output_values(line: str) -> dict[str, float]:
     return values
 
 
+def _compare_generated_behaviors(host: Path, work: Path, seeds: range = range(1, 21), ticks: int = 50000) -> None:
+    """Conformance: the summary checksums of both engines on behaviors generated with other seeds."""
+    from realistic_behavior import write_realistic_behavior
+    differing = []
+    for seed in seeds:
+        ic, syms = write_realistic_behavior(work / f"seed{seed}", seed=seed)
+        for hold in (1, 5):
+            theirs = subprocess.run([str(host), str(ic), str(syms), str(ticks), str(hold)], check=True,
+                                    capture_output=True, text=True).stdout
+            ours = subprocess.run([str(DRIVER), "--ic", str(ic), "--ticks", str(ticks), "--hold", str(hold), "--summary"],
+                                  check=True, capture_output=True, text=True).stdout
+            if re.search(r"checksum=(\w+)", theirs).group(1) != re.search(r"checksum=(\w+)", ours).group(1):
+                differing.append(f"seed {seed} hold {hold}")
+    print(f"  {len(seeds)} behaviors generated with seeds {seeds.start}-{seeds.stop - 1}, {ticks:,} ticks at hold 1 "
+          f"and 5: " + ("the same checksums" if not differing else "CHECKSUMS DIFFER: " + ", ".join(differing)))
+
+
 def _compare_with_reference(source: Path, ic: Path, work: Path, callgrind: bool) -> None:
     """Builds bench/reference_host.cpp against the reference engine in `source` and compares."""
     host = work / "reference_host"
@@ -199,6 +217,7 @@ def _compare_with_reference(source: Path, ic: Path, work: Path, callgrind: bool)
         return
     print(f"reference engine from {source} (same outputs after {ticks} ticks); both drivers fold the summary "
           "checksum every tick:")
+    _compare_generated_behaviors(host, work)
     for hold in (1, 30):
         best, checksums = {}, {}
         for _ in range(5):

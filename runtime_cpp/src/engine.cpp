@@ -89,7 +89,8 @@ void Engine::Impl::callOption(int target, const double* args, int depth, int par
   }
   // Typed expressions already yield 0/1 for booleans and integers for enumerations.
   double* to = paramValues.data() + o.firstParam;
-  for (int i = 0; i < o.paramCount; ++i) writeDecimalParameter(to[i], args[i]);
+  if (args)
+    for (int i = 0; i < o.paramCount; ++i) writeDecimalParameter(to[i], args[i]);
   const bool wasActive = ranInPreviousTick(o.activity);
   if (!wasActive) o.timeActivated = now;
   o.timeOfExecution = now - o.timeActivated;
@@ -98,14 +99,13 @@ void Engine::Impl::callOption(int target, const double* args, int depth, int par
   markRan(o.activity);  // after the subtree ran (§4)
 }
 
-void Engine::Impl::callBehavior(int target, const double* args, int depth, int parentNode) {
+void Engine::Impl::callBehavior(int target, const double* args, int depth, int parentNode, bool changed) {
   BasicBehavior& b = behaviors[target];
   const std::size_t count = b.params.size();
-  bool changed = false;
-  if (b.decimalParamsOnly) {  // the common case, without a type switch per parameter
+  if (args && b.decimalParamsOnly) {  // the common case, without a type switch per parameter
     for (std::size_t i = 0; i < count; ++i)
       changed |= writeDecimalParameter(*static_cast<double*>(b.params[i].variable), args[i]);
-  } else {
+  } else if (args) {
     changed = writeMixedParameters(b.params, args);
   }
   if (changed && b.parametersChanged) b.parametersChanged();  // host code: it cannot touch the stack

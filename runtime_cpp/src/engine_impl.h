@@ -74,6 +74,14 @@ enum class Op : std::uint8_t {
   AssignVarD, AssignVarB, AssignVarE,
   CallOption,       // a = option, b = parameter count; pops the parameter values
   CallBB,           // a = basic behavior, b = parameter count; pops the parameter values
+  // A parameter list whose expressions call the host is run as the reference engine runs it
+  // (Loader::parameterList): each value is written as soon as it is evaluated, decimals first,
+  // then booleans, then enumerations. A PushConst 0 before the list is the flag "a value
+  // changed", which each write updates and the call after the list pops.
+  SetParamD, SetParamB, SetParamE,  // ptr = the host variable; pops the value
+  SetOptionParam,                   // a = slot in Impl::paramValues; pops the value
+  InputWrittenD, InputWrittenB, InputWrittenE,  // a = input symbol; pops the flag, pushes the value
+  CallOptionWritten, CallBBWritten,             // a = option / basic behavior; pops the flag
   End,              // ends an expression / parameter list / state body
 };
 
@@ -360,6 +368,8 @@ struct Engine::Impl {
   /// Runs `code` from `pc` until End (values stay on the stack) or Goto (sets gotoState/gotoLeaf).
   void run(std::uint32_t pc);
   double readInput(int symbol, const double* args);
+  /// The value of an input symbol whose parameters are written; `changed`: one of them changed.
+  double readWrittenInput(int symbol, bool changed);
   /// Value `v` of enumerated input `symbol` is no element of its enumeration:
   /// a message, once per symbol and value.
   void reportEnumeratedOutOfRange(int symbol, int v);
@@ -391,8 +401,9 @@ struct Engine::Impl {
   /// End-of-tick activity bookkeeping; also runs when a host callback throws.
   void runRootAction(const RootAction& r);
   /// Calls option `target` with the parameter values `args` (declaration order).
+  // `args` null: the parameters are written already (and `changed` says whether one changed).
   void callOption(int target, const double* args, int depth, int parentNode);
-  void callBehavior(int target, const double* args, int depth, int parentNode);
+  void callBehavior(int target, const double* args, int depth, int parentNode, bool changed = false);
   // `wasActive`: the option ran in the previous tick (decided by callOption()).
   void executeOption(int option, int depth, int parentNode, bool wasActive);
   void executeOptionTimed(int option, int depth, int parentNode, bool wasActive);

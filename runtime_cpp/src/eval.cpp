@@ -36,6 +36,11 @@ double Engine::Impl::readInput(int symbol, const double* args) {
   } else {
     changed = writeMixedParameters(s.params, args);
   }
+  return readWrittenInput(symbol, changed);
+}
+
+double Engine::Impl::readWrittenInput(int symbol, bool changed) {
+  InputSymbol& s = inputs[symbol];
   if (changed && s.parametersChanged) s.parametersChanged();
   if (s.kind == BindingKind::Function) {  // input functions are the common case here
     switch (s.type) {
@@ -124,7 +129,9 @@ void Engine::Impl::run(std::uint32_t pc) {
       &&L_LeK, &&L_GtK, &&L_GeK, &&L_EnumEq, &&L_EnumEqK, &&L_Not, &&L_JumpIfFalseKeep, &&L_JumpIfTrueKeep, &&L_JumpIfFalsePop, &&L_Jump,
       &&L_JumpUnlessEqK, &&L_JumpUnlessNeK, &&L_JumpUnlessLtK, &&L_JumpUnlessLeK, &&L_JumpUnlessGtK,
       &&L_JumpUnlessGeK, &&L_JumpUnlessEnumEqK, &&L_JumpIfTruePop, &&L_JumpUnlessVarB,
-      &&L_Goto, &&L_Assign, &&L_AssignVarD, &&L_AssignVarB, &&L_AssignVarE, &&L_CallOption, &&L_CallBB, &&L_End};
+      &&L_Goto, &&L_Assign, &&L_AssignVarD, &&L_AssignVarB, &&L_AssignVarE, &&L_CallOption, &&L_CallBB,
+      &&L_SetParamD, &&L_SetParamB, &&L_SetParamE, &&L_SetOptionParam, &&L_InputWrittenD, &&L_InputWrittenB,
+      &&L_InputWrittenE, &&L_CallOptionWritten, &&L_CallBBWritten, &&L_End};
   static_assert(sizeof dispatch / sizeof dispatch[0] == static_cast<std::size_t>(Op::End) + 1,
                 "dispatch table out of ORDER OP");
   const void* const* table = dispatch;
@@ -274,6 +281,44 @@ void Engine::Impl::run(std::uint32_t pc) {
         sp = static_cast<std::size_t>(s - base);
         callBehavior(ip->a, s, bodyDepth, bodyNode);
         vmbreak;
+      vmcase(SetParamD) {
+        const bool changed = writeDecimalParameter(*static_cast<double*>(const_cast<void*>(ip->ptr)), *--s);
+        s[-1] = s[-1] != 0 || changed ? 1 : 0;
+        vmbreak;
+      }
+      vmcase(SetParamB) {
+        bool& x = *static_cast<bool*>(const_cast<void*>(ip->ptr));
+        const bool v = *--s != 0;
+        s[-1] = s[-1] != 0 || x != v ? 1 : 0;
+        x = v;
+        vmbreak;
+      }
+      vmcase(SetParamE) {
+        int& x = *static_cast<int*>(const_cast<void*>(ip->ptr));
+        const int v = static_cast<int>(*--s);
+        s[-1] = s[-1] != 0 || x != v ? 1 : 0;
+        x = v;
+        vmbreak;
+      }
+      vmcase(SetOptionParam) writeDecimalParameter(paramValues[ip->a], *--s); vmbreak;  // nothing tells of a change
+      vmcase(InputWrittenD)
+      vmcase(InputWrittenB) s[-1] = readWrittenInput(ip->a, s[-1] != 0); vmbreak;
+      vmcase(InputWrittenE) {
+        int v = static_cast<int>(readWrittenInput(ip->a, s[-1] != 0));
+        if (!enumerations[inputs[ip->a].enumeration].contains(v)) reportEnumeratedOutOfRange(ip->a, v);
+        s[-1] = v;
+        vmbreak;
+      }
+      vmcase(CallOptionWritten)
+        sp = static_cast<std::size_t>(--s - base);
+        callOption(ip->a, nullptr, bodyDepth, bodyNode);
+        vmbreak;
+      vmcase(CallBBWritten) {
+        const bool changed = *--s != 0;
+        sp = static_cast<std::size_t>(s - base);
+        callBehavior(ip->a, nullptr, bodyDepth, bodyNode, changed);
+        vmbreak;
+      }
       vmcase(End) sp = static_cast<std::size_t>(s - base); return;
     }
   }

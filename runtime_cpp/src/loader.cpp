@@ -160,6 +160,24 @@ struct Code {
   }
 };
 
+/// Where a parameter's value goes when its list is written as it is evaluated (Op::SetParamD ...).
+struct ParamWrite {
+  Op op;
+  std::int32_t slot;     // SetOptionParam
+  const void* variable;  // SetParam*
+};
+
+/// The writes into the host variables of input-function or basic-behavior parameters.
+template <class Param>
+std::vector<ParamWrite> hostWrites(const std::vector<Param>& params) {
+  std::vector<ParamWrite> w;
+  for (const Param& p : params)
+    w.push_back({p.type == SymbolType::Decimal ? Op::SetParamD : p.type == SymbolType::Boolean ? Op::SetParamB
+                                                                                                : Op::SetParamE,
+                 0, p.variable});
+  return w;
+}
+
 struct LoadFailure {
   Diagnostic d;
 };
@@ -310,8 +328,10 @@ class Loader {
   void checkOptionGraph();
 
   void action(std::size_t number, Code& body);
-  void parameterList(Code& out, const std::vector<ParameterInfo>* params, const std::string& callee,
-                     bool hostCallee);
+  /// Emits the code of a parameter list. True if it writes the values as they are evaluated
+  /// (then a flag is left on the stack for the call's Written op), false if it leaves the values.
+  bool parameterList(Code& out, const std::vector<ParameterInfo>* params, const std::string& callee,
+                     bool hostCallee, const std::vector<ParamWrite>& writes);
   void statement(Code& c);
   void decimal(Code& c);
   void boolean(Code& c);
@@ -531,6 +551,7 @@ void Loader::action(std::size_t number, Code& body) {
   Ctx c(*this, "action " + std::to_string(number));
   Action act{};
   Code code;
+  bool written = false;  // the parameter list wrote its values (Loader::parameterList)
   switch (k) {
     case 'o': {
       std::string on = name("option name");
@@ -538,7 +559,10 @@ void Loader::action(std::size_t number, Code& body) {
       if (it == E.optionByName.end()) fail("unknown-option", "unknown option '" + on + "'");
       act.kind = ActionKind::CallOption;
       act.target = it->second;
-      parameterList(code, &E.options[it->second].info.parameters, "option '" + on + "'", false);
+      const Option& callee = E.options[it->second];
+      std::vector<ParamWrite> writes;
+      for (int j = 0; j < callee.paramCount; ++j) writes.push_back({Op::SetOptionParam, callee.firstParam + j, nullptr});
+      written = parameterList(code, &callee.info.parameters, "option '" + on + "'", false, writes);
       if (childMark_[it->second] != state_) {  // each called option once per state
         childMark_[it->second] = state_;
         E.stateChildren.push_back(it->second);
@@ -552,11 +576,13 @@ void Loader::action(std::size_t number, Code& body) {
       if (it == E.behaviorByName.end()) {
         missingBinding("unknown-behavior", "basic behavior '" + bn + "'", "basic behavior '" + bn + "' is not registered");
         act.target = -1;  // never runs: the load fails or the option is not runnable
-        parameterList(code, nullptr, "basic behavior '" + bn + "'", true);
+        parameterList(code, nullptr, "basic behavior '" + bn + "'", true, {});
         break;
       }
       act.target = it->second;
-      parameterList(code, &E.behaviors[it->second].info.parameters, "basic behavior '" + bn + "'", true);
+      const BasicBehavior& callee = E.behaviors[it->second];
+      written = parameterList(code, &callee.info.parameters, "basic behavior '" + bn + "'", true,
+                              hostWrites(callee.params));
       break;
     }
     case 'd':
@@ -581,7 +607,9 @@ void Loader::action(std::size_t number, Code& body) {
   if (act.kind == ActionKind::AssignD || act.kind == ActionKind::AssignB || act.kind == ActionKind::AssignE) {
     body.emit(Op::Assign, -1, act.target);
   } else {
-    std::size_t at = body.emit(act.kind == ActionKind::CallOption ? Op::CallOption : Op::CallBB, -code.depth, act.target);
+    Op op = act.kind == ActionKind::CallOption ? (written ? Op::CallOptionWritten : Op::CallOption)
+                                               : (written ? Op::CallBBWritten : Op::CallBB);
+    std::size_t at = body.emit(op, -code.depth, act.target);
     body.ins[at].b = code.depth;
   }
   E.actions.push_back(act);
@@ -603,8 +631,8 @@ int Loader::outputSymbol(SymbolType t, const std::string& n) {
 // values are read and dropped. For host callees (input symbols, basic
 // behaviors) an unregistered or differently typed parameter is a missing
 // binding; for options it is an error of the intermediate code.
-void Loader::parameterList(Code& out, const std::vector<ParameterInfo>* params, const std::string& callee,
-                           bool hostCallee) {
+bool Loader::parameterList(Code& out, const std::vector<ParameterInfo>* params, const std::string& callee,
+                           bool hostCallee, const std::vector<ParamWrite>& writes) {
   Ctx c(*this, "parameters of " + callee);
   int n = count("number of parameters");
   const std::size_t declared = params ? params->size() : 0;
@@ -660,11 +688,36 @@ void Loader::parameterList(Code& out, const std::vector<ParameterInfo>* params, 
       enumerated(*target, en);
     }
   }
-  // Declaration order; omitted parameters get 0 / false / raw integer 0 (engine.md §6.1).
-  for (std::size_t j = 0; j < declared; ++j) {
-    if (given[j]) out.append(frags[j]);
-    else out.emitConst(0);
+  // The reference engine evaluates decimal parameters first, then booleans, then enumerations
+  // (each in declaration order), and writes each value as soon as it is evaluated. That shows
+  // only where an expression calls the host: a getter may count its calls, and a nested call of
+  // the same input function overwrites the parameters written before it. Such lists run that
+  // way; the others leave their values in declaration order for the call to write, which is
+  // faster and gives the same result. Omitted parameters get 0 / false / raw integer 0 (§6.1).
+  auto callsHost = [](const Code& c) {
+    return std::any_of(c.ins.begin(), c.ins.end(), [](const Instr& i) {
+      return (i.op >= Op::InputD && i.op <= Op::InputE) || i.op == Op::InputFnD || i.op == Op::InputFnB ||
+             (i.op >= Op::OutputD && i.op <= Op::OutputE) || (i.op >= Op::InputWrittenD && i.op <= Op::InputWrittenE);
+    });
+  };
+  const bool inOrder = declared >= 2 && writes.size() == declared && std::any_of(frags.begin(), frags.end(), callsHost);
+  if (!inOrder) {
+    for (std::size_t j = 0; j < declared; ++j) {
+      if (given[j]) out.append(frags[j]);
+      else out.emitConst(0);
+    }
+    return false;
   }
+  out.emitConst(0);  // "a value changed"
+  for (SymbolType type : {SymbolType::Decimal, SymbolType::Boolean, SymbolType::Enumerated})
+    for (std::size_t j = 0; j < declared; ++j) {
+      if ((*params)[j].type != type) continue;
+      if (given[j]) out.append(frags[j]);
+      else out.emitConst(0);
+      std::size_t at = out.emit(writes[j].op, -1, writes[j].slot);
+      out.ins[at].ptr = writes[j].variable;
+    }
+  return true;
 }
 
 void Loader::statement(Code& c) {
@@ -696,12 +749,17 @@ int Loader::inputSymbol(SymbolType type, Code& c) {
     missingBinding("unknown-symbol", std::string(typeWord(type)) + " input symbol '" + sn + "'",
                    std::string("no ") + typeWord(type) + " input symbol '" + sn + "' is registered" +
                        otherTypeHint(true, sn, type));
-    parameterList(c, nullptr, "input symbol '" + sn + "'", true);
+    parameterList(c, nullptr, "input symbol '" + sn + "'", true, {});
     c.emitConst(0);  // placeholder of the right stack effect; never runs
     return -1;
   }
   const InputSymbol& s = E.inputs[it->second];
-  parameterList(c, &s.info.parameters, "input symbol '" + sn + "'", true);
+  if (parameterList(c, &s.info.parameters, "input symbol '" + sn + "'", true, hostWrites(s.params))) {
+    c.emit(type == SymbolType::Decimal ? Op::InputWrittenD : type == SymbolType::Boolean ? Op::InputWrittenB
+                                                                                         : Op::InputWrittenE,
+           0, it->second);
+    return it->second;
+  }
   Op op = type == SymbolType::Decimal ? Op::InputD : type == SymbolType::Boolean ? Op::InputB : Op::InputE;
   bool fn = s.kind == BindingKind::Function && s.decimalParamsOnly && !s.parametersChanged;
   if (s.params.empty() && s.kind == BindingKind::Variable)  // the common case: one load, no call

@@ -424,6 +424,66 @@ TEST(Semantics, ParameterKeepsItsZeroWhenTheOtherZeroIsPassed) {
   for (double v : r.engine.activationGraph().values) EXPECT_TRUE(std::signbit(v));  // what was stored, not passed
 }
 
+// Where a parameter expression calls the host, the list runs as in the reference engine's
+// ParameterAssignment::set(): decimals first, then booleans, then enumerations, each value written
+// as soon as it is evaluated. So a nested call of the same input function overwrites the
+// parameters its outer call has written already.
+TEST(Semantics, NestedInputFunctionOverwritesTheParametersWrittenBeforeIt) {
+  Rig r;
+  double fa = 0, fb = 0;
+  std::vector<std::pair<double, double>> seen;
+  r.engine.registerDecimalInputSymbol("f", [&] {
+    seen.emplace_back(fa, fb);
+    return fa * 10 + fb;
+  });
+  r.engine.registerInputSymbolDecimalParameter("f", "f.a", &fa);
+  r.engine.registerInputSymbolDecimalParameter("f", "f.b", &fb);
+  r.decimalOutput("out");
+  r.load("0 0 1 root 0 1 s n s 0 1 d out i f 2 d f.a v 1 d f.b i f 2 d f.a v 2 d f.b v 3 t s 1 ag root");
+  r.engine.execute(0);
+  // outer f.a = 1; inner f(2, 3) = 23 (and leaves f.a = 2); outer f.b = 23; outer f(2, 23).
+  EXPECT_EQ(seen, (std::vector<std::pair<double, double>>{{2, 3}, {2, 23}}));
+  EXPECT_EQ(r.dv("out"), 43);
+}
+
+TEST(Semantics, ParametersThatCallTheHostAreEvaluatedDecimalsFirst) {
+  Rig r;
+  std::vector<std::string> calls;
+  r.engine.registerDecimalInputSymbol("f", [&] { calls.push_back("f"); return 7.0; });
+  r.engine.registerBooleanInputSymbol("g", [&] { calls.push_back("g"); return true; });
+  r.engine.registerEnumElement("E", "E.a", 0);
+  r.engine.registerEnumElement("E", "E.b", 1);
+  r.engine.registerEnumeratedInputSymbol("h", "E", [&] { calls.push_back("h"); return 1; });
+  // Declared (registered) enumerated, boolean, decimal; one omitted.
+  int mode = 0;
+  bool on = false;
+  double x = 0, y = 5;
+  int changes = 0;
+  r.engine.registerBasicBehavior("bb", [&] { calls.push_back("bb"); }, [&] { ++changes; });
+  r.engine.registerBasicBehaviorEnumeratedParameter("bb", "bb.mode", "E", &mode);
+  r.engine.registerBasicBehaviorBooleanParameter("bb", "bb.on", &on);
+  r.engine.registerBasicBehaviorDecimalParameter("bb", "bb.x", &x);
+  r.engine.registerBasicBehaviorDecimalParameter("bb", "bb.y", &y);
+  r.decimalOutput("cx");
+  r.booleanOutput("con");
+  r.load("0 0 2 child 2 b child.on d child.x root 0 "
+         "1 s n s 0 2 d cx p child.x b con p child.on t s "
+         "1 s n s 0 2 a bb 3 e E bb.mode i h 0 b bb.on i g 0 d bb.x i f 0 "
+         "o child 2 b child.on i g 0 d child.x i f 0 t s "
+         "1 ag root");
+  r.engine.execute(0);
+  EXPECT_EQ(calls, (std::vector<std::string>{"f", "g", "h", "bb", "f", "g"}));
+  EXPECT_EQ(x, 7);
+  EXPECT_EQ(y, 0);  // the omitted parameter is written its default
+  EXPECT_TRUE(on);
+  EXPECT_EQ(mode, 1);
+  EXPECT_EQ(changes, 1);
+  EXPECT_EQ(r.dv("cx"), 7);
+  EXPECT_TRUE(r.bv("con"));
+  r.engine.execute(10);
+  EXPECT_EQ(changes, 1);  // the same values again: nothing changed
+}
+
 // Trap 13: internal symbols and enumerations are created by the loader and
 // must not be registered by the host.
 TEST(Semantics, InternalSymbolsAreEngineOwned) {
