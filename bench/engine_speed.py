@@ -18,8 +18,9 @@ Xabsl*.h, e.g. from the NaoTH or GermanTeam code releases), bench/reference_host
 against them and run on the realistic behavior with the same input model and the same summary
 checksum: the last tick's outputs must equal ours, then both drivers are timed side by side (CPU
 time, best of 5) and their checksums over 200,000 ticks compared; with --callgrind, their
-execute() is counted per tick. Behaviors generated with 20 other seeds are run in both engines
-too, and their checksums compared (a conformance check).
+execute() is counted per tick. As a conformance check, tiny_soccer, the compiled synthetic
+behavior and behaviors generated with 20 other seeds run in both engines too, and their
+checksums are compared.
 """
 from __future__ import annotations
 
@@ -180,24 +181,28 @@ def _output_values(line: str) -> dict[str, float]:
     return values
 
 
-def _compare_generated_behaviors(host: Path, work: Path, seeds: range = range(1, 21), ticks: int = 50000) -> None:
-    """Conformance: the summary checksums of both engines on behaviors generated with other seeds."""
+def _compare_checksums(host: Path, work: Path, behaviors: list[tuple[str, Path, Path]], ticks: int = 50000) -> None:
+    """Conformance: the summary checksums of both engines on `behaviors` and on behaviors
+    generated with 20 other seeds, at hold 1 and 5."""
     from realistic_behavior import write_realistic_behavior
+    cases = list(behaviors) + [(f"seed {seed}", *write_realistic_behavior(work / f"seed{seed}", seed=seed))
+                               for seed in range(1, 21)]
     differing = []
-    for seed in seeds:
-        ic, syms = write_realistic_behavior(work / f"seed{seed}", seed=seed)
+    for label, ic, syms in cases:
         for hold in (1, 5):
             theirs = subprocess.run([str(host), str(ic), str(syms), str(ticks), str(hold)], check=True,
                                     capture_output=True, text=True).stdout
-            ours = subprocess.run([str(DRIVER), "--ic", str(ic), "--ticks", str(ticks), "--hold", str(hold), "--summary"],
-                                  check=True, capture_output=True, text=True).stdout
+            ours = subprocess.run([str(DRIVER), "--ic", str(ic), "--syms", str(syms), "--ticks", str(ticks), "--hold",
+                                   str(hold), "--summary"], check=True, capture_output=True, text=True).stdout
             if re.search(r"checksum=(\w+)", theirs).group(1) != re.search(r"checksum=(\w+)", ours).group(1):
-                differing.append(f"seed {seed} hold {hold}")
-    print(f"  {len(seeds)} behaviors generated with seeds {seeds.start}-{seeds.stop - 1}, {ticks:,} ticks at hold 1 "
-          f"and 5: " + ("the same checksums" if not differing else "CHECKSUMS DIFFER: " + ", ".join(differing)))
+                differing.append(f"{label} hold {hold}")
+    print(f"  {', '.join(label for label, _, _ in behaviors)} and 20 behaviors generated with seeds 1-20, {ticks:,} "
+          f"ticks at hold 1 and 5: " + ("the same checksums" if not differing else
+                                        "CHECKSUMS DIFFER: " + ", ".join(differing)))
 
 
-def _compare_with_reference(source: Path, ic: Path, work: Path, callgrind: bool) -> None:
+def _compare_with_reference(source: Path, ic: Path, work: Path, callgrind: bool,
+                            others: list[tuple[str, Path, Path]]) -> None:
     """Builds bench/reference_host.cpp against the reference engine in `source` and compares."""
     host = work / "reference_host"
     sources = sorted(str(p) for p in source.glob("Xabsl*.cpp"))
@@ -217,7 +222,7 @@ def _compare_with_reference(source: Path, ic: Path, work: Path, callgrind: bool)
         return
     print(f"reference engine from {source} (same outputs after {ticks} ticks); both drivers fold the summary "
           "checksum every tick:")
-    _compare_generated_behaviors(host, work)
+    _compare_checksums(host, work, others)
     for hold in (1, 30):
         best, checksums = {}, {}
         for _ in range(5):
@@ -299,7 +304,8 @@ def main() -> None:
                 print(f"  realistic 102 options hold={hold:<3d} " + ", ".join(
                     f"{label} {counts.get(label, 0):,.0f}" for label in ("driver total", *CALLGRIND_FUNCTIONS)))
         if args.reference_engine:
-            _compare_with_reference(args.reference_engine, realistic, work, args.callgrind)
+            others = [("tiny_soccer", TINY, TINY.with_suffix(".syms")), (f"synthetic {args.options} options", *synthetic)]
+            _compare_with_reference(args.reference_engine, realistic, work, args.callgrind, others)
         for label, ic in (("tiny_soccer", TINY), (f"synthetic {args.options} options", synthetic[0])):
             rate = _python_binding_rate(ic, min(args.ticks, 20000))
             if rate is not None:

@@ -11,8 +11,9 @@
 // that state's actions); names are hashed once after loading, not per tick. The checksum must equal
 // `xabsl-run --summary`'s for the same run, which shows that both drivers do the same work.
 //
-// It understands what bench/realistic_behavior.py declares: enumerations, plain and decimal-
-// parameterised input symbols, outputs and basic behaviors with decimal parameters. The engine
+// It understands what bench/realistic_behavior.py and bench/synthetic.py declare: enumerations,
+// plain input symbols and input functions, outputs, and basic behaviors; parameters of any type
+// (pd, pb, pe) for input functions and basic behaviors. The engine
 // calls host functions without a context argument, so each input function gets its own entry of a
 // table of instantiated trampolines.
 #include <algorithm>
@@ -64,13 +65,29 @@ struct PlainInput {
 struct InputFunction {
   std::uint64_t state = 0, r = 0;
   double lo = -1000, span = 2000;
-  double params[8] = {};
+  double decimals[8] = {};
   int count = 0;
-  std::uint64_t hash() const {
+  bool decimalOnly = true;
+  Kind kinds[8] = {};
+  bool booleans[8] = {};
+  int enumerated[8] = {};
+  __attribute__((always_inline)) std::uint64_t hash() const {  // the bits of docs/engine-trace.md
+    if (!decimalOnly) return mixedHash();
+    std::uint64_t h = r;  // the common case, without a type switch, as our host has it
+    for (int i = 0; i < count; ++i) {
+      std::uint64_t bits;
+      std::memcpy(&bits, &decimals[i], sizeof bits);
+      h = mix(h ^ bits);
+    }
+    return h;
+  }
+  __attribute__((noinline)) std::uint64_t mixedHash() const {
     std::uint64_t h = r;
     for (int i = 0; i < count; ++i) {
       std::uint64_t bits;
-      std::memcpy(&bits, &params[i], sizeof bits);
+      if (kinds[i] == Kind::Decimal) std::memcpy(&bits, &decimals[i], sizeof bits);
+      else if (kinds[i] == Kind::Boolean) bits = booleans[i] ? 1 : 0;
+      else bits = static_cast<std::uint64_t>(static_cast<std::int64_t>(enumerated[i]));
       h = mix(h ^ bits);
     }
     return h;
@@ -84,7 +101,24 @@ std::deque<int> ints;
 std::deque<std::string> names;
 std::vector<PlainInput> plainInputs;
 std::vector<InputFunction> functions;  // reserved before registration
-std::vector<std::pair<std::string, std::pair<Kind, const void*>>> outputs;
+// Output symbols by name: the host's variable, or for an internal symbol (declared in the
+// intermediate code, not registered) the engine's symbol object.
+struct Output {
+  Kind kind;
+  const void* variable;
+  const void* symbol;
+  double value() const {
+    if (kind == Kind::Decimal)
+      return variable ? *static_cast<const double*>(variable)
+                      : static_cast<const xabsl::DecimalOutputSymbol*>(symbol)->getValue();
+    if (kind == Kind::Boolean)
+      return (variable ? *static_cast<const bool*>(variable)
+                       : static_cast<const xabsl::BooleanOutputSymbol*>(symbol)->getValue()) ? 1 : 0;
+    return variable ? *static_cast<const int*>(variable)
+                    : static_cast<const xabsl::EnumeratedOutputSymbol*>(symbol)->getValue();
+  }
+};
+std::vector<std::pair<std::string, Output>> outputs;
 unsigned now = 0;
 
 constexpr int kMaxFunctions = 256;
@@ -145,10 +179,21 @@ class TextInput : public xabsl::InputSource {
 class RecordingBehavior : public xabsl::BasicBehavior {
  public:
   RecordingBehavior(const char* name, xabsl::ErrorHandler& e) : xabsl::BasicBehavior(name, e) {}
-  std::vector<const char*> parameterNames;
-  std::deque<double> values;
+  struct Parameter {
+    Kind kind;
+    const char* name;
+    const char* enumeration;
+  };
+  std::vector<Parameter> declared;
+  std::deque<double> decimals;
+  std::deque<bool> booleans;
+  std::deque<int> enumerated;
   void registerParameters() override {
-    for (std::size_t i = 0; i < parameterNames.size(); ++i) parameters->registerDecimal(parameterNames[i], values[i]);
+    for (const Parameter& p : declared) {
+      if (p.kind == Kind::Decimal) parameters->registerDecimal(p.name, decimals.emplace_back(0));
+      else if (p.kind == Kind::Boolean) parameters->registerBoolean(p.name, booleans.emplace_back(false));
+      else parameters->registerEnumerated(p.name, p.enumeration, enumerated.emplace_back(0));
+    }
   }
   void execute() override {}
 };
@@ -237,7 +282,8 @@ int main(int argc, char** argv) {
     const std::vector<std::string>& w = lines[l];
     if (w.empty()) continue;
     const std::string& k = w[0];
-    if (k != "pd") function = nullptr, behavior = nullptr;
+    const bool parameter = k == "pd" || k == "pb" || k == "pe";
+    if (!parameter) function = nullptr, behavior = nullptr;
     if (k == "enum") {
       const char* e = keep(w[1]);
       for (std::size_t j = 2; j < w.size(); ++j) engine.registerEnumElement(e, keep(w[j]), static_cast<int>(j - 2));
@@ -247,7 +293,8 @@ int main(int argc, char** argv) {
       double lo = -1000, hi = 1000;
       if (k == "din" && w.size() > 3 && w[2] != "-") lo = std::atof(w[2].c_str()), hi = std::atof(w[3].c_str());
       const std::uint64_t state = fnv1a64(w[1]) ^ (seed * 0x9E3779B97F4A7C15ULL);
-      const bool parameterised = l + 1 < lines.size() && !lines[l + 1].empty() && lines[l + 1][0] == "pd";
+      const bool parameterised = l + 1 < lines.size() && !lines[l + 1].empty() &&
+                                 (lines[l + 1][0] == "pd" || lines[l + 1][0] == "pb" || lines[l + 1][0] == "pe");
       if (parameterised) {
         if (functions.size() == kMaxFunctions) return std::fprintf(stderr, "too many input functions\n"), 2;
         functions.emplace_back();
@@ -273,25 +320,42 @@ int main(int argc, char** argv) {
       engine.registerEnumeratedInputSymbol(keep(w[2]), keep(w[1]), &ints.back());
       plainInputs.push_back({fnv1a64(w[2]) ^ (seed * 0x9E3779B97F4A7C15ULL), 0, 0,
                              std::max<std::uint64_t>(1, enumSize[w[1]]), Kind::Enumerated, &ints.back()});
-    } else if (k == "pd" && behavior) {
-      behavior->parameterNames.push_back(keep(w[1]));
-      behavior->values.push_back(0);
-    } else if (k == "pd" && function) {
-      double* p = &function->params[function->count++];
-      if (booleanFunctionOpen) engine.registerBooleanInputSymbolDecimalParameter(symbol, keep(w[1]), p);
-      else engine.registerDecimalInputSymbolDecimalParameter(symbol, keep(w[1]), p);
+    } else if (parameter && behavior) {
+      const Kind kind = k == "pd" ? Kind::Decimal : k == "pb" ? Kind::Boolean : Kind::Enumerated;
+      behavior->declared.push_back({kind, keep(k == "pe" ? w[2] : w[1]), k == "pe" ? keep(w[1]) : nullptr});
+    } else if (parameter && function) {
+      if (function->count == 8) return std::fprintf(stderr, "more than 8 parameters\n"), 2;
+      const int i = function->count++;
+      if (k == "pd") {
+        function->kinds[i] = Kind::Decimal;
+        double* p = &function->decimals[i];
+        if (booleanFunctionOpen) engine.registerBooleanInputSymbolDecimalParameter(symbol, keep(w[1]), p);
+        else engine.registerDecimalInputSymbolDecimalParameter(symbol, keep(w[1]), p);
+      } else if (k == "pb") {
+        function->decimalOnly = false;
+        function->kinds[i] = Kind::Boolean;
+        bool* p = &function->booleans[i];
+        if (booleanFunctionOpen) engine.registerBooleanInputSymbolBooleanParameter(symbol, keep(w[1]), p);
+        else engine.registerDecimalInputSymbolBooleanParameter(symbol, keep(w[1]), p);
+      } else {
+        function->decimalOnly = false;
+        function->kinds[i] = Kind::Enumerated;
+        int* p = &function->enumerated[i];
+        if (booleanFunctionOpen) engine.registerBooleanInputSymbolEnumeratedParameter(symbol, keep(w[2]), keep(w[1]), p);
+        else engine.registerDecimalInputSymbolEnumeratedParameter(symbol, keep(w[2]), keep(w[1]), p);
+      }
     } else if (k == "dout") {
       doubles.push_back(0);
       engine.registerDecimalOutputSymbol(keep(w[1]), &doubles.back());
-      outputs.push_back({w[1], {Kind::Decimal, &doubles.back()}});
+      outputs.push_back({w[1], {Kind::Decimal, &doubles.back(), nullptr}});
     } else if (k == "bout") {
       bools.push_back(false);
       engine.registerBooleanOutputSymbol(keep(w[1]), &bools.back());
-      outputs.push_back({w[1], {Kind::Boolean, &bools.back()}});
+      outputs.push_back({w[1], {Kind::Boolean, &bools.back(), nullptr}});
     } else if (k == "eout") {
       ints.push_back(0);
       engine.registerEnumeratedOutputSymbol(keep(w[2]), keep(w[1]), &ints.back());
-      outputs.push_back({w[2], {Kind::Enumerated, &ints.back()}});
+      outputs.push_back({w[2], {Kind::Enumerated, &ints.back(), nullptr}});
     } else if (k == "bb") {
       behaviors.push_back(std::make_unique<RecordingBehavior>(keep(w[1]), errors));
       behavior = behaviors.back().get();
@@ -305,7 +369,17 @@ int main(int argc, char** argv) {
   engine.createOptionGraph(input);
   if (errors.errorsOccurred) return 3;
   indexTree(engine);
-  std::sort(outputs.begin(), outputs.end());  // the OUT order: by name
+  auto addInternal = [&](const auto& symbols, Kind kind) {
+    for (int i = 0; i < symbols.getSize(); ++i) {
+      const std::string name = symbols[i]->n;
+      if (std::none_of(outputs.begin(), outputs.end(), [&](const auto& o) { return o.first == name; }))
+        outputs.push_back({name, {kind, nullptr, symbols[i]}});
+    }
+  };
+  addInternal(engine.decimalOutputSymbols, Kind::Decimal);
+  addInternal(engine.booleanOutputSymbols, Kind::Boolean);
+  addInternal(engine.enumeratedOutputSymbols, Kind::Enumerated);
+  std::sort(outputs.begin(), outputs.end(), [](const auto& a, const auto& b) { return a.first < b.first; });  // OUT order
   std::uint64_t checksum = 0xC0FFEE;
   for (long t = 0; t < ticks; ++t) {
     now = static_cast<unsigned>(33 * t);
@@ -321,19 +395,23 @@ int main(int argc, char** argv) {
     engine.execute();
     const auto& roots = engine.getRootActions();
     for (int r = 0; r < roots.getSize(); ++r) checksum = foldTree(roots[r], checksum);
-    for (const auto& [name, variable] : outputs) {
+    for (const auto& [name, output] : outputs) {
       std::uint64_t x;
-      if (variable.first == Kind::Decimal) std::memcpy(&x, variable.second, sizeof x);
-      else if (variable.first == Kind::Boolean) x = *static_cast<const bool*>(variable.second) ? 1 : 0;
-      else x = static_cast<std::uint64_t>(static_cast<std::int64_t>(*static_cast<const int*>(variable.second)));
+      if (output.kind == Kind::Decimal && output.variable) {
+        std::memcpy(&x, output.variable, sizeof x);
+      } else {
+        const double v = output.value();
+        if (output.kind == Kind::Decimal) std::memcpy(&x, &v, sizeof x);
+        else x = static_cast<std::uint64_t>(static_cast<std::int64_t>(v));
+      }
       checksum = mix(checksum ^ x);
     }
   }
   std::printf("%ld |", ticks - 1);
-  for (const auto& [name, variable] : outputs) {
-    if (variable.first == Kind::Decimal) std::printf(" %s=%.17g", name.c_str(), *static_cast<const double*>(variable.second));
-    else if (variable.first == Kind::Boolean) std::printf(" %s=%d", name.c_str(), *static_cast<const bool*>(variable.second) ? 1 : 0);
-    else std::printf(" %s=#%d", name.c_str(), *static_cast<const int*>(variable.second));
+  for (const auto& [name, output] : outputs) {
+    if (output.kind == Kind::Decimal) std::printf(" %s=%.17g", name.c_str(), output.value());
+    else if (output.kind == Kind::Boolean) std::printf(" %s=%d", name.c_str(), static_cast<int>(output.value()));
+    else std::printf(" %s=#%d", name.c_str(), static_cast<int>(output.value()));
   }
   std::printf("\nchecksum=%016llx\n", static_cast<unsigned long long>(checksum));
   return 0;
