@@ -19,8 +19,8 @@ against them and run on the realistic behavior with the same input model and the
 checksum: the last tick's outputs must equal ours, then both drivers are timed side by side (CPU
 time, best of 5) and their checksums over 200,000 ticks compared; with --callgrind, their
 execute() is counted per tick. As a conformance check, tiny_soccer, the compiled synthetic
-behavior and behaviors generated with 20 other seeds run in both engines too, and their
-checksums are compared.
+behavior, the bundled examples (every agent) and behaviors generated with 20 other seeds run in
+both engines too, and their checksums are compared.
 """
 from __future__ import annotations
 
@@ -181,28 +181,44 @@ def _output_values(line: str) -> dict[str, float]:
     return values
 
 
-def _compare_checksums(host: Path, work: Path, behaviors: list[tuple[str, Path, Path]], ticks: int = 50000) -> None:
+def _compiled_examples(work: Path) -> list[tuple[str, Path, Path, str | None]]:
+    """The bundled example behaviors compiled by our compiler, one case per agent."""
+    env = dict(os.environ, PYTHONPATH=str(REPO), SKBUILD_EDITABLE_VERBOSE="0")
+    cases = []
+    for example, agents in (("soccer", ("soccer", "passing_challenge")), ("ball_chaser", (None,))):
+        ic, syms = work / f"{example}.ic", work / f"{example}.syms"
+        compiled = subprocess.run([sys.executable, "-m", "xabsl", "compile",
+                                   str(REPO / "examples" / "behaviors" / example / "agents.xabsl"), "-o", str(ic),
+                                   "--symbol-table", str(syms)], env=env, capture_output=True, text=True)
+        if compiled.returncode == 0:
+            cases += [(f"{example} {agent or ''}".strip(), ic, syms, agent) for agent in agents]
+    return cases
+
+
+def _compare_checksums(host: Path, work: Path, behaviors: list[tuple[str, Path, Path, str | None]],
+                       ticks: int = 50000) -> None:
     """Conformance: the summary checksums of both engines on `behaviors` and on behaviors
     generated with 20 other seeds, at hold 1 and 5."""
     from realistic_behavior import write_realistic_behavior
-    cases = list(behaviors) + [(f"seed {seed}", *write_realistic_behavior(work / f"seed{seed}", seed=seed))
+    cases = list(behaviors) + [(f"seed {seed}", *write_realistic_behavior(work / f"seed{seed}", seed=seed), None)
                                for seed in range(1, 21)]
     differing = []
-    for label, ic, syms in cases:
+    for label, ic, syms, agent in cases:
         for hold in (1, 5):
-            theirs = subprocess.run([str(host), str(ic), str(syms), str(ticks), str(hold)], check=True,
-                                    capture_output=True, text=True).stdout
+            theirs = subprocess.run([str(host), str(ic), str(syms), str(ticks), str(hold), *([agent] if agent else [])],
+                                    check=True, capture_output=True, text=True).stdout
             ours = subprocess.run([str(DRIVER), "--ic", str(ic), "--syms", str(syms), "--ticks", str(ticks), "--hold",
-                                   str(hold), "--summary"], check=True, capture_output=True, text=True).stdout
+                                   str(hold), "--summary", *(["--agent", agent] if agent else [])],
+                                  check=True, capture_output=True, text=True).stdout
             if re.search(r"checksum=(\w+)", theirs).group(1) != re.search(r"checksum=(\w+)", ours).group(1):
                 differing.append(f"{label} hold {hold}")
-    print(f"  {', '.join(label for label, _, _ in behaviors)} and 20 behaviors generated with seeds 1-20, {ticks:,} "
+    print(f"  {', '.join(label for label, *_ in behaviors)} and 20 behaviors generated with seeds 1-20, {ticks:,} "
           f"ticks at hold 1 and 5: " + ("the same checksums" if not differing else
                                         "CHECKSUMS DIFFER: " + ", ".join(differing)))
 
 
 def _compare_with_reference(source: Path, ic: Path, work: Path, callgrind: bool,
-                            others: list[tuple[str, Path, Path]]) -> None:
+                            others: list[tuple[str, Path, Path, str | None]]) -> None:
     """Builds bench/reference_host.cpp against the reference engine in `source` and compares."""
     host = work / "reference_host"
     sources = sorted(str(p) for p in source.glob("Xabsl*.cpp"))
@@ -304,7 +320,9 @@ def main() -> None:
                 print(f"  realistic 102 options hold={hold:<3d} " + ", ".join(
                     f"{label} {counts.get(label, 0):,.0f}" for label in ("driver total", *CALLGRIND_FUNCTIONS)))
         if args.reference_engine:
-            others = [("tiny_soccer", TINY, TINY.with_suffix(".syms")), (f"synthetic {args.options} options", *synthetic)]
+            syms = TINY.with_suffix(".syms")
+            others = [("tiny_soccer soccer", TINY, syms, "soccer"), ("tiny_soccer striker_test", TINY, syms, "striker_test"),
+                      (f"synthetic {args.options} options", *synthetic, None), *_compiled_examples(work)]
             _compare_with_reference(args.reference_engine, realistic, work, args.callgrind, others)
         for label, ic in (("tiny_soccer", TINY), (f"synthetic {args.options} options", synthetic[0])):
             rate = _python_binding_rate(ic, min(args.ticks, 20000))

@@ -3,7 +3,8 @@
 // run it side by side with ours on the same intermediate code. Built by that script against the
 // engine sources in DIR; it needs nothing of this project.
 //
-//   reference_host IC SYMS TICKS HOLD     prints the last tick's outputs as "N | name=value ..."
+//   reference_host IC SYMS TICKS HOLD [AGENT]
+//                                         prints the last tick's outputs as "N | name=value ..."
 //                                         and the summary checksum of the run as "checksum=HEX"
 //
 // Each tick it folds the summary checksum of docs/engine-trace.md, as a trace driver's summary mode
@@ -65,6 +66,7 @@ struct PlainInput {
 struct InputFunction {
   std::uint64_t state = 0, r = 0;
   double lo = -1000, span = 2000;
+  std::uint64_t elements = 1;  // of an enumerated function's enumeration
   double decimals[8] = {};
   int count = 0;
   bool decimalOnly = true;
@@ -127,14 +129,21 @@ template <int I> double decimalFunction() {
   return decimalFrom(f.hash(), f.lo, f.span);
 }
 template <int I> bool booleanFunction() { return (functions[I].hash() >> 63) != 0; }
+template <int I> int enumeratedFunction() {
+  return static_cast<int>((functions[I].hash() >> 32) % functions[I].elements);
+}
 template <int... I> constexpr auto decimalTable(std::integer_sequence<int, I...>) {
   return std::array<double (*)(), sizeof...(I)>{&decimalFunction<I>...};
 }
 template <int... I> constexpr auto booleanTable(std::integer_sequence<int, I...>) {
   return std::array<bool (*)(), sizeof...(I)>{&booleanFunction<I>...};
 }
+template <int... I> constexpr auto enumeratedTable(std::integer_sequence<int, I...>) {
+  return std::array<int (*)(), sizeof...(I)>{&enumeratedFunction<I>...};
+}
 const auto kDecimalFunctions = decimalTable(std::make_integer_sequence<int, kMaxFunctions>{});
 const auto kBooleanFunctions = booleanTable(std::make_integer_sequence<int, kMaxFunctions>{});
+const auto kEnumeratedFunctions = enumeratedTable(std::make_integer_sequence<int, kMaxFunctions>{});
 
 unsigned timeNow() { return now; }
 
@@ -253,8 +262,8 @@ const char* keep(const std::string& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 5) {
-    std::fprintf(stderr, "usage: reference_host IC SYMS TICKS HOLD\n");
+  if (argc != 5 && argc != 6) {
+    std::fprintf(stderr, "usage: reference_host IC SYMS TICKS HOLD [AGENT]\n");
     return 2;
   }
   const std::string ic = readFile(argv[1]), syms = readFile(argv[2]);
@@ -277,7 +286,7 @@ int main(int argc, char** argv) {
   const char* symbol = nullptr;
   InputFunction* function = nullptr;
   RecordingBehavior* behavior = nullptr;
-  bool booleanFunctionOpen = false;
+  Kind functionKind = Kind::Decimal;  // of the input symbol whose parameters follow
   for (std::size_t l = 0; l < lines.size(); ++l) {
     const std::vector<std::string>& w = lines[l];
     if (w.empty()) continue;
@@ -288,11 +297,15 @@ int main(int argc, char** argv) {
       const char* e = keep(w[1]);
       for (std::size_t j = 2; j < w.size(); ++j) engine.registerEnumElement(e, keep(w[j]), static_cast<int>(j - 2));
       enumSize[w[1]] = w.size() - 2;
-    } else if (k == "din" || k == "bin") {
-      symbol = keep(w[1]);
+    } else if (k == "din" || k == "bin" || k == "ein") {
+      // din NAME MIN MAX, bin NAME, ein ENUM NAME; followed by parameters for an input function.
+      const std::string& n = k == "ein" ? w[2] : w[1];
+      symbol = keep(n);
+      functionKind = k == "din" ? Kind::Decimal : k == "bin" ? Kind::Boolean : Kind::Enumerated;
       double lo = -1000, hi = 1000;
       if (k == "din" && w.size() > 3 && w[2] != "-") lo = std::atof(w[2].c_str()), hi = std::atof(w[3].c_str());
-      const std::uint64_t state = fnv1a64(w[1]) ^ (seed * 0x9E3779B97F4A7C15ULL);
+      const std::uint64_t elements = k == "ein" ? std::max<std::uint64_t>(1, enumSize[w[1]]) : 1;
+      const std::uint64_t state = fnv1a64(n) ^ (seed * 0x9E3779B97F4A7C15ULL);
       const bool parameterised = l + 1 < lines.size() && !lines[l + 1].empty() &&
                                  (lines[l + 1][0] == "pd" || lines[l + 1][0] == "pb" || lines[l + 1][0] == "pe");
       if (parameterised) {
@@ -302,24 +315,24 @@ int main(int argc, char** argv) {
         function->state = state;
         function->lo = lo;
         function->span = hi - lo;
-        booleanFunctionOpen = k == "bin";
+        function->elements = elements;
         const int index = static_cast<int>(functions.size()) - 1;
         if (k == "din") engine.registerDecimalInputSymbol(symbol, kDecimalFunctions[index]);
-        else engine.registerBooleanInputSymbol(symbol, kBooleanFunctions[index]);
+        else if (k == "bin") engine.registerBooleanInputSymbol(symbol, kBooleanFunctions[index]);
+        else engine.registerEnumeratedInputSymbol(symbol, keep(w[1]), kEnumeratedFunctions[index]);
       } else if (k == "din") {
         doubles.push_back(0);
         engine.registerDecimalInputSymbol(symbol, &doubles.back());
         plainInputs.push_back({state, lo, hi - lo, 1, Kind::Decimal, &doubles.back()});
-      } else {
+      } else if (k == "bin") {
         bools.push_back(false);
         engine.registerBooleanInputSymbol(symbol, &bools.back());
         plainInputs.push_back({state, 0, 0, 1, Kind::Boolean, &bools.back()});
+      } else {
+        ints.push_back(0);
+        engine.registerEnumeratedInputSymbol(symbol, keep(w[1]), &ints.back());
+        plainInputs.push_back({state, 0, 0, elements, Kind::Enumerated, &ints.back()});
       }
-    } else if (k == "ein") {
-      ints.push_back(0);
-      engine.registerEnumeratedInputSymbol(keep(w[2]), keep(w[1]), &ints.back());
-      plainInputs.push_back({fnv1a64(w[2]) ^ (seed * 0x9E3779B97F4A7C15ULL), 0, 0,
-                             std::max<std::uint64_t>(1, enumSize[w[1]]), Kind::Enumerated, &ints.back()});
     } else if (parameter && behavior) {
       const Kind kind = k == "pd" ? Kind::Decimal : k == "pb" ? Kind::Boolean : Kind::Enumerated;
       behavior->declared.push_back({kind, keep(k == "pe" ? w[2] : w[1]), k == "pe" ? keep(w[1]) : nullptr});
@@ -329,20 +342,26 @@ int main(int argc, char** argv) {
       if (k == "pd") {
         function->kinds[i] = Kind::Decimal;
         double* p = &function->decimals[i];
-        if (booleanFunctionOpen) engine.registerBooleanInputSymbolDecimalParameter(symbol, keep(w[1]), p);
-        else engine.registerDecimalInputSymbolDecimalParameter(symbol, keep(w[1]), p);
+        if (functionKind == Kind::Decimal) engine.registerDecimalInputSymbolDecimalParameter(symbol, keep(w[1]), p);
+        else if (functionKind == Kind::Boolean) engine.registerBooleanInputSymbolDecimalParameter(symbol, keep(w[1]), p);
+        else engine.registerEnumeratedInputSymbolDecimalParameter(symbol, keep(w[1]), p);
       } else if (k == "pb") {
         function->decimalOnly = false;
         function->kinds[i] = Kind::Boolean;
         bool* p = &function->booleans[i];
-        if (booleanFunctionOpen) engine.registerBooleanInputSymbolBooleanParameter(symbol, keep(w[1]), p);
-        else engine.registerDecimalInputSymbolBooleanParameter(symbol, keep(w[1]), p);
+        if (functionKind == Kind::Decimal) engine.registerDecimalInputSymbolBooleanParameter(symbol, keep(w[1]), p);
+        else if (functionKind == Kind::Boolean) engine.registerBooleanInputSymbolBooleanParameter(symbol, keep(w[1]), p);
+        else engine.registerEnumeratedInputSymbolBooleanParameter(symbol, keep(w[1]), p);
       } else {
         function->decimalOnly = false;
         function->kinds[i] = Kind::Enumerated;
         int* p = &function->enumerated[i];
-        if (booleanFunctionOpen) engine.registerBooleanInputSymbolEnumeratedParameter(symbol, keep(w[2]), keep(w[1]), p);
-        else engine.registerDecimalInputSymbolEnumeratedParameter(symbol, keep(w[2]), keep(w[1]), p);
+        const char* name = keep(w[2]);
+        const char* enumeration = keep(w[1]);
+        if (functionKind == Kind::Decimal) engine.registerDecimalInputSymbolEnumeratedParameter(symbol, name, enumeration, p);
+        else if (functionKind == Kind::Boolean)
+          engine.registerBooleanInputSymbolEnumeratedParameter(symbol, name, enumeration, p);
+        else engine.registerEnumeratedInputSymbolEnumeratedParameter(symbol, name, enumeration, p);
       }
     } else if (k == "dout") {
       doubles.push_back(0);
@@ -368,6 +387,7 @@ int main(int argc, char** argv) {
   TextInput input(ic);
   engine.createOptionGraph(input);
   if (errors.errorsOccurred) return 3;
+  if (argc == 6 && !engine.setSelectedAgent(argv[5])) return std::fprintf(stderr, "unknown agent %s\n", argv[5]), 4;
   indexTree(engine);
   auto addInternal = [&](const auto& symbols, Kind kind) {
     for (int i = 0; i < symbols.getSize(); ++i) {
