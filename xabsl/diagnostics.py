@@ -88,6 +88,7 @@ OPTION_TWICE = _code("XB211", "option-called-twice", "The same option is called 
 LONG_NAME = _code("XB212", "name-too-long", "A name longer than 99 characters, which reference engines truncate or split.")
 LONG_LITERAL = _code("XB213", "literal-too-precise", "A number with more than 15 significant digits, which the intermediate code rounds.")
 CASE_COLLISION = _code("XB214", "names-differ-only-in-case", "Two options, internal enumerations or internal symbols whose names differ only in case.")
+NESTED_SAME_INPUT = _code("XB215", "input-function-in-own-parameter", "An input function called in the value of one of its own parameters, which overwrites the parameters written before it.")
 # Simulation: a behavior that the simulation profile cannot run
 SIM_UNKNOWN_SYMBOL = _code("XB301", "symbol-not-in-profile", "A symbol the behavior uses that the simulation profile does not provide.")
 SIM_UNKNOWN_BEHAVIOR = _code("XB302", "basic-behavior-not-in-profile", "A basic behavior the behavior uses that the simulation profile does not provide.")

@@ -276,3 +276,15 @@ def test_options_differing_only_in_case(tmp_path):
     agents = AGENTS.replace('include "o2.xabsl";', 'include "o2.xabsl";\ninclude "O2x.xabsl";')
     other = "option O2 {\n  initial state a {\n    action { }\n  }\n}\n"
     _assert_reports(tmp_path, {"agents.xabsl": agents, "O2x.xabsl": other}, "XB214", "O2x.xabsl", "O2")
+
+
+def test_input_function_in_its_own_later_parameter_warns(tmp_path):
+    # `c` is evaluated after `a`: the inner call overwrites `a` before the outer call reads it.
+    found = _assert_reports(tmp_path, {"o.xabsl": option_with(action="fo = fn(a = 1, c = fn(a = 2, c = 3));")},
+                            "XB215", "o.xabsl", "fn(a = 2", severity="warning")
+    assert "`a`" in found[0].message
+
+
+def test_input_function_in_its_first_parameter_is_fine(tmp_path):
+    root = write_project(tmp_path, files={"o.xabsl": option_with(action="fo = fn(a = fn(a = 2, c = 3), c = 1);")})
+    assert not [d for d in compile_project(root).diagnostics if d.code == "XB215"]

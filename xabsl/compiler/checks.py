@@ -1,5 +1,6 @@
 """Checks over the whole Model that the reference does not make (language spec 4.5, 7.3):
-option call cycles, unreachable options and states, and decision branches that can never be taken.
+option call cycles, unreachable options and states, decision branches that can never be taken, and
+input functions called inside their own parameters.
 """
 from __future__ import annotations
 
@@ -25,10 +26,12 @@ def check_graph(model: M.Model) -> list[Diagnostic]:
 
 
 def check_option(option: M.Option) -> list[Diagnostic]:
-    """Checks inside one option: unreachable states and dead decision branches."""
+    """Checks inside one option: unreachable states, dead decision branches and input functions
+    called inside their own parameters."""
     diags: list[Diagnostic] = []
     _unreachable_states(option, diags)
     _dead_branches(option, diags)
+    _nested_input_calls(option, diags)
     return diags
 
 
@@ -171,3 +174,55 @@ def _dead_branches(option: M.Option, diags: list[Diagnostic]) -> None:
     visit(option.common_decision, [])
     for state in option.states:
         visit(state.decision, [])
+
+
+def _option_expressions(option: M.Option):
+    """Every expression written in the option: conditions, assigned values, call arguments."""
+    def conditions(tree):
+        if isinstance(tree, M.IfNode):
+            yield tree.condition
+            yield from conditions(tree.then)
+            yield from conditions(tree.orelse)
+
+    yield from conditions(option.common_decision)
+    for state in option.states:
+        yield from conditions(state.decision)
+    for action in option.common_action + [a for s in option.states for a in s.actions]:
+        if isinstance(action, M.Assign):
+            yield action.value
+        else:
+            yield from (a.value for a in action.args)
+
+
+def _evaluation_order(params: list[M.Parameter]) -> list[M.Parameter]:
+    """The order in which the engine evaluates and writes parameters: decimal ones first, then
+    booleans, then enumerated ones, each in declaration order (docs/engine.md 6.1)."""
+    group = {M.DECIMAL: 0, M.BOOLEAN: 1}
+    return sorted(params, key=lambda p: group.get(p.type, 2))  # stable: declaration order within a group
+
+
+def _nested_input_calls(option: M.Option, diags: list[Diagnostic]) -> None:
+    """An input function called in the value of its own parameter p: that inner call writes all
+    of the function's parameters, so the outer call sees the inner call's values of those
+    written before p (both engines do so)."""
+    for expr in _option_expressions(option):
+        for ref in M.walk_expression(expr):
+            if not isinstance(ref, M.InputRef) or not ref.args:
+                continue
+            order = _evaluation_order(ref.symbol.params)
+            for arg in ref.args:
+                earlier = order[:order.index(arg.param)] if arg.param in order else []
+                if not earlier:
+                    continue
+                for inner in M.walk_expression(arg.value):
+                    if isinstance(inner, M.InputRef) and inner.symbol is ref.symbol:
+                        names = ", ".join(f"`{p.name}`" for p in earlier)
+                        diags.append(D.warning(
+                            D.NESTED_SAME_INPUT,
+                            f"`{ref.symbol.name}` is called again in the value of its parameter `{arg.param.name}`: "
+                            f"that call writes all of its parameters, so the outer call gets the inner call's {names}, "
+                            f"not the value given here", inner.span,
+                            f"parameters are written as they are evaluated ({names} before `{arg.param.name}`), "
+                            "in the reference engine too; compute the inner value in an earlier action, or pass "
+                            "it in a parameter that is evaluated first"))
+                        break
