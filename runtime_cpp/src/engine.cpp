@@ -81,7 +81,7 @@ void Engine::Impl::runRootAction(const RootAction& r) {
 
 void Engine::Impl::callOption(int target, const double* args, int depth, int parentNode) {
   Option& o = options[target];
-  if (ranInThisTick(o.activity)) {
+  if (ranInTick(o.activity)) {
     // Reached twice in one tick (§5.7): reported every time; the second call is skipped.
     reportError("option-executed-twice", "option '" + o.info.name +
                                              "' was executed more than once in one tick; the repeated call is skipped");
@@ -469,7 +469,7 @@ int Engine::optionActiveState(int o) const {
   const Option& op = impl_->options.at(o);
   return op.activeState - op.firstState;
 }
-bool Engine::optionWasActive(int o) const { return impl_->ranInLastTick(impl_->options.at(o).activity); }
+bool Engine::optionWasActive(int o) const { return impl_->ranInTick(impl_->options.at(o).activity); }
 TimeMs Engine::optionTime(int o) const { return impl_->options.at(o).timeOfExecution; }
 TimeMs Engine::stateTime(int o) const { return impl_->states[impl_->options.at(o).activeState].stateTime; }
 

@@ -379,13 +379,13 @@ struct Engine::Impl {
   void writeOutput(int symbol, double value);
   /// Whether `s` was assigned in the current (or, between ticks, the last) tick.
   bool wasSet(const OutputSymbol& s) const { return s.setInTick == tickNumber; }
-  // Activity during a tick: ran in this tick already; ran in the previous tick (isActive and
-  // wasActive of engine.md §4). Between ticks, ranInLastTick() is what the previous tick ran.
-  bool ranInThisTick(const Activity& a) const { return a.lastTick == tickNumber; }
+  /// Whether it ran in the current (or, between ticks, the last) tick: isActive of engine.md §4
+  /// during a tick, and what the last tick ran between ticks.
+  bool ranInTick(const Activity& a) const { return a.lastTick == tickNumber; }
+  /// Whether it ran in the tick before the current one (wasActive of engine.md §4, during a tick).
   bool ranInPreviousTick(const Activity& a) const {
     return (a.lastTick == tickNumber ? a.previousTick : a.lastTick) == tickNumber - 1;
   }
-  bool ranInLastTick(const Activity& a) const { return a.lastTick == tickNumber; }
   void markRan(Activity& a) const {
     if (a.lastTick != tickNumber) a.previousTick = a.lastTick, a.lastTick = tickNumber;
   }
@@ -398,7 +398,6 @@ struct Engine::Impl {
 
   // engine.cpp
   void execute(TimeMs now);
-  /// End-of-tick activity bookkeeping; also runs when a host callback throws.
   void runRootAction(const RootAction& r);
   /// Calls option `target` with the parameter values `args` (declaration order).
   // `args` null: the parameters are written already (and `changed` says whether one changed).

@@ -283,7 +283,7 @@ std::string Engine::saveState() const {
   for (const Option& o : e.options) {
     w.i32(o.activeState - o.firstState);
     w.u8(0);  // active in this tick: nothing is, between ticks
-    w.u8(e.ranInLastTick(o.activity));
+    w.u8(e.ranInTick(o.activity));
     w.u32(o.timeActivated);
     w.u32(o.timeOfExecution);
   }
@@ -296,7 +296,7 @@ std::string Engine::saveState() const {
   w.count(e.behaviors.size());
   for (const BasicBehavior& b : e.behaviors) {
     w.u8(0);
-    w.u8(e.ranInLastTick(b.activity));
+    w.u8(e.ranInTick(b.activity));
     w.u32(b.timeActivated);
     w.u32(b.timeOfExecution);
   }
@@ -329,9 +329,9 @@ std::string Engine::saveState() const {
   };
   const std::vector<int> none;
   w.list(none);
-  w.list(listOf(e.options, [&](const Option& o) { return e.ranInLastTick(o.activity); }));
+  w.list(listOf(e.options, [&](const Option& o) { return e.ranInTick(o.activity); }));
   w.list(none);
-  w.list(listOf(e.behaviors, [&](const BasicBehavior& b) { return e.ranInLastTick(b.activity); }));
+  w.list(listOf(e.behaviors, [&](const BasicBehavior& b) { return e.ranInTick(b.activity); }));
   w.list(listOf(e.outputs, [&](const OutputSymbol& o) { return e.wasSet(o); }));
 
   w.count(e.rootActions.size());
@@ -636,7 +636,7 @@ int Engine::adoptState(const Engine& from) {
   };
   int carried = 0;
   for (const Option& old : f.options) {
-    if (!f.ranInLastTick(old.activity)) continue;
+    if (!f.ranInTick(old.activity)) continue;
     int eo = byName(e.options, old.info.name);
     if (eo < 0) continue;
     Option& o = e.options[eo];
@@ -657,7 +657,7 @@ int Engine::adoptState(const Engine& from) {
     ++carried;
   }
   for (const BasicBehavior& old : f.behaviors) {
-    if (!f.ranInLastTick(old.activity)) continue;
+    if (!f.ranInTick(old.activity)) continue;
     int eb = byName(e.behaviors, old.info.name);
     if (eb < 0) continue;
     BasicBehavior& b = e.behaviors[eb];

@@ -73,7 +73,7 @@ void Engine::generateOutgoingMessage(TeamMessage& m) const {
   for (int i = 0; i < static_cast<int>(impl_->coopStates.size()); ++i) {
     const CoopState& c = impl_->coopStates[i];
     const Option& o = impl_->options[impl_->states[c.state].option];
-    if (!impl_->ranInLastTick(o.activity)) continue;
+    if (!impl_->ranInTick(o.activity)) continue;
     m.coopStatesOptionExecuted.push_back(i);
     if (o.activeState == c.state) m.coopStatesExecuted.push_back(i);
     else if (c.enteringFlag) m.coopStatesEntering.push_back(i);
