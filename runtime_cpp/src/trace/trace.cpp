@@ -131,7 +131,7 @@ int enumeratedFrom(std::uint64_t h, std::uint32_t elements) {
 
 // An input function: its value is made from its word of the tick, hashed with the parameters.
 struct InputState {
-  double lo = -1000, hi = 1000;
+  double lo = -1000, span = 2000;  // decimal: lo + span * k / 1000
   std::uint32_t elements = 1;
   const std::uint64_t* r = nullptr;  // the word of this tick, in RandomHost::Impl::functionWord
   std::vector<SymbolType> paramTypes;
@@ -161,7 +161,7 @@ struct InputState {
   }
   static double decimal(void* c) {
     auto* s = static_cast<InputState*>(c);
-    return decimalFrom(s->hash(), s->lo, s->hi - s->lo);
+    return decimalFrom(s->hash(), s->lo, s->span);
   }
   static bool boolean(void* c) { return booleanFrom(static_cast<InputState*>(c)->hash()); }
   static int enumerated(void* c) {
@@ -199,20 +199,21 @@ RandomHost::RandomHost(const SymbolTable& table, std::uint64_t seed, int hold) :
 RandomHost::~RandomHost() = default;
 
 bool RandomHost::registerWith(Engine& e) {
+  Impl& h = *impl_;
   bool ok = true;
   std::unordered_map<std::string, std::size_t> enumSize;
-  for (const auto& d : impl_->table.decls)
+  for (const auto& d : h.table.decls)
     if (d.kind == SymbolDecl::Kind::Enum) {
       enumSize[d.name] = d.elements.size();
       for (std::size_t j = 0; j < d.elements.size(); ++j)
         ok &= e.registerEnumElement(d.name, d.elements[j], static_cast<int>(j));
     }
   auto value = [&] {
-    impl_->storage.push_back(std::make_unique<Value>());
-    return impl_->storage.back().get();
+    h.storage.push_back(std::make_unique<Value>());
+    return h.storage.back().get();
   };
   std::size_t plainDecimals = 0, plainBooleans = 0, plainEnumerated = 0, functions = 0;
-  for (const auto& d : impl_->table.decls) {
+  for (const auto& d : h.table.decls) {
     using K = SymbolDecl::Kind;
     bool input = d.kind == K::DecimalInput || d.kind == K::BooleanInput || d.kind == K::EnumInput;
     if (input && !d.parameters.empty()) ++functions;
@@ -220,13 +221,12 @@ bool RandomHost::registerWith(Engine& e) {
     else if (d.kind == K::BooleanInput) ++plainBooleans;
     else if (d.kind == K::EnumInput) ++plainEnumerated;
   }
-  Impl& h = *impl_;
   h.decimalValue.assign(plainDecimals, 0.0);
   h.booleanValue = std::make_unique<bool[]>(plainBooleans);
   h.booleanWord.assign(plainBooleans, 0);
   h.enumeratedValue.assign(plainEnumerated, 0);
   h.functionWord.assign(functions, 0);
-  for (const auto& d : impl_->table.decls) {
+  for (const auto& d : h.table.decls) {
     using K = SymbolDecl::Kind;
     switch (d.kind) {
       case K::Enum: break;
@@ -257,7 +257,7 @@ bool RandomHost::registerWith(Engine& e) {
         h.functions.push_back(std::make_unique<InputState>());
         InputState* p = h.functions.back().get();
         p->lo = d.min;
-        p->hi = d.max;
+        p->span = d.max - d.min;
         p->elements = static_cast<std::uint32_t>(elements);
         p->r = &h.functionWord[h.functionState.size()];
         h.functionState.push_back(state);
@@ -277,19 +277,19 @@ bool RandomHost::registerWith(Engine& e) {
       }
       case K::DecimalOutput: {
         double* v = &value()->d;
-        if (e.registerDecimalOutputSymbol(d.name, v)) impl_->outputVariables[d.name] = v;
+        if (e.registerDecimalOutputSymbol(d.name, v)) h.outputVariables[d.name] = v;
         else ok = false;
         break;
       }
       case K::BooleanOutput: {
         bool* v = &value()->b;
-        if (e.registerBooleanOutputSymbol(d.name, v)) impl_->outputVariables[d.name] = v;
+        if (e.registerBooleanOutputSymbol(d.name, v)) h.outputVariables[d.name] = v;
         else ok = false;
         break;
       }
       case K::EnumOutput: {
         int* v = &value()->i;
-        if (e.registerEnumeratedOutputSymbol(d.name, d.enumeration, v)) impl_->outputVariables[d.name] = v;
+        if (e.registerEnumeratedOutputSymbol(d.name, d.enumeration, v)) h.outputVariables[d.name] = v;
         else ok = false;
         break;
       }
