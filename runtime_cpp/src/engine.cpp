@@ -112,7 +112,7 @@ void Engine::Impl::callBehavior(int target, const double* args, int depth, int p
   if (!ranInPreviousTick(b.activity)) b.timeActivated = now;
   b.timeOfExecution = now - b.timeActivated;
   if (recordActivation) {
-    ActivationNode n;
+    ActivationNode& n = graph.nodes.emplace_back();  // in place, as in executeOption()
     n.kind = ActivationNode::Kind::BasicBehavior;
     n.index = target;
     n.depth = depth;
@@ -127,7 +127,6 @@ void Engine::Impl::callBehavior(int target, const double* args, int depth, int p
                              : type == SymbolType::Boolean ? (*static_cast<const bool*>(x) ? 1 : 0)
                                                            : *static_cast<const int*>(x));
     }
-    graph.nodes.push_back(n);
   }
   if (profiling) {
     std::size_t node = graph.nodes.size() - 1;  // pushed just above
@@ -186,9 +185,9 @@ inline void Engine::Impl::executeOption(int oi, int depth, int parentNode, bool 
   int node = -1;
   if (recordActivation) {
     node = static_cast<int>(graph.nodes.size());
-    // Built in a local, where the compiler drops the defaults that are overwritten, then appended
-    // (capacity reserved at load: no allocation).
-    ActivationNode n;
+    // Filled in place (capacity reserved at load: no allocation). Not built in a local and
+    // copied: the copy's wide loads of the local's narrow stores stall on store forwarding.
+    ActivationNode& n = graph.nodes.emplace_back();
     n.kind = ActivationNode::Kind::Option;
     n.index = oi;
     n.depth = depth;
@@ -202,9 +201,8 @@ inline void Engine::Impl::executeOption(int oi, int depth, int parentNode, bool 
     n.transitioned = transitioned;
     n.firstValue = static_cast<std::uint32_t>(graph.values.size());
     n.valueCount = static_cast<std::uint32_t>(o.paramCount);
-    graph.nodes.push_back(n);
-    graph.values.insert(graph.values.end(), paramValues.begin() + o.firstParam,
-                        paramValues.begin() + o.firstParam + o.paramCount);
+    const double* p = paramValues.data() + o.firstParam;
+    for (int i = 0; i < o.paramCount; ++i) graph.values.push_back(p[i]);  // a few values: no memmove call
   }
   const State& st = states[o.activeState];
   if (st.actionCount == 0) return;

@@ -295,6 +295,12 @@ struct Engine::Impl {
   std::unordered_map<std::string, int> enumerationByName;
   std::vector<InputSymbol> inputs;
   std::unordered_map<std::string, int> inputByName[3];  // per SymbolType
+  // Per input symbol, the element values of its enumeration when they are one range (set at
+  // load; empty, lo > hi, otherwise): the check of every enumerated read in one small array.
+  struct ElementRange {
+    int lo = 1, hi = 0;
+  };
+  std::vector<ElementRange> inputElementRanges;
   std::vector<OutputSymbol> outputs;
   std::unordered_map<std::string, int> outputByName[3];
   std::vector<BasicBehavior> behaviors;
@@ -373,7 +379,14 @@ struct Engine::Impl {
   /// Value `v` of enumerated input `symbol` is no element of its enumeration:
   /// a message, once per symbol and value.
   void reportEnumeratedOutOfRange(int symbol, int v);
-  /// Fills Enumeration::values / dense (the elements are fixed from load() on).
+  /// Reports `v` read from enumerated input `symbol` if it is no element of its enumeration.
+  void checkEnumeratedInput(int symbol, int v) {
+    const ElementRange& r = inputElementRanges[static_cast<std::size_t>(symbol)];
+    if (v >= r.lo && v <= r.hi) return;  // the common case
+    if (!enumerations[inputs[symbol].enumeration].contains(v)) reportEnumeratedOutOfRange(symbol, v);
+  }
+  /// Fills Enumeration::values / dense and inputElementRanges (the elements are fixed from
+  /// load() on).
   void indexEnumerationValues();
   double readOutput(int symbol) const;
   void writeOutput(int symbol, double value);

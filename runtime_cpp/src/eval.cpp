@@ -92,6 +92,12 @@ void Engine::Impl::indexEnumerationValues() {
                static_cast<long long>(en.values.back()) - en.values.front() + 1 ==
                    static_cast<long long>(en.values.size());
   }
+  inputElementRanges.assign(inputs.size(), ElementRange{});
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    if (inputs[i].type != SymbolType::Enumerated || inputs[i].enumeration < 0) continue;
+    const Enumeration& en = enumerations[inputs[i].enumeration];
+    if (en.dense) inputElementRanges[i] = {en.values.front(), en.values.back()};
+  }
 }
 
 namespace {
@@ -151,7 +157,7 @@ void Engine::Impl::run(std::uint32_t pc) {
       vmcase(InputE) {
         s -= ip->b;
         int v = static_cast<int>(readInput(ip->a, s));
-        if (!enumerations[inputs[ip->a].enumeration].contains(v)) reportEnumeratedOutOfRange(ip->a, v);
+        checkEnumeratedInput(ip->a, v);
         *s++ = v;
         vmbreak;
       }
@@ -159,7 +165,7 @@ void Engine::Impl::run(std::uint32_t pc) {
       vmcase(InputVarB) *s++ = *static_cast<const bool*>(ip->ptr) ? 1 : 0; vmbreak;
       vmcase(InputVarE) {
         int v = *static_cast<const int*>(ip->ptr);
-        if (!enumerations[inputs[ip->a].enumeration].contains(v)) reportEnumeratedOutOfRange(ip->a, v);
+        checkEnumeratedInput(ip->a, v);
         *s++ = v;
         vmbreak;
       }
@@ -305,7 +311,7 @@ void Engine::Impl::run(std::uint32_t pc) {
       vmcase(InputWrittenB) s[-1] = readWrittenInput(ip->a, s[-1] != 0); vmbreak;
       vmcase(InputWrittenE) {
         int v = static_cast<int>(readWrittenInput(ip->a, s[-1] != 0));
-        if (!enumerations[inputs[ip->a].enumeration].contains(v)) reportEnumeratedOutOfRange(ip->a, v);
+        checkEnumeratedInput(ip->a, v);
         s[-1] = v;
         vmbreak;
       }
