@@ -5,13 +5,15 @@ Engine::execute() alone in thread CPU time, best of 5, with the trace input mode
 (input functions are evaluated inside execute(), as on a robot). Also times the trace driver's
 summary mode (`xabsl-run --summary`, wall clock) and the Python binding, and with `--callgrind`
 counts instructions per tick with valgrind (stable on a busy machine): the whole driver, and
-Engine::execute(), the input model and the summary checksum inside it. Records, never asserts.
+Engine::execute(), the input model and the summary checksum inside it. With `--profile`, where
+the driver's time goes: perf's cpu-clock samples (no hardware counters needed) by part, shares
+of one run, which a busy machine disturbs far less than the figures. Records, never asserts.
 
 The synthetic behavior comes from bench/synthetic.py compiled with `xabsl compile`; if either
 is missing, an equivalent 120-option intermediate code is generated directly. The realistic one
 (102 options, 26 agents, the symbol mix of a real team's behavior) from bench/realistic_behavior.py.
 
-    python bench/engine_speed.py [--ticks N] [--options N] [--callgrind] [--reference-engine DIR]
+    python bench/engine_speed.py [--ticks N] [--options N] [--callgrind] [--profile] [--reference-engine DIR]
 
 With --reference-engine DIR (a folder with the reference engine's sources, Xabsl*.cpp and
 Xabsl*.h, e.g. from the NaoTH or GermanTeam code releases), bench/reference_host.cpp is built
@@ -49,6 +51,11 @@ CALLGRIND_TICKS = 20000
 CALLGRIND_FUNCTIONS = {"execute()": "xabsl::Engine::execute(unsigned int)",
                        "input model": "xabsl::trace::RandomHost::beginTick(long)",
                        "checksum": "xabsl::trace::SummaryChecksum::fold("}
+PROFILE_TICKS = 1_000_000
+# The driver's parts for --profile, by the symbols they own (the first match names a symbol's part).
+PROFILE_PARTS = (("engine", ("xabsl::Engine::",)), ("summary checksum", ("SummaryChecksum::",)),
+                 ("input functions", ("InputState::",)),
+                 ("input draws", ("drawDecimals", "drawWords", "RandomHost::beginTick")))
 
 
 def _ensure_bench() -> Path:
@@ -167,6 +174,30 @@ def _callgrind_per_tick(ic: Path, hold: int, work: Path) -> dict[str, float] | N
     return {k: v / CALLGRIND_TICKS for k, v in counts.items()}
 
 
+def _profile_shares(ic: Path, hold: int, work: Path) -> dict[str, float] | None:
+    """Shares (%) of the summary driver's samples by PROFILE_PARTS, the rest as "other"; None
+    without a usable perf (not installed, or perf_event_paranoid forbids sampling)."""
+    if not shutil.which("perf"):
+        return None
+    data = work / f"perf.{hold}.data"
+    recorded = subprocess.run(["perf", "record", "-q", "-e", "cpu-clock", "-F", "10000", "-o", str(data), str(DRIVER),
+                               "--ic", str(ic), "--ticks", str(PROFILE_TICKS), "--hold", str(hold), "--summary"],
+                              capture_output=True)
+    if recorded.returncode != 0:
+        return None
+    report = subprocess.run(["perf", "report", "-i", str(data), "--no-children", "--sort", "symbol", "--stdio"],
+                            check=True, capture_output=True, text=True).stdout
+    shares = {label: 0.0 for label, _ in PROFILE_PARTS} | {"other": 0.0}
+    for line in report.splitlines():
+        match = re.match(r"\s*([0-9.]+)%\s+\[\.\]\s+(.*)", line)
+        if not match:
+            continue
+        share, symbol = float(match.group(1)), match.group(2)
+        part = next((label for label, keys in PROFILE_PARTS if any(k in symbol for k in keys)), "other")
+        shares[part] += share
+    return shares
+
+
 def _output_values(line: str) -> dict[str, float]:
     """name -> value of a trace line's OUT field; enumerated values as their element index."""
     values = {}
@@ -276,6 +307,7 @@ def main() -> None:
     parser.add_argument("--options", type=int, default=120)
     parser.add_argument("--generated", action="store_true", help="use the directly generated IC, not the compiler")
     parser.add_argument("--callgrind", action="store_true", help="also count instructions per tick with valgrind")
+    parser.add_argument("--profile", action="store_true", help="also show where the driver's time goes (perf)")
     parser.add_argument("--reference-engine", type=Path, metavar="DIR",
                         help="sources of the reference engine to build and compare with (see above)")
     args = parser.parse_args()
@@ -319,6 +351,15 @@ def main() -> None:
                     break
                 print(f"  realistic 102 options hold={hold:<3d} " + ", ".join(
                     f"{label} {counts.get(label, 0):,.0f}" for label in ("driver total", *CALLGRIND_FUNCTIONS)))
+        if args.profile:
+            print(f"where the driver's time goes (perf cpu-clock samples, {PROFILE_TICKS:,} ticks of xabsl-run --summary):")
+            for hold in (1, 30):
+                shares = _profile_shares(realistic, hold, work)
+                if shares is None:
+                    print("  perf is not installed or may not sample (kernel.perf_event_paranoid)")
+                    break
+                print(f"  realistic 102 options hold={hold:<3d} " + ", ".join(
+                    f"{label} {share:.1f}%" for label, share in shares.items()))
         if args.reference_engine:
             syms = TINY.with_suffix(".syms")
             others = [("tiny_soccer soccer", TINY, syms, "soccer"), ("tiny_soccer striker_test", TINY, syms, "striker_test"),
