@@ -199,6 +199,35 @@ def test_an_edit_that_keeps_the_graph_does_not_redraw_it(ide_page):
     assert before == after
 
 
+def wait_for_analysis(page, path: str) -> None:
+    """Until the analysis of the buffer's current version has arrived."""
+    page.wait_for_function("""p => { const s = window.xabslIde.store.getState();
+        return s.versions[p] === s.tabs.find(t => t.path === p).version; }""", arg=path, timeout=10000)
+
+
+def test_the_project_tree_keeps_its_items_while_an_edit_changes_nothing_it_shows(ide_page):
+    # The tree is rendered again on every analysis result; an item replaced between the press
+    # and the release of the mouse button gets no click, so the click on it would be lost.
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    text = editor_text(page)
+    set_cursor(page, text.index("action {") + len("action {"))
+    page.keyboard.type(" ")  # the file turns dirty: its item shows a dot
+    page.wait_for_selector(f'li.file[data-path="{OPTION_FILE}"] .dirty-dot')
+    wait_for_analysis(page, OPTION_FILE)
+    agents = page.locator("li.file.agents").element_handle()
+    mine = page.locator(f'li.file[data-path="{OPTION_FILE}"]').element_handle()
+    for _ in range(3):  # analysis results that change nothing the tree shows
+        page.keyboard.type(" ")
+        wait_for_analysis(page, OPTION_FILE)
+    assert agents.evaluate("e => e.isConnected") and mine.evaluate("e => e.isConnected")
+    page.keyboard.type("}")  # an error: the tree shows its count
+    page.wait_for_selector(f'li.file[data-path="{OPTION_FILE}"] .count.errors', timeout=10000)
+    assert not mine.evaluate("e => e.isConnected")
+    page.click("li.file.agents")  # the new items take clicks
+    page.wait_for_selector(".tab.active[data-path$='agents.xabsl']")
+
+
 def test_agents_view_colours_the_current_option_and_its_nodes_open_options(ide_page):
     page = ide_page
     open_file(page, OPTION_FILE)

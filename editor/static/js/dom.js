@@ -20,3 +20,16 @@ export function h(tag, props = {}, ...children) {
   }
   return element;
 }
+
+/**
+ * Replaces the children of `root` with `nodes` unless the page already shows exactly that. A view
+ * re-rendered on every analysis result thus keeps its elements while nothing visible changes, and
+ * a click in progress is not lost: a click needs the button pressed and released on the same
+ * element, and a replaced element gets no click. Listeners are not compared, so only a view whose
+ * listeners depend on nothing but what it shows may use this.
+ * @param {Element} root @param {...Element} nodes
+ */
+export function replaceIfChanged(root, ...nodes) {
+  if (root.innerHTML === nodes.map((n) => n.outerHTML).join("")) return;
+  root.replaceChildren(...nodes);
+}

@@ -1,7 +1,7 @@
 // @ts-check
 // The project tree: the agents file first, then its includes grouped by folder, then the other
 // sources of the project (not part of the compilation, shown dimmed). Error counts per file.
-import { h } from "./dom.js";
+import { h, replaceIfChanged } from "./dom.js";
 
 /**
  * @param {HTMLElement} root @param {import("./state.js").AppState} state
@@ -61,7 +61,9 @@ export function renderTree(root, state, handlers) {
   const others = state.files.filter((f) => !isIncluded(f) && !f.agents);
   const sections = [h("ul", { class: "tree" }, ...agents.map(item), ...grouped(included))];
   if (others.length) sections.push(h("div", { class: "tree-heading" }, "Not included"), h("ul", { class: "tree" }, ...grouped(others)));
-  root.replaceChildren(...sections);
+  // Kept when nothing visible changed (it re-renders on every analysis result). The items'
+  // listeners depend only on what is shown (path, whether the file exists), so kept ones are right.
+  replaceIfChanged(root, ...sections);
 }
 
 /**
