@@ -52,6 +52,7 @@ CALLGRIND_FUNCTIONS = {"execute()": "xabsl::Engine::execute(unsigned int)",
                        "input model": "xabsl::trace::RandomHost::beginTick(long)",
                        "checksum": "xabsl::trace::SummaryChecksum::fold("}
 PROFILE_TICKS = 1_000_000
+PROFILE_HZ = 10_000  # cpu-clock samples per second of CPU time
 # The driver's parts for --profile, by the symbols they own (the first match names a symbol's part).
 PROFILE_PARTS = (("engine", ("xabsl::Engine::",)), ("summary checksum", ("SummaryChecksum::",)),
                  ("input functions", ("InputState::",)),
@@ -174,28 +175,30 @@ def _callgrind_per_tick(ic: Path, hold: int, work: Path) -> dict[str, float] | N
     return {k: v / CALLGRIND_TICKS for k, v in counts.items()}
 
 
-def _profile_shares(ic: Path, hold: int, work: Path) -> dict[str, float] | None:
-    """Shares (%) of the summary driver's samples by PROFILE_PARTS, the rest as "other"; None
-    without a usable perf (not installed, or perf_event_paranoid forbids sampling)."""
+def _profile(ic: Path, hold: int, work: Path) -> dict[str, tuple[float, float]] | None:
+    """Per part of PROFILE_PARTS (the rest as "other"): its share (%) of the summary driver's
+    samples and its CPU time per tick (µs); None without a usable perf (not installed, or
+    kernel.perf_event_paranoid forbids sampling)."""
     if not shutil.which("perf"):
         return None
     data = work / f"perf.{hold}.data"
-    recorded = subprocess.run(["perf", "record", "-q", "-e", "cpu-clock", "-F", "10000", "-o", str(data), str(DRIVER),
-                               "--ic", str(ic), "--ticks", str(PROFILE_TICKS), "--hold", str(hold), "--summary"],
-                              capture_output=True)
+    recorded = subprocess.run(["perf", "record", "-q", "-e", "cpu-clock", "-F", str(PROFILE_HZ), "-o", str(data),
+                               str(DRIVER), "--ic", str(ic), "--ticks", str(PROFILE_TICKS), "--hold", str(hold),
+                               "--summary"], capture_output=True)
     if recorded.returncode != 0:
         return None
-    report = subprocess.run(["perf", "report", "-i", str(data), "--no-children", "--sort", "symbol", "--stdio"],
-                            check=True, capture_output=True, text=True).stdout
-    shares = {label: 0.0 for label, _ in PROFILE_PARTS} | {"other": 0.0}
+    report = subprocess.run(["perf", "report", "-i", str(data), "--no-children", "--sort", "symbol",
+                             "-F", "overhead,sample,symbol", "--stdio"], check=True, capture_output=True, text=True).stdout
+    parts = {label: [0.0, 0] for label, _ in PROFILE_PARTS} | {"other": [0.0, 0]}
     for line in report.splitlines():
-        match = re.match(r"\s*([0-9.]+)%\s+\[\.\]\s+(.*)", line)
+        match = re.match(r"\s*([0-9.]+)%\s+([0-9]+)\s+\[\.\]\s+(.*)", line)
         if not match:
             continue
-        share, symbol = float(match.group(1)), match.group(2)
+        symbol = match.group(3)
         part = next((label for label, keys in PROFILE_PARTS if any(k in symbol for k in keys)), "other")
-        shares[part] += share
-    return shares
+        parts[part][0] += float(match.group(1))
+        parts[part][1] += int(match.group(2))
+    return {label: (share, samples / PROFILE_HZ / PROFILE_TICKS * 1e6) for label, (share, samples) in parts.items()}
 
 
 def _output_values(line: str) -> dict[str, float]:
@@ -352,14 +355,16 @@ def main() -> None:
                 print(f"  realistic 102 options hold={hold:<3d} " + ", ".join(
                     f"{label} {counts.get(label, 0):,.0f}" for label in ("driver total", *CALLGRIND_FUNCTIONS)))
         if args.profile:
-            print(f"where the driver's time goes (perf cpu-clock samples, {PROFILE_TICKS:,} ticks of xabsl-run --summary):")
-            for hold in (1, 30):
-                shares = _profile_shares(realistic, hold, work)
-                if shares is None:
+            print(f"where the driver's time goes (perf cpu-clock samples, {PROFILE_TICKS:,} ticks of xabsl-run --summary;"
+                  " CPU time per tick and share):")
+            # Inputs drawn once (a hold longer than the run) show what changing inputs cost.
+            for hold, label in ((1, "hold=1  "), (30, "hold=30 "), (PROFILE_TICKS, "inputs drawn once")):
+                parts = _profile(realistic, hold, work)
+                if parts is None:
                     print("  perf is not installed or may not sample (kernel.perf_event_paranoid)")
                     break
-                print(f"  realistic 102 options hold={hold:<3d} " + ", ".join(
-                    f"{label} {share:.1f}%" for label, share in shares.items()))
+                print(f"  realistic 102 options {label} " + ", ".join(
+                    f"{part} {us:.2f} us ({share:.0f}%)" for part, (share, us) in parts.items()))
         if args.reference_engine:
             syms = TINY.with_suffix(".syms")
             others = [("tiny_soccer soccer", TINY, syms, "soccer"), ("tiny_soccer striker_test", TINY, syms, "striker_test"),
