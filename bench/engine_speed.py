@@ -6,8 +6,9 @@ Engine::execute() alone in thread CPU time, best of 5, with the trace input mode
 summary mode (`xabsl-run --summary`, wall clock) and the Python binding, and with `--callgrind`
 counts instructions per tick with valgrind (stable on a busy machine): the whole driver, and
 Engine::execute(), the input model and the summary checksum inside it. With `--profile`, where
-the driver's time goes: perf's cpu-clock samples (no hardware counters needed) by part, shares
-of one run, which a busy machine disturbs far less than the figures. Records, never asserts.
+the driver's time goes: perf's cpu-clock samples (no hardware counters needed), per part its CPU
+time per tick and its share of one run, at hold 1, hold 30 and with inputs drawn only once.
+Records, never asserts.
 
 The synthetic behavior comes from bench/synthetic.py compiled with `xabsl compile`; if either
 is missing, an equivalent 120-option intermediate code is generated directly. The realistic one

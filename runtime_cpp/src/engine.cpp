@@ -102,11 +102,13 @@ void Engine::Impl::callOption(int target, const double* args, int depth, int par
 void Engine::Impl::callBehavior(int target, const double* args, int depth, int parentNode, bool changed) {
   BasicBehavior& b = behaviors[target];
   const std::size_t count = b.params.size();
-  if (args && b.decimalParamsOnly) {  // the common case, without a type switch per parameter
-    for (std::size_t i = 0; i < count; ++i)
-      changed |= writeDecimalParameter(*static_cast<double*>(b.params[i].variable), args[i]);
-  } else if (args) {
-    changed = writeMixedParameters(b.params, args);
+  if (args) {
+    if (b.decimalParamsOnly) {  // the common case, without a type switch per parameter
+      for (std::size_t i = 0; i < count; ++i)
+        changed |= writeDecimalParameter(*static_cast<double*>(b.params[i].variable), args[i]);
+    } else {
+      changed = writeMixedParameters(b.params, args);
+    }
   }
   if (changed && b.parametersChanged) b.parametersChanged();  // host code: it cannot touch the stack
   if (!ranInPreviousTick(b.activity)) b.timeActivated = now;

@@ -158,6 +158,22 @@ inline bool writeDecimalParameter(double& stored, double v) {
   return differs;
 }
 
+/// Writes `v` (0 or not) into a boolean parameter; true if the value changed.
+inline bool writeBooleanParameter(bool& stored, double v) {
+  const bool b = v != 0;
+  const bool changed = stored != b;
+  stored = b;
+  return changed;
+}
+
+/// Writes `v` (an integer) into an enumerated parameter; true if the value changed.
+inline bool writeEnumeratedParameter(int& stored, double v) {
+  const int i = static_cast<int>(v);
+  const bool changed = stored != i;
+  stored = i;
+  return changed;
+}
+
 /// Writes `args` into the variables of input-function or basic-behavior parameters of any
 /// type (InputParam, BBParam), each value normalised to its type; true if one changed.
 template <class Param>
@@ -170,18 +186,10 @@ bool writeMixedParameters(const std::vector<Param>& params, const double* args) 
         changed |= writeDecimalParameter(*static_cast<double*>(params[i].variable), v);
         break;
       }
-      case SymbolType::Boolean: {
-        bool* x = static_cast<bool*>(params[i].variable);
-        changed |= *x != (v != 0);
-        *x = v != 0;
+      case SymbolType::Boolean: changed |= writeBooleanParameter(*static_cast<bool*>(params[i].variable), v); break;
+      case SymbolType::Enumerated:
+        changed |= writeEnumeratedParameter(*static_cast<int*>(params[i].variable), v);
         break;
-      }
-      case SymbolType::Enumerated: {
-        int* x = static_cast<int*>(params[i].variable);
-        changed |= *x != static_cast<int>(v);
-        *x = static_cast<int>(v);
-        break;
-      }
     }
   }
   return changed;
@@ -412,9 +420,11 @@ struct Engine::Impl {
   // engine.cpp
   void execute(TimeMs now);
   void runRootAction(const RootAction& r);
-  /// Calls option `target` with the parameter values `args` (declaration order).
-  // `args` null: the parameters are written already (and `changed` says whether one changed).
+  /// Calls option `target` with the parameter values `args` (declaration order); `args` null:
+  /// the parameters are written already (SetOptionParam).
   void callOption(int target, const double* args, int depth, int parentNode);
+  /// The same for a basic behavior; with `args` null, `changed` says whether a written
+  /// parameter changed (SetParam*).
   void callBehavior(int target, const double* args, int depth, int parentNode, bool changed = false);
   // `wasActive`: the option ran in the previous tick (decided by callOption()).
   void executeOption(int option, int depth, int parentNode, bool wasActive);

@@ -293,17 +293,13 @@ void Engine::Impl::run(std::uint32_t pc) {
         vmbreak;
       }
       vmcase(SetParamB) {
-        bool& x = *static_cast<bool*>(const_cast<void*>(ip->ptr));
-        const bool v = *--s != 0;
-        s[-1] = s[-1] != 0 || x != v ? 1 : 0;
-        x = v;
+        const bool changed = writeBooleanParameter(*static_cast<bool*>(const_cast<void*>(ip->ptr)), *--s);
+        s[-1] = s[-1] != 0 || changed ? 1 : 0;
         vmbreak;
       }
       vmcase(SetParamE) {
-        int& x = *static_cast<int*>(const_cast<void*>(ip->ptr));
-        const int v = static_cast<int>(*--s);
-        s[-1] = s[-1] != 0 || x != v ? 1 : 0;
-        x = v;
+        const bool changed = writeEnumeratedParameter(*static_cast<int*>(const_cast<void*>(ip->ptr)), *--s);
+        s[-1] = s[-1] != 0 || changed ? 1 : 0;
         vmbreak;
       }
       vmcase(SetOptionParam) writeDecimalParameter(paramValues[ip->a], *--s); vmbreak;  // nothing tells of a change

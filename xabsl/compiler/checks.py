@@ -178,15 +178,8 @@ def _dead_branches(option: M.Option, diags: list[Diagnostic]) -> None:
 
 def _option_expressions(option: M.Option):
     """Every expression written in the option: conditions, assigned values, call arguments."""
-    def conditions(tree):
-        if isinstance(tree, M.IfNode):
-            yield tree.condition
-            yield from conditions(tree.then)
-            yield from conditions(tree.orelse)
-
-    yield from conditions(option.common_decision)
-    for state in option.states:
-        yield from conditions(state.decision)
+    for tree in [option.common_decision, *(state.decision for state in option.states)]:
+        yield from (node.condition for node in M.decision_nodes(tree))
     for action in option.common_action + [a for s in option.states for a in s.actions]:
         if isinstance(action, M.Assign):
             yield action.value

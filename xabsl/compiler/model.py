@@ -413,6 +413,14 @@ def transitions(tree: DecisionTree | None) -> Iterator[Transition]:
         yield from transitions(tree.orelse)
 
 
+def decision_nodes(tree: DecisionTree | None) -> Iterator[IfNode]:
+    """The `if` nodes of a decision tree, pre-order."""
+    if isinstance(tree, IfNode):
+        yield tree
+        yield from decision_nodes(tree.then)
+        yield from decision_nodes(tree.orelse)
+
+
 @dataclass(eq=False)
 class Assign:
     symbol: OutputSymbol

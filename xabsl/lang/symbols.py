@@ -8,7 +8,6 @@ from __future__ import annotations
 import enum
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterator
 
 from ..compiler import model as M
 from ..source import Span
@@ -103,13 +102,6 @@ def matching_declarations(queries: Queries, query: str) -> list[tuple[str, objec
 
 # -- folding -----------------------------------------------------------------------------------------
 
-def _decision_nodes(tree) -> Iterator[M.IfNode]:
-    if isinstance(tree, M.IfNode):
-        yield tree
-        yield from _decision_nodes(tree.then)
-        yield from _decision_nodes(tree.orelse)
-
-
 def folding_blocks(queries: Queries, path: Path) -> list[tuple[int, int]]:
     """(first, last) 0-based lines of the blocks of a file: options, states, their `if`
     branches, namespaces, enumerations and declarations with parameter lists, each from the line
@@ -124,7 +116,7 @@ def folding_blocks(queries: Queries, path: Path) -> list[tuple[int, int]]:
         for state in option.states:
             blocks.append((state.name_span.line, state.span))
             trees.append(state.decision)
-        blocks += [(node.span.line, node.span) for tree in trees for node in _decision_nodes(tree)]
+        blocks += [(node.span.line, node.span) for tree in trees for node in M.decision_nodes(tree)]
     for namespace in model.namespaces:
         if namespace.file == path:
             blocks.append((namespace.name_span.line, namespace.span))
