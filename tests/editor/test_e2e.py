@@ -228,6 +228,54 @@ def test_the_project_tree_keeps_its_items_while_an_edit_changes_nothing_it_shows
     page.wait_for_selector(".tab.active[data-path$='agents.xabsl']")
 
 
+def test_outline_and_breadcrumbs_keep_their_items_and_jump_to_where_a_state_moved(ide_page):
+    # Like the tree, both are rendered again on every analysis result. An edit above the option
+    # moves every state but changes nothing they show: the items stay, and jump to the new place.
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    last = states_of(editor_text(page))[-1]
+    wait_for_graph(page, last)
+    set_cursor(page, 0)  # above the option: no state is the current one, before and after the edit
+    page.wait_for_selector("#breadcrumbs .crumb")
+    item = page.locator(f'#outline li.state[data-state="{last}"]').element_handle()
+    crumb = page.locator("#breadcrumbs .crumb").element_handle()
+    option_line = page.evaluate("() => window.xabslIde.store.getState().options.go_to_ball.line")  # its doc comment's
+    page.evaluate("() => window.xabslIde.pane.view.dispatch({changes: {from: 0, insert: '// moved\\n// down\\n'}})")
+    wait_for_analysis(page, OPTION_FILE)
+    moved = editor_text(page)
+    assert moved.startswith("// moved\n// down\n") and cursor_line(page) == 1
+    assert item.evaluate("e => e.isConnected") and crumb.evaluate("e => e.isConnected")
+
+    def line_of(pattern: str) -> int:
+        return moved[:re.search(pattern, moved, re.MULTILINE).start()].count("\n") + 1
+
+    item.click()  # to the state where it is now, two lines further down
+    page.wait_for_function("n => { const s = window.xabslIde.pane.view.state; return s.doc.lineAt(s.selection.main.head).number === n; }",
+                           arg=line_of(rf"\bstate\s+{re.escape(last)}\b"))
+    page.locator("#breadcrumbs .crumb").first.click()  # the option crumb: to the option, moved down too
+    page.wait_for_function("n => { const s = window.xabslIde.pane.view.state; return s.doc.lineAt(s.selection.main.head).number === n; }",
+                           arg=option_line + 2)
+
+
+def test_the_state_under_the_cursor_follows_the_graph_of_an_edit(ide_page):
+    # An edit at the end of a state puts the cursor past where that state ended in the graph the
+    # edit was made against; when the graph of the edited text arrives, the cursor is in it again.
+    page = ide_page
+    open_file(page, OPTION_FILE)
+    text = editor_text(page)
+    last = states_of(text)[-1]
+    wait_for_graph(page, last)
+    end = len(text.rstrip()[:-1].rstrip()) - 1  # just before the last state's closing brace
+    set_cursor(page, end)
+    page.wait_for_function("s => document.getElementById('breadcrumbs').textContent.includes('state ' + s)", arg=last)
+    note = "\n    // a note long enough to move the end of the state\n  "
+    page.evaluate("([at, note]) => { const v = window.xabslIde.pane.view; v.dispatch({changes: {from: at, insert: note}, selection: {anchor: at + note.length}}); }",
+                  [end, note])
+    wait_for_analysis(page, OPTION_FILE)
+    page.wait_for_function("s => document.getElementById('breadcrumbs').textContent.includes('state ' + s)", arg=last, timeout=10000)
+    assert page.locator(f'#outline li.state.current[data-state="{last}"]').count() == 1
+
+
 def test_agents_view_colours_the_current_option_and_its_nodes_open_options(ide_page):
     page = ide_page
     open_file(page, OPTION_FILE)

@@ -58,7 +58,11 @@ const channel = new Channel({
       // A graph of text older than the newest sent: the graph of the newest follows, so this one
       // only updates the labels shown and is not laid out (bursts of typing cost one layout).
       const superseded = !ofNewestText(message.path, message.version);
-      if (message.path === store.getState().active) store.dispatch({ ...message, type: "graph", superseded });
+      if (message.path === store.getState().active) {
+        store.dispatch({ ...message, type: "graph", superseded });
+        // The spans moved with the edits the graph is of: the cursor may now be in another state.
+        if (pane.path === message.path) showCursorState(message.path, pane.cursor);
+      }
       graphOptions.showChanges(store.getState().graphSwitches, message);
     } else if (message.type === "disk") {
       onDiskChange(message);
@@ -87,13 +91,16 @@ const pane = new EditorPane($("editor"), {
     else drafts.clear(path);
     sender.edited(path);
   },
-  onCursor: (path, offset) => {
-    const graph = store.getState().graph;
-    if (graph.path !== path) return;
-    const found = graph.states.find((s) => s.span && s.span.from <= offset && offset <= s.span.to);
-    store.dispatch({ type: "cursor-state", name: found ? found.id : null });
-  },
+  onCursor: (path, offset) => showCursorState(path, offset),
 });
+
+/** The state whose text holds the cursor, after a move or an edit and when a new graph arrives. @param {string} path @param {number} offset */
+function showCursorState(path, offset) {
+  const graph = store.getState().graph;
+  if (graph.path !== path) return;
+  const found = graph.states.find((s) => s.span && s.span.from <= offset && offset <= s.span.to);
+  store.dispatch({ type: "cursor-state", name: found ? found.id : null });
+}
 
 const optionGraph = new GraphView($("option-graph"), $("graph-banner"), { onNode: (id, title) => onStateNode(id, title) });
 const callGraph = new GraphView($("call-graph"), $("call-banner"), { onNode: (id, title) => onOptionNode(id, title) });

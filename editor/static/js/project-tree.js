@@ -66,24 +66,39 @@ export function renderTree(root, state, handlers) {
   replaceIfChanged(root, ...sections);
 }
 
+// The outline and the breadcrumbs are rendered again on every analysis result, and kept when
+// nothing they show changed (a click whose press and release fell on either side of a rebuild
+// would be lost). Their listeners look the place up in the last rendered state at click time, so
+// kept items jump to where an option or state is now, after edits that moved it.
+/** @type {import("./state.js").AppState | null} */
+let shown = null;
+/** @param {string} name */
+const optionSpan = (name) => shown?.options[name];
+/** @param {string} name */
+const stateSpan = (name) => shown?.graph.states.find((s) => s.name === name)?.span;
+/** @param {{jump: (span: import("./state.js").SpanJson) => void}} handlers */
+const jumper = (handlers) => (/** @type {import("./state.js").SpanJson | null | undefined} */ span) => span && handlers.jump(span);
+
 /**
  * The outline: the states of the option in the shown file (from its last good graph).
  * @param {HTMLElement} root @param {import("./state.js").AppState} state
  * @param {{jump: (span: import("./state.js").SpanJson) => void}} handlers
  */
 export function renderOutline(root, state, handlers) {
+  shown = state;
   const graph = state.graph;
   if (!graph.option || graph.path !== state.active) {
-    root.replaceChildren(h("div", { class: "empty" }, "No option in this file."));
+    replaceIfChanged(root, h("div", { class: "empty" }, "No option in this file."));
     return;
   }
-  root.replaceChildren(h("ul", { class: "outline" }, h("li", { class: "option", onclick: () => {
-    const span = state.options[/** @type {string} */ (graph.option)];
-    if (span) handlers.jump(span);
-  } }, `option ${graph.option}`), ...graph.states.map((s) => h("li", {
-    class: `state${s.id === state.cursorState ? " current" : ""}`, dataset: { state: s.name },
-    onclick: () => s.span && handlers.jump(s.span),
-  }, s.name, s.initial || s.target ? h("span", { class: "kind" }, [s.initial ? "initial" : "", s.target ? "target" : ""].filter(Boolean).join(" ")) : null))));
+  const option = graph.option;
+  const jump = jumper(handlers);
+  replaceIfChanged(root, h("ul", { class: "outline" },
+    h("li", { class: "option", onclick: () => jump(optionSpan(option)) }, `option ${option}`),
+    ...graph.states.map((s) => h("li", {
+      class: `state${s.id === state.cursorState ? " current" : ""}`, dataset: { state: s.name },
+      onclick: () => jump(stateSpan(s.name)),
+    }, s.name, s.initial || s.target ? h("span", { class: "kind" }, [s.initial ? "initial" : "", s.target ? "target" : ""].filter(Boolean).join(" ")) : null))));
 }
 
 /**
@@ -92,18 +107,20 @@ export function renderOutline(root, state, handlers) {
  * @param {{jump: (span: import("./state.js").SpanJson) => void}} handlers
  */
 export function renderBreadcrumbs(root, state, handlers) {
+  shown = state;
   if (!state.active) { root.replaceChildren(); return; }
+  const jump = jumper(handlers);
   const parts = [h("span", { class: "file" }, state.active)];
   const graph = state.graph;
   if (graph.option && graph.path === state.active) {
-    const optionSpan = state.options[graph.option];
+    const option = graph.option;
     parts.push(h("span", { class: "sep" }, "\u203a"),
-      h("span", { class: "crumb", onclick: () => optionSpan && handlers.jump(optionSpan) }, `option ${graph.option}`));
+      h("span", { class: "crumb", onclick: () => jump(optionSpan(option)) }, `option ${option}`));
     const current = graph.states.find((s) => s.id === state.cursorState);
     if (current) {
       parts.push(h("span", { class: "sep" }, "\u203a"),
-        h("span", { class: "crumb state", onclick: () => current.span && handlers.jump(current.span) }, `state ${current.name}`));
+        h("span", { class: "crumb state", onclick: () => jump(stateSpan(current.name)) }, `state ${current.name}`));
     }
   }
-  root.replaceChildren(...parts);
+  replaceIfChanged(root, ...parts);
 }
