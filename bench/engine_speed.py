@@ -55,7 +55,9 @@ CALLGRIND_FUNCTIONS = {"execute()": "xabsl::Engine::execute(unsigned int)",
 PROFILE_TICKS = 1_000_000
 PROFILE_HZ = 10_000  # cpu-clock samples per second of CPU time
 # The driver's parts for --profile, by the symbols they own (the first match names a symbol's part).
-PROFILE_PARTS = (("engine", ("xabsl::Engine::",)), ("summary checksum", ("SummaryChecksum::",)),
+# run<0> and run<1> are the interpreter loops of decision trees and of state bodies (engine_impl.h).
+PROFILE_PARTS = (("decision trees", ("Impl::run<0>",)), ("state bodies", ("Impl::run<1>",)),
+                 ("engine, the rest", ("xabsl::Engine::",)), ("summary checksum", ("SummaryChecksum::",)),
                  ("input functions", ("InputState::",)),
                  ("input draws", ("drawDecimals", "drawWords", "RandomHost::beginTick")))
 

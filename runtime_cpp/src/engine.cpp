@@ -173,7 +173,7 @@ inline void Engine::Impl::executeOption(int oi, int depth, int parentNode, bool 
   if (cur.coop >= 0 && coopStates[cur.coop].capacity)
     cur.conflict = coopStates[cur.coop].executing >= coopStates[cur.coop].number;
   cur.stateTime = now - cur.timeEntered;
-  run(cur.decision);
+  run<kDecisionCode>(cur.decision);
   int candidate = gotoState;
   int leaf = gotoLeaf;
   // Cooperative candidates may refuse, also on "stay" (§5.6); normal states accept.
@@ -213,7 +213,7 @@ inline void Engine::Impl::executeOption(int oi, int depth, int parentNode, bool 
   int outerDepth = bodyDepth, outerNode = bodyNode;
   bodyDepth = depth + 1;
   bodyNode = node;
-  run(st.body);
+  run<kBodyCode>(st.body);
   bodyDepth = outerDepth;
   bodyNode = outerNode;
 }

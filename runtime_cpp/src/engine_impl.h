@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <string>
@@ -41,6 +42,12 @@ enum class Op : std::uint8_t {
   // variables and the getter is called without readInput(). ptr = the InputSymbol.
   InputFnD,
   InputFnB,
+  // The same where each argument is one constant or one decimal input variable (loader
+  // peephole): this instruction comes first (ptr = the InputSymbol), then one per argument that
+  // only holds, in ptr, where its value is (the variable, or the constant in
+  // Impl::argumentConstants). The arguments are read without a dispatch each.
+  InputFnArgsD,
+  InputFnArgsB,
   OutputD,      // a = output symbol; push current value
   OutputB,
   OutputE,
@@ -65,13 +72,22 @@ enum class Op : std::uint8_t {
   JumpUnlessEnumEqK,  // pop x; jump unless int(x) == int(k)
   JumpIfTruePop,    // `! c` as a condition: pop; jump if it was true
   JumpUnlessVarB,   // a boolean input variable (ptr) as a condition: jump if false
+  JumpUnlessActionDone,  // action_done as a condition: b = state, a = offset
+  // An enumerated input variable compared with a constant, and state_time > a constant, as a
+  // condition: InputVarE (ptr, a = symbol) or StateTime (a = state), then the fused compare and
+  // jump after it, which is not run and holds k and the offset.
+  JumpUnlessVarEEqK, JumpUnlessStateTimeGtK,
   Goto,             // decision leaf: a = state, b = leaf id; ends the program
   // A state's actions run as one program (State::body): each action's expression or
   // parameter list, then one of these.
-  Assign,           // a = output symbol; pops the value
+  Assign,           // a = output symbol; pops the value; b = 1 if the value is one instruction
   // Assign to an output bound to a host variable of the type (set at the end of load());
   // ptr = the OutputSymbol.
   AssignVarD, AssignVarB, AssignVarE,
+  // An AssignVar* whose value is one constant (k) or one input variable (ptr; a = the symbol)
+  // of its type, set at the end of load() where the value's instruction was: it assigns, and
+  // the AssignVar* after it, which is skipped, holds the output.
+  AssignConstVarD, AssignConstVarB, AssignConstVarE, AssignInputVarD, AssignInputVarE,
   CallOption,       // a = option, b = parameter count; pops the parameter values
   CallBB,           // a = basic behavior, b = parameter count; pops the parameter values
   // A parameter list whose expressions call the host is run as the reference engine runs it
@@ -82,6 +98,9 @@ enum class Op : std::uint8_t {
   SetOptionParam,                   // a = slot in Impl::paramValues; pops the value
   InputWrittenD, InputWrittenB, InputWrittenE,  // a = input symbol; pops the flag, pushes the value
   CallOptionWritten, CallBBWritten,             // a = option / basic behavior; pops the flag
+  // CallOption / CallOptionWritten as the last action of a state: the call, then End (the End
+  // after it stays and is not run).
+  CallOptionEnd, CallOptionWrittenEnd,
   End,              // ends an expression / parameter list / state body
 };
 
@@ -323,6 +342,7 @@ struct Engine::Impl {
   bool loaded = false;
   bool loadAttempted = false;
   std::vector<Instr> code;
+  std::deque<double> argumentConstants;  // InputFnArgs* constants; a deque: their addresses stay
   std::vector<Option> options;
   std::unordered_map<std::string, int> optionByName;
   std::vector<State> states;
@@ -380,7 +400,13 @@ struct Engine::Impl {
 
   // eval.cpp
   /// Runs `code` from `pc` until End (values stay on the stack) or Goto (sets gotoState/gotoLeaf).
+  /// Decision trees run in run<kDecisionCode>, state bodies in run<kBodyCode>: two copies of the
+  /// interpreter loop, each with its own dispatch jumps. Each copy's jumps then see only the
+  /// instruction sequences of one kind of code and predict better (1.5-3 % of the driver's
+  /// time), and a profile tells the two kinds apart.
+  template <int Kind>
   void run(std::uint32_t pc);
+  static constexpr int kDecisionCode = 0, kBodyCode = 1;
   double readInput(int symbol, const double* args);
   /// The value of an input symbol whose parameters are written; `changed`: one of them changed.
   double readWrittenInput(int symbol, bool changed);

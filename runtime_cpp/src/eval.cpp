@@ -108,19 +108,48 @@ bool fitsInt(double v) {
 }  // namespace
 
 void Engine::Impl::specializeAssignments() {
-  for (Instr& in : code) {
+  for (std::size_t j = 0; j < code.size(); ++j) {
+    Instr& in = code[j];
     if (in.op != Op::Assign || in.a < 0) continue;  // < 0: unregistered, in an option that cannot run
     OutputSymbol& o = outputs[in.a];
+    const bool oneInstruction = in.b == 1;
+    Op op = in.op;
     switch (o.store) {
-      case OutputStore::VariableD: in.op = Op::AssignVarD; break;
-      case OutputStore::VariableB: in.op = Op::AssignVarB; break;
-      case OutputStore::VariableE: in.op = Op::AssignVarE; break;
+      case OutputStore::VariableD: op = Op::AssignVarD; break;
+      case OutputStore::VariableB: op = Op::AssignVarB; break;
+      case OutputStore::VariableE: op = Op::AssignVarE; break;
       default: continue;  // setters and internal storage: writeOutput()
     }
+    in.op = op;
     in.ptr = &o;  // the registry is complete: outputs do not move any more
+    if (!oneInstruction) continue;
+    Op& value = code[j - 1].op;
+    if (value == Op::PushConst)
+      value = op == Op::AssignVarD ? Op::AssignConstVarD : op == Op::AssignVarB ? Op::AssignConstVarB : Op::AssignConstVarE;
+    else if (value == Op::InputVarD && op == Op::AssignVarD)
+      value = Op::AssignInputVarD;
+    else if (value == Op::InputVarE && op == Op::AssignVarE)
+      value = Op::AssignInputVarE;
   }
 }
 
+namespace {
+// The stores of AssignVar* and of the fused assignments.
+inline OutputSymbol& assigned(const Instr& in) { return *static_cast<OutputSymbol*>(const_cast<void*>(in.ptr)); }
+inline void storeD(OutputSymbol& o, double v) { o.lastValue = *static_cast<double*>(o.variable) = v; }
+inline void storeB(OutputSymbol& o, double v) {
+  const bool b = v != 0;
+  *static_cast<bool*>(o.variable) = b;
+  o.lastValue = b ? 1 : 0;
+}
+inline void storeE(OutputSymbol& o, double v) {
+  const int e = static_cast<int>(v);
+  *static_cast<int*>(o.variable) = e;
+  o.lastValue = e;
+}
+}  // namespace
+
+template <int Kind>
 void Engine::Impl::run(std::uint32_t pc) {
   double* base = stack.data();
   double* s = base + sp;
@@ -129,15 +158,15 @@ void Engine::Impl::run(std::uint32_t pc) {
   // ORDER OP: one label per Op member, in declaration order.
   static const void* const dispatch[] = {
       &&L_PushConst, &&L_InputD, &&L_InputB, &&L_InputE, &&L_InputVarD, &&L_InputVarB, &&L_InputVarE,
-      &&L_InputFnD, &&L_InputFnB, &&L_OutputD, &&L_OutputB, &&L_OutputE, &&L_Param, &&L_StateTime, &&L_OptionTime, &&L_ActionDone,
+      &&L_InputFnD, &&L_InputFnB, &&L_InputFnArgsD, &&L_InputFnArgsB, &&L_OutputD, &&L_OutputB, &&L_OutputE, &&L_Param, &&L_StateTime, &&L_OptionTime, &&L_ActionDone,
       &&L_Conflict, &&L_Add, &&L_Sub, &&L_Mul, &&L_Div, &&L_Mod, &&L_Eq, &&L_Ne, &&L_Lt, &&L_Le, &&L_Gt,
       &&L_Ge, &&L_AddK, &&L_SubK, &&L_MulK, &&L_DivK, &&L_EqK, &&L_NeK, &&L_LtK,
       &&L_LeK, &&L_GtK, &&L_GeK, &&L_EnumEq, &&L_EnumEqK, &&L_Not, &&L_JumpIfFalseKeep, &&L_JumpIfTrueKeep, &&L_JumpIfFalsePop, &&L_Jump,
       &&L_JumpUnlessEqK, &&L_JumpUnlessNeK, &&L_JumpUnlessLtK, &&L_JumpUnlessLeK, &&L_JumpUnlessGtK,
-      &&L_JumpUnlessGeK, &&L_JumpUnlessEnumEqK, &&L_JumpIfTruePop, &&L_JumpUnlessVarB,
-      &&L_Goto, &&L_Assign, &&L_AssignVarD, &&L_AssignVarB, &&L_AssignVarE, &&L_CallOption, &&L_CallBB,
+      &&L_JumpUnlessGeK, &&L_JumpUnlessEnumEqK, &&L_JumpIfTruePop, &&L_JumpUnlessVarB, &&L_JumpUnlessActionDone, &&L_JumpUnlessVarEEqK, &&L_JumpUnlessStateTimeGtK,
+      &&L_Goto, &&L_Assign, &&L_AssignVarD, &&L_AssignVarB, &&L_AssignVarE, &&L_AssignConstVarD, &&L_AssignConstVarB, &&L_AssignConstVarE, &&L_AssignInputVarD, &&L_AssignInputVarE, &&L_CallOption, &&L_CallBB,
       &&L_SetParamD, &&L_SetParamB, &&L_SetParamE, &&L_SetOptionParam, &&L_InputWrittenD, &&L_InputWrittenB,
-      &&L_InputWrittenE, &&L_CallOptionWritten, &&L_CallBBWritten, &&L_End};
+      &&L_InputWrittenE, &&L_CallOptionWritten, &&L_CallBBWritten, &&L_CallOptionEnd, &&L_CallOptionWrittenEnd, &&L_End};
   static_assert(sizeof dispatch / sizeof dispatch[0] == static_cast<std::size_t>(Op::End) + 1,
                 "dispatch table out of ORDER OP");
   const void* const* table = dispatch;
@@ -177,6 +206,19 @@ void Engine::Impl::run(std::uint32_t pc) {
         for (std::size_t i = 0; i < n; ++i) writeDecimalParameter(*in.decimalParams[i], s[i]);  // no callback
         *s++ = ip->op == Op::InputFnD ? reinterpret_cast<DecimalGetter>(in.getter)(in.context)
                                        : reinterpret_cast<BooleanGetter>(in.getter)(in.context) ? 1 : 0;
+        vmbreak;
+      }
+      vmcase(InputFnArgsD)
+      vmcase(InputFnArgsB) {
+        const InputSymbol& in = *static_cast<const InputSymbol*>(ip->ptr);
+        const std::size_t n = in.decimalParams.size();
+        // Read onto the stack first and written after, as the pushes and InputFn* would: an
+        // argument's variable may be a parameter of this function.
+        for (std::size_t i = 0; i < n; ++i) s[i] = *static_cast<const double*>(ip[1 + i].ptr);
+        for (std::size_t i = 0; i < n; ++i) writeDecimalParameter(*in.decimalParams[i], s[i]);
+        *s++ = ip->op == Op::InputFnArgsD ? reinterpret_cast<DecimalGetter>(in.getter)(in.context)
+                                           : reinterpret_cast<BooleanGetter>(in.getter)(in.context) ? 1 : 0;
+        ip += n;
         vmbreak;
       }
       vmcase(OutputD)
@@ -248,6 +290,21 @@ void Engine::Impl::run(std::uint32_t pc) {
       vmcase(JumpUnlessEnumEqK) if (static_cast<int>(*--s) != static_cast<int>(ip->k)) ip += ip->a; vmbreak;
       vmcase(JumpIfTruePop) if (*--s != 0) ip += ip->a; vmbreak;
       vmcase(JumpUnlessVarB) if (!*static_cast<const bool*>(ip->ptr)) ip += ip->a; vmbreak;
+      vmcase(JumpUnlessActionDone) if (!actionDone(ip->b)) ip += ip->a; vmbreak;
+      // These two run the jump after them, which holds k and the offset.
+      vmcase(JumpUnlessVarEEqK) {
+        const int v = *static_cast<const int*>(ip->ptr);
+        checkEnumeratedInput(ip->a, v);
+        ++ip;
+        if (v != static_cast<int>(ip->k)) ip += ip->a;
+        vmbreak;
+      }
+      vmcase(JumpUnlessStateTimeGtK) {
+        const double t = static_cast<double>(states[ip->a].stateTime);
+        ++ip;
+        if (!(t > ip->k)) ip += ip->a;
+        vmbreak;
+      }
       vmcase(Goto)
         gotoState = ip->a;
         gotoLeaf = ip->b;
@@ -255,26 +312,26 @@ void Engine::Impl::run(std::uint32_t pc) {
         return;
       vmcase(Assign) writeOutput(ip->a, *--s); vmbreak;  // immediately; last assignment wins (§7)
       // writeOutput() of the common stores, without looking the symbol and its store up.
-      vmcase(AssignVarD) {
-        OutputSymbol& o = *static_cast<OutputSymbol*>(const_cast<void*>(ip->ptr));
-        setWasSet(o, true);
-        o.lastValue = *static_cast<double*>(o.variable) = *--s;
+      vmcase(AssignVarD) setWasSet(assigned(*ip), true); storeD(assigned(*ip), *--s); vmbreak;
+      vmcase(AssignVarB) setWasSet(assigned(*ip), true); storeB(assigned(*ip), *--s); vmbreak;
+      vmcase(AssignVarE) setWasSet(assigned(*ip), true); storeE(assigned(*ip), *--s); vmbreak;
+      // The fused ones skip the AssignVar* after them, which names the output.
+      vmcase(AssignConstVarD) ++ip; setWasSet(assigned(*ip), true); storeD(assigned(*ip), ip[-1].k); vmbreak;
+      vmcase(AssignConstVarB) ++ip; setWasSet(assigned(*ip), true); storeB(assigned(*ip), ip[-1].k); vmbreak;
+      vmcase(AssignConstVarE) ++ip; setWasSet(assigned(*ip), true); storeE(assigned(*ip), ip[-1].k); vmbreak;
+      vmcase(AssignInputVarD) {
+        const double v = *static_cast<const double*>(ip->ptr);
+        ++ip;
+        setWasSet(assigned(*ip), true);
+        storeD(assigned(*ip), v);
         vmbreak;
       }
-      vmcase(AssignVarB) {
-        OutputSymbol& o = *static_cast<OutputSymbol*>(const_cast<void*>(ip->ptr));
-        setWasSet(o, true);
-        bool v = *--s != 0;
-        *static_cast<bool*>(o.variable) = v;
-        o.lastValue = v ? 1 : 0;
-        vmbreak;
-      }
-      vmcase(AssignVarE) {
-        OutputSymbol& o = *static_cast<OutputSymbol*>(const_cast<void*>(ip->ptr));
-        setWasSet(o, true);
-        int v = static_cast<int>(*--s);
-        *static_cast<int*>(o.variable) = v;
-        o.lastValue = v;
+      vmcase(AssignInputVarE) {
+        const int v = *static_cast<const int*>(ip->ptr);
+        checkEnumeratedInput(ip->a, v);
+        ++ip;
+        setWasSet(assigned(*ip), true);
+        storeE(assigned(*ip), v);
         vmbreak;
       }
       vmcase(CallOption)
@@ -321,9 +378,23 @@ void Engine::Impl::run(std::uint32_t pc) {
         callBehavior(ip->a, nullptr, bodyDepth, bodyNode, changed);
         vmbreak;
       }
+      vmcase(CallOptionEnd)
+        s -= ip->b;
+        sp = static_cast<std::size_t>(s - base);
+        callOption(ip->a, s, bodyDepth, bodyNode);
+        sp = static_cast<std::size_t>(s - base);
+        return;
+      vmcase(CallOptionWrittenEnd)
+        sp = static_cast<std::size_t>(--s - base);
+        callOption(ip->a, nullptr, bodyDepth, bodyNode);
+        sp = static_cast<std::size_t>(s - base);
+        return;
       vmcase(End) sp = static_cast<std::size_t>(s - base); return;
     }
   }
 }
+
+template void Engine::Impl::run<Engine::Impl::kDecisionCode>(std::uint32_t);
+template void Engine::Impl::run<Engine::Impl::kBodyCode>(std::uint32_t);
 
 }  // namespace xabsl

@@ -139,13 +139,24 @@ struct Code {
         case Op::EnumEqK: fused = Op::JumpUnlessEnumEqK; break;
         case Op::Not: fused = Op::JumpIfTruePop; break;
         case Op::InputVarB: fused = Op::JumpUnlessVarB; break;
+        case Op::ActionDone:
+          fused = Op::JumpUnlessActionDone;
+          last.b = last.a;  // the state
+          break;
         default: break;
       }
       if (fused != Op::End) {
         last.op = fused;
         last.a = 0;  // patched later
         adjust(-1);  // the condition's value is consumed by the jump
-        return ins.size() - 1;
+        // The value compared, when it is one instruction that no jump lands after, joins in.
+        const std::size_t n = ins.size();
+        if (n >= 2 && label != n - 1) {
+          Op& value = ins[n - 2].op;
+          if (value == Op::InputVarE && fused == Op::JumpUnlessEnumEqK) value = Op::JumpUnlessVarEEqK;
+          else if (value == Op::StateTime && fused == Op::JumpUnlessGtK) value = Op::JumpUnlessStateTimeGtK;
+        }
+        return n - 1;
       }
     }
     return emit(Op::JumpIfFalsePop, -1);
@@ -339,6 +350,7 @@ class Loader {
   void conditional(Code& c, int& enumeration, SymbolType type);
   void appendProgram(Code& c, std::uint32_t& start);
   int inputSymbol(SymbolType type, Code& c);
+  void fuseSimpleArguments(Code& c, std::size_t args);
   int optionParam(SymbolType type);
   int outputSymbol(SymbolType type, const std::string& n);
 
@@ -376,6 +388,11 @@ void Loader::appendProgram(Code& c, std::uint32_t& start) {
   if (E.code.size() + c.ins.size() >= kMaxInstructions)
     fail("code-too-large", "the behavior expands to more than " + std::to_string(kMaxInstructions) +
                                " instructions");
+  if (!c.ins.empty() && c.label != c.ins.size()) {  // no jump lands on the End
+    Op& last = c.ins.back().op;
+    if (last == Op::CallOption) last = Op::CallOptionEnd;
+    else if (last == Op::CallOptionWritten) last = Op::CallOptionWrittenEnd;
+  }
   c.emit(Op::End, 0);
   start = static_cast<std::uint32_t>(E.code.size());
   E.code.insert(E.code.end(), c.ins.begin(), c.ins.end());
@@ -605,7 +622,8 @@ void Loader::action(std::size_t number, Code& body) {
   // The action's code, then what consumes its values (all of them: the body's depth stays 0).
   body.append(code);
   if (act.kind == ActionKind::AssignD || act.kind == ActionKind::AssignB || act.kind == ActionKind::AssignE) {
-    body.emit(Op::Assign, -1, act.target);
+    std::size_t at = body.emit(Op::Assign, -1, act.target);
+    body.ins[at].b = code.ins.size() == 1;  // a value of one instruction: no jump lands between it and here
   } else {
     Op op = act.kind == ActionKind::CallOption ? (written ? Op::CallOptionWritten : Op::CallOption)
                                                : (written ? Op::CallBBWritten : Op::CallBB);
@@ -696,7 +714,7 @@ bool Loader::parameterList(Code& out, const std::vector<ParameterInfo>* params, 
   // faster and gives the same result. Omitted parameters get 0 / false / raw integer 0 (§6.1).
   auto callsHost = [](const Code& c) {
     return std::any_of(c.ins.begin(), c.ins.end(), [](const Instr& i) {
-      return (i.op >= Op::InputD && i.op <= Op::InputE) || i.op == Op::InputFnD || i.op == Op::InputFnB ||
+      return (i.op >= Op::InputD && i.op <= Op::InputE) || (i.op >= Op::InputFnD && i.op <= Op::InputFnArgsB) ||
              (i.op >= Op::OutputD && i.op <= Op::OutputE) || (i.op >= Op::InputWrittenD && i.op <= Op::InputWrittenE);
     });
   };
@@ -754,6 +772,7 @@ int Loader::inputSymbol(SymbolType type, Code& c) {
     return -1;
   }
   const InputSymbol& s = E.inputs[it->second];
+  const std::size_t args = c.ins.size();
   if (parameterList(c, &s.info.parameters, "input symbol '" + sn + "'", true, hostWrites(s.params))) {
     c.emit(type == SymbolType::Decimal ? Op::InputWrittenD : type == SymbolType::Boolean ? Op::InputWrittenB
                                                                                          : Op::InputWrittenE,
@@ -770,7 +789,28 @@ int Loader::inputSymbol(SymbolType type, Code& c) {
   if (op == Op::InputVarD || op == Op::InputVarB || op == Op::InputVarE) c.ins[pos].ptr = s.variable;
   else if (op == Op::InputFnD || op == Op::InputFnB) c.ins[pos].ptr = &s;
   else c.ins[pos].b = static_cast<std::int32_t>(s.params.size());
+  if ((op == Op::InputFnD || op == Op::InputFnB) && !s.params.empty()) fuseSimpleArguments(c, args);
   return it->second;
+}
+
+// An input function's arguments that are each one instruction (each argument has at least one,
+// so as many instructions as parameters means one each) and a constant or a decimal input
+// variable: the call moves in front of them as InputFnArgs*, and they keep only where their
+// value is. No jump lands among them: none of them jumps.
+void Loader::fuseSimpleArguments(Code& c, std::size_t args) {
+  const std::size_t call = c.ins.size() - 1;
+  if (call - args != static_cast<const InputSymbol*>(c.ins[call].ptr)->params.size()) return;
+  for (std::size_t i = args; i < call; ++i)
+    if (c.ins[i].op != Op::PushConst && c.ins[i].op != Op::InputVarD) return;
+  for (std::size_t i = args; i < call; ++i)
+    if (c.ins[i].op == Op::PushConst) {
+      E.argumentConstants.push_back(c.ins[i].k);
+      c.ins[i].ptr = &E.argumentConstants.back();
+    }
+  c.ins[call].op = c.ins[call].op == Op::InputFnD ? Op::InputFnArgsD : Op::InputFnArgsB;
+  std::rotate(c.ins.begin() + static_cast<std::ptrdiff_t>(args), c.ins.begin() + static_cast<std::ptrdiff_t>(call),
+              c.ins.end());
+  c.label = c.ins.size();  // the last argument is data now: no peephole may fuse it with what follows
 }
 
 int Loader::optionParam(SymbolType type) {
@@ -1150,6 +1190,7 @@ LoadResult Engine::Impl::load(std::string_view ic, const LoadOptions& opts) {
   }
   auto discard = [&] {  // leave no half-built behavior behind
     code.clear();
+    argumentConstants.clear();
     options.clear();
     optionByName.clear();
     states.clear();

@@ -165,6 +165,49 @@ TEST(Semantics, ActionDoneFalseWithOnlyBasicBehaviors) {
   EXPECT_EQ(r.tree(), "root:run @bb");
 }
 
+// A condition that compares one enumerated input variable or state_time with a constant, or is
+// action_done, runs as one instruction with its jump; a compared value that ends a conditional
+// expression (a jump lands between it and the compare) does not.
+TEST(Semantics, FusedConditionsAndAConditionalExpressionCompared) {
+  Rig r;
+  r.engine.registerEnumElement("E", "E.a", 0);
+  r.engine.registerEnumElement("E", "E.b", 1);
+  r.engine.registerEnumeratedInputSymbol("x", "E", &r.ev("x"));
+  r.engine.registerEnumeratedInputSymbol("y", "E", &r.ev("y"));
+  r.booleanInput("c");
+  r.load("0 0 1 root 0 "
+         "3 a n hit n miss n a "
+         "0 0 i c q i c 0 i x 0 i y 0 v E.b t hit t miss "  // (c ? x : y) == E.b
+         "0 0 i > q i c 0 s v 5 v 100 t miss t hit "       // (c ? state_time : 5) > 100
+         "0 0 i c i x 0 v E.b t hit t miss "                // x == E.b
+         "1 ag root");
+  r.ev("x") = 0;
+  r.ev("y") = 1;
+  r.engine.execute(0);  // a: c is false, y == E.b
+  EXPECT_EQ(r.tree(), "root:hit");
+  r.bv("c") = true;
+  r.engine.execute(10);  // hit: c, state_time 10 is not > 100
+  EXPECT_EQ(r.tree(), "root:hit");
+  r.engine.execute(200);  // state_time 200 > 100
+  EXPECT_EQ(r.tree(), "root:miss");
+  r.engine.execute(210);  // miss: x is E.a
+  EXPECT_EQ(r.tree(), "root:miss");
+  r.ev("x") = 1;
+  r.engine.execute(220);
+  EXPECT_EQ(r.tree(), "root:hit");
+  r.bv("c") = false;
+  r.engine.execute(230);  // hit: 5 is not > 100
+  EXPECT_EQ(r.tree(), "root:hit");
+  r.bv("c") = true;
+  r.engine.execute(500);  // state_time 280 > 100
+  EXPECT_EQ(r.tree(), "root:miss");
+  r.ev("x") = 4;  // no element: reported by the fused compare, which is false
+  r.engine.execute(510);
+  EXPECT_EQ(r.tree(), "root:miss");
+  ASSERT_EQ(r.rec.messages.size(), 1u);
+  EXPECT_NE(r.rec.messages[0].message.find("'x' has the value 4"), std::string::npos);
+}
+
 // Trap 7: assignments write through immediately, the last one wins, `o` reads
 // the current host value, unassigned symbols keep theirs.
 TEST(Semantics, OutputsImmediateLastWinsAndReadBack) {
@@ -272,6 +315,79 @@ TEST(Semantics, InputFunctionsWithoutCallbackAndEveryOutputStore) {
                             {"oe", SymbolType::Enumerated}, {"os", SymbolType::Decimal}, {"kx", SymbolType::Decimal}})
     EXPECT_TRUE(r.engine.outputSymbolWasSet(r.engine.findOutputSymbol(name, type))) << name;
   EXPECT_TRUE(r.rec.errors.empty());
+}
+
+// Arguments that are each a constant or a decimal input variable are read by the call itself
+// (no instruction each): all of them before any parameter is written, as the pushes would.
+TEST(Semantics, InputFunctionArgumentsThatAreConstantsOrVariables) {
+  Rig r;
+  double fa = 5, fb = 0, y = 7;
+  std::vector<std::pair<double, double>> seen;
+  r.engine.registerDecimalInputSymbol("f", [&] {
+    seen.emplace_back(fa, fb);
+    return fa * 10 + fb;
+  });
+  r.engine.registerInputSymbolDecimalParameter("f", "f.a", &fa);
+  r.engine.registerInputSymbolDecimalParameter("f", "f.b", &fb);
+  r.engine.registerDecimalInputSymbol("x", &fa);  // the variable of f's parameter f.a
+  r.engine.registerDecimalInputSymbol("y", &y);
+  for (const char* n : {"o1", "o2", "o3", "o4"}) r.decimalOutput(n);
+  r.load("0 0 1 root 0 1 s n s 0 4 "
+         "d o1 i f 2 d f.a v 1 d f.b i x 0 "                             // f(1, x): x is read before f.a is written
+         "d o2 i f 1 d f.b i y 0 "                                       // f.a omitted: 0
+         "d o3 i f 2 d f.b v 2 d f.a i f 2 d f.a i y 0 d f.b v 3 "       // f(f(y, 3), 2)
+         "d o4 * i f 2 d f.a i y 0 d f.b v 4 v 2 "                       // f(y, 4) * 2
+         "t s 1 ag root");
+  r.engine.execute(0);
+  EXPECT_EQ(seen, (std::vector<std::pair<double, double>>{{1, 5}, {0, 7}, {7, 3}, {73, 2}, {7, 4}}));
+  EXPECT_EQ(r.dv("o1"), 15);
+  EXPECT_EQ(r.dv("o2"), 7);
+  EXPECT_EQ(r.dv("o3"), 732);
+  EXPECT_EQ(r.dv("o4"), 148);
+  EXPECT_TRUE(r.rec.errors.empty());
+}
+
+// An assignment of one constant or one input variable to an output bound to a variable runs as
+// one instruction; to a setter or an internal output, as any other assignment.
+TEST(Semantics, AssignmentsOfAConstantOrAnInputVariable) {
+  Rig r;
+  r.engine.registerEnumElement("E", "E.a", 0);
+  r.engine.registerEnumElement("E", "E.b", 5);
+  r.decimalInput("x");
+  r.engine.registerEnumeratedInputSymbol("m", "E", &r.ev("m"));
+  r.decimalOutput("od");
+  r.decimalOutput("od2");
+  r.booleanOutput("ob");
+  r.engine.registerEnumeratedOutputSymbol("oe", "E", &r.ev("oe"));
+  r.engine.registerEnumeratedOutputSymbol("oe2", "E", &r.ev("oe2"));
+  std::vector<double> sets;
+  r.engine.registerDecimalOutputSymbol("os", std::function<void(double)>([&](double v) { sets.push_back(v); }),
+                                       std::function<double()>([&] { return sets.empty() ? 0 : sets.back(); }));
+  r.load("0 1 d kx 1 root 0 1 s n s 0 8 "
+         "d od i x 0 d od2 v -2.5 b ob v true e oe i m 0 e oe2 v E.b d os v 4 d kx v 6 d os i x 0 "
+         "t s 1 ag root");
+  r.dv("x") = 1.5;
+  r.ev("m") = 5;
+  r.engine.execute(0);
+  EXPECT_EQ(r.dv("od"), 1.5);
+  EXPECT_EQ(r.dv("od2"), -2.5);
+  EXPECT_TRUE(r.bv("ob"));
+  EXPECT_EQ(r.ev("oe"), 5);
+  EXPECT_EQ(r.ev("oe2"), 5);
+  EXPECT_EQ(sets, (std::vector<double>{4, 1.5}));
+  const int kx = r.engine.findOutputSymbol("kx", SymbolType::Decimal);
+  EXPECT_EQ(r.engine.outputSymbolValue(kx), 6);
+  for (auto [name, type] : {std::pair{"od", SymbolType::Decimal}, {"od2", SymbolType::Decimal}, {"ob", SymbolType::Boolean},
+                            {"oe", SymbolType::Enumerated}, {"oe2", SymbolType::Enumerated}, {"kx", SymbolType::Decimal}})
+    EXPECT_TRUE(r.engine.outputSymbolWasSet(r.engine.findOutputSymbol(name, type))) << name;
+  EXPECT_EQ(r.engine.outputSymbolValue(r.engine.findOutputSymbol("od", SymbolType::Decimal)), 1.5);  // the engine's copy too
+  EXPECT_EQ(r.engine.outputSymbolValue(r.engine.findOutputSymbol("ob", SymbolType::Boolean)), 1);
+  EXPECT_TRUE(r.rec.messages.empty());
+  r.ev("m") = 9;  // no element of E: copied as it is, and reported
+  r.engine.execute(10);
+  EXPECT_EQ(r.ev("oe"), 9);
+  ASSERT_EQ(r.rec.messages.size(), 1u);
+  EXPECT_NE(r.rec.messages[0].message.find("'m' has the value 9"), std::string::npos);
 }
 
 TEST(Semantics, OrShortCircuitsOnTrueAndEmptyOperandLists) {
