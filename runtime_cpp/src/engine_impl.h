@@ -45,7 +45,7 @@ enum class Op : std::uint8_t {
   // The same where each argument is one constant or one decimal input variable (loader
   // peephole): this instruction comes first (ptr = the InputSymbol), then one per argument that
   // only holds, in ptr, where its value is (the variable, or the constant in
-  // Impl::argumentConstants). The arguments are read without a dispatch each.
+  // Impl::fusedConstants). The arguments are read without a dispatch each.
   InputFnArgsD,
   InputFnArgsB,
   OutputD,      // a = output symbol; push current value
@@ -60,6 +60,8 @@ enum class Op : std::uint8_t {
   Eq, Ne, Lt, Le, Gt, Ge,
   // The same with a constant right operand k (loader peephole for `op x v k`).
   AddK, SubK, MulK, DivK, EqK, NeK, LtK, LeK, GtK, GeK,
+  // The same with a decimal input variable (ptr) as the right operand (loader peephole).
+  AddV, SubV, MulV,
   EnumEq,
   EnumEqK,          // EnumEq with a constant right operand k
   Not,
@@ -72,6 +74,10 @@ enum class Op : std::uint8_t {
   JumpUnlessEnumEqK,  // pop x; jump unless int(x) == int(k)
   JumpIfTruePop,    // `! c` as a condition: pop; jump if it was true
   JumpUnlessVarB,   // a boolean input variable (ptr) as a condition: jump if false
+  // `b ? x : y` of a boolean input variable (ptr) and two decimals that are each a constant or
+  // an input variable (loader peephole): pushes *x.ptr or *y.ptr of the two instructions after
+  // it, which hold where their values are (the variable, or the constant in Impl::fusedConstants).
+  SelectVarB,
   JumpUnlessActionDone,  // action_done as a condition: b = state, a = offset
   // An enumerated input variable compared with a constant, and state_time > a constant, as a
   // condition: InputVarE (ptr, a = symbol) or StateTime (a = state), then the fused compare and
@@ -342,7 +348,7 @@ struct Engine::Impl {
   bool loaded = false;
   bool loadAttempted = false;
   std::vector<Instr> code;
-  std::deque<double> argumentConstants;  // InputFnArgs* constants; a deque: their addresses stay
+  std::deque<double> fusedConstants;  // InputFnArgs* and SelectVarB constants; a deque: their addresses stay
   std::vector<Option> options;
   std::unordered_map<std::string, int> optionByName;
   std::vector<State> states;

@@ -161,9 +161,9 @@ void Engine::Impl::run(std::uint32_t pc) {
       &&L_InputFnD, &&L_InputFnB, &&L_InputFnArgsD, &&L_InputFnArgsB, &&L_OutputD, &&L_OutputB, &&L_OutputE, &&L_Param, &&L_StateTime, &&L_OptionTime, &&L_ActionDone,
       &&L_Conflict, &&L_Add, &&L_Sub, &&L_Mul, &&L_Div, &&L_Mod, &&L_Eq, &&L_Ne, &&L_Lt, &&L_Le, &&L_Gt,
       &&L_Ge, &&L_AddK, &&L_SubK, &&L_MulK, &&L_DivK, &&L_EqK, &&L_NeK, &&L_LtK,
-      &&L_LeK, &&L_GtK, &&L_GeK, &&L_EnumEq, &&L_EnumEqK, &&L_Not, &&L_JumpIfFalseKeep, &&L_JumpIfTrueKeep, &&L_JumpIfFalsePop, &&L_Jump,
+      &&L_LeK, &&L_GtK, &&L_GeK, &&L_AddV, &&L_SubV, &&L_MulV, &&L_EnumEq, &&L_EnumEqK, &&L_Not, &&L_JumpIfFalseKeep, &&L_JumpIfTrueKeep, &&L_JumpIfFalsePop, &&L_Jump,
       &&L_JumpUnlessEqK, &&L_JumpUnlessNeK, &&L_JumpUnlessLtK, &&L_JumpUnlessLeK, &&L_JumpUnlessGtK,
-      &&L_JumpUnlessGeK, &&L_JumpUnlessEnumEqK, &&L_JumpIfTruePop, &&L_JumpUnlessVarB, &&L_JumpUnlessActionDone, &&L_JumpUnlessVarEEqK, &&L_JumpUnlessStateTimeGtK,
+      &&L_JumpUnlessGeK, &&L_JumpUnlessEnumEqK, &&L_JumpIfTruePop, &&L_JumpUnlessVarB, &&L_SelectVarB, &&L_JumpUnlessActionDone, &&L_JumpUnlessVarEEqK, &&L_JumpUnlessStateTimeGtK,
       &&L_Goto, &&L_Assign, &&L_AssignVarD, &&L_AssignVarB, &&L_AssignVarE, &&L_AssignConstVarD, &&L_AssignConstVarB, &&L_AssignConstVarE, &&L_AssignInputVarD, &&L_AssignInputVarE, &&L_CallOption, &&L_CallBB,
       &&L_SetParamD, &&L_SetParamB, &&L_SetParamE, &&L_SetOptionParam, &&L_InputWrittenD, &&L_InputWrittenB,
       &&L_InputWrittenE, &&L_CallOptionWritten, &&L_CallBBWritten, &&L_CallOptionEnd, &&L_CallOptionWrittenEnd, &&L_End};
@@ -260,6 +260,9 @@ void Engine::Impl::run(std::uint32_t pc) {
       vmcase(SubK) s[-1] = s[-1] - ip->k; vmbreak;
       vmcase(MulK) s[-1] = s[-1] * ip->k; vmbreak;
       vmcase(DivK) s[-1] = ip->k == 0 ? s[-1] / 1e-7 : s[-1] / ip->k; vmbreak;
+      vmcase(AddV) s[-1] = s[-1] + *static_cast<const double*>(ip->ptr); vmbreak;
+      vmcase(SubV) s[-1] = s[-1] - *static_cast<const double*>(ip->ptr); vmbreak;
+      vmcase(MulV) s[-1] = s[-1] * *static_cast<const double*>(ip->ptr); vmbreak;
       vmcase(EqK) s[-1] = s[-1] == ip->k ? 1 : 0; vmbreak;
       vmcase(NeK) s[-1] = s[-1] != ip->k ? 1 : 0; vmbreak;
       vmcase(LtK) s[-1] = s[-1] < ip->k ? 1 : 0; vmbreak;
@@ -290,6 +293,10 @@ void Engine::Impl::run(std::uint32_t pc) {
       vmcase(JumpUnlessEnumEqK) if (static_cast<int>(*--s) != static_cast<int>(ip->k)) ip += ip->a; vmbreak;
       vmcase(JumpIfTruePop) if (*--s != 0) ip += ip->a; vmbreak;
       vmcase(JumpUnlessVarB) if (!*static_cast<const bool*>(ip->ptr)) ip += ip->a; vmbreak;
+      vmcase(SelectVarB)
+        *s++ = *static_cast<const double*>(*static_cast<const bool*>(ip->ptr) ? ip[1].ptr : ip[2].ptr);
+        ip += 2;
+        vmbreak;
       vmcase(JumpUnlessActionDone) if (!actionDone(ip->b)) ip += ip->a; vmbreak;
       // These two run the jump after them, which holds k and the offset.
       vmcase(JumpUnlessVarEEqK) {

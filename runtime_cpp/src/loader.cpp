@@ -161,9 +161,16 @@ struct Code {
     }
     return emit(Op::JumpIfFalsePop, -1);
   }
-  void emitBinary(Op op, Op fused) {
+  /// With a decimal input variable as the right operand, `InputVarD; op` becomes `withVariable`
+  /// (where there is one; it keeps ptr).
+  void emitBinary(Op op, Op fused, Op withVariable = Op::End) {
     if (!ins.empty() && ins.back().op == Op::PushConst && label != ins.size()) {
       ins.back().op = fused;  // keeps k
+      adjust(-1);
+      return;
+    }
+    if (withVariable != Op::End && !ins.empty() && ins.back().op == Op::InputVarD && label != ins.size()) {
+      ins.back().op = withVariable;
       adjust(-1);
       return;
     }
@@ -351,6 +358,7 @@ class Loader {
   void appendProgram(Code& c, std::uint32_t& start);
   int inputSymbol(SymbolType type, Code& c);
   void fuseSimpleArguments(Code& c, std::size_t args);
+  void pointAtValue(Instr& in);
   int optionParam(SymbolType type);
   int outputSymbol(SymbolType type, const std::string& n);
 
@@ -793,6 +801,13 @@ int Loader::inputSymbol(SymbolType type, Code& c) {
   return it->second;
 }
 
+// A PushConst or InputVarD that a fused instruction reads: ptr is where its value is.
+void Loader::pointAtValue(Instr& in) {
+  if (in.op != Op::PushConst) return;  // an InputVarD points at its variable already
+  E.fusedConstants.push_back(in.k);
+  in.ptr = &E.fusedConstants.back();
+}
+
 // An input function's arguments that are each one instruction (each argument has at least one,
 // so as many instructions as parameters means one each) and a constant or a decimal input
 // variable: the call moves in front of them as InputFnArgs*, and they keep only where their
@@ -802,11 +817,7 @@ void Loader::fuseSimpleArguments(Code& c, std::size_t args) {
   if (call - args != static_cast<const InputSymbol*>(c.ins[call].ptr)->params.size()) return;
   for (std::size_t i = args; i < call; ++i)
     if (c.ins[i].op != Op::PushConst && c.ins[i].op != Op::InputVarD) return;
-  for (std::size_t i = args; i < call; ++i)
-    if (c.ins[i].op == Op::PushConst) {
-      E.argumentConstants.push_back(c.ins[i].k);
-      c.ins[i].ptr = &E.argumentConstants.back();
-    }
+  for (std::size_t i = args; i < call; ++i) pointAtValue(c.ins[i]);
   c.ins[call].op = c.ins[call].op == Op::InputFnD ? Op::InputFnArgsD : Op::InputFnArgsB;
   std::rotate(c.ins.begin() + static_cast<std::ptrdiff_t>(args), c.ins.begin() + static_cast<std::ptrdiff_t>(call),
               c.ins.end());
@@ -839,6 +850,17 @@ void Loader::conditional(Code& c, int& enumeration, SymbolType type) {
   else if (type == SymbolType::Boolean) boolean(c);
   else enumeration = enumerated(c, enumeration >= 0 ? enumeration : ea);
   c.patchToHere(toEnd);
+  // JumpUnlessVarB, x, Jump, y with x and y constants or decimal variables: one SelectVarB,
+  // which has no branch to mispredict, then x and y as data.
+  auto simple = [&](std::size_t i) { return c.ins[i].op == Op::PushConst || c.ins[i].op == Op::InputVarD; };
+  if (type == SymbolType::Decimal && c.ins[toElse].op == Op::JumpUnlessVarB && toEnd == toElse + 2 &&
+      c.ins.size() == toEnd + 2 && simple(toElse + 1) && simple(toEnd + 1)) {
+    c.ins[toElse].op = Op::SelectVarB;
+    pointAtValue(c.ins[toElse + 1]);
+    pointAtValue(c.ins[toEnd + 1]);
+    c.ins.erase(c.ins.begin() + static_cast<std::ptrdiff_t>(toEnd));
+    c.label = c.ins.size();  // x and y are data now: no peephole may fuse y with what follows
+  }
 }
 
 void Loader::decimal(Code& c) {
@@ -860,9 +882,9 @@ void Loader::decimal(Code& c) {
       if (k == '%') {
         std::size_t pos = c.emit(Op::Mod, -1);
         c.ins[pos].b = modSites++;
-      } else if (k == '+') c.emitBinary(Op::Add, Op::AddK);
-      else if (k == '-') c.emitBinary(Op::Sub, Op::SubK);
-      else if (k == '*') c.emitBinary(Op::Mul, Op::MulK);
+      } else if (k == '+') c.emitBinary(Op::Add, Op::AddK, Op::AddV);
+      else if (k == '-') c.emitBinary(Op::Sub, Op::SubK, Op::SubV);
+      else if (k == '*') c.emitBinary(Op::Mul, Op::MulK, Op::MulV);
       else c.emitBinary(Op::Div, Op::DivK);
       break;
     }
@@ -1190,7 +1212,7 @@ LoadResult Engine::Impl::load(std::string_view ic, const LoadOptions& opts) {
   }
   auto discard = [&] {  // leave no half-built behavior behind
     code.clear();
-    argumentConstants.clear();
+    fusedConstants.clear();
     options.clear();
     optionByName.clear();
     states.clear();

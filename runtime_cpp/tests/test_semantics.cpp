@@ -390,6 +390,49 @@ TEST(Semantics, AssignmentsOfAConstantOrAnInputVariable) {
   EXPECT_NE(r.rec.messages[0].message.find("'m' has the value 9"), std::string::npos);
 }
 
+// `b ? x : y` of a boolean input variable and two constants or decimal input variables selects
+// without a jump, and a decimal input variable as the right operand of + - * is read by the
+// operation; neither changes what is computed.
+TEST(Semantics, SelectionsAndOperationsOnInputVariables) {
+  Rig r;
+  r.booleanInput("c");
+  r.decimalInput("x");
+  r.decimalInput("y");
+  for (const char* n : {"s1", "s2", "s3", "add", "sub", "mul", "rsub", "nested"}) r.decimalOutput(n);
+  r.load("0 0 1 root 0 1 s n s 0 8 "
+         "d s1 q i c 0 i x 0 v 3 "             // c ? x : 3
+         "d s2 q i c 0 v 2 i y 0 "             // c ? 2 : y
+         "d s3 + q i c 0 i x 0 i y 0 v 1 "     // (c ? x : y) + 1: the 1 is no operand of the selection
+         "d add + i x 0 i y 0 "
+         "d sub - i x 0 i y 0 "
+         "d mul * i x 0 i y 0 "
+         "d rsub - v 1 i x 0 "                 // 1 - x
+         "d nested - i x 0 q i c 0 i y 0 v 4 "  // x - (c ? y : 4)
+         "t s 1 ag root");
+  r.dv("x") = 10;
+  r.dv("y") = 4;
+  for (bool c : {true, false}) {
+    r.bv("c") = c;
+    r.engine.execute(c ? 0 : 10);
+    EXPECT_EQ(r.dv("s1"), c ? 10 : 3);
+    EXPECT_EQ(r.dv("s2"), c ? 2 : 4);
+    EXPECT_EQ(r.dv("s3"), c ? 11 : 5);
+    EXPECT_EQ(r.dv("add"), 14);
+    EXPECT_EQ(r.dv("sub"), 6);
+    EXPECT_EQ(r.dv("mul"), 40);
+    EXPECT_EQ(r.dv("rsub"), -9);
+    EXPECT_EQ(r.dv("nested"), 6);  // y is 4 too
+  }
+  r.dv("y") = 7;
+  r.engine.execute(20);  // c is false
+  EXPECT_EQ(r.dv("s2"), 7);
+  EXPECT_EQ(r.dv("nested"), 6);
+  r.bv("c") = true;
+  r.engine.execute(30);
+  EXPECT_EQ(r.dv("nested"), 3);
+  EXPECT_TRUE(r.rec.errors.empty());
+}
+
 TEST(Semantics, OrShortCircuitsOnTrueAndEmptyOperandLists) {
   Rig r;
   int calls = 0;
