@@ -125,7 +125,9 @@ void Engine::Impl::specializeAssignments() {
     if (!oneInstruction) continue;
     Op& value = code[j - 1].op;
     if (value == Op::PushConst)
-      value = op == Op::AssignVarD ? Op::AssignConstVarD : op == Op::AssignVarB ? Op::AssignConstVarB : Op::AssignConstVarE;
+      value = op == Op::AssignVarD   ? Op::AssignConstVarD
+              : op == Op::AssignVarB ? Op::AssignConstVarB
+                                     : Op::AssignConstVarE;
     else if (value == Op::InputVarD && op == Op::AssignVarD)
       value = Op::AssignInputVarD;
     else if (value == Op::InputVarE && op == Op::AssignVarE)
@@ -158,15 +160,19 @@ void Engine::Impl::run(std::uint32_t pc) {
   // ORDER OP: one label per Op member, in declaration order.
   static const void* const dispatch[] = {
       &&L_PushConst, &&L_InputD, &&L_InputB, &&L_InputE, &&L_InputVarD, &&L_InputVarB, &&L_InputVarE,
-      &&L_InputFnD, &&L_InputFnB, &&L_InputFnArgsD, &&L_InputFnArgsB, &&L_OutputD, &&L_OutputB, &&L_OutputE, &&L_Param, &&L_StateTime, &&L_OptionTime, &&L_ActionDone,
-      &&L_Conflict, &&L_Add, &&L_Sub, &&L_Mul, &&L_Div, &&L_Mod, &&L_Eq, &&L_Ne, &&L_Lt, &&L_Le, &&L_Gt,
-      &&L_Ge, &&L_AddK, &&L_SubK, &&L_MulK, &&L_DivK, &&L_EqK, &&L_NeK, &&L_LtK,
-      &&L_LeK, &&L_GtK, &&L_GeK, &&L_AddV, &&L_SubV, &&L_MulV, &&L_EnumEq, &&L_EnumEqK, &&L_Not, &&L_JumpIfFalseKeep, &&L_JumpIfTrueKeep, &&L_JumpIfFalsePop, &&L_Jump,
+      &&L_InputFnD, &&L_InputFnB, &&L_InputFnArgsD, &&L_InputFnArgsB, &&L_OutputD, &&L_OutputB, &&L_OutputE,
+      &&L_Param, &&L_StateTime, &&L_OptionTime, &&L_ActionDone, &&L_Conflict, &&L_Add, &&L_Sub, &&L_Mul,
+      &&L_Div, &&L_Mod, &&L_Eq, &&L_Ne, &&L_Lt, &&L_Le, &&L_Gt, &&L_Ge, &&L_AddK, &&L_SubK, &&L_MulK,
+      &&L_DivK, &&L_EqK, &&L_NeK, &&L_LtK, &&L_LeK, &&L_GtK, &&L_GeK, &&L_AddV, &&L_SubV, &&L_MulV,
+      &&L_EnumEq, &&L_EnumEqK, &&L_Not, &&L_JumpIfFalseKeep, &&L_JumpIfTrueKeep, &&L_JumpIfFalsePop, &&L_Jump,
       &&L_JumpUnlessEqK, &&L_JumpUnlessNeK, &&L_JumpUnlessLtK, &&L_JumpUnlessLeK, &&L_JumpUnlessGtK,
-      &&L_JumpUnlessGeK, &&L_JumpUnlessEnumEqK, &&L_JumpIfTruePop, &&L_JumpUnlessVarB, &&L_SelectVarB, &&L_JumpUnlessActionDone, &&L_JumpUnlessVarEEqK, &&L_JumpUnlessStateTimeGtK,
-      &&L_Goto, &&L_Assign, &&L_AssignVarD, &&L_AssignVarB, &&L_AssignVarE, &&L_AssignConstVarD, &&L_AssignConstVarB, &&L_AssignConstVarE, &&L_AssignInputVarD, &&L_AssignInputVarE, &&L_CallOption, &&L_CallBB,
+      &&L_JumpUnlessGeK, &&L_JumpUnlessEnumEqK, &&L_JumpIfTruePop, &&L_JumpUnlessVarB, &&L_SelectVarB,
+      &&L_JumpUnlessActionDone, &&L_JumpUnlessVarEEqK, &&L_JumpUnlessStateTimeGtK, &&L_Goto, &&L_Assign,
+      &&L_AssignVarD, &&L_AssignVarB, &&L_AssignVarE, &&L_AssignConstVarD, &&L_AssignConstVarB,
+      &&L_AssignConstVarE, &&L_AssignInputVarD, &&L_AssignInputVarE, &&L_CallOption, &&L_CallBB,
       &&L_SetParamD, &&L_SetParamB, &&L_SetParamE, &&L_SetOptionParam, &&L_InputWrittenD, &&L_InputWrittenB,
-      &&L_InputWrittenE, &&L_CallOptionWritten, &&L_CallBBWritten, &&L_CallOptionEnd, &&L_CallOptionWrittenEnd, &&L_End};
+      &&L_InputWrittenE, &&L_CallOptionWritten, &&L_CallBBWritten, &&L_CallOptionEnd,
+      &&L_CallOptionWrittenEnd, &&L_End};
   static_assert(sizeof dispatch / sizeof dispatch[0] == static_cast<std::size_t>(Op::End) + 1,
                 "dispatch table out of ORDER OP");
   const void* const* table = dispatch;
