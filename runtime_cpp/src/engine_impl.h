@@ -491,20 +491,28 @@ inline double Engine::Impl::readOutput(int symbol) const {
   return 0;
 }
 
+// The stores of an output bound to a host variable of its type, the value normalised to the
+// type (writeOutput() and the AssignVar* instructions).
+inline void storeVariableD(OutputSymbol& o, double v) { o.lastValue = *static_cast<double*>(o.variable) = v; }
+inline void storeVariableB(OutputSymbol& o, double v) {
+  const bool b = v != 0;
+  *static_cast<bool*>(o.variable) = b;
+  o.lastValue = b ? 1 : 0;
+}
+inline void storeVariableE(OutputSymbol& o, double v) {
+  const int e = static_cast<int>(v);
+  *static_cast<int*>(o.variable) = e;
+  o.lastValue = e;
+}
+
 inline void Engine::Impl::writeOutput(int symbol, double value) {
   OutputSymbol& s = outputs[symbol];
   setWasSet(s, true);
   // Normalised to the symbol's type, so internal storage holds what a host variable would.
   switch (s.store) {
-    case OutputStore::VariableD: s.lastValue = value; *static_cast<double*>(s.variable) = value; return;
-    case OutputStore::VariableB:
-      s.lastValue = value != 0 ? 1 : 0;
-      *static_cast<bool*>(s.variable) = value != 0;
-      return;
-    case OutputStore::VariableE:
-      s.lastValue = static_cast<int>(value);
-      *static_cast<int*>(s.variable) = static_cast<int>(value);
-      return;
+    case OutputStore::VariableD: storeVariableD(s, value); return;
+    case OutputStore::VariableB: storeVariableB(s, value); return;
+    case OutputStore::VariableE: storeVariableE(s, value); return;
     case OutputStore::SetterD:
       s.lastValue = value;
       reinterpret_cast<DecimalSetter>(s.setter)(s.context, value);

@@ -136,19 +136,8 @@ void Engine::Impl::specializeAssignments() {
 }
 
 namespace {
-// The stores of AssignVar* and of the fused assignments.
+// The output an AssignVar* instruction names.
 inline OutputSymbol& assigned(const Instr& in) { return *static_cast<OutputSymbol*>(const_cast<void*>(in.ptr)); }
-inline void storeD(OutputSymbol& o, double v) { o.lastValue = *static_cast<double*>(o.variable) = v; }
-inline void storeB(OutputSymbol& o, double v) {
-  const bool b = v != 0;
-  *static_cast<bool*>(o.variable) = b;
-  o.lastValue = b ? 1 : 0;
-}
-inline void storeE(OutputSymbol& o, double v) {
-  const int e = static_cast<int>(v);
-  *static_cast<int*>(o.variable) = e;
-  o.lastValue = e;
-}
 }  // namespace
 
 template <int Kind>
@@ -325,18 +314,18 @@ void Engine::Impl::run(std::uint32_t pc) {
         return;
       vmcase(Assign) writeOutput(ip->a, *--s); vmbreak;  // immediately; last assignment wins (§7)
       // writeOutput() of the common stores, without looking the symbol and its store up.
-      vmcase(AssignVarD) setWasSet(assigned(*ip), true); storeD(assigned(*ip), *--s); vmbreak;
-      vmcase(AssignVarB) setWasSet(assigned(*ip), true); storeB(assigned(*ip), *--s); vmbreak;
-      vmcase(AssignVarE) setWasSet(assigned(*ip), true); storeE(assigned(*ip), *--s); vmbreak;
+      vmcase(AssignVarD) setWasSet(assigned(*ip), true); storeVariableD(assigned(*ip), *--s); vmbreak;
+      vmcase(AssignVarB) setWasSet(assigned(*ip), true); storeVariableB(assigned(*ip), *--s); vmbreak;
+      vmcase(AssignVarE) setWasSet(assigned(*ip), true); storeVariableE(assigned(*ip), *--s); vmbreak;
       // The fused ones skip the AssignVar* after them, which names the output.
-      vmcase(AssignConstVarD) ++ip; setWasSet(assigned(*ip), true); storeD(assigned(*ip), ip[-1].k); vmbreak;
-      vmcase(AssignConstVarB) ++ip; setWasSet(assigned(*ip), true); storeB(assigned(*ip), ip[-1].k); vmbreak;
-      vmcase(AssignConstVarE) ++ip; setWasSet(assigned(*ip), true); storeE(assigned(*ip), ip[-1].k); vmbreak;
+      vmcase(AssignConstVarD) ++ip; setWasSet(assigned(*ip), true); storeVariableD(assigned(*ip), ip[-1].k); vmbreak;
+      vmcase(AssignConstVarB) ++ip; setWasSet(assigned(*ip), true); storeVariableB(assigned(*ip), ip[-1].k); vmbreak;
+      vmcase(AssignConstVarE) ++ip; setWasSet(assigned(*ip), true); storeVariableE(assigned(*ip), ip[-1].k); vmbreak;
       vmcase(AssignInputVarD) {
         const double v = *static_cast<const double*>(ip->ptr);
         ++ip;
         setWasSet(assigned(*ip), true);
-        storeD(assigned(*ip), v);
+        storeVariableD(assigned(*ip), v);
         vmbreak;
       }
       vmcase(AssignInputVarE) {
@@ -344,7 +333,7 @@ void Engine::Impl::run(std::uint32_t pc) {
         checkEnumeratedInput(ip->a, v);
         ++ip;
         setWasSet(assigned(*ip), true);
-        storeE(assigned(*ip), v);
+        storeVariableE(assigned(*ip), v);
         vmbreak;
       }
       vmcase(CallOption)

@@ -801,6 +801,9 @@ int Loader::inputSymbol(SymbolType type, Code& c) {
   return it->second;
 }
 
+// A decimal that a fused instruction can read through a pointer: a constant or an input variable.
+bool isPlainDecimal(const Instr& in) { return in.op == Op::PushConst || in.op == Op::InputVarD; }
+
 // A PushConst or InputVarD that a fused instruction reads: ptr is where its value is.
 void Loader::pointAtValue(Instr& in) {
   if (in.op != Op::PushConst) return;  // an InputVarD points at its variable already
@@ -816,7 +819,7 @@ void Loader::fuseSimpleArguments(Code& c, std::size_t args) {
   const std::size_t call = c.ins.size() - 1;
   if (call - args != static_cast<const InputSymbol*>(c.ins[call].ptr)->params.size()) return;
   for (std::size_t i = args; i < call; ++i)
-    if (c.ins[i].op != Op::PushConst && c.ins[i].op != Op::InputVarD) return;
+    if (!isPlainDecimal(c.ins[i])) return;
   for (std::size_t i = args; i < call; ++i) pointAtValue(c.ins[i]);
   c.ins[call].op = c.ins[call].op == Op::InputFnD ? Op::InputFnArgsD : Op::InputFnArgsB;
   std::rotate(c.ins.begin() + static_cast<std::ptrdiff_t>(args), c.ins.begin() + static_cast<std::ptrdiff_t>(call),
@@ -852,9 +855,8 @@ void Loader::conditional(Code& c, int& enumeration, SymbolType type) {
   c.patchToHere(toEnd);
   // JumpUnlessVarB, x, Jump, y with x and y constants or decimal variables: one SelectVarB,
   // which has no branch to mispredict, then x and y as data.
-  auto simple = [&](std::size_t i) { return c.ins[i].op == Op::PushConst || c.ins[i].op == Op::InputVarD; };
   if (type == SymbolType::Decimal && c.ins[toElse].op == Op::JumpUnlessVarB && toEnd == toElse + 2 &&
-      c.ins.size() == toEnd + 2 && simple(toElse + 1) && simple(toEnd + 1)) {
+      c.ins.size() == toEnd + 2 && isPlainDecimal(c.ins[toElse + 1]) && isPlainDecimal(c.ins[toEnd + 1])) {
     c.ins[toElse].op = Op::SelectVarB;
     pointAtValue(c.ins[toElse + 1]);
     pointAtValue(c.ins[toEnd + 1]);
