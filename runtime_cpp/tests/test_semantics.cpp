@@ -290,8 +290,7 @@ TEST(Semantics, InputFunctionsWithoutCallbackAndEveryOutputStore) {
   r.decimalOutput("od2");
   r.booleanOutput("ob");
   std::vector<double> sets;
-  r.engine.registerDecimalOutputSymbol("os", std::function<void(double)>([&](double v) { sets.push_back(v); }),
-                                       std::function<double()>([&] { return sets.empty() ? 0 : sets.back(); }));
+  r.recordedDecimalOutput("os", sets);
   r.load("0 1 d kx 1 root 0 1 s n s 0 6 "
          "d od i f 1 d f.a v 3 "
          "b ob i g 1 d g.a v 2 "
@@ -361,8 +360,7 @@ TEST(Semantics, AssignmentsOfAConstantOrAnInputVariable) {
   r.engine.registerEnumeratedOutputSymbol("oe", "E", &r.ev("oe"));
   r.engine.registerEnumeratedOutputSymbol("oe2", "E", &r.ev("oe2"));
   std::vector<double> sets;
-  r.engine.registerDecimalOutputSymbol("os", std::function<void(double)>([&](double v) { sets.push_back(v); }),
-                                       std::function<double()>([&] { return sets.empty() ? 0 : sets.back(); }));
+  r.recordedDecimalOutput("os", sets);
   r.load("0 1 d kx 1 root 0 1 s n s 0 8 "
          "d od i x 0 d od2 v -2.5 b ob v true e oe i m 0 e oe2 v E.b d os v 4 d kx v 6 d os i x 0 "
          "t s 1 ag root");

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <functional>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -50,6 +51,11 @@ struct Rig {
   void booleanOutput(const std::string& n) { engine.registerBooleanOutputSymbol(n, &bv(n)); }
   void decimalInput(const std::string& n) { engine.registerDecimalInputSymbol(n, &dv(n)); }
   void booleanInput(const std::string& n) { engine.registerBooleanInputSymbol(n, &bv(n)); }
+  /// A decimal output bound to a setter that appends each value to `sets` (read back: the last one).
+  void recordedDecimalOutput(const std::string& n, std::vector<double>& sets) {
+    engine.registerDecimalOutputSymbol(n, std::function<void(double)>([&sets](double v) { sets.push_back(v); }),
+                                       std::function<double()>([&sets] { return sets.empty() ? 0 : sets.back(); }));
+  }
   void behavior(const std::string& n) {
     engine.registerBasicBehavior(n, [this, n] { log.push_back(n); });
   }

@@ -34,6 +34,16 @@ def cursor_line(page) -> int:
     return page.evaluate("() => { const s = window.xabslIde.pane.view.state; return s.doc.lineAt(s.selection.main.head).number; }")
 
 
+def wait_for_cursor_line(page, line: int) -> None:
+    page.wait_for_function("l => { const s = window.xabslIde.pane.view.state; return s.doc.lineAt(s.selection.main.head).number === l; }",
+                           arg=line)
+
+
+def wait_for_breadcrumb_state(page, state: str, **wait) -> None:
+    page.wait_for_function("s => document.getElementById('breadcrumbs').textContent.includes('state ' + s)",
+                           arg=state, **wait)
+
+
 def states_of(text: str) -> list[str]:
     return re.findall(r"\bstate\s+([A-Za-z_][\w.]*)", text)
 
@@ -106,8 +116,7 @@ def test_clicking_a_graph_node_moves_the_cursor_to_its_state(ide_page):
     set_cursor(page, 0)
     page.click(f'#option-graph g.node[id="state_{last}"]')
     expected = text[:re.search(rf"\bstate\s+{re.escape(last)}\b", text).start()].count("\n") + 1
-    page.wait_for_function("l => { const s = window.xabslIde.pane.view.state; return s.doc.lineAt(s.selection.main.head).number === l; }",
-                           arg=expected)
+    wait_for_cursor_line(page, expected)
     # and the state under the cursor is highlighted in the graph (visibly: its shape is filled)
     page.wait_for_selector(f'#option-graph g.node.current[id="state_{last}"]')
     fills = page.evaluate("id => [...document.querySelectorAll(`#option-graph g.node[id=\"${id}\"] ellipse`)].map(e => getComputedStyle(e).fill)",
@@ -177,8 +186,7 @@ def test_hover_shows_the_doc_comment_and_f12_goes_to_the_definition(ide_page):
     set_cursor(page, match.start(1) + 1)
     page.keyboard.press("F12")
     expected = text[:re.search(rf"\bstate\s+{re.escape(match.group(1))}\b", text).start()].count("\n") + 1
-    page.wait_for_function("l => { const s = window.xabslIde.pane.view.state; return s.doc.lineAt(s.selection.main.head).number === l; }",
-                           arg=expected)
+    wait_for_cursor_line(page, expected)
 
 
 def test_an_edit_that_keeps_the_graph_does_not_redraw_it(ide_page):
@@ -250,11 +258,9 @@ def test_outline_and_breadcrumbs_keep_their_items_and_jump_to_where_a_state_move
         return moved[:re.search(pattern, moved, re.MULTILINE).start()].count("\n") + 1
 
     item.click()  # to the state where it is now, two lines further down
-    page.wait_for_function("n => { const s = window.xabslIde.pane.view.state; return s.doc.lineAt(s.selection.main.head).number === n; }",
-                           arg=line_of(rf"\bstate\s+{re.escape(last)}\b"))
+    wait_for_cursor_line(page, line_of(rf"\bstate\s+{re.escape(last)}\b"))
     page.locator("#breadcrumbs .crumb").first.click()  # the option crumb: to the option, moved down too
-    page.wait_for_function("n => { const s = window.xabslIde.pane.view.state; return s.doc.lineAt(s.selection.main.head).number === n; }",
-                           arg=option_line + 2)
+    wait_for_cursor_line(page, option_line + 2)
 
 
 def test_the_state_under_the_cursor_follows_the_graph_of_an_edit(ide_page):
@@ -267,12 +273,12 @@ def test_the_state_under_the_cursor_follows_the_graph_of_an_edit(ide_page):
     wait_for_graph(page, last)
     end = len(text.rstrip()[:-1].rstrip()) - 1  # just before the last state's closing brace
     set_cursor(page, end)
-    page.wait_for_function("s => document.getElementById('breadcrumbs').textContent.includes('state ' + s)", arg=last)
+    wait_for_breadcrumb_state(page, last)
     note = "\n    // a note long enough to move the end of the state\n  "
     page.evaluate("([at, note]) => { const v = window.xabslIde.pane.view; v.dispatch({changes: {from: at, insert: note}, selection: {anchor: at + note.length}}); }",
                   [end, note])
     wait_for_analysis(page, OPTION_FILE)
-    page.wait_for_function("s => document.getElementById('breadcrumbs').textContent.includes('state ' + s)", arg=last, timeout=10000)
+    wait_for_breadcrumb_state(page, last, timeout=10000)
     assert page.locator(f'#outline li.state.current[data-state="{last}"]').count() == 1
 
 
@@ -399,8 +405,7 @@ def test_alt_left_goes_back_after_go_to_definition(ide_page):
     page.wait_for_function("l => { const s = window.xabslIde.pane.view.state; return s.doc.lineAt(s.selection.main.head).number !== l; }",
                            arg=start_line)
     page.keyboard.press("Alt+ArrowLeft")
-    page.wait_for_function("l => { const s = window.xabslIde.pane.view.state; return s.doc.lineAt(s.selection.main.head).number === l; }",
-                           arg=start_line)
+    wait_for_cursor_line(page, start_line)
     page.keyboard.press("Alt+ArrowRight")
     page.wait_for_function("l => { const s = window.xabslIde.pane.view.state; return s.doc.lineAt(s.selection.main.head).number !== l; }",
                            arg=start_line)
@@ -542,7 +547,7 @@ def test_breadcrumbs_follow_the_cursor_and_find_marks_graph_nodes(ide_page):
     last = states_of(text)[-1]
     wait_for_graph(page, last)
     set_cursor(page, re.search(rf"\bstate\s+{re.escape(last)}\b", text).end())
-    page.wait_for_function("s => document.getElementById('breadcrumbs').textContent.includes('state ' + s)", arg=last)
+    wait_for_breadcrumb_state(page, last)
     assert "option go_to_ball" in page.locator("#breadcrumbs").inner_text()
     page.fill("#graph-find", last)
     assert page.locator(f'#option-graph g.node.found[id="state_{last}"]').count() == 1
